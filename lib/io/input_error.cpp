@@ -1,0 +1,20 @@
+#include "io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+std::string compose(const std::filesystem::path& file, const std::string& field,
+                    const std::string& message) {
+  std::string text;
+  if (!file.empty()) text += file.string() + ": ";
+  if (!field.empty()) text += field + ": ";
+  return text + message;
+}
+}  // namespace
+
+InputError::InputError(const std::filesystem::path& file, const std::string& field,
+                       const std::string& message)
+    : std::runtime_error(compose(file, field, message)), m_file(file.string()), m_field(field) {}
+
+InputError::InputError(const std::string& message) : std::runtime_error(message) {}
+
+}  // namespace softdrone

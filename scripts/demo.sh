@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
 # The main job on the shipped defaults (make demo). Every stage writes under results/.
+# Stages are scripts/demo.d/NN_<topic>.sh, run in order with the CLI path as $1.
 set -euo pipefail
-cli=${1:-build/bin/softdrone}
 cd "$(dirname "$0")/.."
+cli=$(realpath "${1:-build/bin/softdrone}")
 mkdir -p results
 echo "== design: validate the shipped designs"
 for d in geometry/design1.json geometry/design2.json geometry/even60.json; do "$cli" design "$d"; done
+shopt -s nullglob
+for stage in scripts/demo.d/*.sh; do
+  echo "== $(basename "$stage" .sh)"
+  start=$(date +%s%N)
+  bash "$stage" "$cli"
+  elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+  echo "   ($((elapsed_ms / 1000)).$(printf '%03d' $((elapsed_ms % 1000))) s)"
+done
+echo "== demo done; results are under results/ (see results/README.md)"

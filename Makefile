@@ -9,7 +9,8 @@ CLI        := $(BUILD)/bin/softdrone
 DEB_PACKAGES := cmake g++ make pkg-config ccache libeigen3-dev libsuitesparse-dev \
   coinor-libipopt-dev libnlopt-cxx-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
   libhdf5-dev libgnuplot-iostream-dev libboost-iostreams-dev libboost-filesystem-dev \
-  gnuplot-nox nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
+  gnuplot-nox nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev \
+  libopenmpi-dev openmpi-bin
 
 .PHONY: all deps configure build demo test test-sanitize bench format clean
 

@@ -382,17 +382,37 @@ KinematicReachResult kinematic_reach(const KinematicFinger& f,
         found = true;
       }
     }
+    // Coarse scan with the angles mount + c_m s advanced by angle addition (cheap), then the
+    // crossing vertices are refined with the exact gap function.
+    const double h_scan = s_end / steps;
+    std::array<double, 4> ca{}, sa{}, dc{}, dsn{};
+    for (std::size_t m = 0; m < 4; ++m) {
+      ca[m] = std::cos(f.mount_angle);
+      sa[m] = std::sin(f.mount_angle);
+      dc[m] = std::cos(rates[m] * h_scan);
+      dsn[m] = std::sin(rates[m] * h_scan);
+    }
+    const double x0 = 0.5 * f.palm_width - options.contact_clearance;
     for (int step = 1; step <= steps && !found; ++step) {
       const double s = s_end * step / steps;
+      for (std::size_t m = 0; m < 4; ++m) {
+        const double c = ca[m] * dc[m] - sa[m] * dsn[m];
+        sa[m] = sa[m] * dc[m] + ca[m] * dsn[m];
+        ca[m] = c;
+      }
       double best = s;
       int best_k = -1;
+      double x = x0 + L[0] * ca[0];
       for (int k = 2; k <= 4; ++k) {
-        if (contact_gap(f, rates, s, k, options.contact_clearance) <= 0.0) {
-          const double root = refine_contact(f, rates, prev, s, k, options.contact_clearance);
-          if (best_k < 0 || root < best) {
-            best = root;
-            best_k = k;
-          }
+        x += L[static_cast<std::size_t>(k - 1)] * ca[static_cast<std::size_t>(k - 1)];
+        // A small margin so that rounding in the recurrence cannot skip a crossing the exact
+        // function sees; refine_contact then needs g(prev) > 0 >= g(s) exactly.
+        if (x > 1e-9) continue;
+        if (contact_gap(f, rates, s, k, options.contact_clearance) > 0.0) continue;
+        const double root = refine_contact(f, rates, prev, s, k, options.contact_clearance);
+        if (best_k < 0 || root < best) {
+          best = root;
+          best_k = k;
         }
       }
       if (best_k >= 0) {

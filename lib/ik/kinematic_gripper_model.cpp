@@ -1,0 +1,90 @@
+#include "ik/kinematic_gripper_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace softdrone::ik {
+
+KinematicGripperModel::KinematicGripperModel(const FingerDesign& design, TendonCoupling coupling,
+                                             double bias)
+    : m_coupling(std::move(coupling)),
+      m_bias(bias),
+      m_thickness(design.thickness),
+      m_moment_arm(design.thickness - design.tendons.flexor_offset -
+                   design.tendons.extensor_offset),
+      m_placements(design.finger_placements()) {
+  if (m_coupling.num_tendons() != 4 * static_cast<int>(m_placements.size())) {
+    throw std::invalid_argument(
+        "kinematic gripper: the coupling must cover four tendons per "
+        "finger (" +
+        std::to_string(4 * m_placements.size()) + ")");
+  }
+  if (!(m_moment_arm > 0.0)) throw std::invalid_argument("kinematic gripper: no moment arm");
+  for (double s : design.segment_lengths()) m_segments.push_back(s);
+  double total = 0.0;
+  for (const auto& j : design.joints) total += j.wedge_angle;
+  for (const auto& j : design.joints) m_joint_shares.push_back(j.wedge_angle / total);
+}
+
+void KinematicGripperModel::finger_tip(double theta, Eigen::Vector3d& tip,
+                                       Eigen::Vector3d& d_tip) const {
+  // Neutral axis z = thickness / 2; the chain turns towards -z (the palm side) as it flexes.
+  tip = Eigen::Vector3d(0.0, 0.0, 0.5 * m_thickness);
+  d_tip.setZero();
+  double share = 0.0;  // fraction of theta turned before the current segment
+  for (std::size_t s = 0; s < m_segments.size(); ++s) {
+    const double phi = share * theta;
+    tip += m_segments[s] * Eigen::Vector3d(std::cos(phi), 0.0, -std::sin(phi));
+    d_tip += m_segments[s] * share * Eigen::Vector3d(-std::sin(phi), 0.0, -std::cos(phi));
+    if (s < m_joint_shares.size()) share += m_joint_shares[s];
+  }
+}
+
+bool KinematicGripperModel::solve(const Eigen::VectorXd& rest_lengths, const BaseState& base) {
+  const Eigen::VectorXd l = m_coupling.expand(rest_lengths);
+  const auto f = static_cast<Eigen::Index>(m_placements.size());
+  m_tips.setZero(f, 3);
+  m_d_tips.setZero(f, 3);
+  m_theta.setZero(f);
+  for (Eigen::Index i = 0; i < f; ++i) {
+    const double flexor = 0.5 * (l[4 * i] + l[4 * i + 1]);
+    const double extensor = 0.5 * (l[4 * i + 2] + l[4 * i + 3]);
+    m_theta[i] = (extensor - flexor - m_bias) / m_moment_arm;
+    Eigen::Vector3d tip, d_tip;
+    finger_tip(m_theta[i], tip, d_tip);
+    const Eigen::Isometry3d world = base.pose * m_placements[static_cast<std::size_t>(i)];
+    m_tips.row(i) = (world * tip).transpose();
+    m_d_tips.row(i) = (world.linear() * d_tip).transpose();
+  }
+  ++m_solves;
+  return true;
+}
+
+Eigen::VectorXd KinematicGripperModel::adjoint_gradient(const Eigen::MatrixXd& dc_dfingertips) {
+  return chain_rule(dc_dfingertips);
+}
+
+Eigen::VectorXd KinematicGripperModel::chain_rule(const Eigen::MatrixXd& dc_dfingertips) const {
+  const Eigen::Index f = m_tips.rows();
+  Eigen::VectorXd per_tendon = Eigen::VectorXd::Zero(4 * f);
+  for (Eigen::Index i = 0; i < f; ++i) {
+    const double dc_dtheta = dc_dfingertips.row(i).dot(m_d_tips.row(i));
+    const double half = 0.5 / m_moment_arm;
+    per_tendon[4 * i] = per_tendon[4 * i + 1] = -half * dc_dtheta;
+    per_tendon[4 * i + 2] = per_tendon[4 * i + 3] = half * dc_dtheta;
+  }
+  return m_coupling.reduce(per_tendon);
+}
+
+Eigen::MatrixXd KinematicGripperModel::jacobian() const {
+  const Eigen::Index f = m_tips.rows();
+  Eigen::MatrixXd j(3 * f, num_rest_lengths());
+  for (Eigen::Index k = 0; k < 3 * f; ++k) {
+    Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(f, 3);
+    unit(k / 3, k % 3) = 1.0;
+    j.row(k) = chain_rule(unit).transpose();
+  }
+  return j;
+}
+
+}  // namespace softdrone::ik

@@ -1,0 +1,57 @@
+#pragma once
+// A closed-form stand-in for the FEM gripper with a known Jacobian: each finger of the design
+// is a chain of its four rigid segments (FingerDesign::segment_lengths) along the neutral axis,
+// bending at its three joints in proportion to their wedge angles. The total bend follows the
+// tendon length difference over the moment arms,
+//   theta = (l_extensor - l_flexor - bias) / (r_flexor + r_extensor),
+// where l_* is the mean rest length of the finger's flexors / extensors and r_* their
+// distances from the neutral axis: shortening the flexors closes the finger, shortening the
+// extensors opens it. It ignores gravity, contact and the one-sidedness of tendons; it is what
+// the IK and grasp-plan tests use where a known, smooth l -> Y is wanted.
+#include <vector>
+
+#include "geometry/finger_design.hpp"
+#include "ik/fingertip_model.hpp"
+#include "ik/tendon_coupling.hpp"
+
+namespace softdrone::ik {
+
+class KinematicGripperModel : public FingertipModel {
+ public:
+  // BIAS (m): the length difference at which a finger is straight.
+  KinematicGripperModel(const FingerDesign& design, TendonCoupling coupling, double bias = 0.0);
+
+  int num_rest_lengths() const override { return m_coupling.num_groups(); }
+  int num_fingertips() const override { return static_cast<int>(m_placements.size()); }
+  bool solve(const Eigen::VectorXd& rest_lengths, const BaseState& base) override;
+  Eigen::MatrixXd fingertips() const override { return m_tips; }
+  Eigen::VectorXd adjoint_gradient(const Eigen::MatrixXd& dc_dfingertips) override;
+  int equilibrium_solves() const override { return m_solves; }
+
+  // Total bend angle of each finger at the last solve (rad; positive closes).
+  const Eigen::VectorXd& bend_angles() const { return m_theta; }
+  // d fingertips / d rest lengths at the last solve (3F by num_rest_lengths(), row 3i + k is
+  // coordinate k of fingertip i): the Jacobian the adjoint must reproduce.
+  Eigen::MatrixXd jacobian() const;
+  const TendonCoupling& coupling() const { return m_coupling; }
+
+ private:
+  // dC/dl from dC/dfingertips at the last solve.
+  Eigen::VectorXd chain_rule(const Eigen::MatrixXd& dc_dfingertips) const;
+  // Tip in the finger frame and its derivative with respect to theta.
+  void finger_tip(double theta, Eigen::Vector3d& tip, Eigen::Vector3d& d_tip) const;
+
+  TendonCoupling m_coupling;
+  double m_bias;
+  double m_thickness;
+  double m_moment_arm;
+  std::vector<double> m_segments;      // four segment lengths (m)
+  std::vector<double> m_joint_shares;  // three joint shares of the bend, summing to 1
+  std::vector<Eigen::Isometry3d> m_placements;
+  Eigen::MatrixXd m_tips;
+  Eigen::MatrixXd m_d_tips;  // F by 3: d tip_i / d theta_i (world)
+  Eigen::VectorXd m_theta;
+  int m_solves = 0;
+};
+
+}  // namespace softdrone::ik

@@ -45,6 +45,12 @@ softdrone_module(trajectory DEPS softdrone_io)
 softdrone_module(control DEPS softdrone_trajectory)
 softdrone_module(mold DEPS softdrone_mesh EXCLUDE "/cgal_[^/]*$")
 softdrone_module(moldmaker DIR mold GLOB "cgal_*.cpp" DEPS softdrone_mold LIBS CGAL::CGAL)
+# GCC 12 reports -Wnull-dereference false positives deep inside CGAL's corefinement, without a
+# source location (so no pragma can silence them); source options come after the target's.
+file(GLOB mold_cgal_sources ${CMAKE_CURRENT_SOURCE_DIR}/mold/cgal_*.cpp)
+if(mold_cgal_sources AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${mold_cgal_sources} PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+endif()
 softdrone_module(study DEPS softdrone_metrics softdrone_optim softdrone_ik softdrone_control
                              softdrone_mesher)
 

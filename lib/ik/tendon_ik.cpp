@@ -7,6 +7,21 @@
 
 namespace softdrone::ik {
 
+std::vector<std::string> ik_method_names() {
+  return {"ipopt",       "nlopt",  "nlopt-lbfgs",     "nlopt-mma",
+          "nlopt-slsqp", "thesis", "gradient-descent"};
+}
+
+optim::Method ik_method_from_string(const std::string& name) {
+  if (name == "nlopt") return optim::Method::nlopt_lbfgs;
+  for (const auto& allowed : ik_method_names()) {
+    if (name == allowed) return optim::method_from_string(name);
+  }
+  std::string list;
+  for (const auto& n : ik_method_names()) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown IK method '" + name + "' (allowed: " + list + ")");
+}
+
 double ik_objective(FingertipModel& model, const IkProblem& problem, const Eigen::VectorXd& l,
                     Eigen::VectorXd* gradient) {
   if (!model.solve(l, problem.base)) return std::numeric_limits<double>::quiet_NaN();

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "ik/fingertip_model.hpp"
 #include "ik/grasp_objective.hpp"
@@ -54,6 +55,12 @@ struct IkResult {
   bool converged() const { return summary.converged() && status != "equilibrium_failed"; }
   std::string brief_report() const;
 };
+
+// The IK's method names: "ipopt" (default), "nlopt" (= "nlopt-lbfgs"), "nlopt-mma",
+// "nlopt-slsqp", "thesis" (= "gradient-descent"): the gradient-based methods of lib/optim.
+std::vector<std::string> ik_method_names();
+// Throws std::invalid_argument listing ik_method_names() for anything else.
+optim::Method ik_method_from_string(const std::string& name);
 
 // Throws std::invalid_argument if the sizes in PROBLEM disagree with MODEL or lower > upper.
 IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Theorem 2 numerics (issue 7) for the thesis' two gain sets: pre-prototype (k_v 5.6, k_r 8.81,
+# k_Omega 2.54, m 1 kg, J 0.08) and real (k_v 6, k_r 80, k_Omega 1, m 1.9 kg, J 0.08), each with a
+# rigid and a half-soft load, plus the sweep of studies/theorem2_gains.json. Writes
+# results/stability/.
+set -euo pipefail
+cli="$1"
+out=results/stability
+mkdir -p "$out"
+pre=(--kv 5.6 --kr 8.81 --kw 2.54 --mass 1.0 --inertia 0.08)
+real=(--kv 6.0 --kr 80 --kw 1.0 --mass 1.9 --inertia 0.08)
+for load in rigid soft:0.5; do
+  tag=${load/:/_}
+  "$cli" stability "${pre[@]}" --mL 0.02 --load "$load" --theta-d 0.4 --theta0 -0.2 --json \
+    > "$out/preprototype_$tag.json"
+  "$cli" stability "${real[@]}" --mL 0.02 --load "$load" --theta-d 0.4 --theta0 -0.2 --json \
+    > "$out/real_$tag.json"
+done
+"$cli" stability --study studies/theorem2_gains.json --out "$out/study" --json > "$out/study.json"
+echo "   stability: $(ls "$out"/*.json | wc -l) JSON reports, table in $out/study/summary.md"

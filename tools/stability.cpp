@@ -1,0 +1,143 @@
+// softdrone stability: Theorem 2 numerics for the planar quadrotor with a load (thesis Sec.
+// 2.3.2, App. 6.2): closed-form bounds, the load assumptions (6.26)-(6.27), and closed-loop
+// simulations checking the Lyapunov functions. With --study FILE --out DIR: a sweep.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "control/load_torque.hpp"
+#include "control/theorem2_analysis.hpp"
+#include "control/theorem2_study.hpp"
+#include "io/input_error.hpp"
+#include "io/json_reader.hpp"
+#include "subcommand.hpp"
+
+namespace softdrone::cli {
+namespace {
+
+struct Options {
+  std::string config;
+  std::optional<double> k_v, k_r, k_omega, mass, inertia, m_L, theta_d, theta0, duration;
+  std::optional<std::string> load;
+  std::string study;
+  std::string out;
+  bool json = false;
+};
+
+void print_text(const Theorem2Report& r, const std::string& load) {
+  std::cout << "load " << load << ": eta = " << r.eta << ", theta_eq = " << r.theta_eq.theta
+            << " rad in [" << r.bounds.lower << ", " << r.bounds.upper << "] (6.39)"
+            << (r.theta_eq_within_bounds ? "" : " OUTSIDE the bounds") << "\n"
+            << "  |e_r(theta_eq)| = " << r.er_eq << " <= " << r.er_eq_bound << " (6.42)\n"
+            << "  assumptions (6.26)-(6.27): " << (r.assumptions.holds ? "hold" : "VIOLATED")
+            << ", margin " << r.assumptions.margin << " at theta = " << r.assumptions.worst_theta
+            << "\n";
+  if (r.attitude) {
+    std::cout << "  attitude loop: " << r.attitude->status << ", V_theta "
+              << (r.attitude->v_monotone ? "non-increasing" : "INCREASES") << " (max rise "
+              << r.attitude->v_max_increase << "), theta_final "
+              << r.attitude->samples.back().state.theta << "\n";
+  }
+  if (r.coupled) {
+    const auto& f = r.coupled->samples.back();
+    std::cout << "  coupled loop: " << r.coupled->status << ", ||e_v|| final "
+              << std::hypot(f.state.evx, f.state.evz) << ", violations "
+              << r.coupled->total_violations() << "\n";
+    for (const auto& v : r.coupled->violations) {
+      std::cout << "    t = " << v.t << " " << v.check << ": " << v.detail << "\n";
+    }
+  }
+}
+
+Action setup(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  app.add_option("--config", o->config, "JSON file with any of the keys below (flags override)");
+  app.add_option("--kv", o->k_v, "Velocity gain k_v, N s/m (> 0)");
+  app.add_option("--kr", o->k_r, "Attitude gain k_r, N m (> 0)");
+  app.add_option("--kw", o->k_omega, "Angular rate gain k_Omega, N m s (> 0)");
+  app.add_option("--mass", o->mass, "Total mass m, kg (> 0)");
+  app.add_option("--inertia", o->inertia, "Pitch inertia J, kg m^2 (> 0)");
+  app.add_option("--mL", o->m_L, "Load first moment of mass m_L, kg m (>= 0)");
+  app.add_option("--load", o->load, "rigid | soft:S (S >= 0) | table:FILE | fem:SCENE.json");
+  app.add_option("--theta-d", o->theta_d, "Desired angle theta_d, rad, |theta_d| < pi/2");
+  app.add_option("--theta0", o->theta0, "Initial angle, rad, |theta0| < pi/2");
+  app.add_option("--duration", o->duration, "Simulated time, s (> 0)");
+  app.add_option("--study", o->study, "Study file (studies/theorem2_gains.json)");
+  app.add_option("--out", o->out, "Output folder of --study");
+  app.add_flag("--json", o->json, "Print one JSON object on stdout");
+  return [o]() {
+    if (!o->study.empty()) {
+      if (o->out.empty()) throw InputError("", "--out", "--study needs --out DIR");
+      const nlohmann::json summary = run_theorem2_study(o->study, o->out);
+      if (o->json) {
+        print_json(summary);
+      } else {
+        std::cout << summary.value("summary_markdown", std::string()) << "\n";
+      }
+      return summary.value("status", std::string("ok")) == "ok" ? 0 : 1;
+    }
+    if (!o->out.empty()) throw InputError("", "--out", "only used with --study");
+    Theorem2Setup s;
+    s.params.m_L = 0.02;
+    std::string load = "rigid";
+    std::filesystem::path base = std::filesystem::current_path();
+    if (!o->config.empty()) {
+      JsonReader r = JsonReader::from_file(o->config);
+      s = read_theorem2_setup(r, s);
+      load = r.string_or("load", load);
+      base = r.file().parent_path();
+      r.finish();
+    }
+    auto set = [](const std::optional<double>& v, double& target) {
+      if (v) target = *v;
+    };
+    set(o->k_v, s.params.k_v);
+    set(o->k_r, s.params.k_r);
+    set(o->k_omega, s.params.k_omega);
+    set(o->mass, s.params.mass);
+    set(o->inertia, s.params.inertia);
+    set(o->m_L, s.params.m_L);
+    set(o->theta_d, s.theta_d);
+    set(o->theta0, s.theta0);
+    set(o->duration, s.simulation.duration);
+    if (o->load) {
+      load = *o->load;
+      base = std::filesystem::current_path();
+    }
+    try {
+      s.validate();
+    } catch (const InputError& e) {
+      // Name the flag as well as the field.
+      throw InputError("", e.field(),
+                       std::string(e.what()) +
+                           " (flags: --kv --kr --kw --mass --inertia --mL "
+                           "--theta-d --theta0 --duration)");
+    }
+    const std::unique_ptr<LoadTorque> model =
+        make_load_torque(load, s.params.m_L, s.params.gravity, base, "--load");
+    // A model that knows its own first moment (a table or the FEM gripper) sets m_L.
+    s.params.m_L = model->first_moment();
+    const Theorem2Report report = analyze_theorem2(s, *model);
+    nlohmann::json out = report.to_json();
+    out["load"] = model->describe();
+    out["params"] = {{"k_v", s.params.k_v},         {"k_r", s.params.k_r},
+                     {"k_omega", s.params.k_omega}, {"mass", s.params.mass},
+                     {"inertia", s.params.inertia}, {"m_L", s.params.m_L},
+                     {"gravity", s.params.gravity}, {"theta_d", s.theta_d},
+                     {"theta0", s.theta0},          {"duration", s.simulation.duration}};
+    if (o->json) {
+      print_json(out);
+    } else {
+      print_text(report, model->describe());
+    }
+    return report.status == "ok" ? 0 : 1;
+  };
+}
+
+const Registrar registrar("stability",
+                          "Theorem 2 numerics: stability bounds, Lyapunov checks and load "
+                          "assumptions for the planar quadrotor with a soft load",
+                          setup);
+}  // namespace
+}  // namespace softdrone::cli

@@ -1,0 +1,67 @@
+// Reach metrics (docs/benchmarks_reach.md): kinematic reach samples per second on one core
+// (target >= 1e6) and whole-design evaluations per second for studies (target >= 1e4 with
+// 100-sample curves).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "geometry/finger_design.hpp"
+#include "metrics/kinematic_reach.hpp"
+
+namespace softdrone {
+namespace {
+const std::filesystem::path kDesign2 =
+    std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry" / "design2.json";
+
+const KinematicFinger& design2() {
+  static const KinematicFinger f = kinematic_finger(load_finger_design(kDesign2));
+  return f;
+}
+
+// One design, full curve: contact search, SAMPLES reach samples and the swept area.
+void BM_KinematicReachCurve(benchmark::State& state) {
+  KinematicFinger f = design2();
+  KinematicReachOptions o;
+  o.samples = static_cast<int>(state.range(0));
+  o.gradients = state.range(1) != 0;
+  double sink = 0.0;
+  int i = 0;
+  for (auto _ : state) {
+    f.palm_width = 0.14 + 1e-6 * (i++ % 64);  // a new design each time (no caching possible)
+    const auto r = kinematic_reach(f, o);
+    sink += r.workspace + r.reach.back();
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["designs_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["samples_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * static_cast<double>(o.samples),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_KinematicReachCurve)
+    ->ArgNames({"samples", "gradients"})
+    ->Args({100, 0})
+    ->Args({100, 1})
+    ->Args({1000, 0});
+
+// Single reach evaluations at arbitrary s (four sin/cos pairs each), with and without gradient.
+void BM_ReachAt(benchmark::State& state) {
+  const KinematicFinger f = design2();
+  const bool gradient = state.range(0) != 0;
+  KinematicVector g;
+  double s = 0.0, sink = 0.0;
+  for (auto _ : state) {
+    s += 0.000731;
+    if (s > 1.0) s -= 1.0;
+    sink += gradient ? reach_at(f, s, &g) + g[0] : reach_at(f, s);
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["samples_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ReachAt)->ArgNames({"gradient"})->Arg(0)->Arg(1);
+
+}  // namespace
+}  // namespace softdrone
+
+BENCHMARK_MAIN();

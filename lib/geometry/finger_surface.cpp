@@ -1,6 +1,8 @@
 #include "geometry/finger_surface.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 namespace softdrone {
 
@@ -65,6 +67,22 @@ TriMesh finger_surface(const FingerDesign& d) {
     surface.faces.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
   }
   return surface;
+}
+
+std::vector<std::array<double, 2>> tendon_material_spans(const FingerDesign& d,
+                                                         const TendonPath& tendon) {
+  std::vector<std::array<double, 2>> spans;
+  double begin = tendon.attachment.x();
+  const double z = tendon.attachment.z();
+  for (int i = 2; i >= 0; --i) {
+    const JointCutout& j = d.joints[static_cast<std::size_t>(i)];
+    if (z >= j.depth) continue;  // the tendon passes behind the cutout apex
+    const double gap = (j.depth - z) * std::tan(0.5 * j.wedge_angle);
+    if (j.position + gap < begin) spans.push_back({begin, j.position + gap});
+    begin = std::min(begin, j.position - gap);
+  }
+  if (begin > tendon.exit.x()) spans.push_back({begin, tendon.exit.x()});
+  return spans;
 }
 
 TriMesh place_copies(const TriMesh& surface, const std::vector<Eigen::Isometry3d>& transforms) {

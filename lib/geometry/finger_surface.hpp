@@ -6,6 +6,7 @@
 // Only the plain TriMesh struct of mesh/tet_mesh.hpp is used (header-only, no CGAL), so molds,
 // STL export and the mesher all start from the same surface.
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "geometry/finger_design.hpp"
@@ -28,6 +29,12 @@ TriMesh finger_surface(const FingerDesign& design);
 // The finger_count placed fingers (FingerDesign::finger_placements) in the gripper frame, as
 // one triangle mesh of finger_count disjoint closed components (each outward-oriented).
 TriMesh gripper_surface(const FingerDesign& design);
+
+// The x intervals [x_begin, x_end] (x_begin > x_end, ordered from the tip attachment to the base
+// exit) where TENDON runs inside material; between consecutive intervals it spans a cutout
+// gap in a straight line. A tendon deeper than a cutout's apex passes it without a gap.
+std::vector<std::array<double, 2>> tendon_material_spans(const FingerDesign& design,
+                                                         const TendonPath& tendon);
 
 // Applies rigid TRANSFORMS to copies of SURFACE and concatenates them.
 TriMesh place_copies(const TriMesh& surface, const std::vector<Eigen::Isometry3d>& transforms);

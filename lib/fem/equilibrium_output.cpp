@@ -1,0 +1,89 @@
+#include "fem/equilibrium_output.hpp"
+
+#include <string>
+
+#include "io/atomic_file.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace softdrone {
+namespace {
+
+Eigen::MatrixXi assembled_tets(const EquilibriumSolver& solver) {
+  Eigen::Index count = 0;
+  for (int b = 0; b < solver.num_bodies(); ++b) count += solver.model(b).body().mesh.tets.rows();
+  Eigen::MatrixXi tets(count, 4);
+  Eigen::Index row = 0;
+  for (int b = 0; b < solver.num_bodies(); ++b) {
+    const Eigen::MatrixXi& t = solver.model(b).body().mesh.tets;
+    tets.middleRows(row, t.rows()) = t.array() + solver.body_offsets()[static_cast<std::size_t>(b)];
+    row += t.rows();
+  }
+  return tets;
+}
+
+}  // namespace
+
+void write_equilibrium_hdf5(const std::filesystem::path& path, const EquilibriumSolver& solver,
+                            const Eigen::VectorXd& rest_lengths) {
+  write_atomically(path, [&](const std::filesystem::path& temporary) {
+    Hdf5File file(temporary, Hdf5File::Mode::create);
+    file.write("mesh/nodes", solver.rest_positions());
+    file.write("mesh/tets", assembled_tets(solver));
+    std::vector<int> pins;
+    std::vector<int> offsets(solver.body_offsets().begin(), solver.body_offsets().end());
+    int k = 0;
+    for (int b = 0; b < solver.num_bodies(); ++b) {
+      const FemBody& body = solver.model(b).body();
+      const int offset = offsets[static_cast<std::size_t>(b)];
+      for (int p : body.pins) pins.push_back(offset + p);
+      for (const Tendon& t : body.tendons) {
+        std::vector<int> nodes;
+        for (int v : t.nodes) nodes.push_back(offset + v);
+        file.write("tendons/" + std::to_string(k) + "/nodes", nodes);
+        file.write("tendons/" + std::to_string(k) + "/group", std::vector<int>{t.group});
+        ++k;
+      }
+    }
+    file.write("mesh/pins", pins);
+    file.write("mesh/fingertips", solver.fingertips());
+    file.write("mesh/body_offsets", offsets);
+    file.write("solution/positions", solver.positions());
+    const Eigen::VectorXd tension = solver.tendon_tensions();
+    file.write("solution/tendon_tension",
+               std::vector<double>(tension.data(), tension.data() + tension.size()));
+    file.write("solution/rest_lengths",
+               std::vector<double>(rest_lengths.data(), rest_lengths.data() + rest_lengths.size()));
+    const SolveSummary& s = solver.summary();
+    file.write_attribute("/", "status", std::string(to_string(s.status)));
+    file.write_attribute("/", "iterations", static_cast<long long>(s.iterations));
+    file.write_attribute("/", "residual", s.residual);
+    file.write_attribute("/", "solve_s", s.solve_seconds);
+  });
+}
+
+VtuGrid equilibrium_vtu(const EquilibriumSolver& solver) {
+  VtuGrid grid;
+  const Eigen::MatrixXd rest = solver.rest_positions();
+  grid.points = solver.positions();
+  grid.cells = assembled_tets(solver);
+  grid.point_data["rest_position"] = rest;
+  grid.point_data["displacement"] = grid.points - rest;  // base frame rest vs world: as given
+  Eigen::MatrixXd ratio(grid.cells.rows(), 1);
+  Eigen::Index row = 0;
+  const Eigen::MatrixXd y = grid.points;
+  for (int b = 0; b < solver.num_bodies(); ++b) {
+    const FemModel& model = solver.model(b);
+    const int offset = solver.body_offsets()[static_cast<std::size_t>(b)];
+    for (int t = 0; t < model.mesh_energy().num_elements(); ++t) {
+      Eigen::Matrix<double, 12, 1> x;
+      const auto nodes = model.mesh_energy().element_nodes(t);
+      for (int a = 0; a < 4; ++a)
+        x.segment<3>(3 * a) = y.row(offset + nodes[static_cast<std::size_t>(a)]).transpose();
+      ratio(row++, 0) = model.mesh_energy().deformation_gradient(t, x.data()).determinant();
+    }
+  }
+  grid.cell_data["volume_ratio"] = ratio;
+  return grid;
+}
+
+}  // namespace softdrone

@@ -1,0 +1,149 @@
+#include "fem/fem_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "io/input_error.hpp"
+
+namespace softdrone {
+
+FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups)
+    : m_body(std::move(body)), m_num_groups(num_groups) {
+  std::string error;
+  if (!material.is_valid(&error)) throw InputError("material: " + error);
+  const int n = num_nodes();
+  auto check_node = [&](int node, const std::string& what) {
+    if (node < 0 || node >= n)
+      throw InputError(what + ": node index " + std::to_string(node) + " outside [0, " +
+                       std::to_string(n) + ")");
+  };
+  if (m_body.pins.empty())
+    throw InputError(
+        "pins: no pinned nodes; the body has rigid-body modes and its equilibrium "
+        "is undetermined");
+  for (int p : m_body.pins) check_node(p, "pins");
+  for (int f : m_body.fingertips) check_node(f, "fingertips");
+  for (std::size_t t = 0; t < m_body.tendons.size(); ++t) {
+    for (int v : m_body.tendons[t].nodes) check_node(v, "tendons[" + std::to_string(t) + "]");
+    const int g = m_body.tendons[t].group;
+    if (g < 0 || g >= num_groups)
+      throw InputError("tendons[" + std::to_string(t) + "].group: " + std::to_string(g) +
+                       " outside [0, " + std::to_string(num_groups) + ")");
+  }
+  m_mesh = std::make_unique<NeoHookeanEnergy>(m_body.mesh, material);
+  m_tendons = std::make_unique<TendonEnergy>(m_body.tendons);
+  m_pins = std::make_unique<PinEnergy>(m_body.pins, pin_stiffness);
+  m_gravity = std::make_unique<GravityEnergy>(m_mesh->lumped_masses(n, material.density));
+  m_assembler = std::make_unique<SparseAssembler>(
+      n, std::vector<const ElementEnergy*>{m_mesh.get(), m_tendons.get(), m_pins.get(),
+                                           m_gravity.get()});
+  m_reference_force = material.mu() * std::pow(std::abs(mesh_volume(m_body.mesh)), 2.0 / 3.0);
+  m_group_rest_lengths = Eigen::VectorXd::Zero(num_groups);
+  set_base(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.0, 0.0, -9.81));
+  // Default rest lengths: the routed rest lengths (every tendon just taut) of group's first.
+  const Eigen::VectorXd rest = rest_positions();
+  for (int g = 0; g < num_groups; ++g)
+    for (int t = 0; t < m_tendons->num_elements(); ++t)
+      if (m_body.tendons[static_cast<std::size_t>(t)].group == g) {
+        m_group_rest_lengths[g] = m_tendons->routed_length(t, local(*m_tendons, t, rest).data());
+        break;
+      }
+  set_rest_lengths(m_group_rest_lengths);
+}
+
+Eigen::VectorXd FemModel::local(const ElementEnergy& term, int e, const Eigen::VectorXd& y) const {
+  const auto nodes = term.element_nodes(e);
+  Eigen::VectorXd x(3 * static_cast<Eigen::Index>(nodes.size()));
+  for (std::size_t a = 0; a < nodes.size(); ++a)
+    x.segment<3>(3 * static_cast<Eigen::Index>(a)) = y.segment<3>(3 * nodes[a]);
+  return x;
+}
+
+void FemModel::set_base(const Eigen::Isometry3d& base_pose,
+                        const Eigen::Vector3d& effective_gravity) {
+  m_base_pose = base_pose;
+  const Eigen::MatrixXd world = (m_body.mesh.nodes * base_pose.linear().transpose()).rowwise() +
+                                base_pose.translation().transpose();
+  Eigen::MatrixXd targets(static_cast<Eigen::Index>(m_body.pins.size()), 3);
+  for (std::size_t i = 0; i < m_body.pins.size(); ++i)
+    targets.row(static_cast<Eigen::Index>(i)) = world.row(m_body.pins[i]);
+  m_pins->set_targets(targets);
+  m_gravity->set_gravity(effective_gravity, world);
+}
+
+void FemModel::set_rest_lengths(const Eigen::VectorXd& group_rest_lengths) {
+  if (group_rest_lengths.size() != m_num_groups)
+    throw InputError("expected " + std::to_string(m_num_groups) + " rest lengths, got " +
+                     std::to_string(group_rest_lengths.size()));
+  m_group_rest_lengths = group_rest_lengths;
+  Eigen::VectorXd per_tendon(static_cast<Eigen::Index>(m_body.tendons.size()));
+  for (std::size_t t = 0; t < m_body.tendons.size(); ++t)
+    per_tendon[static_cast<Eigen::Index>(t)] = group_rest_lengths[m_body.tendons[t].group];
+  m_tendons->set_rest_lengths(per_tendon);
+}
+
+Eigen::VectorXd FemModel::rest_positions() const {
+  Eigen::VectorXd y(num_dofs());
+  for (int i = 0; i < num_nodes(); ++i)
+    y.segment<3>(3 * i) = m_base_pose * Eigen::Vector3d(m_body.mesh.nodes.row(i).transpose());
+  return y;
+}
+
+double FemModel::min_volume_ratio(const Eigen::VectorXd& y) const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < m_mesh->num_elements(); ++t)
+    lowest = std::min(lowest,
+                      m_mesh->deformation_gradient(t, local(*m_mesh, t, y).data()).determinant());
+  return lowest;
+}
+
+Eigen::VectorXd FemModel::tendon_tensions(const Eigen::VectorXd& y) const {
+  Eigen::VectorXd tension(m_tendons->num_elements());
+  for (int t = 0; t < m_tendons->num_elements(); ++t)
+    tension[t] = m_tendons->law(t, local(*m_tendons, t, y).data()).tension;
+  return tension;
+}
+
+Eigen::MatrixXd FemModel::rest_length_mixed_derivative(const Eigen::VectorXd& y) const {
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(num_dofs(), m_num_groups);
+  for (int t = 0; t < m_tendons->num_elements(); ++t) {
+    const Eigen::VectorXd x = local(*m_tendons, t, y);
+    Eigen::VectorXd dgamma(x.size());
+    m_tendons->length_gradient(t, x.data(), dgamma.data());
+    // dE/dY = sigma dgamma/dY and dgamma/dl = -1, so d2E/dY dl = -dsigma/dgamma dgamma/dY.
+    const double slope = m_tendons->law(t, x.data()).tension_derivative;
+    const auto nodes = m_tendons->element_nodes(t);
+    const int g = m_body.tendons[static_cast<std::size_t>(t)].group;
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      b.col(g).segment<3>(3 * nodes[a]) -=
+          slope * dgamma.segment<3>(3 * static_cast<Eigen::Index>(a));
+  }
+  return b;
+}
+
+ForceScales FemModel::force_scales(const Eigen::VectorXd& y) const {
+  ForceScales s;
+  const Eigen::VectorXd& m = m_gravity->masses();
+  s.external = m_gravity->gravity().norm() * m.norm();
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(num_dofs());
+  for (int t = 0; t < m_tendons->num_elements(); ++t) {
+    const Eigen::VectorXd x = local(*m_tendons, t, y);
+    Eigen::VectorXd g(x.size());
+    m_tendons->element_eval(t, x.data(), g.data(), nullptr, false);
+    const auto nodes = m_tendons->element_nodes(t);
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      f.segment<3>(3 * nodes[a]) += g.segment<3>(3 * static_cast<Eigen::Index>(a));
+  }
+  s.tendon = f.norm();
+  double pin2 = 0.0;
+  for (std::size_t i = 0; i < m_body.pins.size(); ++i)
+    pin2 += (y.segment<3>(3 * m_body.pins[i]) -
+             m_pins->targets().row(static_cast<Eigen::Index>(i)).transpose())
+                .squaredNorm();
+  s.pin = m_pins->stiffness() * std::sqrt(pin2);
+  return s;
+}
+
+}  // namespace softdrone

@@ -1,0 +1,98 @@
+#pragma once
+// The quasi-static FEM model of one body (a finger, or any pinned tet mesh): the total energy
+// (thesis (6.2)) E(Y, l, X) = E_mesh(Y) + E_tendons(Y, l) + E_pins(Y, X) + E_gravity(Y), its
+// gradient and Hessian (6.21), and the mixed derivative d2E/dY dl used by (6.20).
+// Positions Y are 3N vectors, node-major (x0 y0 z0 x1 ...), in the world frame; the body's
+// rest positions and pin points are given in the base frame and placed by the base pose X.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/SparseCore>
+#include <memory>
+#include <vector>
+
+#include "fem/gravity_energy.hpp"
+#include "fem/material.hpp"
+#include "fem/neo_hookean_energy.hpp"
+#include "fem/pin_energy.hpp"
+#include "fem/sparse_assembler.hpp"
+#include "fem/tendon_energy.hpp"
+#include "mesh/tet_mesh.hpp"
+
+namespace softdrone {
+
+// One independently solvable body. Fingers interact only through the rigid base.
+struct FemBody {
+  TetMesh mesh;                 // rest positions in the base frame (m), positively oriented tets
+  std::vector<int> pins;        // pinned nodes; each is tied to its rest position on the base
+  std::vector<Tendon> tendons;  // groups index the actuators (rest lengths) of the whole scene
+  std::vector<int> fingertips;  // nodes reported as fingertips
+};
+
+// 2-norms of the force contributions at a configuration (N), for convergence scaling.
+struct ForceScales {
+  double external = 0.0;  // gravity and body acceleration
+  double tendon = 0.0;
+  double pin = 0.0;
+};
+
+class FemModel {
+ public:
+  // Validates indices (InputError); NUM_GROUPS is the number of rest lengths of the scene.
+  FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups);
+  FemModel(const FemModel&) = delete;
+  FemModel& operator=(const FemModel&) = delete;
+
+  int num_nodes() const { return static_cast<int>(m_body.mesh.nodes.rows()); }
+  int num_dofs() const { return 3 * num_nodes(); }
+  int num_groups() const { return m_num_groups; }
+  const FemBody& body() const { return m_body; }
+  const NeoHookeanEnergy& mesh_energy() const { return *m_mesh; }
+  const TendonEnergy& tendon_energy() const { return *m_tendons; }
+
+  // X: world from base; EFFECTIVE_GRAVITY: g - a in the world frame (m/s^2).
+  void set_base(const Eigen::Isometry3d& base_pose, const Eigen::Vector3d& effective_gravity);
+  // One rest length per group (m).
+  void set_rest_lengths(const Eigen::VectorXd& group_rest_lengths);
+  const Eigen::VectorXd& rest_lengths() const { return m_group_rest_lengths; }
+  // The stress-free configuration at the current base pose (3N, m).
+  Eigen::VectorXd rest_positions() const;
+
+  double energy(const Eigen::VectorXd& y) const { return m_assembler->energy(y); }
+  double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const {
+    return m_assembler->gradient(y, g);
+  }
+  // Lower triangle of the Hessian (fixed pattern), optionally with per-element PSD projection.
+  double hessian(const Eigen::VectorXd& y, bool project_psd, Eigen::SparseMatrix<double>& h,
+                 Eigen::VectorXd* g = nullptr) const {
+    return m_assembler->hessian(y, project_psd, h, g);
+  }
+  // Round-off scale of the last energy evaluation (J), see SparseAssembler.
+  double last_energy_magnitude() const { return m_assembler->last_energy_magnitude(); }
+  const Eigen::SparseMatrix<double>& hessian_pattern() const { return m_assembler->pattern(); }
+
+  // Smallest det F over all tets (<= 0 means an inverted element).
+  double min_volume_ratio(const Eigen::VectorXd& y) const;
+  // Tension sigma (6.13) of each tendon (N), in body order.
+  Eigen::VectorXd tendon_tensions(const Eigen::VectorXd& y) const;
+  // d2E / dY dl (3N by #groups): column g is -sum_{tendons in g} dsigma/dgamma dgamma/dY.
+  Eigen::MatrixXd rest_length_mixed_derivative(const Eigen::VectorXd& y) const;
+  ForceScales force_scales(const Eigen::VectorXd& y) const;
+  // mu V^(2/3) (N): the force unit used when nothing loads the body.
+  double reference_force() const { return m_reference_force; }
+
+ private:
+  Eigen::VectorXd local(const ElementEnergy& term, int e, const Eigen::VectorXd& y) const;
+
+  FemBody m_body;
+  int m_num_groups;
+  std::unique_ptr<NeoHookeanEnergy> m_mesh;
+  std::unique_ptr<TendonEnergy> m_tendons;
+  std::unique_ptr<PinEnergy> m_pins;
+  std::unique_ptr<GravityEnergy> m_gravity;
+  std::unique_ptr<SparseAssembler> m_assembler;
+  Eigen::Isometry3d m_base_pose = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd m_group_rest_lengths;
+  double m_reference_force = 0.0;
+};
+
+}  // namespace softdrone

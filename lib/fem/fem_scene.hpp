@@ -1,0 +1,31 @@
+#pragma once
+// A scene: the bodies (one per finger, or one pinned mesh), the material, the loads and the
+// solver options; what a scene file (DESIGN.md "Scene file", docs/fem.md) describes.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <vector>
+
+#include "fem/fem_model.hpp"
+#include "fem/material.hpp"
+#include "fem/newton_solver.hpp"
+
+namespace softdrone {
+
+struct FemScene {
+  std::vector<FemBody> bodies;  // rest positions in the base (gripper) frame
+  Material material;
+  double pin_stiffness = 1.0e5;                                 // N/m
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};                     // m/s^2, world frame
+  Eigen::Vector3d body_acceleration = Eigen::Vector3d::Zero();  // of the base, m/s^2, world
+  Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();  // world from base
+  int num_groups = 0;                                           // actuators (coupled rest lengths)
+  Eigen::VectorXd rest_lengths;                                 // one per group (m)
+  NewtonOptions solver;
+};
+
+// Reads a scene file (strict: unknown keys, bad ranges and bad node indices are InputErrors
+// naming the file and the field). Paths inside are relative to the file's folder.
+FemScene load_fem_scene(const std::filesystem::path& path);
+
+}  // namespace softdrone

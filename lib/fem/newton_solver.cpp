@@ -1,0 +1,175 @@
+// GCC 12 reports a false -Wnull-dereference inside Eigen's CHOLMOD wrapper (Eigen/SparseCore
+// SparseRef of a compressed matrix, after inlining); the wrapper is only used here.
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include "fem/newton_solver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "io/input_error.hpp"
+
+namespace softdrone {
+
+bool NewtonOptions::is_valid(std::string* error) const {
+  auto fail = [&](const char* message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (!(tolerance > 0.0)) return fail("tolerance must be in (0, inf)");
+  if (max_iterations < 0) return fail("max_iterations must be >= 0");
+  if (max_line_search_steps < 1) return fail("max_line_search_steps must be >= 1");
+  if (!(armijo > 0.0 && armijo < 1.0)) return fail("armijo must be in (0, 1)");
+  return true;
+}
+
+const char* to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::converged:
+      return "converged";
+    case SolveStatus::max_iterations:
+      return "max_iterations";
+    case SolveStatus::line_search_failed:
+      return "line_search_failed";
+    case SolveStatus::inverted_input:
+      return "inverted_input";
+  }
+  return "unknown";
+}
+
+std::string SolveSummary::report() const {
+  std::ostringstream s;
+  s << to_string(status) << " after " << iterations << " Newton iterations ("
+    << projected_iterations << " projected), residual " << residual << " of load scale "
+    << load_scale << " N, " << solve_seconds << " s";
+  return s.str();
+}
+
+NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
+    : m_model(model), m_options(options) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("solver: " + error);
+  m_llt.cholmod().print = 0;  // not-positive-definite is expected and handled, not a warning
+  m_h = model.hessian_pattern();
+  m_llt.analyzePattern(m_h);  // symbolic analysis once per mesh
+  m_y = model.rest_positions();
+}
+
+double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {
+  const ForceScales f = m_model.force_scales(y);
+  const double scale = std::max({f.external, f.tendon, f.pin});
+  return scale > 1e-12 * m_model.reference_force() ? scale : m_model.reference_force();
+}
+
+bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
+  m_llt.factorize(h);
+  return m_llt.info() == Eigen::Success;
+}
+
+SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
+  const auto start = std::chrono::steady_clock::now();
+  m_factor_at_solution = false;
+  SolveSummary s;
+  auto finish = [&](SolveStatus status) {
+    s.status = status;
+    s.solve_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    m_summary = s;
+    return s;
+  };
+  if (initial.size() != m_model.num_dofs())
+    throw InputError("initial positions: expected " + std::to_string(m_model.num_dofs()) +
+                     " coordinates, got " + std::to_string(initial.size()));
+  m_y = initial;
+  double energy = m_model.hessian(m_y, false, m_h, &m_g);
+  double energy_magnitude = m_model.last_energy_magnitude();
+  if (!std::isfinite(energy) || !(m_model.min_volume_ratio(m_y) > 0.0)) {
+    s.residual = std::numeric_limits<double>::infinity();
+    return finish(SolveStatus::inverted_input);
+  }
+  Eigen::VectorXd step, trial, trial_g;
+  for (;;) {
+    s.load_scale = load_scale(m_y);
+    s.residual = m_g.norm() / s.load_scale;
+    if (s.residual <= m_options.tolerance) return finish(SolveStatus::converged);
+    if (s.iterations >= m_options.max_iterations) return finish(SolveStatus::max_iterations);
+    ++s.iterations;
+    bool ok = factorize(m_h);
+    if (!ok) {  // not positive definite: project every element Hessian onto PSD matrices
+      ++s.projected_iterations;
+      m_model.hessian(m_y, true, m_h);
+      ok = factorize(m_h);
+      // Still singular (a node held by nothing but PSD-projected tets): shift the diagonal.
+      double shift = 1e-10 * m_h.diagonal().cwiseAbs().maxCoeff();
+      for (int k = 0; !ok && k < 12; ++k, shift *= 10.0) {
+        Eigen::SparseMatrix<double> shifted = m_h;
+        for (Eigen::Index c = 0; c < shifted.outerSize(); ++c)
+          shifted.valuePtr()[shifted.outerIndexPtr()[c]] += shift;  // diagonal comes first
+        ok = factorize(shifted);
+      }
+      if (!ok) return finish(SolveStatus::line_search_failed);
+    }
+    step = m_llt.solve(-m_g);
+    const double slope = m_g.dot(step);
+    if (!step.allFinite() || !(slope < 0.0)) return finish(SolveStatus::line_search_failed);
+    // Backtracking (Armijo); near the solution energy differences drown in round-off, so a
+    // step that does not raise the energy beyond round-off and reduces the force is accepted.
+    double alpha = 1.0;
+    bool accepted = false;
+    double trial_energy = 0.0;
+    for (int k = 0; k < m_options.max_line_search_steps; ++k, alpha *= 0.5) {
+      trial = m_y + alpha * step;
+      trial_energy = m_model.energy(trial);
+      if (!std::isfinite(trial_energy)) continue;  // inverted element or non-finite energy
+      if (trial_energy <= energy + m_options.armijo * alpha * slope) {
+        accepted = true;
+        break;
+      }
+      // Energies are sums of many terms: differences below ~1e-13 of their magnitude are noise.
+      const double roundoff = 1e-13 * std::max(m_model.last_energy_magnitude(), energy_magnitude);
+      if (trial_energy <= energy + roundoff) {
+        m_model.gradient(trial, trial_g);
+        if (trial_g.norm() < m_g.norm()) {
+          accepted = true;
+          break;
+        }
+      }
+    }
+    if (!accepted) return finish(SolveStatus::line_search_failed);
+    m_y = trial;
+    energy = m_model.hessian(m_y, false, m_h, &m_g);
+    energy_magnitude = m_model.last_energy_magnitude();
+  }
+}
+
+void NewtonSolver::factorize_at_solution() {
+  if (!m_summary.converged())
+    throw ComputationError(std::string("sensitivities need a converged equilibrium; the last solve "
+                                       "ended with status ") +
+                           to_string(m_summary.status));
+  if (m_factor_at_solution) return;
+  m_model.hessian(m_y, false, m_h);
+  if (!factorize(m_h))
+    throw ComputationError(
+        "the Hessian at the equilibrium is not positive definite: dY/dl is "
+        "undefined there");
+  m_factor_at_solution = true;
+}
+
+Eigen::MatrixXd NewtonSolver::actuator_jacobian() {
+  factorize_at_solution();
+  const Eigen::MatrixXd b = m_model.rest_length_mixed_derivative(m_y);
+  return -m_llt.solve(b);  // (6.20)
+}
+
+Eigen::VectorXd NewtonSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy) {
+  if (dc_dy.size() != m_model.num_dofs())
+    throw InputError("dC/dY: expected " + std::to_string(m_model.num_dofs()) + " entries, got " +
+                     std::to_string(dc_dy.size()));
+  factorize_at_solution();
+  const Eigen::VectorXd adjoint = m_llt.solve(dc_dy);
+  return -m_model.rest_length_mixed_derivative(m_y).transpose() * adjoint;
+}
+
+}  // namespace softdrone

@@ -1,0 +1,83 @@
+// Scene files: a valid scene loads and solves; bad input is an InputError naming the key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "fem/equilibrium_solver.hpp"
+#include "fem/fem_scene.hpp"
+#include "io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+const std::filesystem::path kData = std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "tests/data/fem";
+
+std::filesystem::path write_scene(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::path(testing::TempDir()) / ("fem_scene_" + name + ".json");
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The valid scene with one substitution FROM -> TO, loaded; returns the error message.
+std::string error_of(const std::string& name, const std::string& from, const std::string& to) {
+  std::ifstream in(kData / "beam_tendon.json");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  try {
+    load_fem_scene(write_scene(name, text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FemScene, ValidSceneLoadsAndSolves) {
+  const FemScene scene = load_fem_scene(kData / "beam_tendon.json");
+  ASSERT_EQ(scene.bodies.size(), 1u);
+  EXPECT_EQ(scene.bodies[0].mesh.nodes.rows(), 11 * 2 * 2);
+  EXPECT_EQ(scene.bodies[0].pins.size(), 4u);  // the x = 0 face
+  EXPECT_EQ(scene.num_groups, 1);
+  EXPECT_DOUBLE_EQ(scene.rest_lengths[0], 0.095);
+  EquilibriumSolver solver(scene);
+  const SolveSummary s = solver.solve(scene.rest_lengths);
+  EXPECT_TRUE(s.converged()) << s.report();
+}
+
+TEST(FemScene, BadInputNamesTheKey) {
+  struct Case {
+    std::string from, to, expect;
+  };
+  const std::vector<Case> cases = {
+      {"\"youngs_modulus\": 1.0e6", "\"youngs_modulus\": 0", "material.youngs_modulus"},
+      {"\"poisson_ratio\": 0.25", "\"poisson_ratio\": 0.5", "material.poisson_ratio"},
+      {"\"poisson_ratio\": 0.25", "\"poisson_ratio\": -1.2", "material.poisson_ratio"},
+      {"\"stiffness\": 1.0e4", "\"stiffness\": -1", "tendons[0].stiffness"},
+      {"\"pin_stiffness\": 1.0e6", "\"pin_stiffness\": -5", "pin_stiffness"},
+      {"[10, 9, 8", "[44, 9, 8", "tendons[0].nodes[0]"},
+      {"\"fingertips\": [43]", "\"fingertips\": [44]", "fingertips[0]"},
+      {"\"pins\": \"mount\"", "\"pins\": {\"box\": [[1, 1, 1], [2, 2, 2]]}", "pins"},
+      {"\"pins\": \"mount\"", "\"pins\": {\"nodes\": []}", "pins"},
+      {"\"pins\": \"mount\"", "\"pins\": {\"nodes\": [0, 50]}", "pins.nodes[1]"},
+      {"\"gravity\"", "\"gravty\"", "gravty"},
+      {"\"max_iterations\": 100", "\"max_iterations\": 100, \"tolerence\": 1", "solver.tolerence"},
+      {"{\"box\": [0.1, 0.01, 0.01], \"cells\": [10, 1, 1]}", "\"missing.msh\"", "mesh"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = error_of("bad", c.from, c.to);
+    EXPECT_NE(message.find(c.expect), std::string::npos) << c.to << " gave: \"" << message << "\"";
+    EXPECT_NE(message.find("fem_scene_bad.json"), std::string::npos) << message;
+  }
+  // No pins at all is refused by the model too (rigid-body modes).
+  FemScene scene = load_fem_scene(kData / "beam_tendon.json");
+  scene.bodies[0].pins.clear();
+  EXPECT_THROW(EquilibriumSolver{scene}, InputError);
+}
+
+}  // namespace
+}  // namespace softdrone

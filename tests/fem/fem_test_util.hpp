@@ -1,0 +1,55 @@
+#pragma once
+// Shared fixtures for the FEM tests: small structured boxes, beams and seeded perturbations.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <random>
+#include <vector>
+
+#include "fem/fem_scene.hpp"
+#include "mesh/structured_box_mesh.hpp"
+
+namespace softdrone::test {
+
+// A box scene clamped ("mount") at x = 0, Dragon Skin 30, optionally with a tendon along the
+// bottom edge row at y = 0, z = z_row (node indices of the structured mesh, tip to base).
+inline FemScene box_scene(const Eigen::Vector3d& size, const Eigen::Vector3i& cells,
+                          bool with_tendon = false, int tendon_row_k = 0) {
+  FemScene scene;
+  FemBody body;
+  body.mesh = structured_box_mesh(size, cells);
+  const int nx = cells.x(), ny = cells.y();
+  auto index = [&](int i, int j, int k) { return i + (nx + 1) * (j + (ny + 1) * k); };
+  for (int k = 0; k <= cells.z(); ++k)
+    for (int j = 0; j <= ny; ++j) body.pins.push_back(index(0, j, k));
+  body.fingertips = {index(nx, ny / 2, cells.z() / 2)};
+  if (with_tendon) {
+    Tendon t;
+    for (int i = nx; i >= 0; --i) t.nodes.push_back(index(i, ny / 2, tendon_row_k));
+    t.stiffness = 1.0e3;
+    t.group = 0;
+    body.tendons.push_back(t);
+    scene.num_groups = 1;
+    scene.rest_lengths = Eigen::VectorXd::Constant(1, size.x());
+  }
+  scene.pin_stiffness = 1.0e6;
+  scene.bodies.push_back(body);
+  return scene;
+}
+
+// X plus uniform noise of AMPLITUDE (seeded).
+inline Eigen::VectorXd perturbed(const Eigen::VectorXd& x, double amplitude, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  Eigen::VectorXd y = x;
+  for (Eigen::Index i = 0; i < y.size(); ++i) y[i] += u(rng);
+  return y;
+}
+
+inline Eigen::Matrix3d random_rotation(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+}  // namespace softdrone::test

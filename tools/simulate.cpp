@@ -1,0 +1,216 @@
+// softdrone simulate SIM.json --out DIR [--json]: closed-loop flights of the quadrotor base
+// with the geometric (or adaptive) controller (thesis Sec. 2.3.2, 4.1.1): error plots (PNG),
+// state histories (HDF5), a ParaView series of the first run, and convergence figures.
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "control/simulation_spec.hpp"
+#include "io/atomic_file.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/log.hpp"
+#include "io/plot.hpp"
+#include "io/vtu_writer.hpp"
+#include "subcommand.hpp"
+
+namespace softdrone::cli {
+namespace {
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+// The drone as line segments: centre, four rotor hubs, and the load points, for ParaView.
+VtuGrid drone_grid(const SimulationResult& r, Eigen::Index i, double arm,
+                   const Eigen::MatrixXd& load_points) {
+  Eigen::Matrix3d rot;
+  for (int k = 0; k < 9; ++k) rot(k / 3, k % 3) = r.rotation(i, k);
+  const Eigen::Vector3d p = r.position.row(i).transpose();
+  const Eigen::Index nl = load_points.rows();
+  VtuGrid g;
+  g.points.resize(5 + nl, 3);
+  g.points.row(0) = p.transpose();
+  const Eigen::Vector3d hubs[4] = {{arm, 0, 0}, {0, arm, 0}, {-arm, 0, 0}, {0, -arm, 0}};
+  for (int k = 0; k < 4; ++k) g.points.row(1 + k) = (p + rot * hubs[k]).transpose();
+  for (Eigen::Index k = 0; k < nl; ++k) {
+    g.points.row(5 + k) = (p + rot * load_points.row(k).transpose()).transpose();
+  }
+  g.cells.resize(4 + nl, 2);
+  for (int k = 0; k < 4; ++k) g.cells.row(k) << 0, 1 + k;
+  for (Eigen::Index k = 0; k < nl; ++k) g.cells.row(4 + k) << 0, static_cast<int>(5 + k);
+  Eigen::MatrixXd force = Eigen::MatrixXd::Zero(g.cells.rows(), 1);
+  for (int k = 0; k < 4; ++k) force(k, 0) = r.rotor_forces(i, k);
+  g.cell_data["rotor_force"] = force;
+  return g;
+}
+
+void plot_errors(const std::filesystem::path& png, const std::string& what,
+                 const std::vector<SimulationResult>& runs,
+                 std::vector<double> SimulationResult::*member) {
+  std::size_t n = runs.front().time.size();
+  for (const auto& r : runs) n = std::min(n, r.time.size());
+  PlotSeries mean{"mean"}, lo{"mean - std"}, hi{"mean + std"};
+  for (std::size_t i = 0; i < n; ++i) {
+    double s = 0.0, s2 = 0.0;
+    for (const auto& r : runs) {
+      const double e = (r.*member)[i];
+      s += e;
+      s2 += e * e;
+    }
+    const double m = s / static_cast<double>(runs.size());
+    const double sd = std::sqrt(std::max(0.0, s2 / static_cast<double>(runs.size()) - m * m));
+    for (auto* series : {&mean, &lo, &hi}) series->x.push_back(runs.front().time[i]);
+    mean.y.push_back(m);
+    lo.y.push_back(m - sd);
+    hi.y.push_back(m + sd);
+  }
+  mean.extra = "lw 2 lc rgb '#1b9e77'";
+  lo.extra = hi.extra = "lw 1 dt 2 lc rgb '#7570b3'";
+  PlotSpec spec;
+  spec.title = what + " tracking error over " + std::to_string(runs.size()) + " run(s)";
+  spec.x_label = "t (s)";
+  spec.y_label = what;
+  spec.series = {mean, lo, hi};
+  write_plot_png(png, spec);
+}
+
+Action setup(CLI::App& app) {
+  auto spec_path = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto no_plots = std::make_shared<bool>(false);
+  app.add_option("SIM", *spec_path, "Simulation file (JSON)")->required();
+  app.add_option("--out", *out, "Output folder")->required();
+  app.add_flag("--no-plots", *no_plots, "Skip the gnuplot PNGs");
+  app.add_flag("--json", *json, "Print one JSON object on stdout");
+  return [=]() {
+    const SimulationSpec spec = load_simulation_spec(*spec_path);
+    const std::vector<SimulationConfig> configs = simulation_runs(spec);
+    std::vector<SimulationResult> runs;
+    const auto start = std::chrono::steady_clock::now();
+    {
+      ProgressBar bar(configs.size(), "simulate");
+      for (const auto& c : configs) {
+        runs.push_back(simulate(c));
+        bar.advance();
+      }
+      bar.finish();
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::filesystem::path dir(*out);
+    std::filesystem::create_directories(dir);
+    write_atomically(dir / "history.h5", [&](const std::filesystem::path& tmp) {
+      Hdf5File h5(tmp, Hdf5File::Mode::create);
+      for (std::size_t k = 0; k < runs.size(); ++k) {
+        const SimulationResult& r = runs[k];
+        const std::string g = "runs/" + std::to_string(k) + "/";
+        h5.write(g + "time", r.time);
+        h5.write(g + "position", r.position);
+        h5.write(g + "velocity", r.velocity);
+        h5.write(g + "rotation", r.rotation);
+        h5.write(g + "angular_velocity", r.angular_velocity);
+        h5.write(g + "desired_position", r.desired_position);
+        h5.write(g + "desired_velocity", r.desired_velocity);
+        h5.write(g + "rotor_forces", r.rotor_forces);
+        h5.write(g + "force_estimate", r.force_estimate);
+        h5.write(g + "torque_estimate", r.torque_estimate);
+        h5.write(g + "error_position", r.error_position);
+        h5.write(g + "error_velocity", r.error_velocity);
+        h5.write(g + "error_rotation", r.error_rotation);
+        h5.write(g + "error_omega", r.error_omega);
+        h5.write(g + "thrust", r.thrust);
+        h5.write(g + "saturated", r.saturated);
+        h5.write_attribute(g + "time", "status", r.status);
+      }
+      h5.write_attribute("/", "runs", static_cast<long long>(runs.size()));
+    });
+    // ParaView series of the first run.
+    std::vector<std::string> files;
+    std::vector<double> times;
+    const SimulationResult& first = runs.front();
+    for (std::size_t i = 0; i < first.time.size(); i += static_cast<std::size_t>(spec.vtu_stride)) {
+      std::ostringstream name;
+      name << "drone/drone_" << std::setw(5) << std::setfill('0') << files.size() << ".vtu";
+      write_vtu(dir / name.str(),
+                drone_grid(first, static_cast<Eigen::Index>(i), spec.config.rotors.arm_length,
+                           spec.config.load.points_body));
+      files.push_back(name.str());
+      times.push_back(first.time[i]);
+    }
+    write_pvd(dir / "drone.pvd", files, times);
+    if (!*no_plots) {
+      plot_errors(dir / "error_position.png", "|e_p| (m)", runs, &SimulationResult::error_position);
+      plot_errors(dir / "error_velocity.png", "|e_v| (m/s)", runs,
+                  &SimulationResult::error_velocity);
+      plot_errors(dir / "error_rotation.png", "|e_R|", runs, &SimulationResult::error_rotation);
+    }
+    // Summary.
+    int diverged = 0;
+    long saturated = 0;
+    double final_sum = 0.0, decay_sum = 0.0, decay_sq = 0.0, final_max = 0.0;
+    int decay_n = 0;
+    nlohmann::json per_run = nlohmann::json::array();
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const SimulationResult& r = runs[k];
+      if (r.status != "ok") ++diverged;
+      saturated += r.saturated_steps;
+      final_sum += r.final_position_error;
+      final_max = std::max(final_max, r.final_position_error);
+      if (std::isfinite(r.decay_95_time)) {
+        decay_sum += r.decay_95_time;
+        decay_sq += r.decay_95_time * r.decay_95_time;
+        ++decay_n;
+      }
+      nlohmann::json one = {{"status", r.status},
+                            {"final_position_error_m", r.final_position_error},
+                            {"decay_95_s", number_or_null(r.decay_95_time)},
+                            {"saturated_steps", r.saturated_steps}};
+      if (!spec.targets.empty()) {
+        const Eigen::Vector3d& t = spec.targets[k];
+        one["target"] = {t.x(), t.y(), t.z()};
+      }
+      per_run.push_back(one);
+    }
+    const double nruns = static_cast<double>(runs.size());
+    const double decay_mean = decay_n ? decay_sum / decay_n : std::nan("");
+    const double decay_std =
+        decay_n ? std::sqrt(std::max(0.0, decay_sq / decay_n - decay_mean * decay_mean))
+                : std::nan("");
+    nlohmann::json j = {
+        {"status", diverged ? "diverged" : "ok"},
+        {"runs", runs.size()},
+        {"diverged_runs", diverged},
+        {"controller", spec.config.controller == ControllerType::adaptive      ? "adaptive"
+                       : spec.config.controller == ControllerType::feedforward ? "feedforward"
+                                                                               : "geometric"},
+        {"load", spec.load_type},
+        {"load_mass_kg", spec.config.load.mass},
+        {"final_position_error_m", final_sum / nruns},
+        {"final_position_error_max_m", final_max},
+        {"decay_95_s", number_or_null(decay_mean)},
+        {"decay_95_std_s", number_or_null(decay_std)},
+        {"decay_95_runs", decay_n},
+        {"saturated_steps", saturated},
+        {"simulated_s", spec.config.duration * nruns},
+        {"wall_s", wall},
+        {"per_run", per_run},
+        {"out", dir.string()}};
+    if (*json) {
+      print_json(j);
+    } else {
+      std::cout << "simulate: " << runs.size() << " run(s), " << diverged
+                << " diverged; final |e_p| " << final_sum / nruns << " m, 95% decay " << decay_mean
+                << " s; " << wall << " s wall -> " << dir.string() << "\n";
+    }
+    return diverged ? 1 : 0;
+  };
+}
+
+const Registrar registrar("simulate",
+                          "Closed-loop flight simulation with the geometric controller (Sec. 4.1)",
+                          setup);
+}  // namespace
+}  // namespace softdrone::cli

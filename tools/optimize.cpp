@@ -1,0 +1,49 @@
+// softdrone optimize OPT.json --out DIR [--json]: kinematic design optimization through
+// lib/optim (multi-start Ipopt), then the FEM refinement when requested and available.
+#include <iostream>
+#include <memory>
+
+#include "study/design_optimizer.hpp"
+#include "subcommand.hpp"
+
+namespace softdrone::cli {
+namespace {
+
+Action setup(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  app.add_option("OPT", *path, "Optimization file (JSON)")->required();
+  app.add_option("--out", *out, "Output folder for the optimized design file")->required();
+  app.add_flag("--json", *json, "Print one JSON object on stdout");
+  return [path, out, json]() {
+    const DesignOptimizationSpec spec = load_design_optimization(*path);
+    const DesignOptimizationResult r = optimize_design(spec, *out);
+    const nlohmann::json report = r.to_json(spec);
+    if (*json) {
+      print_json(report);
+    } else {
+      std::cout << spec.name << ": " << r.status << ", "
+                << (spec.objective == DesignObjective::workspace ? "workspace " : "reach ")
+                << r.objective << " (base design " << r.initial_objective << "), "
+                << r.starts.size() << " starts, " << r.iterations << " iterations, "
+                << r.evaluations << " evaluations, " << r.time_s << " s";
+      if (!r.design_file.empty()) std::cout << " -> " << r.design_file.string();
+      std::cout << "\n";
+      for (std::size_t k = 0; k < spec.variables.size(); ++k) {
+        std::cout << "  " << spec.variables[k].name << " = " << r.x[static_cast<Eigen::Index>(k)]
+                  << "\n";
+      }
+      if (!r.fem.is_null()) std::cout << "  FEM refinement: " << r.fem.dump() << "\n";
+    }
+    return r.feasible && (r.status == "converged" || r.status == "function_tolerance" ||
+                          r.status == "parameter_tolerance")
+               ? 0
+               : 1;
+  };
+}
+
+const Registrar registrar("optimize",
+                          "Optimize a finger design (kinematic Ipopt, then FEM refinement)", setup);
+}  // namespace
+}  // namespace softdrone::cli

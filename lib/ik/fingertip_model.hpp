@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "io/vtu_writer.hpp"
+
 namespace softdrone::ik {
 
 // The drone's state as the gripper feels it: the base pose X (world from gripper frame) and the
@@ -33,6 +35,9 @@ class FingertipModel {
   // Equilibrium solves done so far (each solve() call that computed one).
   virtual int equilibrium_solves() const = 0;
   virtual std::string last_error() const { return {}; }
+  // The gripper at the last solve for ParaView (world frame): the deformed tet mesh, or the
+  // stand-in's segment chains.
+  virtual VtuGrid grid() const = 0;
 };
 
 }  // namespace softdrone::ik

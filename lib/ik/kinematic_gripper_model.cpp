@@ -26,16 +26,18 @@ KinematicGripperModel::KinematicGripperModel(const FingerDesign& design, TendonC
   for (const auto& j : design.joints) m_joint_shares.push_back(j.wedge_angle / total);
 }
 
-void KinematicGripperModel::finger_tip(double theta, Eigen::Vector3d& tip,
-                                       Eigen::Vector3d& d_tip) const {
+void KinematicGripperModel::finger_tip(double theta, Eigen::Vector3d& tip, Eigen::Vector3d& d_tip,
+                                       Eigen::Matrix<double, 5, 3>* chain) const {
   // Neutral axis z = thickness / 2; the chain turns towards -z (the palm side) as it flexes.
   tip = Eigen::Vector3d(0.0, 0.0, 0.5 * m_thickness);
   d_tip.setZero();
   double share = 0.0;  // fraction of theta turned before the current segment
+  if (chain) chain->row(0) = tip.transpose();
   for (std::size_t s = 0; s < m_segments.size(); ++s) {
     const double phi = share * theta;
     tip += m_segments[s] * Eigen::Vector3d(std::cos(phi), 0.0, -std::sin(phi));
     d_tip += m_segments[s] * share * Eigen::Vector3d(-std::sin(phi), 0.0, -std::cos(phi));
+    if (chain) chain->row(static_cast<Eigen::Index>(s) + 1) = tip.transpose();
     if (s < m_joint_shares.size()) share += m_joint_shares[s];
   }
 }
@@ -46,13 +48,18 @@ bool KinematicGripperModel::solve(const Eigen::VectorXd& rest_lengths, const Bas
   m_tips.setZero(f, 3);
   m_d_tips.setZero(f, 3);
   m_theta.setZero(f);
+  m_chain.setZero(5 * f, 3);
   for (Eigen::Index i = 0; i < f; ++i) {
     const double flexor = 0.5 * (l[4 * i] + l[4 * i + 1]);
     const double extensor = 0.5 * (l[4 * i + 2] + l[4 * i + 3]);
     m_theta[i] = (extensor - flexor - m_bias) / m_moment_arm;
     Eigen::Vector3d tip, d_tip;
-    finger_tip(m_theta[i], tip, d_tip);
+    Eigen::Matrix<double, 5, 3> chain;
+    finger_tip(m_theta[i], tip, d_tip, &chain);
     const Eigen::Isometry3d world = base.pose * m_placements[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 5; ++k) {
+      m_chain.row(5 * i + k) = (world * chain.row(k).transpose()).transpose();
+    }
     m_tips.row(i) = (world * tip).transpose();
     m_d_tips.row(i) = (world.linear() * d_tip).transpose();
   }
@@ -85,6 +92,26 @@ Eigen::MatrixXd KinematicGripperModel::jacobian() const {
     j.row(k) = chain_rule(unit).transpose();
   }
   return j;
+}
+
+}  // namespace softdrone::ik
+
+namespace softdrone::ik {
+
+VtuGrid KinematicGripperModel::grid() const {
+  VtuGrid g;
+  g.points = m_chain;
+  const auto f = m_chain.rows() / 5;
+  g.cells.resize(4 * f, 2);
+  Eigen::MatrixXd finger(4 * f, 1);
+  for (Eigen::Index i = 0; i < f; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      g.cells.row(4 * i + k) << static_cast<int>(5 * i + k), static_cast<int>(5 * i + k + 1);
+      finger(4 * i + k, 0) = static_cast<double>(i);
+    }
+  }
+  g.cell_data["finger"] = finger;
+  return g;
 }
 
 }  // namespace softdrone::ik

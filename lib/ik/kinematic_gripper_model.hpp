@@ -27,6 +27,8 @@ class KinematicGripperModel : public FingertipModel {
   Eigen::MatrixXd fingertips() const override { return m_tips; }
   Eigen::VectorXd adjoint_gradient(const Eigen::MatrixXd& dc_dfingertips) override;
   int equilibrium_solves() const override { return m_solves; }
+  // Each finger as a chain of line segments base - joints - tip (world frame).
+  VtuGrid grid() const override;
 
   // Total bend angle of each finger at the last solve (rad; positive closes).
   const Eigen::VectorXd& bend_angles() const { return m_theta; }
@@ -39,7 +41,9 @@ class KinematicGripperModel : public FingertipModel {
   // dC/dl from dC/dfingertips at the last solve.
   Eigen::VectorXd chain_rule(const Eigen::MatrixXd& dc_dfingertips) const;
   // Tip in the finger frame and its derivative with respect to theta.
-  void finger_tip(double theta, Eigen::Vector3d& tip, Eigen::Vector3d& d_tip) const;
+  // CHAIN (optional) receives the five chain points in the finger frame.
+  void finger_tip(double theta, Eigen::Vector3d& tip, Eigen::Vector3d& d_tip,
+                  Eigen::Matrix<double, 5, 3>* chain = nullptr) const;
 
   TendonCoupling m_coupling;
   double m_bias;
@@ -49,6 +53,7 @@ class KinematicGripperModel : public FingertipModel {
   std::vector<double> m_joint_shares;  // three joint shares of the bend, summing to 1
   std::vector<Eigen::Isometry3d> m_placements;
   Eigen::MatrixXd m_tips;
+  Eigen::MatrixXd m_chain;   // 5F by 3: base, three joints and tip of each finger (world)
   Eigen::MatrixXd m_d_tips;  // F by 3: d tip_i / d theta_i (world)
   Eigen::VectorXd m_theta;
   int m_solves = 0;

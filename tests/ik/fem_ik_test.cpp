@@ -1,0 +1,133 @@
+// The tendon IK on the FEM forward model (lib/fem): a coarse four-finger gripper of Design 2's
+// finger boxes (no joint cutouts) placed on the palm, two flexors and two extensors per finger,
+// coupled as in Sec. 3.1.
+#include <gtest/gtest.h>
+
+#include "fem/fem_scene.hpp"
+#include "geometry/finger_design.hpp"
+#include "ik/fem_fingertip_model.hpp"
+#include "ik/tendon_coupling.hpp"
+#include "ik/tendon_ik.hpp"
+#include "mesh/structured_box_mesh.hpp"
+#include "optim/gradient_check.hpp"
+
+namespace softdrone::ik {
+namespace {
+
+FingerDesign design2() {
+  return load_finger_design(SOFTDRONE_SOURCE_DIR "/geometry/design2.json");
+}
+
+// Four box fingers (CELLS along the length) of DESIGN on its palm placements.
+FemScene box_gripper(const FingerDesign& d, int cells) {
+  FemScene scene;
+  const TendonCoupling coupling = TendonCoupling::thesis_default(4);
+  const auto placements = d.finger_placements();
+  const int nx = cells + 1;
+  auto node = [&](int i, int j, int k) { return i + nx * (j + 2 * k); };
+  for (int f = 0; f < 4; ++f) {
+    FemBody body;
+    body.mesh = structured_box_mesh({d.length, d.width, d.thickness}, {cells, 1, 1});
+    for (Eigen::Index n = 0; n < body.mesh.nodes.rows(); ++n) {
+      Eigen::Vector3d p = body.mesh.nodes.row(n).transpose();
+      p.y() -= 0.5 * d.width;
+      body.mesh.nodes.row(n) = (placements[static_cast<std::size_t>(f)] * p).transpose();
+    }
+    for (int j = 0; j < 2; ++j) {
+      for (int k = 0; k < 2; ++k) body.pins.push_back(node(0, j, k));
+      body.fingertips.push_back(node(cells, j, 0));
+      body.fingertips.push_back(node(cells, j, 1));
+    }
+    // Flexors on the palm side (k = 0), extensors on the back (k = 1), tip to base.
+    for (int side = 0; side < 2; ++side) {
+      for (int j = 0; j < 2; ++j) {
+        Tendon t;
+        for (int i = cells; i >= 0; --i) t.nodes.push_back(node(i, j, side));
+        t.stiffness = 2000.0;
+        t.group = coupling.group(4 * f + 2 * side + j);
+        body.tendons.push_back(t);
+      }
+    }
+    scene.bodies.push_back(body);
+  }
+  scene.material = Material{1.0e6, 0.25, 1000.0};  // Dragon Skin 30 (Sec. 4.1.2)
+  scene.pin_stiffness = 1.0e4;
+  scene.num_groups = 4;
+  scene.rest_lengths = Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
+  scene.solver.tolerance = 1e-11;
+  return scene;
+}
+
+IkProblem problem_for(const FingerDesign& d, IkObjective c, const Eigen::Vector3d& o) {
+  IkProblem p;
+  p.objective = c;
+  p.target = o;
+  p.initial_rest_lengths = Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
+  p.lower = Eigen::Vector4d::Constant(d.tendons.rest_length_min);
+  p.upper = Eigen::Vector4d::Constant(d.tendons.rest_length_max);
+  return p;
+}
+
+TEST(FemIk, AdjointGradientOfEachObjectiveMatchesFiniteDifferences) {
+  const FingerDesign d = design2();
+  FemFingertipModel model(box_gripper(d, 6));
+  for (IkObjective c : {IkObjective::grasp, IkObjective::approach_c1, IkObjective::approach_c2}) {
+    IkProblem p = problem_for(d, c, Eigen::Vector3d(0.03, 0.01, -0.2));
+    p.base.acceleration = Eigen::Vector3d(1.5, 0.0, 0.0);
+    const optim::Objective f = [&](const Eigen::VectorXd& l, Eigen::VectorXd* g) {
+      return ik_objective(model, p, l, g);
+    };
+    const auto check = optim::check_gradient(f, Eigen::Vector4d(0.185, 0.192, 0.204, 0.21), 1e-6);
+    EXPECT_TRUE(check.passed(1e-4))
+        << to_string(c) << " relative error " << check.relative_error << "\nanalytic "
+        << check.analytic.transpose() << "\nnumeric  " << check.numeric.transpose();
+  }
+}
+
+TEST(FemIk, SolversConvergeAgreeAndStayInBounds) {
+  const FingerDesign d = design2();
+  FemFingertipModel model(box_gripper(d, 6));
+  const IkProblem p = problem_for(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.2));
+  double reference = 0.0;
+  for (optim::Method m :
+       {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
+    IkOptions o;
+    o.method = m;
+    const IkResult r = solve_tendon_ik(model, p, o);
+    SCOPED_TRACE(r.brief_report());
+    ASSERT_TRUE(r.converged());
+    EXPECT_LT(r.objective, r.initial_objective);
+    EXPECT_TRUE((r.rest_lengths.array() >= p.lower.array()).all());
+    EXPECT_TRUE((r.rest_lengths.array() <= p.upper.array()).all());
+    EXPECT_LT(r.kkt_error, 1e-4 * std::abs(r.initial_objective) / 0.01);
+    if (m == optim::Method::ipopt) {
+      reference = r.objective;
+    } else {
+      EXPECT_NEAR(r.objective, reference, 0.01 * std::abs(reference));
+    }
+  }
+}
+
+TEST(FemIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {
+  const FingerDesign d = design2();
+  FemFingertipModel model(box_gripper(d, 6));
+  // Flying towards +x (fingers 0, 1 lead), target ahead of the drone (Fig. 2-2).
+  IkProblem p = problem_for(d, IkObjective::approach_c2, Eigen::Vector3d(0.12, 0.0, -0.2));
+  // All tendons just taut (the box routing is 0.2 m long), so that both sides can act, and a
+  // winch travel down to 0.10 m: with Design 2's 0.15 m both pairs open to the limit, here the
+  // trailing pair's optimum is interior (its triangle area peaks near 0.12 m).
+  p.initial_rest_lengths = Eigen::Vector4d::Constant(0.198);
+  p.lower = Eigen::Vector4d::Constant(0.10);
+  const IkResult r = solve_tendon_ik(model, p, {});
+  SCOPED_TRACE(r.brief_report());
+  ASSERT_TRUE(r.converged());
+  // Opening = the extensors pull the fingertips up: the leading tips rise higher.
+  const Eigen::MatrixXd tips = r.fingertips;
+  const bool leading_higher = tips(0, 2) > tips(2, 2) + 1e-3 && tips(1, 2) > tips(3, 2) + 1e-3;
+  EXPECT_TRUE(leading_higher) << "fingertips\n"
+                              << tips << "\nrest lengths " << r.rest_lengths.transpose();
+  EXPECT_LT(r.rest_lengths[2], r.rest_lengths[3]);  // leading extensors shorter
+}
+
+}  // namespace
+}  // namespace softdrone::ik

@@ -1,0 +1,191 @@
+// softdrone ik SCENE.json --objective grasp|approach-c1|approach-c2 --target X,Y,Z
+//   [--pose FILE | --drone-position X,Y,Z] [--method ipopt|nlopt|thesis] [--design FILE] [--json]
+// The tendon rest lengths that optimise a fingertip objective (thesis Sec. 2.2.1-2.2.2) on the
+// FEM equilibrium of a gripper scene, inside the design's winch travel.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+#include "fem/fem_scene.hpp"
+#include "geometry/finger_design.hpp"
+#include "ik/fem_fingertip_model.hpp"
+#include "ik/tendon_ik.hpp"
+#include "io/input_error.hpp"
+#include "io/json_reader.hpp"
+#include "io/log.hpp"
+#include "subcommand.hpp"
+
+namespace softdrone::cli {
+namespace {
+
+// Pose file: {"position_m": [x, y, z], "rpy_deg": [roll, pitch, yaw] (optional, extrinsic
+// x-y-z), "acceleration_m_s2": [ax, ay, az] (optional)}.
+ik::BaseState load_pose(const std::filesystem::path& path) {
+  JsonReader r = JsonReader::from_file(path);
+  ik::BaseState base;
+  base.pose.translation() = r.vector3("position_m");
+  const Eigen::Vector3d rpy =
+      r.vector3_or("rpy_deg", Eigen::Vector3d::Zero()) * (std::numbers::pi / 180.0);
+  base.pose.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                        Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                        Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                           .toRotationMatrix();
+  base.acceleration = r.vector3_or("acceleration_m_s2", Eigen::Vector3d::Zero());
+  r.finish();
+  return base;
+}
+
+// The design whose winch travel bounds the rest lengths: --design, else the scene's
+// mesh.design.
+std::filesystem::path design_of_scene(const std::filesystem::path& scene,
+                                      const std::string& option) {
+  if (!option.empty()) return option;
+  std::ifstream in(scene);
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_object() && j.contains("mesh") && j["mesh"].is_object() &&
+      j["mesh"].contains("design") && j["mesh"]["design"].is_string()) {
+    return scene.parent_path() / j["mesh"]["design"].get<std::string>();
+  }
+  throw InputError(scene, "mesh.design",
+                   "the scene names no design; give --design FILE for the winch travel "
+                   "(tendons.rest_length_min_m / rest_length_max_m)");
+}
+
+nlohmann::json matrix_rows(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json vector_json(const Eigen::VectorXd& v) {
+  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+Action setup(CLI::App& app) {
+  struct Args {
+    std::string scene, objective, target, pose, drone_position, method = "ipopt", design, initial;
+    int max_iterations = 200;
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("SCENE", a->scene, "Gripper scene file (JSON, see docs/fem.md)")->required();
+  app.add_option("--objective", a->objective, "grasp | approach-c1 | approach-c2 (Sec. 2.2.1)")
+      ->required();
+  app.add_option("--target", a->target, "Target centroid o in the world frame, X,Y,Z (m)")
+      ->required();
+  auto* pose = app.add_option("--pose", a->pose,
+                              "Drone pose file: {position_m, rpy_deg, acceleration_m_s2}");
+  app.add_option("--drone-position", a->drone_position, "Drone position X,Y,Z (m), level")
+      ->excludes(pose);
+  app.add_option("--method", a->method, "ipopt (default) | nlopt | thesis");
+  app.add_option("--design", a->design, "Design file for the winch travel (default: the scene's)");
+  app.add_option("--initial", a->initial, "Initial rest lengths L0,L1,L2,L3 (m; default: scene)");
+  app.add_option("--max-iterations", a->max_iterations, "Optimizer iteration limit");
+  app.add_flag("--json", a->json, "Print one JSON object on stdout");
+  return [a]() {
+    ik::IkProblem problem;
+    try {
+      problem.objective = ik::objective_from_string(a->objective);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", "--objective", e.what());
+    }
+    ik::IkOptions options;
+    try {
+      options.method = ik::ik_method_from_string(a->method);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", "--method", e.what());
+    }
+    if (a->max_iterations < 1) throw InputError("", "--max-iterations", "must be >= 1");
+    options.max_iterations = a->max_iterations;
+    const auto o = parse_triple("--target", a->target);
+    problem.target = Eigen::Vector3d(o[0], o[1], o[2]);
+    if (!a->pose.empty()) {
+      problem.base = load_pose(a->pose);
+    } else if (!a->drone_position.empty()) {
+      const auto p = parse_triple("--drone-position", a->drone_position);
+      problem.base.pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+    const std::filesystem::path scene_path = a->scene;
+    const FingerDesign design = load_finger_design(design_of_scene(scene_path, a->design));
+    const FemScene scene = load_fem_scene(scene_path);
+    if (scene.num_groups != 4) {
+      throw InputError(scene_path, "tendons",
+                       "the IK needs the four coupled rest lengths of Sec. 3.1 (groups 0-3); "
+                       "the scene has " +
+                           std::to_string(scene.num_groups));
+    }
+    const double lo = design.tendons.rest_length_min, hi = design.tendons.rest_length_max;
+    problem.lower = Eigen::Vector4d::Constant(lo);
+    problem.upper = Eigen::Vector4d::Constant(hi);
+    problem.initial_rest_lengths = scene.rest_lengths;
+    if (!a->initial.empty()) {
+      std::vector<double> l;
+      std::stringstream ss(a->initial);
+      std::string part;
+      while (std::getline(ss, part, ',')) {
+        try {
+          l.push_back(std::stod(part));
+        } catch (const std::exception&) {
+          l.clear();
+          break;
+        }
+      }
+      if (l.size() != 4) throw InputError("", "--initial", "expected four lengths L0,L1,L2,L3 (m)");
+      problem.initial_rest_lengths = Eigen::Vector4d(l[0], l[1], l[2], l[3]);
+    }
+    for (int k = 0; k < 4; ++k) {
+      const double l = problem.initial_rest_lengths[k];
+      if (!(l >= lo && l <= hi)) {
+        throw InputError(a->initial.empty() ? scene_path.string() : "",
+                         a->initial.empty() ? "tendons.rest_length" : "--initial",
+                         "initial rest length " + std::to_string(l) +
+                             " m is outside the winch "
+                             "travel [" +
+                             std::to_string(lo) + ", " + std::to_string(hi) + "] m");
+      }
+    }
+    ik::FemFingertipModel model(scene);
+    log_info("ik: " + a->objective + " with " + a->method + " on " + scene_path.string() + " (" +
+             std::to_string(model.solver().num_nodes()) + " nodes)");
+    const ik::IkResult r = ik::solve_tendon_ik(model, problem, options);
+    log_info(r.brief_report());
+    const nlohmann::json out = {
+        {"status", r.status},
+        {"objective_name", a->objective},
+        {"method", optim::to_string(options.method)},
+        {"rest_lengths_m", vector_json(r.rest_lengths)},
+        {"objective", r.objective},
+        {"initial_objective", r.initial_objective},
+        {"kkt_error",
+         std::isnan(r.kkt_error) ? nlohmann::json(nullptr) : nlohmann::json(r.kkt_error)},
+        {"fingertips", matrix_rows(r.fingertips)},
+        {"target_m", {problem.target.x(), problem.target.y(), problem.target.z()}},
+        {"iterations", r.iterations},
+        {"solves", r.solves},
+        {"newton_iterations", model.newton_iterations()},
+        {"time_s", r.time_s},
+        {"report", r.brief_report()}};
+    if (a->json) {
+      print_json(out);
+    } else {
+      std::cout << r.brief_report() << "\nrest lengths (mm):";
+      for (Eigen::Index k = 0; k < r.rest_lengths.size(); ++k) {
+        std::cout << ' ' << r.rest_lengths[k] * 1e3;
+      }
+      std::cout << "\n";
+    }
+    return r.converged() ? 0 : 1;
+  };
+}
+
+const Registrar registrar("ik", "Tendon rest lengths for a fingertip objective (IK, Sec. 2.2)",
+                          setup);
+
+}  // namespace
+}  // namespace softdrone::cli

@@ -1,0 +1,83 @@
+#include "control/simulation_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "softdrone_simulation_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+TEST(SimulationSpec, ShippedStudiesLoad) {
+  const std::filesystem::path studies = std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "studies";
+  for (const char* name :
+       {"sim_fig4_1_unit_circle.json", "sim_fig4_2_density_1e5.json", "sim_lee2010_case1.json",
+        "sim_lee2010_case2.json", "sim_grasp_trajectory.json"}) {
+    const SimulationSpec spec = load_simulation_spec(studies / name);
+    EXPECT_FALSE(simulation_runs(spec).empty()) << name;
+  }
+  const SimulationSpec circle = load_simulation_spec(studies / "sim_fig4_1_unit_circle.json");
+  ASSERT_EQ(circle.targets.size(), 20u);
+  for (const auto& t : circle.targets) EXPECT_NEAR(t.head<2>().norm(), 1.0, 1e-12);
+  EXPECT_NEAR(load_simulation_spec(studies / "sim_fig4_2_density_1e5.json").config.load.mass, 45.0,
+              1e-9);
+}
+
+TEST(SimulationSpec, BadSpecsNameTheField) {
+  auto error_of = [](const std::string& text) {
+    try {
+      load_simulation_spec(write_file("bad.json", text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of(R"({"reference": {"type": "circle"}})").find("reference.type"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"reference": {"type": "setpoint"}, "body": {"mass": -1}})").find("body.mass"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(
+          R"({"reference": {"type": "setpoint"}, "initial": {"rotation": [1,0,0,0,1,0,0,0,2]}})")
+          .find("initial.rotation"),
+      std::string::npos);
+  EXPECT_NE(error_of(R"({"reference": {"type": "setpoint"}, "speed": 3})").find("speed"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"duration": 1})").find("reference"), std::string::npos);
+}
+
+TEST(SimulationSpec, CliRunsAndRejectsBadInputWithExitTwo) {
+  const auto dir = std::filesystem::temp_directory_path() / "softdrone_simulation_test";
+  const auto good = write_file(
+      "hover.json",
+      R"({"duration": 1.0, "reference": {"type": "setpoint", "position": [0.2, 0, 0]}})");
+  const std::string cli = SOFTDRONE_CLI;
+  const auto out = dir / "out";
+  std::filesystem::remove_all(out);
+  EXPECT_EQ(std::system((cli + " simulate " + good.string() + " --out " + out.string() +
+                         " --no-plots --json > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_TRUE(std::filesystem::exists(out / "history.h5"));
+  EXPECT_TRUE(std::filesystem::exists(out / "drone.pvd"));
+  const auto bad =
+      write_file("bad_rate.json", R"({"control_rate_hz": -5, "reference": {"type": "setpoint"}})");
+  const int status = std::system((cli + " simulate " + bad.string() + " --out " +
+                                  (dir / "never").string() + " > /dev/null 2>&1")
+                                     .c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "never"));
+}
+
+}  // namespace
+}  // namespace softdrone

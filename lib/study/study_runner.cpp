@@ -123,9 +123,52 @@ StudyRunSummary run_study(const StudySpec& spec, const std::filesystem::path& ou
     const std::vector<std::string> names = spec.parameter_names();
     std::optional<ProgressBar> progress;
     if (options.progress) progress.emplace(pending.size(), "study " + spec.name);
-    std::mutex mutex;
+    // Completed rows go to a buffer; whichever thread finds the writer free appends the whole
+    // buffer and flushes it. At low rates that is one row per flush; when rows complete faster
+    // than a flush takes, they are written in small batches instead of queueing on a lock.
+    std::mutex buffer_mutex, write_mutex;
+    std::vector<StudyRow> buffer;
     long long appended = 0;
     std::string write_error;
+    auto drain = [&] {
+      while (true) {
+        std::unique_lock<std::mutex> writing(write_mutex, std::try_to_lock);
+        if (!writing.owns_lock()) return;  // the writing thread will pick our rows up
+        while (true) {
+          std::vector<StudyRow> batch;
+          {
+            std::lock_guard<std::mutex> lock(buffer_mutex);
+            if (buffer.empty()) break;
+            if (options.abort_after_rows >= 0) {
+              // The kill simulation stops at exactly abort_after_rows rows.
+              const auto take = static_cast<std::size_t>(
+                  std::min<long long>(static_cast<long long>(buffer.size()),
+                                      std::max(0LL, options.abort_after_rows - appended)));
+              batch.assign(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(take));
+              buffer.erase(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(take));
+            } else {
+              batch.swap(buffer);
+            }
+          }
+          if (write_error.empty() && !batch.empty()) {
+            try {
+              writer.append(batch);
+              rows.insert(rows.end(), batch.begin(), batch.end());
+              appended += static_cast<long long>(batch.size());
+            } catch (const std::exception& ex) {
+              write_error = ex.what();
+            }
+          }
+          if (options.abort_after_rows >= 0 && appended >= options.abort_after_rows) {
+            std::_Exit(137);  // simulated kill: no close, no destructors
+          }
+        }
+        writing.unlock();
+        // A row pushed while we held the writer but after our last look must not be stranded.
+        std::lock_guard<std::mutex> lock(buffer_mutex);
+        if (buffer.empty()) return;
+      }
+    };
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     const auto count = static_cast<long long>(pending.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -141,22 +184,13 @@ StudyRunSummary run_study(const StudySpec& spec, const std::filesystem::path& ou
       row.values = spec.samples[static_cast<std::size_t>(index)];
       row.values.insert(row.values.end(), e.metrics.begin(), e.metrics.end());
       {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (write_error.empty()) {
-          try {
-            writer.append(row);
-            rows.push_back(row);
-            ++appended;
-          } catch (const std::exception& ex) {
-            write_error = ex.what();
-          }
-          if (options.abort_after_rows >= 0 && appended >= options.abort_after_rows) {
-            std::_Exit(137);  // simulated kill: no close, no destructors
-          }
-        }
+        std::lock_guard<std::mutex> lock(buffer_mutex);
+        buffer.push_back(std::move(row));
       }
+      drain();
       if (progress) progress->advance();
     }
+    drain();
     if (progress) progress->finish();
     if (!write_error.empty())
       throw ComputationError("writing " + out.string() + ": " + write_error);

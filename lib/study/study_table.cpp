@@ -296,7 +296,11 @@ StudyTableWriter::~StudyTableWriter() {
 }
 
 void StudyTableWriter::append(const StudyRow& row) {
-  append_rows(m_impl->set, m_impl->columns, {row}, m_impl->size);
+  append(std::vector<StudyRow>{row});
+}
+
+void StudyTableWriter::append(const std::vector<StudyRow>& rows) {
+  append_rows(m_impl->set, m_impl->columns, rows, m_impl->size);
   check(H5Fflush(m_impl->file->id(), H5F_SCOPE_GLOBAL), "flushing the study table");
 }
 

@@ -64,6 +64,9 @@ class StudyTableWriter {
 
   const std::vector<StudyRow>& existing_rows() const { return m_existing; }
   void append(const StudyRow& row);  // writes and flushes one row
+  // Writes ROWS at once (one extent change, one write) and flushes; the runner passes the rows
+  // that completed while the previous append was flushing.
+  void append(const std::vector<StudyRow>& rows);
   void close();
 
  private:

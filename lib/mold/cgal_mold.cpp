@@ -124,8 +124,33 @@ SolidCheck check_cgal(const Mesh& mesh) {
   return check;
 }
 
-ExactMesh exact_frustum(const Channel& c, int sides) {
-  return to_cgal<ExactMesh>(frustum_surface(c.start, c.end, c.start_radius, c.end_radius, sides));
+// Cutters merged into as few meshes as possible: the members of a group have disjoint bounding
+// boxes, so a group is a closed surface of disjoint components, and one boolean with it equals
+// the booleans with its members in turn.
+std::vector<ExactMesh> grouped(const std::vector<Channel>& cutters, int sides) {
+  std::vector<TriMesh> groups;
+  std::vector<std::vector<Eigen::AlignedBox3d>> boxes;
+  for (const auto& c : cutters) {
+    const TriMesh mesh = frustum_surface(c.start, c.end, c.start_radius, c.end_radius, sides);
+    const Eigen::AlignedBox3d tight = bounding_box(mesh);
+    const Eigen::AlignedBox3d box(tight.min().array() - 1e-6, tight.max().array() + 1e-6);
+    std::size_t g = 0;
+    for (; g < groups.size(); ++g) {
+      bool disjoint = true;
+      for (const auto& other : boxes[g]) disjoint = disjoint && !other.intersects(box);
+      if (disjoint) break;
+    }
+    if (g == groups.size()) {
+      groups.push_back(mesh);
+      boxes.push_back({box});
+    } else {
+      groups[g] = concatenated(groups[g], mesh);
+      boxes[g].push_back(box);
+    }
+  }
+  std::vector<ExactMesh> out;
+  for (const auto& group : groups) out.push_back(to_cgal<ExactMesh>(group));
+  return out;
 }
 
 // A key or socket frustum extended below z = 0 by DEPTH along its own side, so that its base
@@ -208,9 +233,8 @@ Mold make_mold(const FingerDesign& design, const MoldOptions& options) {
                                         key.socket_tip_radius, key.socket_height, over));
       top_cutters.back().name = "key socket";
     }
-    for (const auto& cutter : top_cutters) {
-      top = exact_boolean(top, exact_frustum(cutter, sides), BooleanOperation::difference_of,
-                          "top " + cutter.name);
+    for (const auto& group : grouped(top_cutters, sides)) {
+      top = exact_boolean(top, group, BooleanOperation::difference_of, "top holes and sockets");
     }
 
     // Bottom: the plate below z = 0 and a slab over the finger's footprint up to slab_top
@@ -221,17 +245,18 @@ Mold make_mold(const FingerDesign& design, const MoldOptions& options) {
         to_cgal<ExactMesh>(box_surface({Eigen::Vector3d(flo.x(), flo.y(), -over),
                                         Eigen::Vector3d(fhi.x(), fhi.y(), layout.slab_top)}));
     bottom = exact_boolean(bottom, slab, BooleanOperation::union_of, "bottom slab");
+    std::vector<Channel> keys;
     for (const auto& key : layout.keys) {
-      const Channel c =
-          key_channel(key.base_center, key.base_radius, key.tip_radius, key.height, over);
-      bottom =
-          exact_boolean(bottom, exact_frustum(c, sides), BooleanOperation::union_of, "bottom key");
+      keys.push_back(
+          key_channel(key.base_center, key.base_radius, key.tip_radius, key.height, over));
+    }
+    for (const auto& group : grouped(keys, sides)) {
+      bottom = exact_boolean(bottom, group, BooleanOperation::union_of, "bottom keys");
     }
     bottom = exact_boolean(bottom, to_cgal<ExactMesh>(mold.finger), BooleanOperation::difference_of,
                            "bottom minus finger");
-    for (const auto& hole : layout.tendon_holes) {
-      bottom = exact_boolean(bottom, exact_frustum(hole, sides), BooleanOperation::difference_of,
-                             "bottom " + hole.name);
+    for (const auto& group : grouped(layout.tendon_holes, sides)) {
+      bottom = exact_boolean(bottom, group, BooleanOperation::difference_of, "bottom tube holes");
     }
 
     // No overlap: the union's volume is the sum of the volumes (exact meshes).
@@ -247,15 +272,14 @@ Mold make_mold(const FingerDesign& design, const MoldOptions& options) {
     mold.valid = true;
     mold.status = "ok";
     for (const auto& [name, mesh] : named) {
-      const SolidCheck exact_check = check_cgal(*mesh);
+      // Checked as written (float32 mm, re-read into an Epick mesh): what the printer gets.
       MoldPart part;
       part.name = name;
       part.assembled = to_plain(*mesh);
       finish_part(part);
-      if (!exact_check.ok() || !part.check.ok()) {
+      if (!part.check.ok()) {
         mold.valid = false;
-        mold.status = "part " + name + " failed its checks: " +
-                      (exact_check.ok() ? part.check.failures() : exact_check.failures());
+        mold.status = "part " + name + " failed its checks: " + part.check.failures();
       }
       mold.parts.push_back(std::move(part));
     }

@@ -178,20 +178,22 @@ MoldLayout mold_layout(const FingerDesign& d, const MoldOptions& o) {
 
 double tube_volume_in_finger(const FingerDesign& d, double diameter) {
   // Per tube: the integral over its round cross-section of the length of its line inside the
-  // finger, L minus the cutout gaps 2 (depth - z) tan(angle/2) where z < depth. Midpoint rule in z
-  // (the length is piecewise linear in z, so this converges fast).
+  // finger, L minus the cutout gaps 2 (depth - z) tan(angle/2) where z < depth. With
+  // z = z_axis + r sin(theta) the chord weight 2 r^2 cos^2(theta) is smooth, so the midpoint
+  // rule in theta converges fast (the length is piecewise linear in z).
   const double r = 0.5 * diameter;
-  const int n = 400;
+  const int n = 2000;
+  const double step = std::numbers::pi / n;
   double volume = 0.0;
   for (const auto& path : d.tendon_paths()) {
     for (int i = 0; i < n; ++i) {
-      const double s = -r + (i + 0.5) * (2.0 * r / n);
-      const double z = path.exit.z() + s;
+      const double theta = -0.5 * std::numbers::pi + (i + 0.5) * step;
+      const double z = path.exit.z() + r * std::sin(theta);
       double inside = d.length;
       for (const auto& j : d.joints) {
         if (z < j.depth) inside -= 2.0 * (j.depth - z) * std::tan(0.5 * j.wedge_angle);
       }
-      volume += 2.0 * std::sqrt(r * r - s * s) * (2.0 * r / n) * inside;
+      volume += 2.0 * r * r * std::cos(theta) * std::cos(theta) * step * inside;
     }
   }
   return volume;

@@ -3,6 +3,7 @@
 // simulations checking the Lyapunov functions. With --study FILE --out DIR: a sweep.
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -108,11 +109,17 @@ Action setup(CLI::App& app) {
     try {
       s.validate();
     } catch (const InputError& e) {
-      // Name the flag as well as the field.
-      throw InputError("", e.field(),
-                       std::string(e.what()) +
-                           " (flags: --kv --kr --kw --mass --inertia --mL "
-                           "--theta-d --theta0 --duration)");
+      // Name the flag as well as the field ("k_r (--kr)").
+      static const std::map<std::string, std::string> flags = {
+          {"k_v", "--kv"},          {"k_r", "--kr"},          {"k_omega", "--kw"},
+          {"mass", "--mass"},       {"inertia", "--inertia"}, {"m_L", "--mL"},
+          {"theta_d", "--theta-d"}, {"theta0", "--theta0"},   {"duration", "--duration"}};
+      const auto it = flags.find(e.field());
+      if (it == flags.end()) throw;
+      std::string message = e.what();
+      const std::string prefix = e.field() + ": ";
+      if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+      throw InputError(o->config, e.field() + " (" + it->second + ")", message);
     }
     const std::unique_ptr<LoadTorque> model =
         make_load_torque(load, s.params.m_L, s.params.gravity, base, "--load");

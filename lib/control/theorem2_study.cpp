@@ -61,7 +61,9 @@ void write_plots(const std::filesystem::path& dir, const std::string& stem,
                  const std::vector<const Run*>& runs) {
   PlotSpec v{"V_theta (6.33), attitude loop: " + stem, "t [s]", "V_theta - V_theta(end) [J]"};
   v.log_y = true;
-  PlotSpec th{"theta(t), attitude loop (dashed: theta_eq): " + stem, "t [s]", "theta [rad]"};
+  PlotSpec th{"theta(t), attitude loop (dashed: theta_eq of (6.35)): " + stem, "t [s]",
+              "theta [rad]"};
+  for (PlotSpec* spec : {&v, &th}) spec->commands.push_back("set key inside top right");
   PlotSpec err{"Coupled loop error norms: " + stem, "t [s]", "||e_v|| [m/s], |e_r|"};
   err.log_y = true;
   for (const Run* run : runs) {
@@ -71,7 +73,11 @@ void write_plots(const std::filesystem::path& dir, const std::string& stem,
         sr{run->load + " |e_r|", {}, {}};
     sr.extra = "dt 2";
     const double v_end = att.samples.back().v_theta;
-    for (const auto& s : att.samples) {
+    // At most ~1500 points per curve: the plots are for looking, the tables hold the numbers.
+    const std::size_t stride_a = std::max<std::size_t>(1, att.samples.size() / 1500);
+    const std::size_t stride_c = std::max<std::size_t>(1, cpl.samples.size() / 1500);
+    for (std::size_t k = 0; k < att.samples.size(); k += stride_a) {
+      const auto& s = att.samples[k];
       const double dv = s.v_theta - v_end;
       if (dv > 1e-14) {
         sv.x.push_back(s.t);
@@ -80,7 +86,8 @@ void write_plots(const std::filesystem::path& dir, const std::string& stem,
       st.x.push_back(s.t);
       st.y.push_back(s.state.theta);
     }
-    for (const auto& s : cpl.samples) {
+    for (std::size_t k = 0; k < cpl.samples.size(); k += stride_c) {
+      const auto& s = cpl.samples[k];
       const double n = std::hypot(s.state.evx, s.state.evz);
       if (n > 1e-12) {
         se.x.push_back(s.t);
@@ -97,7 +104,7 @@ void write_plots(const std::filesystem::path& dir, const std::string& stem,
       PlotSeries eq{"",
                     {0.0, att.samples.back().t},
                     {run->report.theta_eq.theta, run->report.theta_eq.theta}};
-      eq.extra = "dt 2 lc rgb 'gray' notitle";
+      eq.extra = "dt 2";
       th.series.push_back(eq);
     }
     if (!se.x.empty()) err.series.push_back(se);

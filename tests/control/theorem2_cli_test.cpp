@@ -1,0 +1,107 @@
+// The `softdrone stability` command line: JSON keys, exit codes, and the study runner.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "control/theorem2_study.hpp"
+#include "io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string command = std::string(SOFTDRONE_CLI) + " stability " + args + " 2>/dev/null";
+  CliRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) r.out += buffer.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Theorem2Cli, JsonHasTheIssueKeys) {
+  const CliRun r = run_cli(
+      "--kv 5.6 --kr 8.81 --kw 2.54 --mass 1 --inertia 0.08 --mL 0.02 "
+      "--load soft:0.5 --theta-d 0.4 --theta0 -0.2 --duration 4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"eta", "theta_eq", "theta_eq_lower", "theta_eq_upper", "er_eq", "er_eq_bound", "ev_stable",
+        "evx_stable", "evz_stable", "assumptions_hold", "assumption_margin", "V_monotone",
+        "V_max_increase", "theta_final"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_TRUE(j["assumptions_hold"].get<bool>());
+  EXPECT_NEAR(j["assumption_margin"].get<double>(), 0.5, 1e-12);
+  EXPECT_TRUE(j["V_monotone"].get<bool>());
+  EXPECT_NEAR(j["theta_final"].get<double>(), j["theta_eq"].get<double>(), 1e-6);
+  EXPECT_GE(j["theta_eq"].get<double>(), j["theta_eq_lower"].get<double>());
+  EXPECT_LE(j["theta_eq"].get<double>(), j["theta_eq_upper"].get<double>());
+}
+
+TEST(Theorem2Cli, RigidLoadSitsOnTheLowerBound) {
+  const CliRun r = run_cli("--load rigid --mL 0.1 --theta-d -0.5 --duration 2 --json");
+  ASSERT_EQ(r.exit_code, 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(std::abs(j["theta_eq"].get<double>()), j["theta_eq_lower"].get<double>(), 1e-14);
+}
+
+TEST(Theorem2Cli, BadParametersExitTwo) {
+  for (const char* args :
+       {"--kv 0", "--kr -1", "--kw 0", "--mass -2", "--inertia 0", "--mL -0.1", "--theta-d 1.5708",
+        "--theta-d -2", "--theta0 1.6", "--duration 0", "--load soft:-1", "--load bogus",
+        "--load table:no.json", "--config /nonexistent.json", "--out /tmp/x"}) {
+    const CliRun r = run_cli(std::string(args) + " --json");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_TRUE(r.out.empty()) << args;  // nothing on stdout when the input is rejected
+  }
+}
+
+TEST(Theorem2Study, SmallSweepWritesTablesAndReportsViolations) {
+  const auto dir = std::filesystem::temp_directory_path() / "softdrone_theorem2_study_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "study.json");
+    f << R"({"duration": 3, "plots": false, "theta_d": [0.5], "theta0": [0.0],
+             "loads": ["soft:0.5", "soft:2"],
+             "cases": [{"name": "pre", "k_v": 5.6, "k_r": 8.81, "k_omega": 2.54, "mass": 1.0,
+                        "inertia": 0.08, "m_L": 0.1}]})";
+  }
+  const nlohmann::json s = run_theorem2_study(dir / "study.json", dir / "out");
+  EXPECT_EQ(s["runs"].get<int>(), 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.md"));
+  // soft:2 breaks (6.26): the e_r bound (6.43) fails in the coupled loop, and the report names
+  // the run.
+  bool found = false;
+  for (const auto& v : s["violations"]) {
+    if (v["check"] == "er_bound") {
+      EXPECT_NE(v["run"].get<std::string>().find("soft:2"), std::string::npos);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found);
+  {
+    std::ofstream f(dir / "bad.json");
+    f << R"({"loads": ["rigid"], "cases": [{"name": "x", "k_r": -1}]})";
+  }
+  EXPECT_THROW(run_theorem2_study(dir / "bad.json", dir / "out2"), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace softdrone

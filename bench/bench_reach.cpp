@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "geometry/finger_design.hpp"
+#include "metrics/fem_reach.hpp"
 #include "metrics/kinematic_reach.hpp"
 
 namespace softdrone {
@@ -60,6 +61,25 @@ void BM_ReachAt(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ReachAt)->ArgNames({"gradient"})->Arg(0)->Arg(1);
+
+// The FEM reach sweep (issue 5 target: 30 continuation steps of one Design 2 finger at the
+// default mesh resolution in <= 1 s). Meshing is done once outside the timing; the sweep stops
+// early at contact or when a cutout closes (the FEM has no self-contact).
+void BM_FemReachSweep(benchmark::State& state) {
+  static const FingerDesign design = load_finger_design(kDesign2);
+  static const FingerMesh mesh = mesh_finger(design);
+  FemReachOptions o;
+  o.steps = static_cast<int>(state.range(0));
+  std::size_t equilibria = 0;
+  for (auto _ : state) {
+    const auto r = fem_reach(design, mesh, o);
+    equilibria = r.steps.size();
+    benchmark::DoNotOptimize(r.workspace);
+  }
+  state.counters["equilibria"] = static_cast<double>(equilibria);
+  state.counters["nodes"] = static_cast<double>(mesh.mesh.nodes.rows());
+}
+BENCHMARK(BM_FemReachSweep)->ArgNames({"steps"})->Arg(30)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace softdrone

@@ -25,6 +25,9 @@ struct Options {
   int samples = 0;  // 0: the study's (or the default)
   double joint1_max_deg = 0.0;
   double contact_clearance = -1.0;
+  int fem_steps = 0;
+  bool fem_gravity = false;
+  double edge_length = 0.0;
   std::string out;
   bool json = false;
 };
@@ -56,10 +59,20 @@ ReachStudy build_study(const Options& o) {
   if (o.contact_clearance >= 0.0) study.options.contact_clearance = o.contact_clearance;
   std::string error;
   if (!study.options.is_valid(&error)) throw InputError("", "options", error);
+  if (o.fem_steps != 0) study.fem.steps = o.fem_steps;
+  if (o.fem_gravity) study.fem.gravity = true;
+  if (o.edge_length != 0.0) study.fem.meshing.edge_length = o.edge_length;
+  study.fem.contact_clearance = study.options.contact_clearance;
+  study.fem.stop_at_contact = study.options.stop_at_contact;
   if (study.model == "fem") {
-    throw InputError("", "--model",
-                     "the FEM reach model is not available in this build (the FEM solver of "
-                     "lib/fem is not integrated yet); use --model kinematic");
+    if (!study.fem.is_valid(&error)) throw InputError("", "fem options", error);
+    study.fem.meshing.validate();
+    for (const auto& d : study.designs) {
+      if (!d.design) {
+        throw InputError(study.source, "designs",
+                         "design \"" + d.name + "\" has no design file; the FEM model needs one");
+      }
+    }
   }
   return study;
 }
@@ -78,12 +91,19 @@ Action setup(CLI::App& app) {
   app.add_option("--contact-clearance-m", o->contact_clearance,
                  "Fingers touch when the chain comes this close to the mirror plane x = 0")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--fem-steps", o->fem_steps, "FEM: continuation steps (default 30)")
+      ->check(CLI::Range(1, 100000));
+  app.add_flag("--fem-gravity", o->fem_gravity, "FEM: include gravity (default off)");
+  app.add_option("--edge-length-m", o->edge_length, "FEM: mesh edge length (default 0.004 m)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--out", o->out, "Output folder (JSON, CSV, PNG plots)")->required();
   app.add_flag("--json", o->json, "Print one JSON object on stdout");
   return [o]() {
     const ReachStudy study = build_study(*o);  // all input checked before anything is written
     const auto evaluations = evaluate_reach_study(study);
-    nlohmann::json out = {{"status", "ok"},
+    bool fem_ok = true;
+    for (const auto& e : evaluations) fem_ok = fem_ok && (!e.fem || e.fem->status == "ok");
+    nlohmann::json out = {{"status", fem_ok ? "ok" : "fem_failed"},
                           {"model", study.model},
                           {"study", study.source.string()},
                           {"samples", study.options.samples},
@@ -111,9 +131,17 @@ Action setup(CLI::App& app) {
                   << " cm^2; longest rigid segment " << std::setprecision(1)
                   << r.longest_rigid_segment * 1e3 << " mm\n"
                   << std::setprecision(4);
+        if (e.fem) {
+          std::cout << "  fem: " << e.fem->status << ", " << e.fem->steps.size() << " equilibria ("
+                    << e.fem->stop_reason << " at joint 1 " << std::setprecision(1)
+                    << e.fem->final_joint1 / kDeg << " deg), reach " << std::setprecision(4)
+                    << (e.fem->steps.empty() ? 0.0 : e.fem->steps.back().reach) << " m; tip within "
+                    << e.fem->max_path_distance * 1e3 << " mm of the 1-DOF path (rms "
+                    << e.fem->rms_path_distance * 1e3 << " mm)\n";
+        }
       }
     }
-    return 0;
+    return fem_ok ? 0 : 1;
   };
 }
 

@@ -11,6 +11,7 @@
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
 #include "io/json_reader.hpp"
+#include "io/log.hpp"
 #include "io/plot.hpp"
 
 namespace softdrone {
@@ -115,6 +116,19 @@ ReachStudy load_reach_study(const std::filesystem::path& path) {
   study.options.stop_at_contact = root.boolean_or("stop_at_contact", true);
   if (root.has("pose_fractions"))
     study.pose_fractions = root.numbers("pose_fractions", Range::closed(0.0, 1.0));
+  if (auto fem = root.optional_object("fem")) {
+    study.fem.steps = fem->integer_or("steps", study.fem.steps, 1, 100000);
+    study.fem.flexor_rest_length_end =
+        fem->number_or("flexor_rest_length_end_m", 0.0, Range::non_negative());
+    study.fem.tendon_stiffness =
+        fem->number_or("tendon_stiffness_n_per_m", study.fem.tendon_stiffness, Range::positive());
+    study.fem.gravity = fem->boolean_or("gravity", study.fem.gravity);
+    study.fem.meshing.edge_length =
+        fem->number_or("edge_length_m", study.fem.meshing.edge_length, Range::positive());
+    fem->finish();
+  }
+  study.fem.contact_clearance = study.options.contact_clearance;
+  study.fem.stop_at_contact = study.options.stop_at_contact;
   if (root.has("report_joint1_deg")) {
     study.report_joint1 = root.numbers("report_joint1_deg", Range::closed(0.0, 180.0));
     for (double& a : study.report_joint1) a *= kDeg;
@@ -125,7 +139,26 @@ ReachStudy load_reach_study(const std::filesystem::path& path) {
 
 std::vector<ReachEvaluation> evaluate_reach_study(const ReachStudy& study) {
   std::vector<ReachEvaluation> out;
-  for (const auto& d : study.designs) out.push_back({&d, kinematic_reach(d.finger, study.options)});
+  for (const auto& d : study.designs) {
+    if (study.model == "fem" && !d.design) {
+      throw InputError(study.source, "designs",
+                       "design \"" + d.name +
+                           "\" is given by parameters; the FEM model needs a design file "
+                           "(tendon routing, cutout depths)");
+    }
+  }
+  for (const auto& d : study.designs) {
+    ReachEvaluation e{&d, kinematic_reach(d.finger, study.options), std::nullopt};
+    if (study.model == "fem") {
+      FemReachOptions o = study.fem;
+      o.contact_clearance = study.options.contact_clearance;
+      o.stop_at_contact = study.options.stop_at_contact;
+      log_info("reach: meshing and sweeping " + d.name + " with the FEM (" +
+               std::to_string(o.steps) + " steps)");
+      e.fem = fem_reach(*d.design, o);
+    }
+    out.push_back(std::move(e));
+  }
   return out;
 }
 
@@ -142,6 +175,50 @@ nlohmann::json reach_at_report_angles(const ReachEvaluation& e, const ReachStudy
     }
   }
   return out;
+}
+
+ReachCurve fem_curve(const FemReachResult& fem) {
+  ReachCurve c;
+  c.model = "fem";
+  c.joint1 = fem.joint1();
+  c.reach = fem.reach_values();
+  c.tip_path = fem.tip_path_xz();
+  return c;
+}
+
+nlohmann::json fem_reach_json(const FemReachResult& fem) {
+  nlohmann::json rest = nlohmann::json::array(), joint1 = nlohmann::json::array(),
+                 joints = nlohmann::json::array(), reach = nlohmann::json::array(),
+                 path = nlohmann::json::array(), tension = nlohmann::json::array(),
+                 iterations = nlohmann::json::array();
+  for (const auto& s : fem.steps) {
+    rest.push_back(s.flexor_rest_length);
+    joint1.push_back(s.joint_angles[0] / kDeg);
+    joints.push_back(
+        {s.joint_angles[0] / kDeg, s.joint_angles[1] / kDeg, s.joint_angles[2] / kDeg});
+    reach.push_back(s.reach);
+    path.push_back({s.tip.x(), s.tip.z()});
+    tension.push_back(s.flexor_tension);
+    iterations.push_back(s.summary.iterations);
+  }
+  return {{"status", fem.status},
+          {"stop_reason", fem.stop_reason},
+          {"nodes", fem.nodes},
+          {"tets", fem.tets},
+          {"seconds", fem.seconds},
+          {"flexor_rest_length_m", rest},
+          {"joint1_deg", joint1},
+          {"joint_angles_deg", joints},
+          {"reach_m", reach},
+          {"tip_path_m", path},
+          {"flexor_tension_n", tension},
+          {"newton_iterations", iterations},
+          {"workspace_m2", fem.workspace},
+          {"stop_joint1_deg", fem.final_joint1 / kDeg},
+          {"max_path_distance_m", fem.max_path_distance},
+          {"rms_path_distance_m", fem.rms_path_distance},
+          {"max_reach_difference_m", fem.max_reach_difference},
+          {"max_tip_offplane_m", fem.max_tip_offplane}};
 }
 
 nlohmann::json reach_designs_json(const std::vector<ReachEvaluation>& evaluations,
@@ -172,6 +249,7 @@ nlohmann::json reach_designs_json(const std::vector<ReachEvaluation>& evaluation
          {"stop_joint1_deg", r.stop_joint1 / kDeg},
          {"reach_at_stop_m", r.reach_at_stop},
          {"reach_at_deg_m", reach_at_report_angles(e, study)}});
+    if (e.fem) list.back()["fem"] = fem_reach_json(*e.fem);
   }
   return list;
 }
@@ -181,10 +259,14 @@ std::vector<std::filesystem::path> write_reach_outputs(
     const ReachStudy& study, const std::vector<std::vector<ReachCurve>>& extra_curves) {
   std::vector<std::filesystem::path> written;
   std::filesystem::create_directories(dir);
-  auto extras = [&](std::size_t i) -> const std::vector<ReachCurve>& {
-    static const std::vector<ReachCurve> none;
-    return i < extra_curves.size() ? extra_curves[i] : none;
-  };
+  std::vector<std::vector<ReachCurve>> all_extra(evaluations.size());
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    if (evaluations[i].fem) all_extra[i].push_back(fem_curve(*evaluations[i].fem));
+    if (i < extra_curves.size()) {
+      all_extra[i].insert(all_extra[i].end(), extra_curves[i].begin(), extra_curves[i].end());
+    }
+  }
+  auto extras = [&](std::size_t i) -> const std::vector<ReachCurve>& { return all_extra[i]; };
 
   // CSV of every curve, long format.
   {

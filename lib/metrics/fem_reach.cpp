@@ -1,0 +1,305 @@
+#include "metrics/fem_reach.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "fem/equilibrium_solver.hpp"
+#include "fem/fem_scene.hpp"
+#include "io/input_error.hpp"
+#include "io/log.hpp"
+
+namespace softdrone {
+namespace {
+
+double routed_length(const Eigen::MatrixXd& nodes, const std::vector<int>& path) {
+  double length = 0.0;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    length += (nodes.row(path[k + 1]) - nodes.row(path[k])).norm();
+  }
+  return length;
+}
+
+// The rigid parts of the four segments along x (finger frame): between the
+// cutout openings.
+std::array<std::pair<double, double>, 4> segment_spans(const FingerDesign& d) {
+  std::array<std::pair<double, double>, 4> spans;
+  double lo = 0.0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    spans[i] = {lo, d.joints[i].position - d.joints[i].half_width()};
+    lo = d.joints[i].position + d.joints[i].half_width();
+  }
+  spans[3] = {lo, d.length};
+  return spans;
+}
+
+}  // namespace
+
+bool FemReachOptions::is_valid(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (steps < 1) return fail("steps must be >= 1");
+  if (!(tendon_stiffness > 0.0)) return fail("tendon_stiffness must be > 0 N/m");
+  if (!(tendon_smoothing >= 0.0)) return fail("tendon_smoothing must be >= 0 m");
+  if (!(pin_stiffness > 0.0)) return fail("pin_stiffness must be > 0 N/m");
+  if (!(contact_clearance >= 0.0)) return fail("contact_clearance must be >= 0 m");
+  if (max_step_halvings < 0 || max_step_halvings > 12) return fail("max_step_halvings in [0, 12]");
+  std::string why;
+  if (!material.is_valid(&why)) return fail("material: " + why);
+  if (!solver.is_valid(&why)) return fail("solver: " + why);
+  return true;
+}
+
+std::vector<double> FemReachResult::joint1() const {
+  std::vector<double> out;
+  for (const auto& s : steps) out.push_back(s.joint_angles[0]);
+  return out;
+}
+
+std::vector<double> FemReachResult::reach_values() const {
+  std::vector<double> out;
+  for (const auto& s : steps) out.push_back(s.reach);
+  return out;
+}
+
+std::vector<Eigen::Vector2d> FemReachResult::tip_path_xz() const {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& s : steps) out.emplace_back(s.tip.x(), s.tip.z());
+  return out;
+}
+
+Eigen::Vector3d equivalent_joint_angles(const FingerDesign& design, const Eigen::MatrixXd& rest,
+                                        const Eigen::MatrixXd& deformed) {
+  const auto spans = segment_spans(design);
+  std::array<double, 4> rotation{};
+  for (std::size_t k = 0; k < 4; ++k) {
+    Eigen::Vector2d rc = Eigen::Vector2d::Zero(), dc = Eigen::Vector2d::Zero();
+    int count = 0;
+    for (Eigen::Index n = 0; n < rest.rows(); ++n) {
+      const double x = rest(n, 0);
+      if (x < spans[k].first || x > spans[k].second) continue;
+      rc += Eigen::Vector2d(rest(n, 0), rest(n, 2));
+      dc += Eigen::Vector2d(deformed(n, 0), deformed(n, 2));
+      ++count;
+    }
+    if (count < 3) throw ComputationError("equivalent joint angles: segment without nodes");
+    rc /= count;
+    dc /= count;
+    double cross = 0.0, dot = 0.0;
+    for (Eigen::Index n = 0; n < rest.rows(); ++n) {
+      const double x = rest(n, 0);
+      if (x < spans[k].first || x > spans[k].second) continue;
+      const Eigen::Vector2d r = Eigen::Vector2d(rest(n, 0), rest(n, 2)) - rc;
+      const Eigen::Vector2d d = Eigen::Vector2d(deformed(n, 0), deformed(n, 2)) - dc;
+      cross += r.x() * d.y() - r.y() * d.x();
+      dot += r.dot(d);
+    }
+    // Closing turns +x towards the palm side -z: a negative angle in (x, z).
+    rotation[k] = -std::atan2(cross, dot);
+  }
+  return {rotation[1] - rotation[0], rotation[2] - rotation[1], rotation[3] - rotation[2]};
+}
+
+double distance_to_path(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& path) {
+  if (path.empty()) return std::numeric_limits<double>::infinity();
+  double best = (p - path.front()).norm();
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const Eigen::Vector2d a = path[k], ab = path[k + 1] - path[k];
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (a + t * ab)).norm());
+  }
+  return best;
+}
+
+FemReachResult fem_reach(const FingerDesign& design, const FemReachOptions& options) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("", "fem reach options", error);
+  options.meshing.validate();
+  return fem_reach(design, mesh_finger(design, options.meshing), options);
+}
+
+FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
+                         const FemReachOptions& options) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("", "fem reach options", error);
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::Isometry3d placement = design.finger_placements().front();
+  const Eigen::MatrixXd& rest_finger = finger.mesh.nodes;
+
+  FemBody body;
+  body.mesh = finger.mesh;
+  for (Eigen::Index n = 0; n < rest_finger.rows(); ++n) {
+    body.mesh.nodes.row(n) =
+        (placement * Eigen::Vector3d(rest_finger.row(n).transpose())).transpose();
+  }
+  body.pins = finger.pins;
+  body.fingertips = finger.fingertips;
+  double flexor_slack = 0.0, extensor_slack = 0.0;
+  std::vector<int> flexor_index;
+  for (const auto& t : finger.tendons) {
+    Tendon tendon;
+    tendon.nodes = t.nodes;
+    tendon.stiffness = options.tendon_stiffness;
+    tendon.smoothing = options.tendon_smoothing;
+    tendon.group = t.side == TendonSide::flexor ? 0 : 1;
+    const double length = routed_length(rest_finger, t.nodes);
+    if (t.side == TendonSide::flexor) {
+      flexor_slack = std::max(flexor_slack, length);
+      flexor_index.push_back(static_cast<int>(body.tendons.size()));
+    } else {
+      extensor_slack = std::max(extensor_slack, length);
+    }
+    body.tendons.push_back(tendon);
+  }
+  if (flexor_index.empty())
+    throw InputError(design.source, "tendons", "the mesh has no flexor tendon");
+  if (body.fingertips.empty())
+    throw InputError(design.source, "", "the mesh has no fingertip node");
+  const double l_end = options.flexor_rest_length_end > 0.0 ? options.flexor_rest_length_end
+                                                            : design.tendons.rest_length_min;
+  if (!(l_end < flexor_slack)) {
+    std::ostringstream msg;
+    msg << "the end flexor rest length " << l_end << " m must be shorter than the slack length "
+        << flexor_slack << " m (the routed length of the straight finger)";
+    throw InputError(design.source, "tendons.rest_length_min_m", msg.str());
+  }
+
+  FemScene scene;
+  scene.bodies.push_back(std::move(body));
+  scene.material = options.material;
+  scene.pin_stiffness = options.pin_stiffness;
+  scene.gravity = options.gravity ? Eigen::Vector3d(0.0, 0.0, -9.81) : Eigen::Vector3d::Zero();
+  scene.num_groups = 2;
+  scene.solver = options.solver;
+  EquilibriumSolver solver(scene);
+
+  FemReachResult out;
+  out.nodes = static_cast<int>(rest_finger.rows());
+  out.tets = static_cast<int>(finger.mesh.tets.rows());
+  out.base = placement * Eigen::Vector3d(0.0, 0.0, 0.5 * design.thickness);
+  // The extensors stay slack (1 m of extra rest length): only the flexors close
+  // the finger.
+  Eigen::VectorXd rest_lengths(2);
+  rest_lengths << flexor_slack, extensor_slack + 1.0;
+  const Eigen::Isometry3d inverse = placement.inverse();
+
+  auto record = [&](double flexor_length) {
+    FemReachStep step;
+    step.flexor_rest_length = flexor_length;
+    step.summary = solver.summary();
+    const Eigen::MatrixXd tips = solver.fingertip_positions();
+    step.tip = tips.colwise().mean().transpose();
+    step.reach = (step.tip - out.base).norm();
+    const Eigen::MatrixXd y = solver.positions();
+    Eigen::MatrixXd deformed(y.rows(), 3);
+    for (Eigen::Index n = 0; n < y.rows(); ++n) {
+      deformed.row(n) = (inverse * Eigen::Vector3d(y.row(n).transpose())).transpose();
+    }
+    step.joint_angles = equivalent_joint_angles(design, rest_finger, deformed);
+    const Eigen::VectorXd tension = solver.tendon_tensions();
+    for (int i : flexor_index)
+      step.flexor_tension += tension[i] / static_cast<double>(flexor_index.size());
+    out.steps.push_back(step);
+  };
+
+  SolveSummary summary = solver.solve(rest_lengths);
+  if (!summary.converged()) {
+    out.status = "newton_failed";
+    out.stop_reason = "newton_failed";
+    log_info("fem reach: the straight finger did not converge: " + summary.report());
+    return out;
+  }
+  record(flexor_slack);
+  out.stop_reason = "rest_length_limit";
+  Eigen::MatrixXd warm = solver.positions();
+  double current = flexor_slack;
+  for (int i = 1; i <= options.steps; ++i) {
+    const double target = flexor_slack + (l_end - flexor_slack) * i / options.steps;
+    bool ok = false;
+    // Continuation: warm start from the last equilibrium; a failed step is
+    // split in halves.
+    for (int halvings = 0; halvings <= options.max_step_halvings && !ok; ++halvings) {
+      const int parts = 1 << halvings;
+      Eigen::MatrixXd guess = warm;
+      ok = true;
+      for (int p = 1; p <= parts; ++p) {
+        rest_lengths[0] = current + (target - current) * p / parts;
+        summary = solver.solve(rest_lengths, Eigen::Isometry3d::Identity(), &guess);
+        if (!summary.converged()) {
+          ok = false;
+          break;
+        }
+        guess = solver.positions();
+      }
+      if (ok) warm = guess;
+    }
+    if (!ok) {
+      out.status = "newton_failed";
+      out.stop_reason = "newton_failed";
+      log_info("fem reach: step " + std::to_string(i) + " did not converge: " + summary.report());
+      break;
+    }
+    current = target;
+    record(target);
+    if (options.verbose) {
+      std::ostringstream msg;
+      msg << "fem reach: step " << i << "/" << options.steps << " flexor " << target
+          << " m, joint 1 " << out.steps.back().joint_angles[0] * 180.0 / 3.141592653589793
+          << " deg, " << summary.report();
+      log_info(msg.str());
+    }
+    if (options.stop_at_contact && out.steps.back().tip.x() <= options.contact_clearance) {
+      out.stop_reason = "contact";
+      break;
+    }
+    // The FEM has no self-contact: once a cutout's faces meet (equivalent angle = wedge angle)
+    // the model is no longer the finger (and the tendon span across the closed gap degenerates).
+    bool closed = false;
+    for (std::size_t j = 0; j < 3; ++j) {
+      closed = closed || out.steps.back().joint_angles[static_cast<Eigen::Index>(j)] >=
+                             design.joints[j].wedge_angle;
+    }
+    if (closed) {
+      out.stop_reason = "joint_limit";
+      break;
+    }
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Against the 1-DOF model over its whole range (no stop, so the paths can be
+  // compared).
+  const KinematicFinger kin = kinematic_finger(design);
+  KinematicReachOptions ko;
+  ko.samples = 2001;
+  ko.stop_at_contact = false;
+  const auto k = kinematic_reach(kin, ko);
+  for (std::size_t i = 0; i + 1 < out.steps.size(); ++i) {
+    const Eigen::Vector2d a(out.steps[i].tip.x() - out.base.x(),
+                            out.steps[i].tip.z() - out.base.z());
+    const Eigen::Vector2d b(out.steps[i + 1].tip.x() - out.base.x(),
+                            out.steps[i + 1].tip.z() - out.base.z());
+    out.workspace += 0.5 * (a.x() * b.y() - a.y() * b.x());
+  }
+  out.workspace = std::abs(out.workspace);
+  double sum2 = 0.0;
+  for (const auto& s : out.steps) {
+    const double d = distance_to_path({s.tip.x(), s.tip.z()}, k.tip_path);
+    out.max_path_distance = std::max(out.max_path_distance, d);
+    sum2 += d * d;
+    const double sv = std::clamp(s.joint_angles[0] / kin.joint_ranges[0], 0.0, 1.0);
+    out.max_reach_difference =
+        std::max(out.max_reach_difference, std::abs(s.reach - reach_at(kin, sv)));
+    out.max_tip_offplane = std::max(out.max_tip_offplane, std::abs(s.tip.y() - out.base.y()));
+  }
+  out.rms_path_distance =
+      out.steps.empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(out.steps.size()));
+  out.final_joint1 = out.steps.empty() ? 0.0 : out.steps.back().joint_angles[0];
+  return out;
+}
+
+}  // namespace softdrone

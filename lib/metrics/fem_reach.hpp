@@ -1,0 +1,96 @@
+#pragma once
+// Reach from the FEM (issue 5; thesis Sec. 3.2.1, Fig. 3-4 top, "overlaid on a timelapse of a
+// full FEM model"): one finger (finger 0 of the palm placement) is meshed, pinned at its
+// mounting face, and its flexor tendons are shortened from slack to their winch limit in
+// continuation steps, each equilibrium warm-started from the previous one. Recorded per step:
+// the fingertip, the reach, the equivalent joint angles (rotation of each rigid segment) and
+// the solver summary; then the path is compared with the 1-DOF kinematic approximation.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "fem/material.hpp"
+#include "fem/newton_solver.hpp"
+#include "geometry/finger_design.hpp"
+#include "mesh/cgal_finger_mesher.hpp"
+#include "mesh/finger_mesh.hpp"
+#include "metrics/kinematic_reach.hpp"
+
+namespace softdrone {
+
+struct FemReachOptions {
+  int steps = 30;  // continuation steps from slack to the end rest length, >= 1
+  // Flexor rest length at the end of the sweep (m); <= 0: the design's rest_length_min.
+  double flexor_rest_length_end = 0.0;
+  double tendon_stiffness = 1.0e4;  // kappa_t of (6.12) (N/m; spring rate 2 kappa_t)
+  double tendon_smoothing = 0.0;    // epsilon of (6.12) (m)
+  Material material;                // Dragon Skin 30 (thesis Sec. 4.1.2) by default
+  double pin_stiffness = 1.0e5;     // N/m, as FemScene
+  bool gravity = false;  // false: compare joint kinematics only (the 1-DOF model has no load)
+  bool stop_at_contact = true;     // stop once the fingertip reaches the mirror plane x = c
+  double contact_clearance = 0.0;  // m, as KinematicReachOptions
+  int max_step_halvings = 2;       // a failed step is retried as 2, 4, ... sub-steps
+  NewtonOptions solver = [] {
+    NewtonOptions o;
+    o.max_iterations = 40;  // warm-started steps take 10-15; fail fast otherwise
+    return o;
+  }();
+  MeshingOptions meshing;  // used by the overload that meshes the design
+  bool verbose = false;    // log each step to stderr
+
+  bool is_valid(std::string* error) const;
+};
+
+struct FemReachStep {
+  double flexor_rest_length = 0.0;                         // m
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();           // fingertip in the gripper frame (m)
+  double reach = 0.0;                                      // |tip - base| (m)
+  Eigen::Vector3d joint_angles = Eigen::Vector3d::Zero();  // equivalent joint angles (rad)
+  double flexor_tension = 0.0;                             // N, mean of the two flexors
+  SolveSummary summary;
+};
+
+struct FemReachResult {
+  std::string status = "ok";  // "ok", or "newton_failed" when a step did not converge
+  std::string stop_reason;    // "contact", "joint_limit" (a cutout closed), "rest_length_limit",
+                              // or "newton_failed"
+  int nodes = 0, tets = 0;    // mesh size
+  double seconds = 0.0;       // wall time of the sweep (without meshing)
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // mounting-face centre, gripper frame
+  std::vector<FemReachStep> steps;                 // converged steps, the straight rest state first
+
+  // Area swept by the base-to-tip segment (m^2): the fan of triangles (base, tip_i, tip_i+1),
+  // i.e. the exact swept area of the piecewise-linear tip path between the equilibria.
+  double workspace = 0.0;
+
+  // Against the 1-DOF kinematic model of the same design (see docs/reach.md):
+  double max_path_distance = 0.0;     // m, largest distance of a FEM tip to the kinematic path
+  double rms_path_distance = 0.0;     // m
+  double max_reach_difference = 0.0;  // m, |reach_fem - reach_kin| at the same joint-1 angle
+  double max_tip_offplane = 0.0;      // m, largest |y - y_base| of the tip (the model is planar)
+  double final_joint1 = 0.0;          // rad, equivalent joint-1 angle at the last step
+
+  std::vector<double> joint1() const;                // rad, per step
+  std::vector<double> reach_values() const;          // m
+  std::vector<Eigen::Vector2d> tip_path_xz() const;  // m, gripper (x, z)
+};
+
+// The sweep on a given mesh of DESIGN (finger frame, as mesh_finger returns it).
+// Throws InputError for invalid options; a non-converging step ends the sweep with
+// status "newton_failed" (the steps before it are kept).
+FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& mesh,
+                         const FemReachOptions& options = {});
+// Meshes DESIGN with options.meshing first (CGAL), then sweeps.
+FemReachResult fem_reach(const FingerDesign& design, const FemReachOptions& options = {});
+
+// Equivalent joint angles (rad, closing positive) of a deformed finger: each rigid segment's
+// rotation in the finger's bending plane (2-D Procrustes fit of its nodes between the cutouts),
+// joint i = rotation of segment i minus that of segment i - 1. REST and DEFORMED are N x 3 in
+// the finger frame.
+Eigen::Vector3d equivalent_joint_angles(const FingerDesign& design, const Eigen::MatrixXd& rest,
+                                        const Eigen::MatrixXd& deformed);
+
+// Distance (m) from POINT to the polyline PATH.
+double distance_to_path(const Eigen::Vector2d& point, const std::vector<Eigen::Vector2d>& path);
+
+}  // namespace softdrone

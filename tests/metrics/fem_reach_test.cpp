@@ -1,0 +1,133 @@
+#include "metrics/fem_reach.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+const std::filesystem::path kGeometry = std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry";
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const FingerDesign& design2() {
+  static const FingerDesign d = load_finger_design(kGeometry / "design2.json");
+  return d;
+}
+
+const FingerMesh& design2_mesh() {
+  static const FingerMesh m = mesh_finger(design2());
+  return m;
+}
+
+// A short Design 2 sweep at the default mesh resolution (2 continuation steps, flexor from
+// slack to 0.186 m, about 12 degrees of joint 1), computed once: the 30-step sweep to contact
+// or a closed cutout is the benchmark's job (bench_reach), a unit test must stay fast.
+const FemReachResult& design2_sweep() {
+  static const FemReachResult r = [] {
+    FemReachOptions o;
+    o.steps = 2;
+    o.flexor_rest_length_end = 0.186;
+    return fem_reach(design2(), design2_mesh(), o);
+  }();
+  return r;
+}
+
+Eigen::Matrix2d rotation(double angle) {
+  Eigen::Matrix2d r;
+  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+  return r;
+}
+
+TEST(FemReach, EquivalentJointAnglesOfRigidMotions) {
+  const FingerDesign& d = design2();
+  const Eigen::MatrixXd rest = design2_mesh().mesh.nodes;
+  // A rigid motion of the whole finger bends no joint.
+  Eigen::MatrixXd moved = rest;
+  const Eigen::Matrix2d r = rotation(0.3);
+  for (Eigen::Index n = 0; n < rest.rows(); ++n) {
+    const Eigen::Vector2d xz =
+        r * Eigen::Vector2d(rest(n, 0), rest(n, 2)) + Eigen::Vector2d(0.01, -0.02);
+    moved(n, 0) = xz.x();
+    moved(n, 2) = xz.y();
+  }
+  EXPECT_LT(equivalent_joint_angles(d, rest, moved).cwiseAbs().maxCoeff(), 1e-12);
+  // Turning everything beyond joint 3 about its centre towards the palm side
+  // (-z) by 20 deg.
+  moved = rest;
+  const Eigen::Vector2d pivot(d.joints[2].position, 0.5 * d.thickness);
+  const Eigen::Matrix2d close = rotation(-20 * kDeg);  // +x towards -z
+  for (Eigen::Index n = 0; n < rest.rows(); ++n) {
+    if (rest(n, 0) <= d.joints[2].position) continue;
+    const Eigen::Vector2d xz = pivot + close * (Eigen::Vector2d(rest(n, 0), rest(n, 2)) - pivot);
+    moved(n, 0) = xz.x();
+    moved(n, 2) = xz.y();
+  }
+  const Eigen::Vector3d a = equivalent_joint_angles(d, rest, moved);
+  EXPECT_NEAR(a[0], 0.0, 1e-12);
+  EXPECT_NEAR(a[1], 0.0, 1e-12);
+  EXPECT_NEAR(a[2], 20 * kDeg, 1e-12);
+}
+
+TEST(FemReach, DistanceToPath) {
+  const std::vector<Eigen::Vector2d> path{{0, 0}, {1, 0}, {1, 1}};
+  EXPECT_NEAR(distance_to_path({0.5, 0.2}, path), 0.2, 1e-15);
+  EXPECT_NEAR(distance_to_path({1.3, 0.5}, path), 0.3, 1e-15);
+  EXPECT_NEAR(distance_to_path({-1, 0}, path), 1.0, 1e-15);
+}
+
+TEST(FemReach, Design2SweepConvergesAndCloses) {
+  const FemReachResult& r = design2_sweep();
+  ASSERT_EQ(r.status, "ok") << r.stop_reason;
+  ASSERT_EQ(r.steps.size(), 3u);
+  for (const auto& s : r.steps) {
+    EXPECT_TRUE(s.summary.converged()) << s.summary.report();
+    EXPECT_LE(s.summary.residual, 1e-9 * 1.0001);
+  }
+  // Straight at slack: the fingertip is where the design puts it and no tendon
+  // pulls.
+  const auto& first = r.steps.front();
+  EXPECT_NEAR(first.reach, design2().length, 2e-3);
+  EXPECT_NEAR(first.flexor_tension, 0.0, 1e-9);
+  EXPECT_LT(first.joint_angles.cwiseAbs().maxCoeff(), 1 * kDeg);
+  // Shortening the flexor closes every joint monotonically and brings the tip
+  // in.
+  for (std::size_t i = 1; i < r.steps.size(); ++i) {
+    EXPECT_LT(r.steps[i].flexor_rest_length, r.steps[i - 1].flexor_rest_length);
+    EXPECT_GT(r.steps[i].joint_angles[0], r.steps[i - 1].joint_angles[0]) << i;
+    EXPECT_GT(r.steps[i].flexor_tension, 0.0) << i;
+  }
+  EXPECT_EQ(r.stop_reason, "rest_length_limit");
+  EXPECT_GT(r.final_joint1, 8 * kDeg);
+  EXPECT_GT(r.workspace, 0.0);
+}
+
+TEST(FemReach, Design2PathAgreesWithTheKinematicModel) {
+  // Tolerance (docs/reach.md). Two modelling differences separate the paths: the chain pivots
+  // on the centre line while the FEM finger bends in the bridge behind each cutout apex
+  // (depth/2 = 6.25 mm behind it), and the FEM closes the joints about 1 : 1 : 0.74 (equal
+  // bridges, equal tendon moment arm) instead of the 1-DOF rule's 3 : 3 : 1 of the ranges. A pivot
+  // offset e moves the tip by about e * theta per joint: 6.25 mm * 3 * 0.2 rad ~ 4 mm at
+  // 12 degrees, ~8 mm at 24 degrees; measured (4-step sweep to 24 degrees): 6.1 mm max,
+  // 3.9 mm rms. The tip must stay within 10 mm (5% of the finger length) of the 1-DOF path,
+  // 6 mm rms.
+  const FemReachResult& r = design2_sweep();
+  EXPECT_LT(r.max_path_distance, 0.010);
+  EXPECT_LT(r.rms_path_distance, 0.006);
+  EXPECT_LT(r.max_tip_offplane,
+            1e-3);  // symmetric tendons keep the finger planar
+}
+
+TEST(FemReach, BadOptionsAreRejected) {
+  FemReachOptions o;
+  o.steps = 0;
+  EXPECT_THROW(fem_reach(design2(), design2_mesh(), o), InputError);
+  o = FemReachOptions{};
+  o.flexor_rest_length_end = 0.5;  // longer than the slack tendon
+  EXPECT_THROW(fem_reach(design2(), design2_mesh(), o), InputError);
+}
+
+}  // namespace
+}  // namespace softdrone

@@ -24,6 +24,7 @@ KinematicGripperModel::KinematicGripperModel(const FingerDesign& design, TendonC
   double total = 0.0;
   for (const auto& j : design.joints) total += j.wedge_angle;
   for (const auto& j : design.joints) m_joint_shares.push_back(j.wedge_angle / total);
+  m_bend_limit = total;
 }
 
 void KinematicGripperModel::finger_tip(double theta, Eigen::Vector3d& tip, Eigen::Vector3d& d_tip,
@@ -52,7 +53,10 @@ bool KinematicGripperModel::solve(const Eigen::VectorXd& rest_lengths, const Bas
   for (Eigen::Index i = 0; i < f; ++i) {
     const double flexor = 0.5 * (l[4 * i] + l[4 * i + 1]);
     const double extensor = 0.5 * (l[4 * i + 2] + l[4 * i + 3]);
-    m_theta[i] = (extensor - flexor - m_bias) / m_moment_arm;
+    // The joints' range of motion bounds the bend: a smooth saturation at +-(sum of wedges).
+    const double u = (extensor - flexor - m_bias) / m_moment_arm;
+    m_theta[i] = m_bend_limit * std::tanh(u / m_bend_limit);
+    const double dtheta_du = 1.0 - std::pow(std::tanh(u / m_bend_limit), 2);
     Eigen::Vector3d tip, d_tip;
     Eigen::Matrix<double, 5, 3> chain;
     finger_tip(m_theta[i], tip, d_tip, &chain);
@@ -61,7 +65,7 @@ bool KinematicGripperModel::solve(const Eigen::VectorXd& rest_lengths, const Bas
       m_chain.row(5 * i + k) = (world * chain.row(k).transpose()).transpose();
     }
     m_tips.row(i) = (world * tip).transpose();
-    m_d_tips.row(i) = (world.linear() * d_tip).transpose();
+    m_d_tips.row(i) = dtheta_du * (world.linear() * d_tip).transpose();
   }
   ++m_solves;
   return true;

@@ -3,9 +3,10 @@
 // is a chain of its four rigid segments (FingerDesign::segment_lengths) along the neutral axis,
 // bending at its three joints in proportion to their wedge angles. The total bend follows the
 // tendon length difference over the moment arms,
-//   theta = (l_extensor - l_flexor - bias) / (r_flexor + r_extensor),
+//   theta = a tanh(u / a),   u = (l_extensor - l_flexor - bias) / (r_flexor + r_extensor),
 // where l_* is the mean rest length of the finger's flexors / extensors and r_* their
-// distances from the neutral axis: shortening the flexors closes the finger, shortening the
+// distances from the neutral axis, saturating smoothly at a = the sum of the joints' wedge
+// angles (their range of motion): shortening the flexors closes the finger, shortening the
 // extensors opens it. It ignores gravity, contact and the one-sidedness of tendons; it is what
 // the IK and grasp-plan tests use where a known, smooth l -> Y is wanted.
 #include <vector>
@@ -49,12 +50,13 @@ class KinematicGripperModel : public FingertipModel {
   double m_bias;
   double m_thickness;
   double m_moment_arm;
+  double m_bend_limit = 1.0;           // rad
   std::vector<double> m_segments;      // four segment lengths (m)
   std::vector<double> m_joint_shares;  // three joint shares of the bend, summing to 1
   std::vector<Eigen::Isometry3d> m_placements;
   Eigen::MatrixXd m_tips;
   Eigen::MatrixXd m_chain;   // 5F by 3: base, three joints and tip of each finger (world)
-  Eigen::MatrixXd m_d_tips;  // F by 3: d tip_i / d theta_i (world)
+  Eigen::MatrixXd m_d_tips;  // F by 3: d tip_i / d u_i (world)
   Eigen::VectorXd m_theta;
   int m_solves = 0;
 };

@@ -52,9 +52,10 @@ BackendResult run_gradient_descent(Evaluator& evaluator, const Eigen::VectorXd& 
     bool accepted = false;
     Eigen::VectorXd x_new, g_new = Eigen::VectorXd::Zero(x.size());
     double f_new = f;
+    double decrease = 0.0;
     for (int b = 0; b < gd.max_backtracks; ++b, t *= gd.armijo_alpha) {
       x_new = project_onto_bounds(problem, x + t * step);
-      const double decrease = g.dot(x_new - x);
+      decrease = g.dot(x_new - x);
       if (!(decrease < 0.0)) break;  // the projected step is no descent direction
       f_new = evaluator.value(x_new, &g_new);
       if (std::isfinite(f_new) && g_new.allFinite() && f_new <= f + gd.armijo_beta * decrease) {
@@ -64,8 +65,15 @@ BackendResult run_gradient_descent(Evaluator& evaluator, const Eigen::VectorXd& 
       if (over_evaluations()) break;
     }
     if (!accepted) {
-      result.status =
-          over_evaluations() ? Status::max_function_evaluations : Status::line_search_failed;
+      if (over_evaluations()) {
+        result.status = Status::max_function_evaluations;
+      } else if (std::abs(decrease) <= 1e-14 * std::max(std::abs(f), 1e-300)) {
+        // The predicted decrease fell below the rounding of f (NLopt's ROUNDOFF_LIMITED).
+        result.status = Status::function_tolerance;
+        result.message = "gradient descent: roundoff limited";
+      } else {
+        result.status = Status::line_search_failed;
+      }
       break;
     }
     ++result.iterations;

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "control/load_torque_fem.hpp"
+#include "fem/fem_scene.hpp"
 #include "io/input_error.hpp"
 #include "io/json_reader.hpp"
 
@@ -184,8 +186,12 @@ std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double fir
     if (p.is_relative()) p = base_dir / p;
     return load_torque_table(p, first_moment, gravity);
   }
-  if (kind == "fem") {
-    throw InputError("", option, "fem:SCENE loads are built by make_fem_load_torque");
+  if (kind == "fem" && !arg.empty()) {
+    // The FEM gripper (load_torque_fem.hpp): 31 angles over [-pi/2, pi/2], the quadrotor's
+    // centre of mass at the origin of the scene's base frame; m_L from the gripper's mass.
+    std::filesystem::path p(arg);
+    if (p.is_relative()) p = base_dir / p;
+    return make_fem_load_torque(load_fem_scene(p), FemLoadOptions{}, "fem:" + p.string());
   }
   throw InputError(
       "", option,

@@ -100,9 +100,10 @@ std::unique_ptr<TableLoad> load_torque_table(const std::filesystem::path& path,
                                              double fallback_first_moment,
                                              double gravity = standard_gravity);
 
-// Parses "rigid", "soft:S" or "table:FILE" (FILE relative to BASE_DIR unless absolute) into a
-// load model with first moment FIRST_MOMENT. "fem:SCENE" is handled by make_fem_load_torque
-// (load_torque_fem.hpp) and rejected here. OPTION names the flag or field in messages.
+// Parses "rigid", "soft:S", "table:FILE" or "fem:SCENE.json" (paths relative to BASE_DIR
+// unless absolute) into a load model with first moment FIRST_MOMENT (a table's own
+// first_moment and the FEM gripper's mass take precedence). OPTION names the flag or field in
+// messages.
 std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double first_moment,
                                              double gravity, const std::filesystem::path& base_dir,
                                              const std::string& option = "load");

@@ -152,7 +152,13 @@ nlohmann::json run_theorem2_study(const std::filesystem::path& study,
   if (cases.empty()) reader.fail("cases", "needs at least one case");
   const std::filesystem::path base_dir = study.parent_path();
   // Validate every load spec before anything runs or is written.
-  for (const auto& l : loads) make_load_torque(l, 0.02, base.params.gravity, base_dir, "loads");
+  // Tables and FEM gripper curves are built once (serially) and shared by the runs.
+  std::map<std::string, std::shared_ptr<const LoadTorque>> cached;
+  for (const auto& l : loads) {
+    std::shared_ptr<const LoadTorque> model =
+        make_load_torque(l, 0.02, base.params.gravity, base_dir, "loads");
+    if (l.rfind("table:", 0) == 0 || l.rfind("fem:", 0) == 0) cached[l] = std::move(model);
+  }
 
   std::vector<Run> runs;
   for (const auto& c : cases) {
@@ -187,8 +193,12 @@ nlohmann::json run_theorem2_study(const std::filesystem::path& study,
   for (std::size_t i = 0; i < runs.size(); ++i) {
     Run& run = runs[i];
     try {
-      const auto load = make_load_torque(run.load, run.setup.params.m_L, run.setup.params.gravity,
-                                         base_dir, "loads");
+      const auto hit = cached.find(run.load);
+      const std::shared_ptr<const LoadTorque> load =
+          hit != cached.end()
+              ? hit->second
+              : std::shared_ptr<const LoadTorque>(make_load_torque(
+                    run.load, run.setup.params.m_L, run.setup.params.gravity, base_dir, "loads"));
       run.setup.params.m_L = load->first_moment();
       run.report = analyze_theorem2(run.setup, *load);
     } catch (const std::exception& e) {

@@ -5,14 +5,24 @@
 #include <map>
 #include <string>
 
+#include "geometry/finger_design.hpp"
 #include "io/json_reader.hpp"
+#include "mesh/cgal_finger_mesher.hpp"
+#include "mesh/finger_mesh.hpp"
+#include "mesh/mesh_io.hpp"
 #include "mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
 namespace {
 
+// One body as read, before loads: the mesh in the base frame and its markers.
+struct SceneBody {
+  FingerMesh mesh;
+  int finger = 0;  // finger index on the palm (0 for plain meshes)
+};
+
 // Nodes on the mounting face: the smallest x of the mesh (within a relative 1e-9).
-std::vector<int> mount_nodes(const TetMesh& mesh) {
+std::vector<int> min_x_nodes(const TetMesh& mesh) {
   const double xmin = mesh.nodes.col(0).minCoeff();
   const double tol =
       1e-9 *
@@ -37,48 +47,89 @@ int farthest_from_pins(const TetMesh& mesh, const std::vector<int>& pins) {
   return best;
 }
 
-TetMesh read_mesh(JsonReader& scene) {
+// "mesh": a .msh/.mesh path (one body), {"design": PATH, meshing options..., "fingers": [..]}
+// (one body per finger, placed on the palm), or {"box": [sx, sy, sz], "cells": [nx, ny, nz]}.
+std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& finger_count) {
+  from_design = false;
+  finger_count = 1;
   const nlohmann::json& value = scene.raw("mesh");
+  std::vector<SceneBody> bodies;
   if (value.is_string()) {
     const std::filesystem::path path = scene.resolve(value.get<std::string>());
-    scene.fail("mesh", "reading mesh files (" + path.string() +
-                           ") is not available yet: use {\"box\": ..., \"cells\": ...}");
+    if (!std::filesystem::exists(path))
+      scene.fail("mesh", "mesh file " + path.string() + " does not exist");
+    try {
+      bodies.push_back({read_mesh_file(path), 0});
+    } catch (const InputError& e) {
+      scene.fail("mesh", std::string("cannot read the mesh: ") + e.what());
+    }
+    return bodies;
   }
+  if (!value.is_object()) scene.fail("mesh", "expected a mesh file path or an object");
   JsonReader mesh = scene.nested(value, scene.field("mesh"));
-  if (mesh.has("design"))
-    scene.fail("mesh", "meshing a design is not available yet: use {\"box\": ..., \"cells\": ...}");
+  if (mesh.has("design")) {
+    from_design = true;
+    const std::filesystem::path path = mesh.path("design");
+    if (!std::filesystem::exists(path))
+      mesh.fail("design", "design file " + path.string() + " does not exist");
+    const FingerDesign design = load_finger_design(path);
+    finger_count = design.finger_count;
+    const MeshingOptions options = read_meshing_options(mesh);
+    std::vector<int> fingers(static_cast<std::size_t>(design.finger_count));
+    for (int f = 0; f < design.finger_count; ++f) fingers[static_cast<std::size_t>(f)] = f;
+    if (mesh.has("fingers")) fingers = mesh.indices("fingers", 0, design.finger_count - 1);
+    mesh.finish();
+    const FingerMesh finger = mesh_finger(design, options);
+    const auto placements = design.finger_placements();
+    for (int f : fingers) {
+      SceneBody body{finger, f};
+      const Eigen::Isometry3d& p = placements[static_cast<std::size_t>(f)];
+      body.mesh.mesh.nodes =
+          (finger.mesh.nodes * p.linear().transpose()).rowwise() + p.translation().transpose();
+      bodies.push_back(std::move(body));
+    }
+    return bodies;
+  }
   const std::vector<double> size = mesh.numbers("box", Range::positive());
   const std::vector<int> cells = mesh.indices("cells", 1, 1000);
   if (size.size() != 3) mesh.fail("box", "expected three edge lengths (m)");
   if (cells.size() != 3) mesh.fail("cells", "expected three cell counts");
   mesh.finish();
-  return structured_box_mesh({size[0], size[1], size[2]}, {cells[0], cells[1], cells[2]});
+  SceneBody body;
+  body.mesh.mesh = structured_box_mesh({size[0], size[1], size[2]}, {cells[0], cells[1], cells[2]});
+  bodies.push_back(std::move(body));
+  return bodies;
 }
 
-std::vector<int> read_pins(JsonReader& scene, const TetMesh& mesh) {
+std::vector<int> read_pins(JsonReader& scene, const SceneBody& body, bool multi_body) {
+  const TetMesh& mesh = body.mesh.mesh;
   const int last = static_cast<int>(mesh.nodes.rows()) - 1;
   const nlohmann::json& value = scene.raw("pins");
   std::vector<int> pins;
   if (value.is_string()) {
     if (value.get<std::string>() != "mount")
       scene.fail("pins", "expected \"mount\", {\"nodes\": [...]} or {\"box\": [[min], [max]]}");
-    pins = mount_nodes(mesh);
+    pins = body.mesh.pins.empty() ? min_x_nodes(mesh) : body.mesh.pins;
   } else {
+    if (multi_body) scene.fail("pins", "a design scene pins its fingers by \"mount\"");
+    if (!value.is_object())
+      scene.fail("pins", "expected \"mount\", {\"nodes\": [...]} or {\"box\": [[min], [max]]}");
     JsonReader p = scene.nested(value, scene.field("pins"));
     if (p.has("nodes")) {
       pins = p.indices("nodes", 0, last);
     } else {
       const nlohmann::json& box = p.raw("box");
-      if (!box.is_array() || box.size() != 2)
-        p.fail("box", "expected [[xmin, ymin, zmin], [xmax, ymax, zmax]] (m)");
+      auto bad = [&]() { p.fail("box", "expected [[xmin, ymin, zmin], [xmax, ymax, zmax]] (m)"); };
+      if (!box.is_array() || box.size() != 2) bad();
       Eigen::Vector3d lo, hi;
+      for (std::size_t k = 0; k < 2; ++k)
+        if (!box[k].is_array() || box[k].size() != 3) bad();
       for (int c = 0; c < 3; ++c) {
-        for (std::size_t k = 0; k < 2; ++k)
-          if (!box[k].is_array() || box[k].size() != 3 ||
-              !box[k][static_cast<std::size_t>(c)].is_number())
-            p.fail("box", "expected [[xmin, ymin, zmin], [xmax, ymax, zmax]] (m)");
-        lo[c] = box[0][static_cast<std::size_t>(c)].get<double>();
-        hi[c] = box[1][static_cast<std::size_t>(c)].get<double>();
+        const auto& a = box[0][static_cast<std::size_t>(c)];
+        const auto& b = box[1][static_cast<std::size_t>(c)];
+        if (!a.is_number() || !b.is_number()) bad();
+        lo[c] = a.get<double>();
+        hi[c] = b.get<double>();
       }
       for (int i = 0; i < mesh.nodes.rows(); ++i) {
         const Eigen::Vector3d x = mesh.nodes.row(i).transpose();
@@ -89,8 +140,8 @@ std::vector<int> read_pins(JsonReader& scene, const TetMesh& mesh) {
   }
   if (pins.empty())
     scene.fail("pins",
-               "no mesh node is pinned: the body would have rigid-body modes and no "
-               "determined equilibrium");
+               "no mesh node is pinned: the body would have rigid-body modes and no determined "
+               "equilibrium");
   std::sort(pins.begin(), pins.end());
   pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
   return pins;
@@ -101,9 +152,10 @@ std::vector<int> read_pins(JsonReader& scene, const TetMesh& mesh) {
 FemScene load_fem_scene(const std::filesystem::path& path) {
   JsonReader scene = JsonReader::from_file(path);
   FemScene out;
-  FemBody body;
-  body.mesh = read_mesh(scene);
-  const int last = static_cast<int>(body.mesh.nodes.rows()) - 1;
+  bool from_design = false;
+  int finger_count = 1;
+  std::vector<SceneBody> bodies = read_mesh(scene, from_design, finger_count);
+  const bool multi_body = bodies.size() > 1 || from_design;
 
   if (auto m = scene.optional_object("material")) {
     out.material.youngs_modulus =
@@ -113,13 +165,63 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     out.material.density = m->number_or("density", out.material.density, Range::non_negative());
     m->finish();
   }
-  body.pins = read_pins(scene, body.mesh);
+  for (SceneBody& b : bodies) {
+    FemBody body;
+    body.mesh = b.mesh.mesh;
+    body.pins = read_pins(scene, b, multi_body);
+    out.bodies.push_back(std::move(body));
+  }
   out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());
 
-  // Tendons: a list of {nodes, rest_length, stiffness, group, smoothing}; tendons sharing a
-  // group share one actuator and so must share the rest length.
+  // Tendons: a list of {nodes, rest_length, stiffness, group, smoothing} (one-body scenes), or
+  // {"routing": "design", stiffness, smoothing, rest_lengths: one per group, groups} using the
+  // tendon nodes marked by the mesher / the mesh file. Tendons sharing a group share one
+  // actuator and so one rest length.
   std::map<int, double> group_length;
-  if (scene.has("tendons")) {
+  if (scene.has("tendons") && scene.raw("tendons").is_object()) {
+    JsonReader t = scene.object("tendons");
+    t.one_of("routing", {"design"});
+    const double stiffness = t.number("stiffness", Range::non_negative());
+    const double smoothing = t.number_or("smoothing", 0.0, Range::non_negative());
+    const std::vector<double> lengths = t.numbers("rest_lengths", Range::positive());
+    // Default coupling (thesis Sec. 3.1): flexors of each pair of fingers facing the same way
+    // share a group, and so do their extensors: for 4 fingers, 0: flexors of fingers 0, 1;
+    // 1: flexors of 2, 3; 2: extensors of 0, 1; 3: extensors of 2, 3. One body: flexors 0,
+    // extensors 1. The same numbering as lib/ik/tendon_coupling.hpp.
+    const int pairs = std::max(1, finger_count / 2);
+    std::vector<int> groups;
+    const bool explicit_groups = t.has("groups");
+    int marked = 0;
+    for (const SceneBody& b : bodies) marked += static_cast<int>(b.mesh.tendons.size());
+    if (explicit_groups) {
+      groups = t.indices("groups", 0, static_cast<int>(lengths.size()) - 1);
+      if (static_cast<int>(groups.size()) != marked)
+        t.fail("groups", "expected one group per tendon (" + std::to_string(marked) + ")");
+    }
+    t.finish();
+    if (marked == 0)
+      scene.fail("tendons", "the mesh has no marked tendons for \"routing\": \"design\"");
+    int k = 0;
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+      for (const MeshedTendon& mt : bodies[b].mesh.tendons) {
+        Tendon tendon;
+        tendon.nodes = mt.nodes;
+        tendon.stiffness = stiffness;
+        tendon.smoothing = smoothing;
+        const int side = mt.side == TendonSide::flexor ? 0 : 1;
+        tendon.group = explicit_groups ? groups[static_cast<std::size_t>(k)]
+                                       : side * pairs + bodies[b].finger / 2;
+        ++k;
+        if (tendon.group >= static_cast<int>(lengths.size()))
+          t.fail("rest_lengths", "expected a rest length for group " +
+                                     std::to_string(tendon.group) + " (" +
+                                     std::to_string(lengths.size()) + " given)");
+        out.bodies[b].tendons.push_back(tendon);
+      }
+    for (std::size_t g = 0; g < lengths.size(); ++g) group_length[static_cast<int>(g)] = lengths[g];
+  } else if (scene.has("tendons")) {
+    if (multi_body) scene.fail("tendons", "a design scene takes {\"routing\": \"design\", ...}");
+    const int last = static_cast<int>(out.bodies[0].mesh.nodes.rows()) - 1;
     std::vector<JsonReader> tendons = scene.objects("tendons");
     for (std::size_t i = 0; i < tendons.size(); ++i) {
       JsonReader& t = tendons[i];
@@ -139,7 +241,7 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
                                   std::to_string(tendon.group) + " (" + std::to_string(it->second) +
                                   " m); coupled tendons share one rest length");
       t.finish();
-      body.tendons.push_back(tendon);
+      out.bodies[0].tendons.push_back(tendon);
     }
   }
   out.num_groups = group_length.empty() ? 0 : group_length.rbegin()->first + 1;
@@ -152,9 +254,15 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     out.rest_lengths[g] = it->second;
   }
   if (scene.has("fingertips")) {
-    body.fingertips = scene.indices("fingertips", 0, last);
+    if (multi_body) scene.fail("fingertips", "a design scene takes the mesher's fingertips");
+    out.bodies[0].fingertips =
+        scene.indices("fingertips", 0, static_cast<int>(out.bodies[0].mesh.nodes.rows()) - 1);
   } else {
-    body.fingertips = {farthest_from_pins(body.mesh, body.pins)};
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+      out.bodies[b].fingertips =
+          bodies[b].mesh.fingertips.empty()
+              ? std::vector<int>{farthest_from_pins(out.bodies[b].mesh, out.bodies[b].pins)}
+              : bodies[b].mesh.fingertips;
   }
   out.gravity = scene.vector3_or("gravity", out.gravity);
   out.body_acceleration = scene.vector3_or("body_acceleration", out.body_acceleration);
@@ -167,7 +275,6 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     s->finish();
   }
   scene.finish();
-  out.bodies.push_back(std::move(body));
   return out;
 }
 

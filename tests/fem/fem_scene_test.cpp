@@ -79,5 +79,40 @@ TEST(FemScene, BadInputNamesTheKey) {
   EXPECT_THROW(EquilibriumSolver{scene}, InputError);
 }
 
+TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
+  // One finger (index 2, on the -x edge) of Design 2 at a coarse 8 mm edge, routed tendons.
+  const std::string text =
+      R"({
+    "mesh": {"design": ")" +
+      (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string() +
+      R"(", "edge_length_m": 0.008, "fingers": [2]},
+    "pins": "mount",
+    "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [0.19, 0.19, 0.208, 0.208]}
+  })";
+  const FemScene scene = load_fem_scene(write_scene("design", text));
+  ASSERT_EQ(scene.bodies.size(), 1u);
+  const FemBody& body = scene.bodies[0];
+  ASSERT_EQ(body.tendons.size(), 4u);
+  // Finger 2: flexors in group 1 (fingers 2, 3), extensors in group 3 (thesis Sec. 3.1).
+  EXPECT_EQ(body.tendons[0].group, 1);
+  EXPECT_EQ(body.tendons[1].group, 1);
+  EXPECT_EQ(body.tendons[2].group, 3);
+  EXPECT_EQ(body.tendons[3].group, 3);
+  EXPECT_FALSE(body.pins.empty());
+  EXPECT_FALSE(body.fingertips.empty());
+  EXPECT_EQ(scene.num_groups, 4);
+  EquilibriumSolver solver(scene);
+  const SolveSummary s = solver.solve(scene.rest_lengths);
+  EXPECT_TRUE(s.converged()) << s.report();
+  // The taut flexors (190 mm < the 195 mm routed length) carry tension, the slack extensors none.
+  const Eigen::VectorXd t = solver.tendon_tensions();
+  EXPECT_GT(t[0], 0.0);
+  EXPECT_EQ(t[2], 0.0);
+  // A design scene refuses per-node pins (node indices are per finger).
+  std::string bad = text;
+  bad.replace(bad.find("\"mount\""), 7, "{\"nodes\": [0]}");
+  EXPECT_THROW(load_fem_scene(write_scene("design_bad", bad)), InputError);
+}
+
 }  // namespace
 }  // namespace softdrone

@@ -1,0 +1,87 @@
+// softdrone solve: JSON contract, HDF5 layout, exit codes (0 converged, 1 not, 2 bad input).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "io/hdf5_file.hpp"
+
+namespace softdrone {
+namespace {
+
+const std::filesystem::path kData = std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "tests/data/fem";
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string command = std::string(SOFTDRONE_CLI) + " " + args + " 2>/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+TEST(SolveCli, WritesTheResultLayoutAndPrintsOneJsonObject) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / "fem_solve_cli";
+  std::filesystem::create_directories(dir);
+  const auto h5 = dir / "beam.h5", vtu = dir / "beam.vtu";
+  std::filesystem::remove(h5);
+  const CliRun r = run_cli("solve " + (kData / "beam_tendon.json").string() + " --out " +
+                           h5.string() + " --vtu " + vtu.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_LE(j["residual"].get<double>(), 1e-9);
+  EXPECT_GT(j["iterations"].get<int>(), 0);
+  EXPECT_GE(j["solve_s"].get<double>(), 0.0);
+  ASSERT_EQ(j["fingertips"].size(), 1u);
+  EXPECT_EQ(j["fingertips"][0].size(), 3u);
+  EXPECT_TRUE(std::filesystem::exists(vtu));
+  Hdf5File file(h5, Hdf5File::Mode::read);
+  EXPECT_EQ(file.read_matrix("mesh/nodes").rows(), 44);
+  EXPECT_EQ(file.read_matrix("solution/positions").cols(), 3);
+  EXPECT_EQ(file.read_int_matrix("mesh/tets").cols(), 4);
+  EXPECT_TRUE(file.exists("mesh/pins"));
+  EXPECT_TRUE(file.exists("mesh/fingertips"));
+  EXPECT_TRUE(file.exists("tendons/0/nodes"));
+  EXPECT_TRUE(file.exists("solution/tendon_tension"));
+  EXPECT_EQ(file.read_string_attribute("/", "status"), "converged");
+  EXPECT_GT(file.read_int_attribute("/", "iterations"), 0);
+  EXPECT_LE(file.read_double_attribute("/", "residual"), 1e-9);
+}
+
+TEST(SolveCli, NotConvergedIsExitOneWithStatusAndBadInputIsExitTwo) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / "fem_solve_cli";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kData / "beam_tendon.json");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  const std::string from = "\"max_iterations\": 100";
+  text.replace(text.find(from), from.size(), "\"max_iterations\": 1");
+  const auto scene = dir / "one_iteration.json";
+  std::ofstream(scene) << text;
+  const CliRun r =
+      run_cli("solve " + scene.string() + " --out " + (dir / "one.h5").string() + " --json");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "max_iterations");
+  const auto bad = dir / "bad.json";
+  std::ofstream(bad) << "{\"mesh\": \"nowhere.msh\", \"pins\": \"mount\"}";
+  const auto none = dir / "none.h5";
+  std::filesystem::remove(none);
+  EXPECT_EQ(run_cli("solve " + bad.string() + " --out " + none.string()).code, 2);
+  EXPECT_FALSE(std::filesystem::exists(none));  // nothing written for rejected input
+}
+
+}  // namespace
+}  // namespace softdrone

@@ -1,0 +1,71 @@
+// softdrone solve SCENE.json --out RESULT.h5 [--vtu FILE] [--json]: the quasi-static
+// equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method; exit 1 if it did not converge.
+#include <iostream>
+
+#include "fem/equilibrium_output.hpp"
+#include "fem/equilibrium_solver.hpp"
+#include "fem/fem_scene.hpp"
+#include "io/log.hpp"
+#include "io/vtu_writer.hpp"
+#include "subcommand.hpp"
+
+namespace softdrone::cli {
+namespace {
+
+nlohmann::json matrix_rows(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+Action setup(CLI::App& app) {
+  auto scene_path = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto vtu = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  app.add_option("SCENE", *scene_path, "Scene file (JSON, SI units; see docs/fem.md)")->required();
+  app.add_option("--out", *out, "Result file (HDF5, layout of DESIGN.md)")->required();
+  app.add_option("--vtu", *vtu, "Also write the deformed mesh for ParaView (.vtu)");
+  app.add_flag("--json", *json, "Print one JSON object on stdout");
+  return [=]() {
+    const FemScene scene = load_fem_scene(*scene_path);
+    EquilibriumSolver solver(scene);
+    log_info("solving " + std::to_string(solver.num_bodies()) + " bodies, " +
+             std::to_string(solver.num_nodes()) + " nodes");
+    const SolveSummary s = solver.solve(scene.rest_lengths, scene.base_pose);
+    log_info(s.report());
+    write_equilibrium_hdf5(*out, solver, scene.rest_lengths);
+    if (!vtu->empty()) write_vtu(*vtu, equilibrium_vtu(solver));
+    const Eigen::VectorXd tension = solver.tendon_tensions();
+    nlohmann::json result = {
+        {"status", to_string(s.status)},
+        {"iterations", s.iterations},
+        {"projected_iterations", s.projected_iterations},
+        {"residual", s.residual},
+        {"load_scale_N", s.load_scale},
+        {"solve_s", s.solve_seconds},
+        {"bodies", solver.num_bodies()},
+        {"nodes", solver.num_nodes()},
+        {"fingertips", matrix_rows(solver.fingertip_positions())},
+        {"tendon_tension_N", std::vector<double>(tension.data(), tension.data() + tension.size())},
+        {"out", *out}};
+    if (*json) {
+      print_json(result);
+    } else {
+      std::cout << "solve: " << s.report() << "\n";
+      const Eigen::MatrixXd tips = solver.fingertip_positions();
+      for (Eigen::Index i = 0; i < tips.rows(); ++i)
+        std::cout << "fingertip " << i << ": " << tips.row(i) << " m\n";
+    }
+    return s.converged() ? 0 : 1;
+  };
+}
+
+const Registrar registrar("solve", "Quasi-static FEM equilibrium of a scene (Newton, CHOLMOD)",
+                          setup);
+}  // namespace
+}  // namespace softdrone::cli

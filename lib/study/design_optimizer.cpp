@@ -392,14 +392,15 @@ nlohmann::json DesignOptimizationResult::to_json(const DesignOptimizationSpec& s
   }
   nlohmann::json runs = nlohmann::json::array();
   for (const auto& s : starts) {
-    runs.push_back({{"status", optim::to_string(s.status)},
-                    {"objective",
-                     std::isfinite(s.objective) ? nlohmann::json(-s.objective) : nlohmann::json()},
-                    {"iterations", s.iterations},
-                    {"evaluations", s.function_evaluations},
-                    {"constraint_violation", s.constraint_violation},
-                    {"kkt_error",
-                     std::isfinite(s.kkt_error) ? nlohmann::json(s.kkt_error) : nlohmann::json()}});
+    runs.push_back(
+        {{"status", optim::to_string(s.status)},
+         {"objective", std::isfinite(s.objective) ? nlohmann::json(-s.objective * objective_scale)
+                                                  : nlohmann::json()},
+         {"iterations", s.iterations},
+         {"evaluations", s.function_evaluations},
+         {"constraint_violation", s.constraint_violation},
+         {"kkt_error",
+          std::isfinite(s.kkt_error) ? nlohmann::json(s.kkt_error) : nlohmann::json()}});
   }
   return {
       {"status", status},
@@ -427,6 +428,7 @@ DesignOptimizationResult optimize_design(const DesignOptimizationSpec& spec,
   const Eigen::VectorXd lo = problem.lower(), hi = problem.upper();
   const Eigen::VectorXd base = problem.base_point().cwiseMax(lo).cwiseMin(hi);
   result.initial_objective = problem.metric(base);
+  result.objective_scale = problem.scale();
 
   // The analytic gradients against central differences at the first start.
   const auto grad = optim::check_gradient(

@@ -77,6 +77,7 @@ class KinematicDesignProblem {
   // evaluated (a segment ratio <= 0).
   double metric(const Eigen::VectorXd& x, Eigen::VectorXd* gradient = nullptr) const;
   double objective(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const;
+  double scale() const { return m_scale; }  // objective = -metric / scale
   int constraint_count() const { return static_cast<int>(m_constraint_names.size()); }
   const std::vector<std::string>& constraint_names() const { return m_constraint_names; }
   void constraints(const Eigen::VectorXd& x, Eigen::VectorXd& values,
@@ -98,6 +99,7 @@ struct DesignOptimizationResult {
   Eigen::VectorXd x;
   double objective = 0.0;          // the maximised metric at x
   double initial_objective = 0.0;  // at the base design
+  double objective_scale = 1.0;    // the starts' optim objectives are -metric / scale
   int iterations = 0;              // summed over starts
   int evaluations = 0;             // summed over starts
   double time_s = 0.0;

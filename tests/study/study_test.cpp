@@ -354,8 +354,8 @@ TEST(StudyRunner, ShardsMergedEqualOneRun) {
 
 TEST(StudyRunner, InfeasibleDesignsAndTimeoutsAreRecordedWithReasons) {
   const fs::path study = study_variant("infeasible", [](auto& j) {
-    j["parameters"] = {{{"name", "segment_split.proximal"}, {"values", {0.3, 0.5, 0.7}}},
-                       {{"name", "segment_split.distal"}, {"values", {0.2, 0.4}}}};
+    j["parameters"] = {{{"name", "segment_split.proximal"}, {"values", {0.3, 0.5, 0.75}}},
+                       {{"name", "segment_split.distal"}, {"values", {0.2, 0.25}}}};
     j["synthetic"] = {{"hang_samples", {0}}};
     j["time_limit_s"] = 0.05;
   });
@@ -367,19 +367,23 @@ TEST(StudyRunner, InfeasibleDesignsAndTimeoutsAreRecordedWithReasons) {
   EXPECT_TRUE(s.complete);
   const StudyTable t = read_study_table(out);
   ASSERT_EQ(t.rows.size(), 6u);
-  // Sample 0 (0.3, 0.2) hangs: cut off at the limit. (0.7, 0.4) leaves no medial segment.
+  // Sample 0 (0.3, 0.2) hangs: cut off at the limit.
   EXPECT_EQ(t.rows[0].status, RowStatus::timeout);
   EXPECT_NE(t.rows[0].reason.find("time limit"), std::string::npos) << t.rows[0].reason;
+  // (0.75, 0.2): a 7.9 mm medial segment cannot hold the 25 mm cutout of joint 2.
+  EXPECT_EQ(t.rows[4].status, RowStatus::infeasible);
+  EXPECT_NE(t.rows[4].reason.find("cannot be built: joints["), std::string::npos)
+      << t.rows[4].reason;
+  // (0.75, 0.25) leaves no medial segment at all.
   EXPECT_EQ(t.rows[5].status, RowStatus::infeasible);
   EXPECT_NE(t.rows[5].reason.find("segment_split"), std::string::npos) << t.rows[5].reason;
   EXPECT_TRUE(std::isnan(t.rows[5].values[2]));
-  // (0.7, 0.2): the medial segment is too short for the 90-degree cutout of joint 2.
-  EXPECT_EQ(t.rows[4].status, RowStatus::infeasible);
-  EXPECT_NE(t.rows[4].reason.find("joints[1]"), std::string::npos) << t.rows[4].reason;
-  EXPECT_EQ(t.rows[2].status, RowStatus::ok);
-  EXPECT_EQ(t.rows[3].status, RowStatus::infeasible);  // (0.5, 0.4): medial too short as well
+  for (int i : {1, 2, 3})
+    EXPECT_EQ(t.rows[static_cast<std::size_t>(i)].status, RowStatus::ok)
+        << t.rows[static_cast<std::size_t>(i)].reason;
   EXPECT_EQ(s.timeout, 1);
-  EXPECT_EQ(s.infeasible, 3);
+  EXPECT_EQ(s.infeasible, 2);
+  EXPECT_EQ(s.ok, 3);
 }
 
 TEST(StudyRunner, KinematicRowsEqualTheMetricsOfTheDesign) {

@@ -18,7 +18,9 @@ std::string mm(double metres) {
 }
 }  // namespace
 
-double JointCutout::half_width() const { return depth * std::tan(0.5 * wedge_angle); }
+double JointCutout::half_width() const {
+  return depth * std::tan(0.5 * wedge_angle);
+}
 
 double FingerDesign::metacarpal_length() const {
   return 0.5 * palm_width + segment_lengths()[0];
@@ -44,14 +46,16 @@ double FingerDesign::volume() const {
   return width * (length * thickness - removed);
 }
 
-Eigen::Vector3d FingerDesign::fingertip_point() const { return {length, 0.0, 0.5 * thickness}; }
+Eigen::Vector3d FingerDesign::fingertip_point() const {
+  return {length, 0.0, 0.5 * thickness};
+}
 
 std::vector<TendonPath> FingerDesign::tendon_paths() const {
   std::vector<TendonPath> paths;
   const double y = 0.5 * width - tendons.lateral_offset;
   for (TendonSide side : {TendonSide::flexor, TendonSide::extensor}) {
-    const double z = side == TendonSide::flexor ? tendons.flexor_offset
-                                                : thickness - tendons.extensor_offset;
+    const double z =
+        side == TendonSide::flexor ? tendons.flexor_offset : thickness - tendons.extensor_offset;
     for (int lateral = 0; lateral < 2; ++lateral) {
       const double yl = lateral == 0 ? -y : y;
       paths.push_back({side, lateral, {length - tendons.tip_inset, yl, z}, {0.0, yl, z}});
@@ -89,10 +93,12 @@ std::vector<Eigen::Isometry3d> FingerDesign::finger_placements() const {
     Eigen::Isometry3d on_edge = Eigen::Isometry3d::Identity();
     on_edge.linear() = axes;
     // The centre of the mounting face sits on the palm edge.
-    on_edge.translation() = Eigen::Vector3d(0.5 * palm_width, f < 2 ? y : -y, 0.0) -
-                            axes * mount_face_centre;
+    on_edge.translation() =
+        Eigen::Vector3d(0.5 * palm_width, f < 2 ? y : -y, 0.0) - axes * mount_face_centre;
     Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-    if (f >= 2) turn.linear() = Eigen::Matrix3d(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
+    if (f >= 2)
+      turn.linear() =
+          Eigen::Matrix3d(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
     placements.push_back(turn * on_edge);
   }
   return placements;
@@ -104,8 +110,8 @@ void validate_finger_design(const FingerDesign& d, const std::filesystem::path& 
   };
   const auto ratio = d.ratio_segment_lengths();
   if (ratio[0] <= 0.0) {
-    const double sum = d.segment_ratios[0] + d.segment_ratios[1] + d.segment_ratios[2] +
-                       d.segment_ratios[3];
+    const double sum =
+        d.segment_ratios[0] + d.segment_ratios[1] + d.segment_ratios[2] + d.segment_ratios[3];
     const double min_ratio = 0.5 * d.palm_width * sum / (d.length + 0.5 * d.palm_width);
     std::ostringstream msg;
     msg << "the metacarpal (measured from the middle of the palm) must be longer than half the "
@@ -113,67 +119,81 @@ void validate_finger_design(const FingerDesign& d, const std::filesystem::path& 
         << min_ratio;
     fail("segment_ratios.metacarpal", msg.str());
   }
-  double previous_end = 0.0;
+  // Each cutout alone: its half-opening must stay short of the neighbouring joint centres
+  // (or the base and the tip), i.e. inside the two segments it is cut into.
   for (int i = 0; i < 3; ++i) {
     const auto& j = d.joints[static_cast<std::size_t>(i)];
     const std::string field = "joints[" + std::to_string(i) + "]";
     if (!(j.depth > 0.0 && j.depth < d.thickness)) {
-      fail(field + ".depth_m", "cutout depth " + mm(j.depth) + " must lie in (0, thickness = " +
-                                   mm(d.thickness) + ")");
+      fail(field + ".depth_m",
+           "cutout depth " + mm(j.depth) + " must lie in (0, thickness = " + mm(d.thickness) + ")");
     }
     if (!(j.position > 0.0 && j.position < d.length)) {
       fail(field + ".position_m", "joint position " + mm(j.position) +
                                       " must lie inside the finger (0, " + mm(d.length) + ")");
     }
-    const double segment_before = j.position - (i == 0 ? 0.0 : d.joints[static_cast<std::size_t>(i - 1)].position);
-    const double segment_after = (i == 2 ? d.length : d.joints[static_cast<std::size_t>(i + 1)].position) - j.position;
-    if (segment_before <= 0.0 || segment_after <= 0.0) {
+    const double before = i == 0 ? 0.0 : d.joints[static_cast<std::size_t>(i - 1)].position;
+    const double after = i == 2 ? d.length : d.joints[static_cast<std::size_t>(i + 1)].position;
+    if (j.position <= before || after <= j.position) {
       fail(field + ".position_m", "joint positions must increase from the base to the tip");
     }
-    const double opening = 2.0 * j.half_width();
-    if (opening >= std::min(segment_before, segment_after)) {
-      fail(field, "cutout is wider (" + mm(opening) + " at the palm face) than its segment (" +
-                      mm(std::min(segment_before, segment_after)) +
+    const double segment = std::min(j.position - before, after - j.position);
+    if (j.half_width() >= segment) {
+      fail(field, "cutout is wider (" + mm(2.0 * j.half_width()) +
+                      " at the palm face) than its segment allows (" + mm(2.0 * segment) +
                       "); reduce wedge_angle_deg or depth_m");
     }
-    if (j.position - j.half_width() <= previous_end) {
-      fail(field, i == 0 ? "cutout reaches the mounting face at the finger base"
-                         : "cutout overlaps the cutout of joints[" + std::to_string(i - 1) + "]");
-    }
-    previous_end = j.position + j.half_width();
   }
-  if (previous_end >= d.length) fail("joints[2]", "cutout reaches the fingertip face");
+  // Neighbouring cutouts must not overlap.
+  for (int i = 1; i < 3; ++i) {
+    const auto& a = d.joints[static_cast<std::size_t>(i - 1)];
+    const auto& b = d.joints[static_cast<std::size_t>(i)];
+    if (a.position + a.half_width() >= b.position - b.half_width()) {
+      fail("joints[" + std::to_string(i) + "]",
+           "cutout overlaps the cutout of joints[" + std::to_string(i - 1) + "]");
+    }
+  }
+  const double last_cutout_end = d.joints[2].position + d.joints[2].half_width();
 
   const auto& t = d.tendons;
   if (!(t.flexor_offset > 0.0 && t.flexor_offset < d.thickness)) {
     fail("tendons.flexor_offset_m", "tendon offset " + mm(t.flexor_offset) +
-                                        " is outside the body; allowed (0, " + mm(d.thickness) + ")");
+                                        " is outside the body; allowed (0, " + mm(d.thickness) +
+                                        ")");
   }
   if (!(t.extensor_offset > 0.0 && t.extensor_offset < d.thickness)) {
     fail("tendons.extensor_offset_m", "tendon offset " + mm(t.extensor_offset) +
-                                          " is outside the body; allowed (0, " + mm(d.thickness) + ")");
+                                          " is outside the body; allowed (0, " + mm(d.thickness) +
+                                          ")");
   }
   if (t.flexor_offset + t.extensor_offset >= d.thickness) {
     fail("tendons.extensor_offset_m",
          "flexor and extensor tendons cross: flexor_offset_m + extensor_offset_m must be below the "
-         "thickness " + mm(d.thickness));
+         "thickness " +
+             mm(d.thickness));
   }
   if (!(t.lateral_offset > 0.0 && t.lateral_offset < 0.5 * d.width)) {
     fail("tendons.lateral_offset_m", "tendon offset " + mm(t.lateral_offset) +
-                                         " is outside the body; allowed (0, " + mm(0.5 * d.width) + ")");
+                                         " is outside the body; allowed (0, " + mm(0.5 * d.width) +
+                                         ")");
   }
-  const double distal_free = d.length - previous_end;
+  const double distal_free = d.length - last_cutout_end;
   if (!(t.tip_inset > 0.0 && t.tip_inset < distal_free)) {
-    fail("tendons.tip_inset_m", "attachment must lie on the distal segment beyond the last cutout; "
-                                "allowed (0, " + mm(distal_free) + ")");
+    fail("tendons.tip_inset_m",
+         "attachment must lie on the distal segment beyond the last cutout; "
+         "allowed (0, " +
+             mm(distal_free) + ")");
   }
   if (!(t.rest_length_min < t.rest_length_max)) {
     fail("tendons.rest_length_max_m", "must exceed rest_length_min_m");
   }
-  if (d.finger_count == 4 && !(d.finger_edge_offset >= 0.5 * d.width && d.finger_edge_offset + 0.5 * d.width <= 0.5 * d.palm_width + 1e-12)) {
-    fail("placement.edge_offset_m", "two fingers per palm edge must not overlap and must stay on the "
-                                    "palm; allowed [" + mm(0.5 * d.width) + ", " +
-                                    mm(0.5 * d.palm_width - 0.5 * d.width) + "]");
+  if (d.finger_count == 4 &&
+      !(d.finger_edge_offset >= 0.5 * d.width &&
+        d.finger_edge_offset + 0.5 * d.width <= 0.5 * d.palm_width + 1e-12)) {
+    fail("placement.edge_offset_m",
+         "two fingers per palm edge must not overlap and must stay on the "
+         "palm; allowed [" +
+             mm(0.5 * d.width) + ", " + mm(0.5 * d.palm_width - 0.5 * d.width) + "]");
   }
 }
 
@@ -197,7 +217,8 @@ FingerDesign load_finger_design(const std::filesystem::path& path) {
 
   JsonReader ratios = root.object("segment_ratios");
   const char* names[4] = {"metacarpal", "proximal", "medial", "distal"};
-  for (std::size_t i = 0; i < 4; ++i) d.segment_ratios[i] = ratios.number(names[i], Range::positive());
+  for (std::size_t i = 0; i < 4; ++i)
+    d.segment_ratios[i] = ratios.number(names[i], Range::positive());
   ratios.finish();
 
   const auto boundaries = [&] {
@@ -206,8 +227,10 @@ FingerDesign load_finger_design(const std::filesystem::path& path) {
   }();
   auto joints = root.objects("joints");
   if (joints.size() != 3) {
-    root.fail("joints", "expected exactly 3 joints (metacarpal-proximal, proximal-medial, "
-                        "medial-distal), got " + std::to_string(joints.size()));
+    root.fail("joints",
+              "expected exactly 3 joints (metacarpal-proximal, proximal-medial, "
+              "medial-distal), got " +
+                  std::to_string(joints.size()));
   }
   for (std::size_t i = 0; i < 3; ++i) {
     auto& j = joints[i];

@@ -86,10 +86,10 @@ TEST(MeshCli, CutoutWiderThanSegment) {
                          {"joints[2]", "wider"});
 }
 TEST(MeshCli, OverlappingCutouts) {
-  // Moving joint 1 next to joint 0: their openings overlap. The width check, which compares
-  // each opening with both neighbouring segments, catches every overlap first (at joint 0).
+  // Moving joint 1 next to joint 0 (13.8 mm apart): each 25 mm opening fits its segments
+  // alone, but the two openings overlap.
   expect_design_rejected("overlap", [](auto& d) { d["joints"][1]["position_m"] = 0.055; },
-                         {"joints[0]", "cutout"});
+                         {"joints[1]", "overlaps the cutout of joints[0]"});
 }
 TEST(MeshCli, WedgeAngleOutsideOpenInterval) {
   expect_design_rejected("wedge", [](auto& d) { d["joints"][0]["wedge_angle_deg"] = 180.0; },

@@ -1,0 +1,38 @@
+#pragma once
+// The quasi-static FEM soft gripper as a simulator load (thesis Sec. 2.3.2, Fig. 2-3): at each
+// control step the gripper is solved in equilibrium with its base at the drone's pose, under
+// the effective gravity g - a of the base acceleration a (warm-started from the previous
+// equilibrium), and the reactions of its pin springs (force kappa (y_i - x_i) on the base at
+// every pin point x_i) are applied to the drone. The gripper's mass and rest-shape inertia are
+// lumped into the base (as for point_mass_load), so the returned force is the pin resultant
+// minus m_L (g - a) (zero at exact equilibrium) and the torque is the full pin moment about the
+// base centre of mass, in the body frame. Tendon rest lengths follow SCHEDULE open loop.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <functional>
+#include <memory>
+
+#include "control/simulator.hpp"
+#include "fem/fem_scene.hpp"
+
+namespace softdrone {
+
+struct FemLoadStats {
+  int solves = 0;
+  int failed_solves = 0;  // not converged: the previous wrench is kept
+  int newton_iterations = 0;
+  double solve_seconds = 0.0;
+};
+
+// MOUNT: the gripper (scene base) frame in the drone body frame. SCHEDULE: rest lengths (one per
+// group, m) at time t; empty: the scene's rest lengths. STATS (optional) is filled as it runs.
+LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount,
+                           std::function<Eigen::VectorXd(double)> schedule = {},
+                           std::shared_ptr<FemLoadStats> stats = nullptr);
+
+// A piecewise-linear tendon schedule through (TIMES[k], REST_LENGTHS.row(k)), held at the ends
+// (thesis Sec. 2.2.4: linear interpolation to l*(t_a), then to l*(t_g), then constant).
+std::function<Eigen::VectorXd(double)> linear_schedule(std::vector<double> times,
+                                                       Eigen::MatrixXd rest_lengths);
+
+}  // namespace softdrone

@@ -57,8 +57,4 @@ softdrone_module(study DEPS softdrone_metrics softdrone_optim softdrone_ik softd
 get_property(modules GLOBAL PROPERTY SOFTDRONE_MODULES)
 add_library(softdrone INTERFACE)
 target_link_libraries(softdrone INTERFACE ${modules})
-if(SOFTDRONE_WITH_MPI)
-  target_link_libraries(softdrone INTERFACE MPI::MPI_CXX)
-  target_compile_definitions(softdrone INTERFACE SOFTDRONE_WITH_MPI=1)
-endif()
 add_library(softdrone::softdrone ALIAS softdrone)

@@ -52,7 +52,7 @@ void ProgressBar::draw(bool final_line) {
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(width, '.');
   const bool tty = ::isatty(STDERR_FILENO);
-  if (!tty && !final_line && m_done != m_total) return;  // logs get the last line only
+  if (!tty && !final_line) return;  // logs (not a terminal) get the final line only
   std::fprintf(stderr, "%s%s [%s] %zu/%zu %.1f/s ETA %.0fs%s", tty ? "\r" : "", m_label.c_str(),
                bar.c_str(), m_done, m_total, rate, eta, final_line || !tty ? "\n" : "");
   std::fflush(stderr);

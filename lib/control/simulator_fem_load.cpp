@@ -87,7 +87,10 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
       stats->solve_seconds += s.solve_seconds;
     }
     if (!s.converged()) {
-      if (stats) ++stats->failed_solves;
+      if (stats) {
+        ++stats->failed_solves;
+        stats->last_failure = s.report();
+      }
       return st->last;
     }
     st->warm = st->solver.positions();

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "control/simulator.hpp"
 #include "fem/fem_scene.hpp"
@@ -22,6 +23,7 @@ struct FemLoadStats {
   int failed_solves = 0;  // not converged: the previous wrench is kept
   int newton_iterations = 0;
   double solve_seconds = 0.0;
+  std::string last_failure;  // SolveSummary::report() of the last failed solve
 };
 
 // MOUNT: the gripper (scene base) frame in the drone body frame. SCHEDULE: rest lengths (one per

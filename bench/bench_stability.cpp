@@ -1,9 +1,13 @@
 // Theorem 2 numerics: one closed-form bounds evaluation and one 20 s closed-loop simulation
-// (attitude and coupled), for the pre-prototype gains with a half-soft load.
+// (attitude and coupled), for the pre-prototype gains with a half-soft load; the FEM load
+// torque curve of the Design 2 gripper over 31 angles (geometry/design2_scene.json, its default
+// resolution).
 #include <benchmark/benchmark.h>
 
+#include "control/load_torque_fem.hpp"
 #include "control/planar_simulation.hpp"
 #include "control/theorem2_analysis.hpp"
+#include "fem/fem_scene.hpp"
 
 namespace softdrone {
 namespace {
@@ -50,6 +54,22 @@ void BM_Simulate20s(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(steps);
 }
 BENCHMARK(BM_Simulate20s)->Arg(0)->Arg(1)->ArgName("coupled")->Unit(benchmark::kMillisecond);
+
+void BM_FemTorqueCurveDesign2(benchmark::State& state) {
+  const FemScene scene =
+      load_fem_scene(std::string(SOFTDRONE_SOURCE_DIR) + "/geometry/design2_scene.json");
+  FemLoadOptions o;
+  o.angles = 31;
+  double residual = 0.0;
+  for (auto _ : state) {
+    const FemTorqueCurve c = fem_load_torque_curve(scene, o);
+    residual = c.max_torque_balance_error;
+    if (!c.converged) state.SkipWithError(c.worst_status.c_str());
+    benchmark::DoNotOptimize(c.torque.data());
+  }
+  state.counters["torque_balance_error"] = residual;
+}
+BENCHMARK(BM_FemTorqueCurveDesign2)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 }  // namespace softdrone

@@ -141,7 +141,7 @@ double TableLoad::energy(double theta) const {
 }
 
 std::string TableLoad::describe() const {
-  return "table:" + m_source;
+  return m_source.rfind("fem:", 0) == 0 ? m_source : "table:" + m_source;
 }
 
 std::pair<double, double> TableLoad::domain() const {

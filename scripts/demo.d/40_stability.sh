@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Theorem 2 numerics (issue 7) for the thesis' two gain sets: pre-prototype (k_v 5.6, k_r 8.81,
 # k_Omega 2.54, m 1 kg, J 0.08) and real (k_v 6, k_r 80, k_Omega 1, m 1.9 kg, J 0.08), each with a
-# rigid and a half-soft load, plus the sweep of studies/theorem2_gains.json. Writes
+# rigid and a half-soft load, plus the sweep of studies/theorem2_gains.json (which also runs both
+# gain sets with the Design 2 gripper's FEM load torque, about 3 min of the stage). Writes
 # results/stability/.
 set -euo pipefail
 cli="$1"

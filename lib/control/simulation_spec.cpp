@@ -3,6 +3,7 @@
 #include <numbers>
 #include <random>
 
+#include "control/simulator_fem_load.hpp"
 #include "control/so3.hpp"
 #include "io/json_reader.hpp"
 #include "trajectory/trajectory_spec.hpp"
@@ -105,7 +106,7 @@ SimulationSpec load_simulation_spec(const std::filesystem::path& path) {
     init->finish();
   }
   if (auto load = root.optional_object("load")) {
-    spec.load_type = load->one_of("type", {"none", "point_mass", "rigid_gripper"});
+    spec.load_type = load->one_of("type", {"none", "point_mass", "rigid_gripper", "fem"});
     if (spec.load_type == "point_mass") {
       c.load = point_mass_load(load->number("mass", Range::positive()),
                                load->vector3_or("offset", Eigen::Vector3d(0.0, 0.0, -0.1)));
@@ -115,6 +116,34 @@ SimulationSpec load_simulation_spec(const std::filesystem::path& path) {
       c.load = point_mass_load(density * volume,
                                load->vector3_or("offset", Eigen::Vector3d(0.0, 0.0, -0.1)));
       c.load.name = "rigid_gripper";
+    } else if (spec.load_type == "fem") {
+      const FemScene scene = load_fem_scene(load->path("scene"));
+      Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+      mount.translation() = load->vector3_or("mount_offset", Eigen::Vector3d::Zero());
+      std::function<Eigen::VectorXd(double)> schedule;
+      if (auto sch = load->optional_object("tendon_schedule")) {
+        const std::vector<double> times = sch->numbers("times");
+        const nlohmann::json& rows = sch->raw("rest_lengths");
+        if (times.empty() || !rows.is_array() || rows.size() != times.size()) {
+          sch->fail("rest_lengths", "expected one row of rest lengths per time");
+        }
+        for (std::size_t k = 1; k < times.size(); ++k) {
+          if (!(times[k] > times[k - 1])) sch->fail("times", "must increase strictly");
+        }
+        Eigen::MatrixXd l(static_cast<Eigen::Index>(times.size()), scene.num_groups);
+        for (std::size_t k = 0; k < times.size(); ++k) {
+          if (!rows[k].is_array() || static_cast<int>(rows[k].size()) != scene.num_groups) {
+            sch->fail("rest_lengths", "row " + std::to_string(k) + " needs " +
+                                          std::to_string(scene.num_groups) + " rest lengths (m)");
+          }
+          for (int g = 0; g < scene.num_groups; ++g) {
+            l(static_cast<Eigen::Index>(k), g) = rows[k][static_cast<std::size_t>(g)].get<double>();
+          }
+        }
+        sch->finish();
+        schedule = linear_schedule(times, l);
+      }
+      c.load = fem_gripper_load(scene, mount, schedule);
     }
     load->finish();
   }

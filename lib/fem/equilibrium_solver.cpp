@@ -36,8 +36,7 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     throw InputError("warm start: expected " + std::to_string(num_nodes()) + " by 3 positions");
   const int bodies = num_bodies();
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(bodies));
-#pragma omp parallel for schedule(dynamic) if (bodies > 1)
-  for (int b = 0; b < bodies; ++b) {
+  auto solve_body = [&](int b) {
     try {
       FemModel& model = *m_models[static_cast<std::size_t>(b)];
       model.set_base(base_pose, m_gravity - m_acceleration);
@@ -57,6 +56,15 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     } catch (...) {
       errors[static_cast<std::size_t>(b)] = std::current_exception();
     }
+  };
+  // One body runs outside any parallel region: an (inactive) enclosing region would make
+  // every parallel loop of the assembler a nested team, which libgomp builds from new
+  // threads each time. Several bodies run in parallel with serial assembly inside.
+  if (bodies == 1) {
+    solve_body(0);
+  } else {
+#pragma omp parallel for schedule(dynamic)
+    for (int b = 0; b < bodies; ++b) solve_body(b);
   }
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);

@@ -85,21 +85,27 @@ std::vector<std::array<double, 2>> tendon_material_spans(const FingerDesign& d,
   return spans;
 }
 
-TriMesh place_copies(const TriMesh& surface, const std::vector<Eigen::Isometry3d>& transforms) {
-  const auto nv = surface.vertices.rows();
-  const auto nf = surface.faces.rows();
+void place_copies(const Eigen::MatrixXd& points, const Eigen::MatrixXi& cells,
+                  const std::vector<Eigen::Isometry3d>& transforms, Eigen::MatrixXd& placed_points,
+                  Eigen::MatrixXi& placed_cells) {
+  const auto np = points.rows();
+  const auto nc = cells.rows();
   const auto copies = static_cast<Eigen::Index>(transforms.size());
-  TriMesh out;
-  out.vertices.resize(nv * copies, 3);
-  out.faces.resize(nf * copies, 3);
+  placed_points.resize(np * copies, 3);
+  placed_cells.resize(nc * copies, cells.cols());
   for (Eigen::Index c = 0; c < copies; ++c) {
     const Eigen::Isometry3d& placement = transforms[static_cast<std::size_t>(c)];
-    for (Eigen::Index v = 0; v < nv; ++v) {
-      out.vertices.row(c * nv + v) =
-          (placement * Eigen::Vector3d(surface.vertices.row(v).transpose())).transpose();
+    for (Eigen::Index v = 0; v < np; ++v) {
+      placed_points.row(c * np + v) =
+          (placement * Eigen::Vector3d(points.row(v).transpose())).transpose();
     }
-    out.faces.middleRows(c * nf, nf) = surface.faces.array() + static_cast<int>(c * nv);
+    placed_cells.middleRows(c * nc, nc) = cells.array() + static_cast<int>(c * np);
   }
+}
+
+TriMesh place_copies(const TriMesh& surface, const std::vector<Eigen::Isometry3d>& transforms) {
+  TriMesh out;
+  place_copies(surface.vertices, surface.faces, transforms, out.vertices, out.faces);
   return out;
 }
 

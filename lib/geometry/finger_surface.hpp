@@ -36,6 +36,11 @@ TriMesh gripper_surface(const FingerDesign& design);
 std::vector<std::array<double, 2>> tendon_material_spans(const FingerDesign& design,
                                                          const TendonPath& tendon);
 
+// Copies of a point/cell set under TRANSFORMS, cell indices shifted per copy (any cell size).
+void place_copies(const Eigen::MatrixXd& points, const Eigen::MatrixXi& cells,
+                  const std::vector<Eigen::Isometry3d>& transforms, Eigen::MatrixXd& placed_points,
+                  Eigen::MatrixXi& placed_cells);
+
 // Applies rigid TRANSFORMS to copies of SURFACE and concatenates them.
 TriMesh place_copies(const TriMesh& surface, const std::vector<Eigen::Isometry3d>& transforms);
 

@@ -1,22 +1,12 @@
 #include "mesh/finger_assembly.hpp"
 
+#include "geometry/finger_surface.hpp"
+
 namespace softdrone {
 
 TetMesh place_copies(const TetMesh& mesh, const std::vector<Eigen::Isometry3d>& transforms) {
-  const auto nn = mesh.nodes.rows();
-  const auto nt = mesh.tets.rows();
-  const auto copies = static_cast<Eigen::Index>(transforms.size());
   TetMesh out;
-  out.nodes.resize(nn * copies, 3);
-  out.tets.resize(nt * copies, 4);
-  for (Eigen::Index c = 0; c < copies; ++c) {
-    const Eigen::Isometry3d& placement = transforms[static_cast<std::size_t>(c)];
-    for (Eigen::Index n = 0; n < nn; ++n) {
-      out.nodes.row(c * nn + n) =
-          (placement * Eigen::Vector3d(mesh.nodes.row(n).transpose())).transpose();
-    }
-    out.tets.middleRows(c * nt, nt) = mesh.tets.array() + static_cast<int>(c * nn);
-  }
+  place_copies(mesh.nodes, mesh.tets, transforms, out.nodes, out.tets);
   return out;
 }
 

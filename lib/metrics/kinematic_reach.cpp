@@ -202,21 +202,16 @@ KinematicFinger kinematic_finger(const FingerDesign& design) {
   return f;
 }
 
-KinematicFinger kinematic_finger(const RatioFingerParameters& p, RatioJacobian* jacobian) {
+std::array<double, 4> ratio_segment_lengths(const RatioFingerParameters& p,
+                                            RatioJacobian* jacobian) {
   double sum = 0.0;
-  for (double r : p.ratios) {
-    if (!(r > 0.0)) throw InputError("", "segment_ratios", "every segment ratio must be > 0");
-    sum += r;
-  }
+  for (double r : p.ratios) sum += r;
   // Fig. 3-2: the chain from the palm middle to the tip (palm/2 + length) is split by the
   // ratios; the metacarpal's finger part is its share minus half the palm.
   const double unit = (p.length + 0.5 * p.palm_width) / sum;
-  KinematicFinger f;
-  f.segment_lengths = {unit * p.ratios[0] - 0.5 * p.palm_width, unit * p.ratios[1],
-                       unit * p.ratios[2], unit * p.ratios[3]};
-  f.joint_ranges = p.joint_ranges;
-  f.palm_width = p.palm_width;
-  f.mount_angle = p.mount_angle;
+  const std::array<double, 4> lengths = {unit * p.ratios[0] - 0.5 * p.palm_width,
+                                         unit * p.ratios[1], unit * p.ratios[2],
+                                         unit * p.ratios[3]};
   if (jacobian != nullptr) {
     RatioJacobian& J = *jacobian;
     J.setZero();
@@ -231,6 +226,18 @@ KinematicFinger kinematic_finger(const RatioFingerParameters& p, RatioJacobian* 
     J(kMountAngle, kRatioMountAngle) = 1.0;
     for (int i = 0; i < 3; ++i) J(kJoint1Range + i, kRatioJoint1Range + i) = 1.0;
   }
+  return lengths;
+}
+
+KinematicFinger kinematic_finger(const RatioFingerParameters& p, RatioJacobian* jacobian) {
+  for (double r : p.ratios) {
+    if (!(r > 0.0)) throw InputError("", "segment_ratios", "every segment ratio must be > 0");
+  }
+  KinematicFinger f;
+  f.segment_lengths = ratio_segment_lengths(p, jacobian);
+  f.joint_ranges = p.joint_ranges;
+  f.palm_width = p.palm_width;
+  f.mount_angle = p.mount_angle;
   return f;
 }
 

@@ -93,6 +93,11 @@ using RatioJacobian = Eigen::Matrix<double, kKinematicParameterCount, kRatioPara
 // Builds the kinematic finger; JACOBIAN (optional) receives d(kinematic parameters) /
 // d(ratio parameters), so that a metric gradient g (KinematicVector) becomes g^T J.
 KinematicFinger kinematic_finger(const RatioFingerParameters& p, RatioJacobian* jacobian = nullptr);
+// The four segment lengths of the ratio parameterization (m) and, if JACOBIAN is given,
+// d(kinematic parameters)/d(ratio parameters); no positivity checks (an optimizer evaluates
+// its constraints everywhere).
+std::array<double, 4> ratio_segment_lengths(const RatioFingerParameters& p,
+                                            RatioJacobian* jacobian = nullptr);
 
 struct KinematicReachOptions {
   int samples = 100;  // curve samples, uniform in s over [0, stop], >= 2

@@ -48,27 +48,6 @@ RatioFingerParameters base_ratio_parameters(const FingerDesign& d) {
   return p;
 }
 
-// Segment lengths of the ratio parameterization (Fig. 3-2) and d lengths / d ratio parameters,
-// without the positivity checks of kinematic_finger (constraints are evaluated everywhere).
-std::array<double, 4> ratio_lengths(const RatioFingerParameters& p, RatioJacobian& J) {
-  double sum = 0.0;
-  for (double r : p.ratios) sum += r;
-  const double unit = (p.length + 0.5 * p.palm_width) / sum;
-  J.setZero();
-  std::array<double, 4> s{};
-  for (int i = 0; i < 4; ++i) {
-    const double ri = p.ratios[static_cast<std::size_t>(i)];
-    s[static_cast<std::size_t>(i)] = unit * ri - (i == 0 ? 0.5 * p.palm_width : 0.0);
-    J(i, kRatioLength) = ri / sum;
-    J(i, kRatioPalmWidth) = 0.5 * ri / sum - (i == 0 ? 0.5 : 0.0);
-    for (int j = 0; j < 4; ++j)
-      J(i, kRatioMetacarpal + j) = (i == j ? unit : 0.0) - unit * ri / sum;
-  }
-  J(kPalmWidth, kRatioPalmWidth) = 1.0;
-  J(kMountAngle, kRatioMountAngle) = 1.0;
-  for (int i = 0; i < 3; ++i) J(kJoint1Range + i, kRatioJoint1Range + i) = 1.0;
-  return s;
-}
 }  // namespace
 
 void set_fem_design_objective(FemDesignObjective objective) {
@@ -290,7 +269,7 @@ void KinematicDesignProblem::constraints(const Eigen::VectorXd& x, Eigen::Vector
   Eigen::MatrixXd V;
   const RatioFingerParameters p = at(m_spec, m_phalanx_sum, x, V);
   RatioJacobian J;
-  const std::array<double, 4> s = ratio_lengths(p, J);
+  const std::array<double, 4> s = ratio_segment_lengths(p, &J);
   const FingerDesign& d = m_spec.base.finger;
   std::vector<double> g;
   std::vector<KinematicVector> dg;  // in kinematic coordinates

@@ -1,8 +1,8 @@
 #include "io/log.hpp"
 
+#include <unistd.h>
 #include <atomic>
 #include <cstdio>
-#include <unistd.h>
 
 namespace softdrone {
 namespace {
@@ -13,7 +13,9 @@ void log_info(const std::string& message) {
   if (!g_quiet) std::fprintf(stderr, "softdrone: %s\n", message.c_str());
 }
 
-void set_log_quiet(bool quiet) { g_quiet = quiet; }
+void set_log_quiet(bool quiet) {
+  g_quiet = quiet;
+}
 
 ProgressBar::ProgressBar(std::size_t total, std::string label)
     : m_total(total),
@@ -21,7 +23,9 @@ ProgressBar::ProgressBar(std::size_t total, std::string label)
       m_start(std::chrono::steady_clock::now()),
       m_last_draw(m_start) {}
 
-ProgressBar::~ProgressBar() { finish(); }
+ProgressBar::~ProgressBar() {
+  finish();
+}
 
 void ProgressBar::advance(std::size_t count) {
   std::lock_guard<std::mutex> lock(m_mutex);
@@ -44,7 +48,8 @@ void ProgressBar::draw(bool final_line) {
   if (g_quiet) return;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-  const double fraction = m_total ? static_cast<double>(m_done) / static_cast<double>(m_total) : 1.0;
+  const double fraction =
+      m_total ? static_cast<double>(m_done) / static_cast<double>(m_total) : 1.0;
   const double rate = elapsed > 0 ? static_cast<double>(m_done) / elapsed : 0.0;
   const double eta = rate > 0 ? static_cast<double>(m_total - m_done) / rate : 0.0;
   constexpr int width = 30;

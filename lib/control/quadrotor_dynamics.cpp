@@ -32,12 +32,12 @@ RigidBodyState advance(const RigidBodyState& s, const StateRate& r, double h) {
 }
 }  // namespace
 
-RigidBodyState rk4_step(const RigidBodyParams& params, const RigidBodyState& s, const BodyInputs& u,
-                        double dt) {
-  const StateRate k1 = rigid_body_rate(params, s, u);
-  const StateRate k2 = rigid_body_rate(params, advance(s, k1, 0.5 * dt), u);
-  const StateRate k3 = rigid_body_rate(params, advance(s, k2, 0.5 * dt), u);
-  const StateRate k4 = rigid_body_rate(params, advance(s, k3, dt), u);
+RigidBodyState rk4_step(const TimedRate& rate, double t, const RigidBodyState& s, double dt,
+                        StateRate* last_stage) {
+  const StateRate k1 = rate(t, s);
+  const StateRate k2 = rate(t + 0.5 * dt, advance(s, k1, 0.5 * dt));
+  const StateRate k3 = rate(t + 0.5 * dt, advance(s, k2, 0.5 * dt));
+  const StateRate k4 = rate(t + dt, advance(s, k3, dt));
   RigidBodyState out;
   out.position =
       s.position + dt / 6.0 * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);
@@ -51,7 +51,14 @@ RigidBodyState rk4_step(const RigidBodyParams& params, const RigidBodyState& s, 
       s.angular_velocity + dt / 6.0 *
                                (k1.angular_acceleration + 2 * k2.angular_acceleration +
                                 2 * k3.angular_acceleration + k4.angular_acceleration);
+  if (last_stage) *last_stage = k4;
   return out;
+}
+
+RigidBodyState rk4_step(const RigidBodyParams& params, const RigidBodyState& s, const BodyInputs& u,
+                        double dt) {
+  return rk4_step([&](double, const RigidBodyState& x) { return rigid_body_rate(params, x, u); },
+                  0.0, s, dt);
 }
 
 }  // namespace softdrone

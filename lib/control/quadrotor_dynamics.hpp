@@ -4,6 +4,8 @@
 //   J Omega' = -Omega x J Omega + tau + tau_ext.
 // Integrated by classical RK4 on (p, v, R, Omega) with the rotation re-orthonormalised (polar
 // factor) after every step, so R stays on SO(3) to round-off.
+#include <functional>
+
 #include <Eigen/Core>
 
 namespace softdrone {
@@ -45,5 +47,11 @@ StateRate rigid_body_rate(const RigidBodyParams& params, const RigidBodyState& s
 // One RK4 step of length DT with inputs U, followed by re-orthonormalisation of R.
 RigidBodyState rk4_step(const RigidBodyParams& params, const RigidBodyState& s, const BodyInputs& u,
                         double dt);
+
+// The same step for a rate that depends on time and state (e.g. control inside every stage),
+// from time T; LAST_STAGE, if given, receives the fourth stage's rate.
+using TimedRate = std::function<StateRate(double t, const RigidBodyState& s)>;
+RigidBodyState rk4_step(const TimedRate& rate, double t, const RigidBodyState& s, double dt,
+                        StateRate* last_stage = nullptr);
 
 }  // namespace softdrone

@@ -201,32 +201,8 @@ SimulationResult simulate(const SimulationConfig& cfg) {
         v.torque = c.torque;
         return rigid_body_rate(plant, x, v);
       };
-      auto advance = [](const RigidBodyState& x, const StateRate& r, double dt) {
-        RigidBodyState y;
-        y.position = x.position + dt * r.velocity;
-        y.velocity = x.velocity + dt * r.acceleration;
-        y.rotation = x.rotation + dt * r.rotation_rate;
-        y.angular_velocity = x.angular_velocity + dt * r.angular_acceleration;
-        return y;
-      };
-      const StateRate k1 = rate(t, s);
-      const StateRate k2 = rate(t + 0.5 * h, advance(s, k1, 0.5 * h));
-      const StateRate k3 = rate(t + 0.5 * h, advance(s, k2, 0.5 * h));
-      const StateRate k4 = rate(t + h, advance(s, k3, h));
-      RigidBodyState next;
-      next.position =
-          s.position + h / 6.0 * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);
-      next.velocity =
-          s.velocity +
-          h / 6.0 * (k1.acceleration + 2 * k2.acceleration + 2 * k3.acceleration + k4.acceleration);
-      next.rotation = orthonormalize(s.rotation + h / 6.0 *
-                                                      (k1.rotation_rate + 2 * k2.rotation_rate +
-                                                       2 * k3.rotation_rate + k4.rotation_rate));
-      next.angular_velocity =
-          s.angular_velocity + h / 6.0 *
-                                   (k1.angular_acceleration + 2 * k2.angular_acceleration +
-                                    2 * k3.angular_acceleration + k4.angular_acceleration);
-      s = next;
+      StateRate k4;
+      s = rk4_step(rate, t, s, h, &k4);
       accel = k4.acceleration;
     } else {
       for (int i = 0; i < substeps; ++i) s = rk4_step(plant, s, u, h);

@@ -12,6 +12,10 @@ target_compile_options(softdrone_warnings INTERFACE
 add_library(softdrone_sanitize INTERFACE)
 if(SOFTDRONE_SANITIZE)
   target_compile_options(softdrone_sanitize INTERFACE -fsanitize=address,undefined
-                                                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+                                                      -fno-omit-frame-pointer -fno-sanitize-recover=all
+                                                      # The sanitizers' instrumentation makes GCC 12
+                                                      # report false maybe-uninitialized warnings in
+                                                      # CGAL and libstdc++ headers (see GCC's manual).
+                                                      -Wno-maybe-uninitialized)
   target_link_options(softdrone_sanitize INTERFACE -fsanitize=address,undefined)
 endif()

@@ -1,13 +1,55 @@
 #include "fem/equilibrium_solver.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <exception>
 #include <string>
+#include <thread>
 
+#include "fem/serial_openmp_scope.hpp"
 #include "io/input_error.hpp"
 
 namespace softdrone {
+namespace {
+
+// Runs TASK(b) for every body b and rethrows the first body's exception. Bodies are independent
+// problems: with several bodies and no enclosing parallel region they run on worker threads of
+// their own (as many as OpenMP would use), each running its OpenMP regions serially, so the
+// cores go to whole bodies and no thread waits at a nested barrier. Inside an enclosing region
+// (a study evaluating designs in parallel) they run one after the other on the caller. The
+// arithmetic of a body is the same either way: results do not depend on the thread count.
+template <typename Task>
+void for_each_body(int bodies, const Task& task) {
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(bodies));
+  auto run = [&](int b) {
+    try {
+      task(b);
+    } catch (...) {
+      errors[static_cast<std::size_t>(b)] = std::current_exception();
+    }
+  };
+  const int workers = omp_in_parallel() ? 1 : std::min(bodies, omp_get_max_threads());
+  if (workers <= 1) {
+    for (int b = 0; b < bodies; ++b) run(b);
+  } else {
+    std::atomic<int> next{0};
+    auto work = [&] {
+      const SerialOpenMpScope serial;
+      for (int b = next++; b < bodies; b = next++) run(b);
+    };
+    std::vector<std::thread> threads;
+    for (int w = 1; w < workers; ++w) threads.emplace_back(work);
+    work();
+    for (std::thread& t : threads) t.join();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
 
 EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
     : m_num_groups(scene.num_groups),
@@ -34,40 +76,23 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
   const auto start = std::chrono::steady_clock::now();
   if (warm_start && (warm_start->rows() != num_nodes() || warm_start->cols() != 3))
     throw InputError("warm start: expected " + std::to_string(num_nodes()) + " by 3 positions");
-  const int bodies = num_bodies();
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(bodies));
-  auto solve_body = [&](int b) {
-    try {
-      FemModel& model = *m_models[static_cast<std::size_t>(b)];
-      model.set_base(base_pose, m_gravity - m_acceleration);
-      model.set_rest_lengths(rest_lengths);
-      Eigen::VectorXd initial;
-      if (warm_start) {
-        const int n = model.num_nodes();
-        initial.resize(3 * n);
-        for (int i = 0; i < n; ++i)
-          initial.segment<3>(3 * i) =
-              warm_start->row(m_offsets[static_cast<std::size_t>(b)] + i).transpose();
-      } else {
-        initial = model.rest_positions();
-      }
-      m_body_summaries[static_cast<std::size_t>(b)] =
-          m_solvers[static_cast<std::size_t>(b)]->solve(initial);
-    } catch (...) {
-      errors[static_cast<std::size_t>(b)] = std::current_exception();
+  for_each_body(num_bodies(), [&](int b) {
+    FemModel& model = *m_models[static_cast<std::size_t>(b)];
+    model.set_base(base_pose, m_gravity - m_acceleration);
+    model.set_rest_lengths(rest_lengths);
+    Eigen::VectorXd initial;
+    if (warm_start) {
+      const int n = model.num_nodes();
+      initial.resize(3 * n);
+      for (int i = 0; i < n; ++i)
+        initial.segment<3>(3 * i) =
+            warm_start->row(m_offsets[static_cast<std::size_t>(b)] + i).transpose();
+    } else {
+      initial = model.rest_positions();
     }
-  };
-  // One body runs outside any parallel region: an (inactive) enclosing region would make
-  // every parallel loop of the assembler a nested team, which libgomp builds from new
-  // threads each time. Several bodies run in parallel with serial assembly inside.
-  if (bodies == 1) {
-    solve_body(0);
-  } else {
-#pragma omp parallel for schedule(dynamic)
-    for (int b = 0; b < bodies; ++b) solve_body(b);
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    m_body_summaries[static_cast<std::size_t>(b)] =
+        m_solvers[static_cast<std::size_t>(b)]->solve(initial);
+  });
   SolveSummary total;
   total.status = SolveStatus::converged;
   for (const SolveSummary& s : m_body_summaries) {
@@ -130,9 +155,10 @@ Eigen::MatrixXd EquilibriumSolver::fingertip_positions() const {
 
 Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
   Eigen::MatrixXd j(3 * num_nodes(), m_num_groups);
-  for (int b = 0; b < num_bodies(); ++b)
+  for_each_body(num_bodies(), [&](int b) {
     j.middleRows(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
         m_solvers[static_cast<std::size_t>(b)]->actuator_jacobian();
+  });
   return j;
 }
 
@@ -140,10 +166,14 @@ Eigen::VectorXd EquilibriumSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy
   if (dc_dy.size() != 3 * num_nodes())
     throw InputError("dC/dY: expected " + std::to_string(3 * num_nodes()) + " entries, got " +
                      std::to_string(dc_dy.size()));
+  std::vector<Eigen::VectorXd> per_body(m_models.size());
+  for_each_body(num_bodies(), [&](int b) {
+    per_body[static_cast<std::size_t>(b)] =
+        m_solvers[static_cast<std::size_t>(b)]->adjoint_gradient(
+            dc_dy.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()));
+  });
   Eigen::VectorXd g = Eigen::VectorXd::Zero(m_num_groups);
-  for (int b = 0; b < num_bodies(); ++b)
-    g += m_solvers[static_cast<std::size_t>(b)]->adjoint_gradient(
-        dc_dy.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()));
+  for (const Eigen::VectorXd& gb : per_body) g += gb;  // fixed order
   return g;
 }
 

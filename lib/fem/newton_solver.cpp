@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "fem/serial_openmp_scope.hpp"
 #include "io/input_error.hpp"
 
 namespace softdrone {
@@ -52,7 +53,10 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
   if (!options.is_valid(&error)) throw InputError("solver: " + error);
   m_llt.cholmod().print = 0;  // not-positive-definite is expected and handled, not a warning
   m_h = model.hessian_pattern();
-  m_llt.analyzePattern(m_h);  // symbolic analysis once per mesh
+  {
+    const SerialOpenMpScope serial;
+    m_llt.analyzePattern(m_h);  // symbolic analysis once per mesh
+  }
   m_y = model.rest_positions();
 }
 
@@ -63,6 +67,7 @@ double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {
 }
 
 bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
+  const SerialOpenMpScope serial;  // CHOLMOD 3 opens a 4-thread team per supernode
   m_llt.factorize(h);
   return m_llt.info() == Eigen::Success;
 }

@@ -2,6 +2,8 @@
 // cantilever against beam theory, honest statuses, warm starts and parallel bodies.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "fem/equilibrium_solver.hpp"
@@ -128,10 +130,40 @@ TEST(Newton, IndependentBodiesSolvedTogetherMatchSeparateSolves) {
   ASSERT_TRUE(sb.solve(l).converged());
   ASSERT_TRUE(sab.solve(l).converged());
   const Eigen::MatrixXd y = sab.positions();
-  EXPECT_LT((y.topRows(sa.num_nodes()) - sa.positions()).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((y.bottomRows(sb.num_nodes()) - sb.positions()).cwiseAbs().maxCoeff(), 1e-12);
+  // Bodies solved together run on worker threads with serial OpenMP regions; the arithmetic is
+  // the same as a separate solve's, so the answers agree to the last bit.
+  EXPECT_EQ((y.topRows(sa.num_nodes()) - sa.positions()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((y.bottomRows(sb.num_nodes()) - sb.positions()).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(sab.fingertips()[1], sa.num_nodes() + sb.fingertips()[0]);
   EXPECT_EQ(sab.tendon_tensions().size(), 2);
+}
+
+TEST(Newton, ParallelBodiesGiveTheSameBitsForAnyThreadCount) {
+  FemScene scene = test::box_scene({0.1, 0.01, 0.01}, {10, 1, 2}, true);
+  for (int copy = 1; copy < 4; ++copy) {  // four bodies, three of them rotated on the base
+    FemBody body = scene.bodies[0];
+    const Eigen::Matrix3d r = test::random_rotation(static_cast<unsigned>(copy));
+    body.mesh.nodes = body.mesh.nodes * r.transpose();
+    scene.bodies.push_back(body);
+  }
+  const Eigen::VectorXd l = Eigen::VectorXd::Constant(1, 0.08);
+  auto run = [&](int threads, Eigen::MatrixXd& y, Eigen::VectorXd& adjoint) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    EquilibriumSolver solver(scene);
+    const bool converged = solver.solve(l).converged();
+    y = solver.positions();
+    adjoint = solver.adjoint_gradient(Eigen::VectorXd::Ones(3 * solver.num_nodes()));
+    omp_set_num_threads(saved);
+    return converged;
+  };
+  Eigen::MatrixXd y1, y2;
+  Eigen::VectorXd a1, a2;
+  ASSERT_TRUE(run(1, y1, a1));
+  ASSERT_TRUE(run(2, y2, a2));
+  EXPECT_EQ((y1 - y2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((a1 - a2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(a1.norm(), 0.0);
 }
 
 }  // namespace

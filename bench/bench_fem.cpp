@@ -3,7 +3,9 @@
 //     nodes), Dragon Skin 30, clamped at x = 0 by pins, gravity; target <= 40 ms.
 //   BM_BoxUnderGravity/2: the same at 80 x 8 x 10 cells (7371 nodes); target <= 600 ms.
 //   BM_BoxSetup/N: building the model (sparsity pattern, CHOLMOD symbolic analysis), once per mesh.
-//   BM_Design2Scene/F: geometry/design2_scene.json with F fingers (1, or 4 in parallel).
+//   BM_Design2Scene/F/R: geometry/design2_scene.json with F fingers (1, or 4 in parallel).
+//   BM_Design2Continuation/R: 10 warm-started solves of one finger, the flexors shortened 1 mm
+//   each. R = 1: inexact Newton with the lagged factor (default); R = 0: plain Newton.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -28,16 +30,33 @@ FemScene box_scene(int scale) {
   return scene;
 }
 
-void BM_BoxUnderGravity(benchmark::State& state) {
-  EquilibriumSolver solver(box_scene(static_cast<int>(state.range(0))));
-  for (auto _ : state) {
-    const SolveSummary s = solver.solve(Eigen::VectorXd());
-    if (!s.converged()) state.SkipWithError(s.report().c_str());
-    state.counters["newton_iterations"] = s.iterations;
-  }
-  state.counters["nodes"] = solver.num_nodes();
+void record(benchmark::State& state, const SolveSummary& s) {
+  if (!s.converged()) state.SkipWithError(s.report().c_str());
+  state.counters["newton_iterations"] = s.iterations;
+  state.counters["factorizations"] = s.factorizations;
+  state.counters["cg_iterations"] = s.pcg_iterations;
 }
-BENCHMARK(BM_BoxUnderGravity)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Second argument: 1 = inexact Newton with the lagged factor (the default), 0 = plain Newton.
+// Every repetition starts from a fresh solver, so no factor is carried between repetitions.
+void BM_BoxUnderGravity(benchmark::State& state) {
+  FemScene scene = box_scene(static_cast<int>(state.range(0)));
+  scene.solver.reuse_factorization = state.range(1) != 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    EquilibriumSolver solver(scene);
+    state.ResumeTiming();
+    record(state, solver.solve(Eigen::VectorXd()));
+    state.counters["nodes"] = solver.num_nodes();
+  }
+}
+BENCHMARK(BM_BoxUnderGravity)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({2, 1})
+    ->Args({2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_BoxSetup(benchmark::State& state) {
   const FemScene scene = box_scene(static_cast<int>(state.range(0)));
@@ -48,20 +67,59 @@ void BM_BoxSetup(benchmark::State& state) {
 }
 BENCHMARK(BM_BoxSetup)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_Design2Scene(benchmark::State& state) {
+FemScene design2_scene(long fingers, bool reuse) {
   FemScene scene =
       load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2_scene.json");
-  if (state.range(0) < static_cast<long>(scene.bodies.size()))
-    scene.bodies.resize(static_cast<std::size_t>(state.range(0)));
-  EquilibriumSolver solver(scene);
-  for (auto _ : state) {
-    const SolveSummary s = solver.solve(scene.rest_lengths);
-    if (!s.converged()) state.SkipWithError(s.report().c_str());
-    state.counters["newton_iterations"] = s.iterations;
-  }
-  state.counters["nodes"] = solver.num_nodes();
+  if (fingers < static_cast<long>(scene.bodies.size()))
+    scene.bodies.resize(static_cast<std::size_t>(fingers));
+  scene.solver.reuse_factorization = reuse;
+  return scene;
 }
-BENCHMARK(BM_Design2Scene)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Args: fingers (1, or 4 in parallel), lagged factor (1) or plain Newton (0); from rest.
+void BM_Design2Scene(benchmark::State& state) {
+  const FemScene scene = design2_scene(state.range(0), state.range(1) != 0);
+  for (auto _ : state) {
+    state.PauseTiming();
+    EquilibriumSolver solver(scene);
+    state.ResumeTiming();
+    record(state, solver.solve(scene.rest_lengths));
+    state.counters["nodes"] = solver.num_nodes();
+  }
+}
+BENCHMARK(BM_Design2Scene)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({4, 1})
+    ->Args({4, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// A continuation as the IK, reach sweep and simulator run it: one Design 2 finger, the flexor
+// group shortened by 1 mm per step for 10 steps, each solve warm-started from the last
+// equilibrium. Reported time: the 10 solves. Arg: lagged factor (1) or plain Newton (0).
+void BM_Design2Continuation(benchmark::State& state) {
+  const FemScene scene = design2_scene(1, state.range(0) != 0);
+  for (auto _ : state) {
+    state.PauseTiming();
+    EquilibriumSolver solver(scene);
+    Eigen::VectorXd l = scene.rest_lengths;
+    if (!solver.solve(l).converged()) state.SkipWithError("initial solve");
+    state.ResumeTiming();
+    int iterations = 0, factorizations = 0, cg = 0;
+    for (int step = 0; step < 10; ++step) {
+      l[0] -= 0.001;
+      const Eigen::MatrixXd warm = solver.positions();
+      const SolveSummary s = solver.solve(l, Eigen::Isometry3d::Identity(), &warm);
+      if (!s.converged()) state.SkipWithError(s.report().c_str());
+      iterations += s.iterations, factorizations += s.factorizations, cg += s.pcg_iterations;
+    }
+    state.counters["newton_iterations"] = iterations;
+    state.counters["factorizations"] = factorizations;
+    state.counters["cg_iterations"] = cg;
+  }
+}
+BENCHMARK(BM_Design2Continuation)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace softdrone

@@ -45,6 +45,8 @@ Action setup(CLI::App& app) {
         {"status", to_string(s.status)},
         {"iterations", s.iterations},
         {"projected_iterations", s.projected_iterations},
+        {"factorizations", s.factorizations},
+        {"pcg_iterations", s.pcg_iterations},
         {"residual", s.residual},
         {"load_scale_N", s.load_scale},
         {"solve_s", s.solve_seconds},

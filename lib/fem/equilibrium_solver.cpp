@@ -101,6 +101,8 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     total.load_scale = std::max(total.load_scale, s.load_scale);
     total.iterations = std::max(total.iterations, s.iterations);
     total.projected_iterations = std::max(total.projected_iterations, s.projected_iterations);
+    total.factorizations += s.factorizations;  // the cost: summed over bodies
+    total.pcg_iterations += s.pcg_iterations;
   }
   total.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -272,6 +272,8 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
         s->integer_or("max_iterations", out.solver.max_iterations, 0, 100000);
     out.solver.max_line_search_steps =
         s->integer_or("max_line_search_steps", out.solver.max_line_search_steps, 1, 200);
+    out.solver.reuse_factorization =
+        s->boolean_or("reuse_factorization", out.solver.reuse_factorization);
     s->finish();
   }
   scene.finish();

@@ -3,6 +3,7 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include "fem/newton_solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -42,8 +43,9 @@ const char* to_string(SolveStatus status) {
 std::string SolveSummary::report() const {
   std::ostringstream s;
   s << to_string(status) << " after " << iterations << " Newton iterations ("
-    << projected_iterations << " projected), residual " << residual << " of load scale "
-    << load_scale << " N, " << solve_seconds << " s";
+    << projected_iterations << " projected, " << factorizations << " factorisations, "
+    << pcg_iterations << " CG), residual " << residual << " of load scale " << load_scale << " N, "
+    << solve_seconds << " s";
   return s.str();
 }
 
@@ -57,6 +59,20 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
     const SerialOpenMpScope serial;
     m_llt.analyzePattern(m_h);  // symbolic analysis once per mesh
   }
+  // Each elastic element energy cancels ~mu V_e (tr F^T F - 3 against 2 ln J) down to its small
+  // strain energy, so the total carries an absolute round-off of ~eps mu V however small the
+  // strains are; below that, energy comparisons are noise (generously: 1e-15 mu V).
+  double volume = 0.0;
+  for (int e = 0; e < model.mesh_energy().num_elements(); ++e)
+    volume += model.mesh_energy().rest_volume(e);
+  m_energy_noise = 1e-15 * model.reference_force() * std::cbrt(volume);
+  // A CG iteration costs two triangular solves (4 lnz flops) and a product with H (4 nnz
+  // flops), at a rate some 8 times lower than the supernodal factorisation's dense kernels:
+  // the budget is the number of iterations that cost about one factorisation.
+  const double factor_flops = m_llt.cholmod().fl;
+  const double iteration_flops =
+      4.0 * m_llt.cholmod().lnz + 4.0 * static_cast<double>(m_h.nonZeros());
+  m_pcg_budget = static_cast<int>(std::clamp(factor_flops / (8.0 * iteration_flops), 3.0, 30.0));
   m_y = model.rest_positions();
 }
 
@@ -69,7 +85,54 @@ double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {
 bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
   const SerialOpenMpScope serial;  // CHOLMOD 3 opens a 4-thread team per supernode
   m_llt.factorize(h);
-  return m_llt.info() == Eigen::Success;
+  m_have_factor = m_llt.info() == Eigen::Success;
+  return m_have_factor;
+}
+
+bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
+  ++s.factorizations;
+  if (factorize(m_h)) return true;
+  // Not positive definite: project every element Hessian onto PSD matrices.
+  ++s.projected_iterations;
+  m_model.hessian(m_y, true, m_h);
+  ++s.factorizations;
+  if (factorize(m_h)) return true;
+  // Still singular (a node held by nothing but PSD-projected tets): shift the diagonal.
+  double shift = 1e-10 * m_h.diagonal().cwiseAbs().maxCoeff();
+  for (int k = 0; k < 12; ++k, shift *= 10.0) {
+    Eigen::SparseMatrix<double> shifted = m_h;
+    for (Eigen::Index c = 0; c < shifted.outerSize(); ++c)
+      shifted.valuePtr()[shifted.outerIndexPtr()[c]] += shift;  // diagonal comes first
+    ++s.factorizations;
+    if (factorize(shifted)) return true;
+  }
+  return false;
+}
+
+bool NewtonSolver::lagged_factor_step(double forcing, Eigen::VectorXd& step, SolveSummary& s) {
+  // Preconditioned CG on H p = -g from p = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged L L^T.
+  const auto h = m_h.selfadjointView<Eigen::Lower>();
+  Eigen::VectorXd r = -m_g;
+  Eigen::VectorXd z = m_llt.solve(r);
+  Eigen::VectorXd d = z, hd;
+  step.setZero(m_g.size());
+  double rz = r.dot(z);
+  const double target = forcing * m_g.norm();
+  for (int k = 0; k < m_pcg_budget; ++k) {
+    ++s.pcg_iterations;
+    hd.noalias() = h * d;
+    const double curvature = d.dot(hd);
+    if (!(curvature > 0.0)) return false;  // indefinite Hessian: factorise (and project)
+    const double alpha = rz / curvature;
+    step += alpha * d;
+    r -= alpha * hd;
+    if (r.norm() <= target) return step.allFinite();
+    z = m_llt.solve(r);
+    const double rz_next = r.dot(z);
+    d = z + (rz_next / rz) * d;
+    rz = rz_next;
+  }
+  return false;
 }
 
 SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
@@ -94,28 +157,28 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     return finish(SolveStatus::inverted_input);
   }
   Eigen::VectorXd step, trial, trial_g;
+  bool last_step_lagged = false;
+  double last_residual = 0.0;
   for (;;) {
     s.load_scale = load_scale(m_y);
     s.residual = m_g.norm() / s.load_scale;
     if (s.residual <= m_options.tolerance) return finish(SolveStatus::converged);
     if (s.iterations >= m_options.max_iterations) return finish(SolveStatus::max_iterations);
     ++s.iterations;
-    bool ok = factorize(m_h);
-    if (!ok) {  // not positive definite: project every element Hessian onto PSD matrices
-      ++s.projected_iterations;
-      m_model.hessian(m_y, true, m_h);
-      ok = factorize(m_h);
-      // Still singular (a node held by nothing but PSD-projected tets): shift the diagonal.
-      double shift = 1e-10 * m_h.diagonal().cwiseAbs().maxCoeff();
-      for (int k = 0; !ok && k < 12; ++k, shift *= 10.0) {
-        Eigen::SparseMatrix<double> shifted = m_h;
-        for (Eigen::Index c = 0; c < shifted.outerSize(); ++c)
-          shifted.valuePtr()[shifted.outerIndexPtr()[c]] += shift;  // diagonal comes first
-        ok = factorize(shifted);
-      }
-      if (!ok) return finish(SolveStatus::line_search_failed);
+    // Forcing term eta = min(0.1, sqrt(residual)): superlinear convergence of the inexact
+    // Newton iteration (Eisenstat & Walker), exact enough near the solution.
+    // A lagged step that did not at least halve the residual (round-off floor near the
+    // solution, or a factor too far from the current Hessian) is not tried again: the next
+    // iteration factorises.
+    const double forcing = std::min(0.1, std::sqrt(s.residual));
+    const bool try_lagged = m_options.reuse_factorization && m_have_factor &&
+                            !(last_step_lagged && s.residual > 0.5 * last_residual);
+    last_residual = s.residual;
+    last_step_lagged = try_lagged && lagged_factor_step(forcing, step, s);
+    if (!last_step_lagged) {
+      if (!factorize_newton_hessian(s)) return finish(SolveStatus::line_search_failed);
+      step = m_llt.solve(-m_g);
     }
-    step = m_llt.solve(-m_g);
     const double slope = m_g.dot(step);
     if (!step.allFinite() || !(slope < 0.0)) return finish(SolveStatus::line_search_failed);
     // Backtracking (Armijo); near the solution energy differences drown in round-off, so a
@@ -132,7 +195,8 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
         break;
       }
       // Energies are sums of many terms: differences below ~1e-13 of their magnitude are noise.
-      const double roundoff = 1e-13 * std::max(m_model.last_energy_magnitude(), energy_magnitude);
+      const double roundoff = std::max(
+          1e-13 * std::max(m_model.last_energy_magnitude(), energy_magnitude), m_energy_noise);
       if (trial_energy <= energy + roundoff) {
         m_model.gradient(trial, trial_g);
         if (trial_g.norm() < m_g.norm()) {

@@ -20,6 +20,12 @@ struct NewtonOptions {
   int max_iterations = 100;
   int max_line_search_steps = 40;  // halvings of the step
   double armijo = 1e-4;            // sufficient-decrease constant
+  // Inexact Newton with a lagged factor: while a CHOLMOD factor of an earlier Hessian (of this
+  // or a previous solve) is at hand, the Newton system is first solved by conjugate gradients
+  // preconditioned with it; only when that does not reach the forcing tolerance within the
+  // budget (about a factorisation's worth of triangular solves), or meets negative curvature,
+  // is the current Hessian factorised. false: factorise at every iteration (plain Newton).
+  bool reuse_factorization = true;
   bool is_valid(std::string* error = nullptr) const;
 };
 
@@ -32,6 +38,8 @@ struct SolveSummary {
   double load_scale = 0.0;       // N
   int iterations = 0;            // Newton steps taken
   int projected_iterations = 0;  // of which needed the PSD fallback
+  int factorizations = 0;        // numeric CHOLMOD factorisations (the dominant cost)
+  int pcg_iterations = 0;        // conjugate-gradient iterations with a lagged factor
   double solve_seconds = 0.0;
   bool converged() const { return status == SolveStatus::converged; }
   std::string report() const;  // one line
@@ -60,6 +68,11 @@ class NewtonSolver {
  private:
   double load_scale(const Eigen::VectorXd& y) const;
   bool factorize(const Eigen::SparseMatrix<double>& h);
+  // Factorises m_h at m_y (with the PSD fallbacks); false if even that fails.
+  bool factorize_newton_hessian(SolveSummary& s);
+  // Solves m_h step = -m_g to the relative residual FORCING by CG preconditioned with the
+  // current (lagged) factor; false if the budget runs out or the curvature is not positive.
+  bool lagged_factor_step(double forcing, Eigen::VectorXd& step, SolveSummary& s);
   void factorize_at_solution();
 
   const FemModel& m_model;
@@ -69,6 +82,9 @@ class NewtonSolver {
   Eigen::VectorXd m_y, m_g;
   SolveSummary m_summary;
   bool m_factor_at_solution = false;  // m_llt holds the exact Hessian at m_y
+  bool m_have_factor = false;         // m_llt holds a factor of some SPD (projected) Hessian
+  int m_pcg_budget = 0;               // CG iterations worth about one factorisation
+  double m_energy_noise = 0.0;        // J: absolute round-off of the elastic energy sum
 };
 
 }  // namespace softdrone

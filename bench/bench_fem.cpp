@@ -37,18 +37,23 @@ void record(benchmark::State& state, const SolveSummary& s) {
   state.counters["cg_iterations"] = s.pcg_iterations;
 }
 
-// Second argument: 1 = inexact Newton with the lagged factor (the default), 0 = plain Newton.
-// Every repetition starts from a fresh solver, so no factor is carried between repetitions.
-void BM_BoxUnderGravity(benchmark::State& state) {
-  FemScene scene = box_scene(static_cast<int>(state.range(0)));
-  scene.solver.reuse_factorization = state.range(1) != 0;
+// Times solves from rest, each with a fresh solver (built untimed), so that no factor is
+// carried between repetitions.
+void time_solves_from_rest(benchmark::State& state, const FemScene& scene) {
   for (auto _ : state) {
     state.PauseTiming();
     EquilibriumSolver solver(scene);
     state.ResumeTiming();
-    record(state, solver.solve(Eigen::VectorXd()));
+    record(state, solver.solve(scene.rest_lengths));
     state.counters["nodes"] = solver.num_nodes();
   }
+}
+
+// Second argument: 1 = inexact Newton with the lagged factor (the default), 0 = plain Newton.
+void BM_BoxUnderGravity(benchmark::State& state) {
+  FemScene scene = box_scene(static_cast<int>(state.range(0)));
+  scene.solver.reuse_factorization = state.range(1) != 0;
+  time_solves_from_rest(state, scene);
 }
 BENCHMARK(BM_BoxUnderGravity)
     ->Args({1, 1})
@@ -78,14 +83,7 @@ FemScene design2_scene(long fingers, bool reuse) {
 
 // Args: fingers (1, or 4 in parallel), lagged factor (1) or plain Newton (0); from rest.
 void BM_Design2Scene(benchmark::State& state) {
-  const FemScene scene = design2_scene(state.range(0), state.range(1) != 0);
-  for (auto _ : state) {
-    state.PauseTiming();
-    EquilibriumSolver solver(scene);
-    state.ResumeTiming();
-    record(state, solver.solve(scene.rest_lengths));
-    state.counters["nodes"] = solver.num_nodes();
-  }
+  time_solves_from_rest(state, design2_scene(state.range(0), state.range(1) != 0));
 }
 BENCHMARK(BM_Design2Scene)
     ->Args({1, 1})

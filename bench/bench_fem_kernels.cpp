@@ -7,6 +7,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
+#include <optional>
 
 #include "fem/fem_model.hpp"
 #include "fem/serial_openmp_scope.hpp"
@@ -54,11 +55,14 @@ void BM_Hessian(benchmark::State& state) {
 }
 BENCHMARK(BM_Hessian)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
-// Factorisation as the Newton solver runs it: inside a SerialOpenMpScope (lib/fem).
+// Numeric factorisation of the fixture's Hessian. Second argument: 1 = inside a
+// SerialOpenMpScope as the Newton solver runs it (lib/fem), 0 = without, so that CHOLMOD 3 opens
+// its 4-thread OpenMP teams in every supernode.
 template <typename Solver>
 void BM_Factorize(benchmark::State& state) {
   BoxFixture f(static_cast<int>(state.range(0)));
-  const SerialOpenMpScope serial;
+  std::optional<SerialOpenMpScope> serial;
+  if (state.range(1) != 0) serial.emplace();
   Solver solver;
   solver.analyzePattern(f.h);
   for (auto _ : state) {
@@ -66,34 +70,24 @@ void BM_Factorize(benchmark::State& state) {
     if (solver.info() != Eigen::Success) state.SkipWithError("not positive definite");
   }
 }
-
-// The same without the scope: CHOLMOD 3 opens its 4-thread OpenMP teams in every supernode.
-void BM_FactorizeSupernodalWithCholmodTeams(benchmark::State& state) {
-  BoxFixture f(static_cast<int>(state.range(0)));
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
-  solver.analyzePattern(f.h);
-  for (auto _ : state) {
-    solver.factorize(f.h);
-    if (solver.info() != Eigen::Success) state.SkipWithError("not positive definite");
-  }
-}
-BENCHMARK(BM_FactorizeSupernodalWithCholmodTeams)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 using Lower = Eigen::SparseMatrix<double>;
 BENCHMARK(BM_Factorize<Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower>>)
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, 0})
+    ->Args({2, 0})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Factorize<Eigen::CholmodSimplicialLLT<Lower, Eigen::Lower>>)
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 1})
+    ->Args({2, 1})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Factorize<Eigen::CholmodSimplicialLDLT<Lower, Eigen::Lower>>)
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 1})
+    ->Args({2, 1})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Factorize<Eigen::SimplicialLLT<Lower, Eigen::Lower>>)
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 1})
+    ->Args({2, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

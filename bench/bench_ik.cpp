@@ -1,7 +1,15 @@
 // Approach (C2) plus grasp IK for the Design 2 gripper (geometry/design2_scene.json, default
-// resolution) with Ipopt; counters: optimizer iterations and equilibrium solves per run.
-// Run: build/bench/bench_ik --benchmark_repetitions=3 (figures in docs/benchmarks_ik.md).
+// resolution) with each method, and on the kinematic stand-in. Counters: optimizer iterations,
+// equilibrium solves, Newton iterations (worst body, summed over solves), and the wall time in
+// equilibrium and in adjoint solves. Meshing and the FEM model set-up (CHOLMOD analysis) are
+// not timed. Arguments of the FEM case: method (0 ipopt, 1 nlopt L-BFGS, 2 thesis), grasp start
+// (0: the scene's calibrated lengths; 1: l*(t_a), as plan-grasp does: there every tendon is
+// slack and C_grasp is flat, docs/ik.md), start (0: from rest, the first solve included; 1: the
+// calibrated start's equilibrium solved before the clock starts).
+// Run: build/bench/bench_ik --benchmark_repetitions=3 (figures in BENCHMARKS.md).
 #include <benchmark/benchmark.h>
+
+#include <memory>
 
 #include "fem/fem_scene.hpp"
 #include "geometry/finger_design.hpp"
@@ -13,44 +21,87 @@ namespace {
 
 using namespace softdrone;
 
+const Eigen::Vector4d kCalibrated(0.190, 0.190, 0.208, 0.208);  // Sec. 4.2
+const Eigen::Vector3d kApproachTarget(0.05, 0.0, -0.15);        // ahead of the drone
+const Eigen::Vector3d kGraspTarget(0.0, 0.0, -0.15);
+
 ik::IkProblem problem(const FingerDesign& d, ik::IkObjective c, const Eigen::Vector3d& o) {
   ik::IkProblem p;
   p.objective = c;
   p.target = o;
-  p.initial_rest_lengths = Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
+  p.initial_rest_lengths = kCalibrated;
   p.lower = Eigen::Vector4d::Constant(d.tendons.rest_length_min);
   p.upper = Eigen::Vector4d::Constant(d.tendons.rest_length_max);
   return p;
 }
 
-template <class Model>
-void run(benchmark::State& state, Model& model, const FingerDesign& d) {
+const FingerDesign& design2() {
+  static const FingerDesign d = load_finger_design(SOFTDRONE_SOURCE_DIR "/geometry/design2.json");
+  return d;
+}
+
+const FemScene& design2_scene() {
+  static const FemScene s = load_fem_scene(SOFTDRONE_SOURCE_DIR "/geometry/design2_scene.json");
+  return s;
+}
+
+struct Counts {
   int iterations = 0, solves = 0;
-  for (auto _ : state) {
-    const ik::IkResult a =
-        ik::solve_tendon_ik(model, problem(d, ik::IkObjective::approach_c2, {0.05, 0.0, -0.15}));
-    ik::IkProblem g = problem(d, ik::IkObjective::grasp, {0.0, 0.0, -0.15});
-    g.initial_rest_lengths = a.rest_lengths;
-    const ik::IkResult r = ik::solve_tendon_ik(model, g);
-    iterations = a.iterations + r.iterations;
-    solves = a.solves + r.solves;
-    if (!a.converged() || !r.converged()) state.SkipWithError("IK did not converge");
-  }
-  state.counters["iterations"] = iterations;
-  state.counters["equilibrium_solves"] = solves;
+  bool converged = true;
+};
+
+Counts approach_and_grasp(ik::FingertipModel& model, optim::Method method,
+                          bool grasp_from_approach) {
+  ik::IkOptions options;
+  options.method = method;
+  const ik::IkResult a = ik::solve_tendon_ik(
+      model, problem(design2(), ik::IkObjective::approach_c2, kApproachTarget), options);
+  ik::IkProblem g = problem(design2(), ik::IkObjective::grasp, kGraspTarget);
+  if (grasp_from_approach) g.initial_rest_lengths = a.rest_lengths;
+  const ik::IkResult r = ik::solve_tendon_ik(model, g, options);
+  return {a.iterations + r.iterations, a.solves + r.solves, a.converged() && r.converged()};
 }
 
 void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
-  const FingerDesign d = load_finger_design(SOFTDRONE_SOURCE_DIR "/geometry/design2.json");
-  ik::FemFingertipModel model(load_fem_scene(SOFTDRONE_SOURCE_DIR "/geometry/design2_scene.json"));
-  run(state, model, d);
+  const optim::Method methods[] = {optim::Method::ipopt, optim::Method::nlopt_lbfgs,
+                                   optim::Method::gradient_descent};
+  const optim::Method method = methods[state.range(0)];
+  Counts counts;
+  int newton = 0;
+  double solve_s = 0.0, adjoint_s = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto model = std::make_unique<ik::FemFingertipModel>(design2_scene());
+    if (state.range(2) == 1) model->solve(kCalibrated, {});
+    const int newton0 = model->newton_iterations();
+    const double solve0 = model->solve_seconds(), adjoint0 = model->adjoint_seconds();
+    state.ResumeTiming();
+    counts = approach_and_grasp(*model, method, state.range(1) == 1);
+    newton = model->newton_iterations() - newton0;
+    solve_s = model->solve_seconds() - solve0;
+    adjoint_s = model->adjoint_seconds() - adjoint0;
+    if (!counts.converged) state.SkipWithError("IK did not converge");
+  }
+  state.counters["iterations"] = counts.iterations;
+  state.counters["equilibrium_solves"] = counts.solves;
+  state.counters["newton_iterations"] = newton;
+  state.counters["solve_s"] = solve_s;
+  state.counters["adjoint_s"] = adjoint_s;
 }
-BENCHMARK(BM_ApproachAndGraspIkDesign2Fem)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ApproachAndGraspIkDesign2Fem)
+    ->ArgNames({"method", "grasp_from_approach", "primed"})
+    ->ArgsProduct({{0, 1, 2}, {0}, {0, 1}})
+    ->Args({0, 1, 0})
+    ->MeasureProcessCPUTime()  // the bodies run on worker threads
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_ApproachAndGraspIkKinematic(benchmark::State& state) {
-  const FingerDesign d = load_finger_design(SOFTDRONE_SOURCE_DIR "/geometry/design2.json");
-  ik::KinematicGripperModel model(d, ik::TendonCoupling::thesis_default(4));
-  run(state, model, d);
+  ik::KinematicGripperModel model(design2(), ik::TendonCoupling::thesis_default(4));
+  Counts counts;
+  for (auto _ : state) counts = approach_and_grasp(model, optim::Method::ipopt, true);
+  state.counters["iterations"] = counts.iterations;
+  state.counters["equilibrium_solves"] = counts.solves;
 }
 BENCHMARK(BM_ApproachAndGraspIkKinematic)->Unit(benchmark::kMillisecond);
 

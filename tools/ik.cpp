@@ -152,7 +152,8 @@ Action setup(CLI::App& app) {
     }
     ik::FemFingertipModel model(scene);
     log_info("ik: " + a->objective + " with " + a->method + " on " + scene_path.string() + " (" +
-             std::to_string(model.solver().num_nodes()) + " nodes)");
+             std::to_string(model.num_nodes()) + " nodes, " +
+             std::to_string(model.num_solved_nodes()) + " solved for)");
     const ik::IkResult r = ik::solve_tendon_ik(model, problem, options);
     log_info(r.brief_report());
     const nlohmann::json out = {

@@ -8,6 +8,7 @@
 #include "ik/fem_fingertip_model.hpp"
 #include "ik/tendon_coupling.hpp"
 #include "ik/tendon_ik.hpp"
+#include "ik/translated_copies.hpp"
 #include "mesh/structured_box_mesh.hpp"
 #include "optim/gradient_check.hpp"
 
@@ -82,6 +83,73 @@ TEST(FemIk, AdjointGradientOfEachObjectiveMatchesFiniteDifferences) {
         << to_string(c) << " relative error " << check.relative_error << "\nanalytic "
         << check.analytic.transpose() << "\nnumeric  " << check.numeric.transpose();
   }
+}
+
+// A tilted, accelerating base, so that a copy's offset must be rotated with the base.
+BaseState tilted_base() {
+  BaseState base;
+  base.pose.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).matrix();
+  base.pose.translation() = Eigen::Vector3d(0.4, -0.2, 1.0);
+  base.acceleration = Eigen::Vector3d(1.5, -0.7, 0.3);
+  return base;
+}
+
+TEST(FemIk, FingersOnOnePalmEdgeAreTranslatedCopies) {
+  const FemScene scene = box_gripper(design2(), 6);
+  const TranslatedCopies copies = find_translated_copies(scene.bodies);
+  EXPECT_EQ(copies.representative, (std::vector<int>{0, 0, 2, 2}));
+  EXPECT_NEAR((copies.offset[1] - copies.offset[0]).norm(), 2.0 * design2().finger_edge_offset,
+              1e-12);
+  // Anything that changes the physics of one finger breaks the copy.
+  FemScene changed = scene;
+  changed.bodies[1].tendons[0].stiffness *= 1.01;
+  EXPECT_EQ(find_translated_copies(changed.bodies).representative, (std::vector<int>{0, 1, 2, 2}));
+  changed = scene;
+  changed.bodies[3].mesh.nodes(5, 2) += 1e-6;
+  EXPECT_EQ(find_translated_copies(changed.bodies).representative, (std::vector<int>{0, 0, 2, 3}));
+}
+
+TEST(FemIk, SolvingTranslatedCopiesOnceGivesTheFullSolution) {
+  const FemScene scene = box_gripper(design2(), 6);
+  FemFingertipModel reduced(scene);
+  FemFingertipModel full(scene, {.solve_translated_copies_once = false});
+  EXPECT_EQ(2 * reduced.num_solved_nodes(), full.num_solved_nodes());
+  EXPECT_EQ(reduced.num_nodes(), full.num_nodes());
+  const BaseState base = tilted_base();
+  const Eigen::Vector4d l(0.186, 0.192, 0.203, 0.2);
+  ASSERT_TRUE(reduced.solve(l, base)) << reduced.last_error();
+  ASSERT_TRUE(full.solve(l, base)) << full.last_error();
+  EXPECT_LT((reduced.fingertips() - full.fingertips()).cwiseAbs().maxCoeff(), 1e-10);
+  Eigen::MatrixXd dc = Eigen::MatrixXd::Zero(4, 3);
+  fingertip_objective(IkObjective::approach_c2, full.fingertips(), Eigen::Vector3d(0.1, 0, -0.2),
+                      &dc);
+  const Eigen::VectorXd g_reduced = reduced.adjoint_gradient(dc),
+                        g_full = full.adjoint_gradient(dc);
+  EXPECT_LT((g_reduced - g_full).norm(), 1e-8 * g_full.norm()) << g_reduced.transpose() << "\n"
+                                                               << g_full.transpose();
+  const VtuGrid a = reduced.grid(), b = full.grid();
+  ASSERT_EQ(a.points.rows(), b.points.rows());
+  ASSERT_EQ(a.cells, b.cells);
+  EXPECT_LT((a.points - b.points).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT(
+      (a.point_data.at("rest_position") - b.point_data.at("rest_position")).cwiseAbs().maxCoeff(),
+      1e-12);
+  EXPECT_LT((a.cell_data.at("volume_ratio") - b.cell_data.at("volume_ratio")).cwiseAbs().maxCoeff(),
+            1e-10);
+}
+
+TEST(FemIk, RepeatedPointIsNotSolvedAgain) {
+  FemFingertipModel model(box_gripper(design2(), 6));
+  const Eigen::Vector4d l(0.186, 0.192, 0.203, 0.2);
+  BaseState base = tilted_base();
+  ASSERT_TRUE(model.solve(l, base));
+  ASSERT_TRUE(model.solve(l, base));
+  EXPECT_EQ(model.equilibrium_solves(), 1);
+  base.acceleration.x() += 0.1;  // a new load is a new equilibrium
+  ASSERT_TRUE(model.solve(l, base));
+  EXPECT_EQ(model.equilibrium_solves(), 2);
+  ASSERT_TRUE(model.solve(l + Eigen::Vector4d::Constant(1e-4), base));
+  EXPECT_EQ(model.equilibrium_solves(), 3);
 }
 
 TEST(FemIk, SolversConvergeAgreeAndStayInBounds) {

@@ -1,6 +1,7 @@
 // softdrone simulate SIM.json --out DIR [--json]: closed-loop flights of the quadrotor base
 // with the geometric (or adaptive) controller (thesis Sec. 2.3.2, 4.1.1): error plots (PNG),
 // state histories (HDF5), a ParaView series of the first run, and convergence figures.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -17,6 +18,12 @@
 
 namespace softdrone::cli {
 namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -123,6 +130,12 @@ Action setup(CLI::App& app) {
         h5.write(g + "error_omega", r.error_omega);
         h5.write(g + "thrust", r.thrust);
         h5.write(g + "saturated", r.saturated);
+        if (r.load_solves > 0) {  // one entry per control step that solved the FEM gripper
+          h5.write(g + "load_iterations", r.load_iterations);
+          h5.write(g + "load_converged", r.load_converged);
+          h5.write(g + "load_residual", r.load_residual);
+          h5.write(g + "load_seconds", r.load_seconds);
+        }
         h5.write_attribute(g + "time", "status", r.status);
       }
       h5.write_attribute("/", "runs", static_cast<long long>(runs.size()));
@@ -152,6 +165,10 @@ Action setup(CLI::App& app) {
     long saturated = 0;
     double final_sum = 0.0, decay_sum = 0.0, decay_sq = 0.0, final_max = 0.0;
     int decay_n = 0;
+    long load_solves = 0, load_failed = 0, load_iterations = 0;
+    int load_max_iterations = 0;
+    double load_worst = 0.0, load_seconds = 0.0;
+    std::vector<double> step_seconds;
     nlohmann::json per_run = nlohmann::json::array();
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const SimulationResult& r = runs[k];
@@ -164,10 +181,24 @@ Action setup(CLI::App& app) {
         decay_sq += r.decay_95_time * r.decay_95_time;
         ++decay_n;
       }
+      load_solves += r.load_solves;
+      load_failed += r.load_failed_solves;
+      load_worst = std::max(load_worst, r.load_worst_residual);
+      for (int it : r.load_iterations) {
+        load_iterations += it;
+        load_max_iterations = std::max(load_max_iterations, it);
+      }
+      for (double sec : r.load_seconds) load_seconds += sec;
+      step_seconds.insert(step_seconds.end(), r.load_seconds.begin(), r.load_seconds.end());
       nlohmann::json one = {{"status", r.status},
                             {"final_position_error_m", r.final_position_error},
                             {"decay_95_s", number_or_null(r.decay_95_time)},
                             {"saturated_steps", r.saturated_steps}};
+      if (r.load_solves > 0) {
+        one["load_solves"] = r.load_solves;
+        one["load_failed_solves"] = r.load_failed_solves;
+        one["load_worst_residual"] = r.load_worst_residual;
+      }
       if (!spec.targets.empty()) {
         const Eigen::Vector3d& t = spec.targets[k];
         one["target"] = {t.x(), t.y(), t.z()};
@@ -179,8 +210,11 @@ Action setup(CLI::App& app) {
     const double decay_std =
         decay_n ? std::sqrt(std::max(0.0, decay_sq / decay_n - decay_mean * decay_mean))
                 : std::nan("");
+    // A load solve that did not converge held the previous wrench: the run is not what the
+    // model says, so the status says so (exit 1) with the count and the worst residual.
+    const std::string status = diverged ? "diverged" : load_failed ? "load_not_converged" : "ok";
     nlohmann::json j = {
-        {"status", diverged ? "diverged" : "ok"},
+        {"status", status},
         {"runs", runs.size()},
         {"diverged_runs", diverged},
         {"controller", spec.config.controller == ControllerType::adaptive      ? "adaptive"
@@ -197,6 +231,16 @@ Action setup(CLI::App& app) {
         {"simulated_s", spec.config.duration * nruns},
         {"wall_s", wall},
         {"per_run", per_run},
+        {"load_solves", load_solves},
+        {"load_failed_solves", load_failed},
+        {"load_worst_residual", load_worst},
+        {"load_newton_iterations_per_step",
+         load_solves ? static_cast<double>(load_iterations) / static_cast<double>(load_solves)
+                     : 0.0},
+        {"load_newton_iterations_max", load_max_iterations},
+        {"load_solve_s", load_seconds},
+        {"load_solve_s_median",
+         step_seconds.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(step_seconds))},
         {"out", dir.string()}};
     if (*json) {
       print_json(j);
@@ -204,8 +248,12 @@ Action setup(CLI::App& app) {
       std::cout << "simulate: " << runs.size() << " run(s), " << diverged
                 << " diverged; final |e_p| " << final_sum / nruns << " m, 95% decay " << decay_mean
                 << " s; " << wall << " s wall -> " << dir.string() << "\n";
+      if (load_solves > 0) {
+        std::cout << "load: " << load_solves << " solves, " << load_failed
+                  << " not converged (previous wrench held), worst residual " << load_worst << "\n";
+      }
     }
-    return diverged ? 1 : 0;
+    return diverged || load_failed ? 1 : 0;
   };
 }
 

@@ -143,7 +143,10 @@ SimulationSpec load_simulation_spec(const std::filesystem::path& path) {
         sch->finish();
         schedule = linear_schedule(times, l);
       }
-      c.load = fem_gripper_load(scene, mount, schedule);
+      // The coupling's accuracy is judged against the base's weight (simulator_fem_load.hpp).
+      const double force_scale = load->number_or(
+          "force_scale_N", c.body.mass * c.body.gravity.norm(), Range::non_negative());
+      c.load = fem_gripper_load(scene, mount, schedule, nullptr, force_scale);
     }
     load->finish();
   }

@@ -15,7 +15,10 @@
 //                 "angular_velocity", "nominal": false},  // nominal: start on the reference
 //     "targets": {"count": 20, "radius": 1, "center": [0, 0, 0], "seed": 1},  // setpoint runs
 //     "load": {"type": "none"} | {"type": "point_mass", "mass": kg, "offset": [0, 0, -0.1]}
-//           | {"type": "rigid_gripper", "density": kg/m^3, "volume": m^3, "offset": [..]},
+//           | {"type": "rigid_gripper", "density": kg/m^3, "volume": m^3, "offset": [..]}
+//           | {"type": "fem", "scene": "scene.json", "mount_offset": [..] (body frame, m),
+//              "force_scale_N": base weight (the FEM tolerance is relative to at least this),
+//              "tendon_schedule": {"times": [..], "rest_lengths": [[..], ..]}},
 //     "disturbance": {"force": [..] (world, N), "torque": [..] (body, N m)},
 //     "output": {"vtu_stride": 10} }
 #include <filesystem>

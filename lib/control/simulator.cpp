@@ -190,6 +190,15 @@ SimulationResult simulate(const SimulationConfig& cfg) {
       const LoadWrench w = cfg.load.wrench(in);
       u.external_force += w.force;
       u.external_torque += w.torque;
+      if (w.solve.solved) {
+        ++res.load_solves;
+        if (!w.solve.converged) ++res.load_failed_solves;
+        res.load_worst_residual = std::max(res.load_worst_residual, w.solve.residual);
+        res.load_iterations.push_back(w.solve.iterations);
+        res.load_converged.push_back(w.solve.converged ? 1 : 0);
+        res.load_residual.push_back(w.solve.residual);
+        res.load_seconds.push_back(w.solve.seconds);
+      }
     }
     if (continuous) {
       // Control inside every RK4 stage: the controller sees the stage state and time.

@@ -28,9 +28,19 @@ struct LoadInput {
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
 };
 
+// What a load that solves for its wrench (the quasi-static FEM gripper) reports per evaluation.
+struct LoadSolveInfo {
+  bool solved = false;    // the wrench came from an equilibrium solve
+  bool converged = true;  // false: the solve failed and the previous wrench is held
+  int iterations = 0;     // Newton iterations (worst body)
+  double residual = 0.0;  // relative force residual reached (worst body)
+  double seconds = 0.0;   // wall time of the solve
+};
+
 struct LoadWrench {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   // on the base, world frame (N)
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // on the base about its CoM, body (N m)
+  LoadSolveInfo solve;
 };
 
 struct LoadModel {
@@ -79,6 +89,11 @@ struct SimulationResult {
   double final_position_error = 0.0;
   double decay_95_time = 0.0;  // s; NaN if the error never stays below 5% of its start
   double max_position_error = 0.0;
+  // Load solves (FEM gripper), one entry per control step that evaluated the load.
+  std::vector<int> load_iterations, load_converged;
+  std::vector<double> load_residual, load_seconds;
+  int load_solves = 0, load_failed_solves = 0;
+  double load_worst_residual = 0.0;  // over all solves, converged or not
 };
 
 // Throws InputError for a non-positive duration or time step, or a missing reference.

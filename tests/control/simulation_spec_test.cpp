@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "io/input_error.hpp"
 
@@ -77,6 +78,42 @@ TEST(SimulationSpec, CliRunsAndRejectsBadInputWithExitTwo) {
                                      .c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "never"));
+}
+
+TEST(SimulationSpec, CliReportsFemLoadSolvesAndFailsOnNonConvergedOnes) {
+  const auto dir = std::filesystem::temp_directory_path() / "softdrone_simulation_test";
+  const std::string scene_head =
+      R"({"mesh": {"box": [0.12, 0.02, 0.02], "cells": [4, 1, 1]},
+          "material": {"youngs_modulus": 2e5, "poisson_ratio": 0.25, "density": 250},
+          "pins": "mount", "pin_stiffness": 1e5, )";
+  write_file("fem_ok.json", scene_head + R"("solver": {"tolerance": 1e-8}})");
+  write_file("fem_stuck.json", scene_head + R"("solver": {"max_iterations": 0}})");
+  const std::string cli = SOFTDRONE_CLI;
+  auto run = [&](const std::string& scene, nlohmann::json& out) {
+    const auto sim = write_file("fem_sim.json", R"({"duration": 0.2, "body": {"drag": 0.3},
+          "reference": {"type": "setpoint", "position": [0.2, 0, 0]},
+          "load": {"type": "fem", "force_scale_N": 0, "scene": ")" +
+                                                    scene + R"("}})");
+    const auto json = dir / "fem_sim_out.json";
+    const int status =
+        std::system((cli + " simulate " + sim.string() + " --out " + (dir / "fem_out").string() +
+                     " --no-plots --json > " + json.string() + " 2>/dev/null")
+                        .c_str());
+    out = nlohmann::json::parse(std::ifstream(json));
+    return WEXITSTATUS(status);
+  };
+  nlohmann::json j;
+  EXPECT_EQ(run("fem_ok.json", j), 0);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["load_solves"], 20);
+  EXPECT_EQ(j["load_failed_solves"], 0);
+  EXPECT_LE(j["load_worst_residual"].get<double>(), 1e-8);
+  EXPECT_GT(j["load_newton_iterations_per_step"].get<double>(), 0.0);
+  // No Newton iterations allowed: every solve fails, the run says so and exits 1.
+  EXPECT_EQ(run("fem_stuck.json", j), 1);
+  EXPECT_EQ(j["status"], "load_not_converged");
+  EXPECT_EQ(j["load_failed_solves"], 20);
+  EXPECT_GT(j["load_worst_residual"].get<double>(), 1e-3);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
@@ -68,11 +70,81 @@ TEST(SimulatorFemLoad, DroneWithTheFemGripperStillConverges) {
   const SimulationResult r = simulate(cfg);
   ASSERT_EQ(r.status, "ok");
   EXPECT_EQ(stats->solves, 250);
-  // Some warm-started solves stop short of the tolerance (the previous wrench is then held);
-  // they are counted, not hidden. Still the majority must converge.
-  EXPECT_LT(stats->failed_solves, stats->solves / 2) << stats->last_failure;
+  EXPECT_EQ(r.load_solves, 250);
+  // Every warm-started solve converges, in a few Newton iterations.
+  EXPECT_EQ(stats->failed_solves, 0) << stats->last_failure;
+  EXPECT_EQ(r.load_failed_solves, 0);
+  EXPECT_LT(stats->newton_iterations, 4 * stats->solves);
+  EXPECT_LE(r.load_worst_residual, 1e-7);
   EXPECT_LT(r.final_position_error, 1e-2);
   EXPECT_LT(r.decay_95_time, 2.0);
+}
+
+// Four Design 1 size fingers (0.18 x 0.025 x 0.025 m, thesis Sec. 4.1.1) hanging from the palm
+// at +-0.1 m, one cell across and 6 along (coarse: the claim is about the gripper's mass and
+// inertia, which this mesh has exactly; 4.5e-4 m^3 as the rigid stand-in), E = 2e4 Pa.
+FemScene design1_box_gripper(double density) {
+  FemScene scene;
+  scene.material.youngs_modulus = 2e4;
+  scene.material.poisson_ratio = 0.25;
+  scene.material.density = density;
+  scene.solver.tolerance = 1e-7;
+  const Eigen::Vector2d places[4] = {{0.1, 0.0}, {0.0, 0.1}, {-0.1, 0.0}, {0.0, -0.1}};
+  for (const auto& c : places) {
+    FemBody body;
+    body.mesh = structured_box_mesh({0.025, 0.025, 0.18}, {1, 1, 6});
+    body.mesh.nodes.rowwise() += Eigen::RowVector3d(c.x() - 0.0125, c.y() - 0.0125, -0.18);
+    for (Eigen::Index i = 0; i < body.mesh.nodes.rows(); ++i) {
+      if (body.mesh.nodes(i, 2) > -1e-12) body.pins.push_back(static_cast<int>(i));
+    }
+    scene.bodies.push_back(std::move(body));
+  }
+  return scene;
+}
+
+SimulationResult fly_to_unit_target(double density, double force_scale, double duration) {
+  SimulationConfig cfg;
+  cfg.reference = setpoint_reference(Eigen::Vector3d(1.0, 0.0, 0.0));
+  cfg.duration = duration;
+  cfg.body.drag = 0.3;
+  cfg.rotors.enforce_limits = false;
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  mount.translation() = Eigen::Vector3d(0.0, 0.0, -0.02);
+  cfg.load = fem_gripper_load(design1_box_gripper(density), mount, {}, nullptr, force_scale);
+  return simulate(cfg);
+}
+
+TEST(SimulatorFemLoad, HeavierFemGripperConvergesMoreSlowly) {
+  // Fig. 4-2 with the FEM gripper re-solved at every control step (100 Hz, 4 s): all three
+  // densities converge; the heaviest (45 kg, rest inertia 0.9 kg m^2 about x against the
+  // base's 0.08) has the longest tail. Measured 95% decay: 1.12, 1.10, 2.22 s.
+  const double weight = 1.0 * 9.81;  // the base's weight: the coupling's force scale
+  const SimulationResult light = fly_to_unit_target(1e-2, weight, 4.0);
+  const SimulationResult medium = fly_to_unit_target(1e3, weight, 4.0);
+  const SimulationResult heavy = fly_to_unit_target(1e5, weight, 4.0);
+  for (const SimulationResult* r : {&light, &medium, &heavy}) {
+    ASSERT_EQ(r->status, "ok");
+    EXPECT_EQ(r->load_solves, 400);
+    EXPECT_EQ(r->load_failed_solves, 0);
+    EXPECT_LT(r->decay_95_time, 3.0);
+  }
+  EXPECT_NEAR(light.decay_95_time, medium.decay_95_time, 0.1);
+  EXPECT_GT(heavy.decay_95_time, medium.decay_95_time + 0.5);
+  EXPECT_GT(heavy.max_position_error, 1.0 - 1e-9);
+}
+
+TEST(SimulatorFemLoad, ToleranceOfAVeryLightGripperFollowsTheForceScale) {
+  // rho = 1e-2: the gripper's own loads (~1e-5 N) are below what the pin springs' round-off
+  // lets Newton resolve at a relative 1e-7, so without a force scale the solves stall at the
+  // iteration limit (and are reported); measured against the base's weight they converge.
+  const SimulationResult bare = fly_to_unit_target(1e-2, 0.0, 0.05);
+  EXPECT_GT(bare.load_failed_solves, 0);
+  EXPECT_EQ(bare.load_failed_solves,
+            static_cast<int>(bare.load_converged.size()) -
+                std::count(bare.load_converged.begin(), bare.load_converged.end(), 1));
+  const SimulationResult scaled = fly_to_unit_target(1e-2, 9.81, 0.05);
+  EXPECT_EQ(scaled.load_failed_solves, 0);
+  EXPECT_EQ(scaled.load_solves, 5);
 }
 
 TEST(SimulatorFemLoad, LinearScheduleInterpolatesAndHolds) {

@@ -90,8 +90,8 @@ void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
 }
 BENCHMARK(BM_ApproachAndGraspIkDesign2Fem)
     ->ArgNames({"method", "grasp_from_approach", "primed"})
-    ->ArgsProduct({{0, 1, 2}, {0}, {0, 1}})
-    ->Args({0, 1, 0})
+    ->ArgsProduct({{0, 1, 2}, {1}, {0, 1}})
+    ->Args({0, 0, 1})          // minutes: large trial steps whose equilibria Newton does not find
     ->MeasureProcessCPUTime()  // the bodies run on worker threads
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);

@@ -3,6 +3,8 @@
 // 100-sample curves).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "geometry/finger_design.hpp"
@@ -64,22 +66,49 @@ BENCHMARK(BM_ReachAt)->ArgNames({"gradient"})->Arg(0)->Arg(1);
 
 // The FEM reach sweep (issue 5 target: 30 continuation steps of one Design 2 finger at the
 // default mesh resolution in <= 1 s). Meshing is done once outside the timing; the sweep stops
-// early at contact or when a cutout closes (the FEM has no self-contact).
+// early at contact or when a cutout closes (the FEM has no self-contact). Arguments: steps, the
+// predictor (0 none, 1 secant after the first step, 2 actuator-Jacobian tangent), the Newton
+// tolerance as -log10 (9: the solver default), and the end flexor rest length in 0.1 mm (0: the
+// design's rest_length_min_m, 0.15 m; the sweep to it stops where Newton fails, near 0.174 m,
+// docs/reach.md).
 void BM_FemReachSweep(benchmark::State& state) {
   static const FingerDesign design = load_finger_design(kDesign2);
   static const FingerMesh mesh = mesh_finger(design);
   FemReachOptions o;
   o.steps = static_cast<int>(state.range(0));
-  std::size_t equilibria = 0;
+  o.tangent_predictor = state.range(1) != 0;  // 1: tangent (Jacobian) then secant; 2: tangent
+  o.secant_predictor = state.range(1) != 2;
+  o.flexor_rest_length_end = 1e-4 * static_cast<double>(state.range(3));
+  o.solver.tolerance = std::pow(10.0, -static_cast<double>(state.range(2)));
+  o.verbose = std::getenv("SOFTDRONE_BENCH_VERBOSE") != nullptr;  // per-step log on stderr
+  FemReachResult r;
   for (auto _ : state) {
-    const auto r = fem_reach(design, mesh, o);
-    equilibria = r.steps.size();
+    r = fem_reach(design, mesh, o);
     benchmark::DoNotOptimize(r.workspace);
   }
-  state.counters["equilibria"] = static_cast<double>(equilibria);
+  state.counters["equilibria"] = static_cast<double>(r.steps.size());
   state.counters["nodes"] = static_cast<double>(mesh.mesh.nodes.rows());
+  state.counters["newton_its"] = r.newton_iterations;
+  state.counters["its_per_step"] = r.steps.size() > 1
+                                       ? (r.newton_iterations - r.steps.front().newton_iterations) /
+                                             static_cast<double>(r.steps.size() - 1)
+                                       : 0.0;
+  state.counters["solves"] = r.solves;
+  state.counters["predictors"] = r.predictor_solves;
+  state.counters["secants"] = r.secant_predictions;
+  state.counters["joint1_deg"] = r.final_joint1 * 180.0 / 3.141592653589793;
+  state.SetLabel(r.status + "/" + r.stop_reason);
 }
-BENCHMARK(BM_FemReachSweep)->ArgNames({"steps"})->Arg(30)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_FemReachSweep)
+    ->ArgNames({"steps", "predictor", "tol", "end_0.1mm"})
+    ->Args({30, 1, 9, 0})
+    ->Args({30, 0, 9, 0})
+    ->Args({30, 1, 9, 1770})
+    ->Args({30, 2, 9, 1770})
+    ->Args({30, 0, 9, 1770})
+    ->Args({30, 1, 6, 1770})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace softdrone

@@ -13,11 +13,22 @@ Action setup(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto refine = std::make_shared<bool>(false);
+  auto evaluations = std::make_shared<int>(0);
   app.add_option("OPT", *path, "Optimization file (JSON)")->required();
   app.add_option("--out", *out, "Output folder for the optimized design file")->required();
   app.add_flag("--json", *json, "Print one JSON object on stdout");
-  return [path, out, json]() {
-    const DesignOptimizationSpec spec = load_design_optimization(*path);
+  app.add_flag("--refine-fem", *refine,
+               "Then refine the kinematic optimum with the FEM in the loop (NLopt COBYLA or "
+               "BOBYQA as the file's fem_refinement says, remeshing every candidate)");
+  app.add_option("--fem-evaluations", *evaluations,
+                 "FEM evaluations of the refinement (default: fem_refinement.max_evaluations, 30)")
+      ->check(CLI::Range(1, 100000))
+      ->needs("--refine-fem");
+  return [path, out, json, refine, evaluations]() {
+    DesignOptimizationSpec spec = load_design_optimization(*path);
+    if (*refine) spec.fem_refinement = true;
+    if (*evaluations > 0) spec.fem_max_evaluations = *evaluations;
     const DesignOptimizationResult r = optimize_design(spec, *out);
     const nlohmann::json report = r.to_json(spec);
     if (*json) {

@@ -1,3 +1,6 @@
+// GCC 12 reports a false -Wnull-dereference inside Eigen's CHOLMOD wrapper (as in
+// lib/fem/newton_solver.cpp).
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include "metrics/fem_reach.hpp"
 
 #include <algorithm>
@@ -6,8 +9,12 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+
 #include "fem/equilibrium_solver.hpp"
 #include "fem/fem_scene.hpp"
+#include "fem/serial_openmp_scope.hpp"
 #include "io/input_error.hpp"
 #include "io/log.hpp"
 
@@ -35,6 +42,33 @@ std::array<std::pair<double, double>, 4> segment_spans(const FingerDesign& d) {
   return spans;
 }
 
+// 1 / (w^T H^-1 w) at the last equilibrium of SOLVER (one body): w spreads a unit force equally
+// over the TIPS nodes along the palm-side normal (finger-frame -z, placed by PLACEMENT).
+double fingertip_stiffness(const EquilibriumSolver& solver, const Eigen::Isometry3d& placement,
+                           const std::vector<int>& tips) {
+  const FemModel& model = solver.model(0);
+  const Eigen::MatrixXd y = solver.positions();
+  Eigen::VectorXd yv(3 * y.rows());
+  for (Eigen::Index n = 0; n < y.rows(); ++n) yv.segment<3>(3 * n) = y.row(n).transpose();
+  Eigen::SparseMatrix<double> h = model.hessian_pattern();
+  model.hessian(yv, false, h);
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+  llt.cholmod().print = 0;
+  {
+    const SerialOpenMpScope serial;  // as NewtonSolver: CHOLMOD's per-supernode teams
+    llt.compute(h);
+  }
+  if (llt.info() != Eigen::Success)
+    throw ComputationError(
+        "fingertip stiffness: the Hessian of the straight finger is not "
+        "positive definite");
+  const Eigen::Vector3d normal = placement.linear() * Eigen::Vector3d(0.0, 0.0, -1.0);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(model.num_dofs());
+  for (int t : tips) w.segment<3>(3 * t) = normal / static_cast<double>(tips.size());
+  const double compliance = w.dot(llt.solve(w));
+  return 1.0 / compliance;
+}
+
 }  // namespace
 
 bool FemReachOptions::is_valid(std::string* error) const {
@@ -52,6 +86,19 @@ bool FemReachOptions::is_valid(std::string* error) const {
   if (!material.is_valid(&why)) return fail("material: " + why);
   if (!solver.is_valid(&why)) return fail("solver: " + why);
   return true;
+}
+
+void read_fem_reach_options(JsonReader& reader, FemReachOptions& options) {
+  options.steps = reader.integer_or("steps", options.steps, 1, 100000);
+  options.flexor_rest_length_end = reader.number_or(
+      "flexor_rest_length_end_m", options.flexor_rest_length_end, Range::non_negative());
+  options.tendon_stiffness =
+      reader.number_or("tendon_stiffness_n_per_m", options.tendon_stiffness, Range::positive());
+  options.gravity = reader.boolean_or("gravity", options.gravity);
+  options.meshing.edge_length =
+      reader.number_or("edge_length_m", options.meshing.edge_length, Range::positive());
+  options.solver.tolerance =
+      reader.number_or("tolerance", options.solver.tolerance, Range::open(0.0, 1.0));
 }
 
 std::vector<double> FemReachResult::joint1() const {
@@ -207,7 +254,23 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
     out.steps.push_back(step);
   };
 
-  SolveSummary summary = solver.solve(rest_lengths);
+  // Every equilibrium solve of the sweep goes through here (counts, cancellation).
+  SolveSummary summary;
+  auto solve = [&](const Eigen::MatrixXd* guess) {
+    if (options.cancelled && options.cancelled()) return false;
+    summary = solver.solve(rest_lengths, Eigen::Isometry3d::Identity(), guess);
+    ++out.solves;
+    out.newton_iterations += summary.iterations;
+    return true;
+  };
+  auto cancel = [&] {
+    out.status = "cancelled";
+    out.stop_reason = "cancelled";
+  };
+  if (!solve(nullptr)) {
+    cancel();
+    return out;
+  }
   if (!summary.converged()) {
     out.status = "newton_failed";
     out.stop_reason = "newton_failed";
@@ -215,28 +278,90 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
     return out;
   }
   record(flexor_slack);
+  out.steps.back().newton_iterations = summary.iterations;
+  if (options.fingertip_stiffness) {
+    // The force acts on the whole tip face (x = length in the finger frame), not on the single
+    // fingertip node the mesher marks: a point load on one node of a linear tet mesh has no
+    // mesh-independent stiffness (the local indentation grows as the mesh is refined).
+    std::vector<int> face;
+    for (Eigen::Index n = 0; n < rest_finger.rows(); ++n)
+      if (rest_finger(n, 0) >= design.length - 1e-6) face.push_back(static_cast<int>(n));
+    if (face.empty()) face = finger.fingertips;
+    out.fingertip_stiffness = fingertip_stiffness(solver, placement, face);
+  }
   out.stop_reason = "rest_length_limit";
   Eigen::MatrixXd warm = solver.positions();
-  double current = flexor_slack;
-  for (int i = 1; i <= options.steps; ++i) {
+  // dY/dl of the flexor group at WARM (N x 3); empty when unavailable (a slack flexor has zero
+  // sensitivity, thesis (6.20) with dsigma/dgamma = 0, so the first step from slack has none).
+  Eigen::MatrixXd tangent;
+  double current = flexor_slack;  // flexor rest length of WARM
+  Eigen::MatrixXd previous;       // the equilibrium before WARM, at flexor length PREVIOUS_LENGTH
+  double previous_length = 0.0;
+  auto update_tangent = [&] {
+    tangent.resize(0, 0);
+    if (!options.tangent_predictor) return;
+    if (options.secant_predictor && previous.size() > 0) {
+      tangent = (warm - previous) / (current - previous_length);
+      ++out.secant_predictions;
+      return;
+    }
+    try {
+      const Eigen::VectorXd j = solver.actuator_jacobian().col(0);
+      ++out.predictor_solves;
+      if (j.lpNorm<Eigen::Infinity>() > 0.0) {
+        tangent = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+            j.data(), j.size() / 3, 3);
+      }
+    } catch (const ComputationError&) {
+      // Not a strict minimum: fall back to the plain warm start.
+    }
+  };
+  bool cancelled = false;
+  for (int i = 1; i <= options.steps && !cancelled; ++i) {
     const double target = flexor_slack + (l_end - flexor_slack) * i / options.steps;
     bool ok = false;
-    // Continuation: warm start from the last equilibrium; a failed step is
-    // split in halves.
-    for (int halvings = 0; halvings <= options.max_step_halvings && !ok; ++halvings) {
+    const int iterations_before = out.newton_iterations;
+    // Continuation: each sub-step starts from the predictor Y + dY/dl dl (or the last
+    // equilibrium); a failed step is split in halves.
+    for (int halvings = 0; halvings <= options.max_step_halvings && !ok && !cancelled; ++halvings) {
       const int parts = 1 << halvings;
       Eigen::MatrixXd guess = warm;
+      const Eigen::MatrixXd step_tangent = tangent;
+      double from = current;
       ok = true;
       for (int p = 1; p <= parts; ++p) {
         rest_lengths[0] = current + (target - current) * p / parts;
-        summary = solver.solve(rest_lengths, Eigen::Isometry3d::Identity(), &guess);
+        bool solved = false;
+        if (step_tangent.size() > 0) {
+          const Eigen::MatrixXd predicted = guess + step_tangent * (rest_lengths[0] - from);
+          if (!solve(&predicted)) {
+            cancelled = true;
+            break;
+          }
+          // An inverted prediction (a long step near a closing cutout) is retried from GUESS.
+          solved = summary.status != SolveStatus::inverted_input;
+        }
+        if (!solved && !solve(&guess)) {
+          cancelled = true;
+          break;
+        }
         if (!summary.converged()) {
           ok = false;
           break;
         }
         guess = solver.positions();
+        from = rest_lengths[0];
       }
-      if (ok) warm = guess;
+      ok = ok && !cancelled;
+      if (ok) {
+        previous = warm;
+        previous_length = current;
+        warm = guess;
+      }
+    }
+    if (cancelled) {
+      cancel();
+      break;
     }
     if (!ok) {
       out.status = "newton_failed";
@@ -246,11 +371,13 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
     }
     current = target;
     record(target);
+    out.steps.back().newton_iterations = out.newton_iterations - iterations_before;
     if (options.verbose) {
       std::ostringstream msg;
       msg << "fem reach: step " << i << "/" << options.steps << " flexor " << target
           << " m, joint 1 " << out.steps.back().joint_angles[0] * 180.0 / 3.141592653589793
-          << " deg, " << summary.report();
+          << " deg, " << out.steps.back().newton_iterations << " Newton iterations, "
+          << summary.report();
       log_info(msg.str());
     }
     if (options.stop_at_contact && out.steps.back().tip.x() <= options.contact_clearance) {
@@ -268,6 +395,7 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
       out.stop_reason = "joint_limit";
       break;
     }
+    if (i < options.steps) update_tangent();
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -6,12 +6,15 @@
 // the fingertip, the reach, the equivalent joint angles (rotation of each rigid segment) and
 // the solver summary; then the path is compared with the 1-DOF kinematic approximation.
 #include <Eigen/Core>
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "fem/material.hpp"
 #include "fem/newton_solver.hpp"
 #include "geometry/finger_design.hpp"
+#include "io/json_reader.hpp"
 #include "mesh/cgal_finger_mesher.hpp"
 #include "mesh/finger_mesh.hpp"
 #include "metrics/kinematic_reach.hpp"
@@ -37,6 +40,19 @@ struct FemReachOptions {
   }();
   MeshingOptions meshing;  // used by the overload that meshes the design
   bool verbose = false;    // log each step to stderr
+  // Continuation predictor: start each step's Newton solve from the linearisation
+  // Y(l) + dY/dl dl (thesis (6.20)-(6.21), EquilibriumSolver::actuator_jacobian) instead of the
+  // last equilibrium. Off: plain warm start (for comparison in bench_reach).
+  bool tangent_predictor = true;
+  // With two equilibria known, take the tangent from them instead (secant dY/dl ~ (Y_i -
+  // Y_i-1) / (l_i - l_i-1)): no factorisation, and about as good for equal steps (BENCHMARKS.md).
+  bool secant_predictor = true;
+  // Also compute FemReachResult::fingertip_stiffness at the straight finger (one extra
+  // factorisation).
+  bool fingertip_stiffness = false;
+  // Polled before every equilibrium solve; returning true ends the sweep with status
+  // "cancelled" (a study's per-evaluation time limit).
+  std::function<bool()> cancelled;
 
   bool is_valid(std::string* error) const;
 };
@@ -47,15 +63,27 @@ struct FemReachStep {
   double reach = 0.0;                                      // |tip - base| (m)
   Eigen::Vector3d joint_angles = Eigen::Vector3d::Zero();  // equivalent joint angles (rad)
   double flexor_tension = 0.0;                             // N, mean of the two flexors
-  SolveSummary summary;
+  SolveSummary summary;                                    // of the last solve of the step
+  int newton_iterations = 0;  // of the step, over its sub-steps and retries
 };
 
 struct FemReachResult {
-  std::string status = "ok";  // "ok", or "newton_failed" when a step did not converge
-  std::string stop_reason;    // "contact", "joint_limit" (a cutout closed), "rest_length_limit",
-                              // or "newton_failed"
-  int nodes = 0, tets = 0;    // mesh size
-  double seconds = 0.0;       // wall time of the sweep (without meshing)
+  std::string status = "ok";   // "ok", "newton_failed" when a step did not converge, or
+                               // "cancelled" (options.cancelled)
+  std::string stop_reason;     // "contact", "joint_limit" (a cutout closed), "rest_length_limit",
+                               // "newton_failed" or "cancelled"
+  int nodes = 0, tets = 0;     // mesh size
+  double seconds = 0.0;        // wall time of the sweep (without meshing)
+  int newton_iterations = 0;   // all Newton iterations of the sweep (failed attempts included)
+  int solves = 0;              // equilibrium solves (sub-steps and retries included)
+  int predictor_solves = 0;    // actuator-Jacobian evaluations (one factorisation each)
+  int secant_predictions = 0;  // steps predicted from the last two equilibria
+  // Fingertip stiffness of the straight finger (N/m), options.fingertip_stiffness: a force on
+  // the nodes of the tip face (shared equally), normal to the palm-side face (the closing
+  // direction), per mean displacement of those nodes along it, linearised at the equilibrium:
+  // 1 / (w^T H^-1 w).
+  // NaN when not computed.
+  double fingertip_stiffness = std::numeric_limits<double>::quiet_NaN();
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // mounting-face centre, gripper frame
   std::vector<FemReachStep> steps;                 // converged steps, the straight rest state first
 
@@ -74,6 +102,12 @@ struct FemReachResult {
   std::vector<double> reach_values() const;          // m
   std::vector<Eigen::Vector2d> tip_path_xz() const;  // m, gripper (x, z)
 };
+
+// Reads the sweep keys of a study's "fem" object into OPTIONS (reach studies, design studies and
+// the FEM refinement share them): steps, flexor_rest_length_end_m, tendon_stiffness_n_per_m,
+// gravity, edge_length_m, tolerance (Newton, relative force residual). Leaves other keys to the
+// caller, who calls finish().
+void read_fem_reach_options(JsonReader& reader, FemReachOptions& options);
 
 // The sweep on a given mesh of DESIGN (finger frame, as mesh_finger returns it).
 // Throws InputError for invalid options; a non-converging step ends the sweep with

@@ -117,14 +117,7 @@ ReachStudy load_reach_study(const std::filesystem::path& path) {
   if (root.has("pose_fractions"))
     study.pose_fractions = root.numbers("pose_fractions", Range::closed(0.0, 1.0));
   if (auto fem = root.optional_object("fem")) {
-    study.fem.steps = fem->integer_or("steps", study.fem.steps, 1, 100000);
-    study.fem.flexor_rest_length_end =
-        fem->number_or("flexor_rest_length_end_m", 0.0, Range::non_negative());
-    study.fem.tendon_stiffness =
-        fem->number_or("tendon_stiffness_n_per_m", study.fem.tendon_stiffness, Range::positive());
-    study.fem.gravity = fem->boolean_or("gravity", study.fem.gravity);
-    study.fem.meshing.edge_length =
-        fem->number_or("edge_length_m", study.fem.meshing.edge_length, Range::positive());
+    read_fem_reach_options(*fem, study.fem);
     fem->finish();
   }
   study.fem.contact_clearance = study.options.contact_clearance;

@@ -11,15 +11,17 @@
 #include "metrics/kinematic_reach.hpp"
 #include "optim/gradient_check.hpp"
 #include "study/design_writer.hpp"
+#include "study/fem_study_model.hpp"
 #include "study/sampling.hpp"
 
 namespace softdrone {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kFemFailurePenalty = 1.0;  // scaled objective of a failed FEM candidate
 
 std::mutex g_fem_mutex;
-FemDesignObjective g_fem_objective;
+FemDesignObjective g_fem_objective = fem_design_objective;
 
 int joint_of(const std::string& name) {
   if (name.size() == 25 && name.rfind("joints[", 0) == 0 && name.substr(8) == "].wedge_angle_deg" &&
@@ -130,12 +132,17 @@ DesignOptimizationSpec load_design_optimization(const std::filesystem::path& pat
     solver->finish();
   }
   if (auto fem = root.optional_object("fem_refinement")) {
-    s.fem_refinement = fem->boolean_or("enabled", true);
+    // Off unless asked for here or by `softdrone optimize --refine-fem` (it meshes and solves
+    // every candidate: minutes at the default resolution).
+    s.fem_refinement = fem->boolean_or("enabled", false);
     s.fem_method = optim::method_from_string(
         fem->one_of_or("method", "nlopt-cobyla", {"nlopt-bobyqa", "nlopt-cobyla"}));
     s.fem_max_evaluations = fem->integer_or("max_evaluations", 30, 1, 100000);
     s.fem_time_limit_s = fem->number_or("time_limit_s", 600.0, Range::positive());
-    if (fem->has("options")) s.fem_options = fem->raw("options");
+    if (fem->has("options")) {
+      s.fem_options = fem->raw("options");
+      (void)read_fem_objective_options(s.fem_options, path);  // InputError names the field
+    }
     fem->finish();
   }
   if (auto out = root.optional_object("output")) {
@@ -497,18 +504,27 @@ DesignOptimizationResult optimize_design(const DesignOptimizationSpec& spec,
                     {"reason", "the kinematic optimization found no feasible design"}};
     } else {
       int failures = 0;
-      const double f0 = fem(problem.design(result.x), spec.fem_options);
+      // The FEM objective defaults to the kinematic one (workspace, or reach at the same angle).
+      nlohmann::json fem_options =
+          spec.fem_options.is_null() ? nlohmann::json::object() : spec.fem_options;
+      if (!fem_options.contains("objective") && spec.objective == DesignObjective::reach_at) {
+        fem_options["objective"] = "reach_m";
+        fem_options["joint1_deg"] = spec.reach_joint1_deg;
+      }
+      const double f0 = fem(problem.design(result.x), fem_options);
       const double scale = std::isfinite(f0) && f0 != 0.0 ? std::abs(f0) : 1.0;
       optim::Problem p = problem.problem(result.x);
       p.objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd*) {
         try {
-          const double v = fem(problem.design(x), spec.fem_options);
-          if (!std::isfinite(v)) ++failures;
-          return std::isfinite(v) ? -v / scale : kNaN;
+          const double v = fem(problem.design(x), fem_options);
+          if (std::isfinite(v)) return -v / scale;
         } catch (const std::exception&) {
-          ++failures;  // cannot be built, meshed or solved: the backend steps elsewhere
-          return kNaN;
+          // cannot be built, meshed or solved
         }
+        // A failed candidate gets a finite penalty, worse than any design with a positive
+        // metric (objective -v / scale <= 0): the derivative-free model steps elsewhere.
+        ++failures;
+        return kFemFailurePenalty;
       };
       if (spec.fem_method == optim::Method::nlopt_bobyqa) {
         p.num_inequality = 0;
@@ -527,13 +543,17 @@ DesignOptimizationResult optimize_design(const DesignOptimizationSpec& spec,
       result.fem = {{"status", optim::to_string(s.status)},
                     {"method", optim::to_string(s.method)},
                     {"initial_fem_objective", f0},
-                    {"fem_objective", std::isfinite(s.objective) ? -s.objective * scale : kNaN},
+                    {"fem_objective", std::isfinite(s.objective) && s.objective < kFemFailurePenalty
+                                          ? -s.objective * scale
+                                          : kNaN},
                     {"parameters", params},
                     {"evaluations", s.function_evaluations},
                     {"failed_evaluations", failures},
                     {"time_s", s.time_s}};
       result.evaluations += s.function_evaluations;
-      if (std::isfinite(s.objective) && -s.objective * scale > f0) {
+      result.fem["objective_name"] = fem_options.value("objective", std::string("workspace_m2"));
+      if (std::isfinite(s.objective) && s.objective < kFemFailurePenalty &&
+          (!std::isfinite(f0) || -s.objective * scale > f0)) {
         try {
           StudyDesign d = problem.design(s.x);
           d.finger.name = spec.design_name + "_fem";

@@ -8,6 +8,7 @@
 
 #include "io/input_error.hpp"
 #include "metrics/kinematic_reach.hpp"
+#include "study/fem_study_model.hpp"
 
 namespace softdrone {
 namespace {
@@ -15,7 +16,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::mutex g_fem_mutex;
-FemStudyModel g_fem_model;
+FemStudyModel g_fem_model = fem_study_metrics;
 
 // The reason without the base design's path, so that rows do not depend on where the study
 // ran (shards from different machines merge).
@@ -140,6 +141,8 @@ Evaluation evaluate_design(const StudySpec& spec, const StudyDesign& design, lon
     out = {RowStatus::timeout, std::string("timeout: ") + e.what(), {}};
   } catch (const InputError& e) {
     out = {RowStatus::infeasible, build_reason(e), {}};
+  } catch (const InfeasibleDesign& e) {
+    out = {RowStatus::infeasible, e.what(), {}};
   } catch (const std::exception& e) {
     out = {RowStatus::failed, std::string("cannot be solved: ") + e.what(), {}};
   }

@@ -26,14 +26,22 @@ class DeadlineExceeded : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown by a model for a design that can be built but not meshed or solved: the row is
+// recorded as infeasible with what() as its reason.
+class InfeasibleDesign : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct Evaluation {
   RowStatus status = RowStatus::ok;
   std::string reason;
   std::vector<double> metrics;  // in StudySpec::metrics order; NaN where not computed
 };
 
-// The FEM model of a study (fingertip stiffness, closing tension, FEM reach); installed by
-// the FEM-aware layer when it is linked. Returns the metric values in SPEC.metrics order.
+// The FEM model of a study (fingertip stiffness, closing tension, FEM reach). The built-in one is
+// fem_study_metrics (study/fem_study_model.hpp); tests may install another. Returns the metric
+// values in SPEC.metrics order.
 using FemStudyModel = std::function<std::vector<double>(
     const StudySpec& spec, const StudyDesign& design, const Deadline& deadline)>;
 void set_fem_study_model(FemStudyModel model);

@@ -266,6 +266,11 @@ StudySpec load_study_json(const nlohmann::json& json, const std::filesystem::pat
     spec.joint1_max_deg = kin->number_or("joint1_max_deg", 0.0, Range::closed(0.0, 180.0));
     kin->finish();
   }
+  if (auto fem = root.optional_object("fem")) {
+    if (spec.model != StudyModel::fem) root.fail("fem", "applies only to \"model\": \"fem\"");
+    read_fem_reach_options(*fem, spec.fem);
+    fem->finish();
+  }
   spec.time_limit_s = root.number_or("time_limit_s", 60.0, Range::positive());
   if (auto syn = root.optional_object("synthetic")) {
     if (spec.model != StudyModel::synthetic)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "metrics/fem_reach.hpp"
 #include "study/design_parameters.hpp"
 
 namespace softdrone {
@@ -57,7 +58,10 @@ struct StudySpec {
   std::vector<StudyMetric> metrics;
   int reach_samples = 100;      // kinematic: samples of each reach curve
   double joint1_max_deg = 0.0;  // kinematic: stop angle override (0: contact / joint limits)
-  double time_limit_s = 60.0;   // per evaluation
+  // fem: the flexor sweep of each design (lib/metrics FEM reach; the study's "fem" object) and
+  // its mesh (edge_length_m); the material comes from the design (StudyDesign::material).
+  FemReachOptions fem;
+  double time_limit_s = 60.0;  // per evaluation
   // synthetic model only (tests): sleep per evaluation, and samples that fail or hang.
   double synthetic_delay_s = 0.0;
   std::vector<long long> synthetic_hang;

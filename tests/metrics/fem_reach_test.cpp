@@ -22,13 +22,15 @@ const FingerMesh& design2_mesh() {
   return m;
 }
 
-// A short Design 2 sweep at the default mesh resolution (2 continuation steps, flexor from
-// slack to 0.186 m, about 12 degrees of joint 1), computed once: the 30-step sweep to contact
-// or a closed cutout is the benchmark's job (bench_reach), a unit test must stay fast.
+// A short Design 2 sweep at the default mesh resolution (6 continuation steps of 1.5 mm, flexor
+// from slack to 0.186 m, about 12 degrees of joint 1), computed once: the 30-step sweep is the
+// benchmark's job (bench_reach), a unit test must stay fast. Short steps are the cheap way
+// there: Newton needs ~6 iterations for a 1.5 mm step with the tangent predictor, but a 4.5 mm
+// step costs more than three 1.5 mm steps (and a 9 mm step from slack far more, with halvings).
 const FemReachResult& design2_sweep() {
   static const FemReachResult r = [] {
     FemReachOptions o;
-    o.steps = 2;
+    o.steps = 6;
     o.flexor_rest_length_end = 0.186;
     return fem_reach(design2(), design2_mesh(), o);
   }();
@@ -81,7 +83,7 @@ TEST(FemReach, DistanceToPath) {
 TEST(FemReach, Design2SweepConvergesAndCloses) {
   const FemReachResult& r = design2_sweep();
   ASSERT_EQ(r.status, "ok") << r.stop_reason;
-  ASSERT_EQ(r.steps.size(), 3u);
+  ASSERT_EQ(r.steps.size(), 7u);
   for (const auto& s : r.steps) {
     EXPECT_TRUE(s.summary.converged()) << s.summary.report();
     EXPECT_LE(s.summary.residual, 1e-9 * 1.0001);

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -33,6 +34,11 @@ void for_each_body(int bodies, const Task& task) {
   };
   const int workers = omp_in_parallel() ? 1 : std::min(bodies, omp_get_max_threads());
   if (workers <= 1) {
+    // Nested in any region (a study's designs in parallel, or its num_threads(1) region), the
+    // solve's own regions would be nested teams, which libgomp starts afresh every time: run
+    // them on this thread instead. At the top level a single body keeps its parallel assembly.
+    std::optional<SerialOpenMpScope> serial;
+    if (omp_get_level() > 0) serial.emplace();
     for (int b = 0; b < bodies; ++b) run(b);
   } else {
     std::atomic<int> next{0};
@@ -64,6 +70,12 @@ EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
     m_offsets.push_back(m_offsets.back() + m_models.back()->num_nodes());
   }
   m_body_summaries.resize(m_models.size());
+}
+
+void EquilibriumSolver::set_options(const NewtonOptions& options) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("solver: " + error);
+  for (auto& solver : m_solvers) solver->set_options(options);
 }
 
 void EquilibriumSolver::set_body_acceleration(const Eigen::Vector3d& acceleration) {

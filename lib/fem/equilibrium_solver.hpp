@@ -26,6 +26,9 @@ class EquilibriumSolver {
   const std::vector<int>& body_offsets() const { return m_offsets; }
   const FemModel& model(int body) const { return *m_models[static_cast<std::size_t>(body)]; }
 
+  // New solver options for every body (tolerance, iterations, ...); keeps the symbolic analysis.
+  void set_options(const NewtonOptions& options);
+  const NewtonOptions& options() const { return m_solvers.front()->options(); }
   // The base's uniform acceleration (world frame, m/s^2): effective gravity g - a.
   void set_body_acceleration(const Eigen::Vector3d& acceleration);
 

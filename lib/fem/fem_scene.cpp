@@ -274,6 +274,8 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
         s->integer_or("max_line_search_steps", out.solver.max_line_search_steps, 1, 200);
     out.solver.reuse_factorization =
         s->boolean_or("reuse_factorization", out.solver.reuse_factorization);
+    out.solver.force_floor =
+        s->number_or("force_floor_N", out.solver.force_floor, Range::non_negative());
     s->finish();
   }
   scene.finish();

@@ -23,6 +23,8 @@ bool NewtonOptions::is_valid(std::string* error) const {
   if (max_iterations < 0) return fail("max_iterations must be >= 0");
   if (max_line_search_steps < 1) return fail("max_line_search_steps must be >= 1");
   if (!(armijo > 0.0 && armijo < 1.0)) return fail("armijo must be in (0, 1)");
+  if (!(force_floor >= 0.0 && std::isfinite(force_floor)))
+    return fail("force_floor_N must be in [0, inf)");
   return true;
 }
 
@@ -78,7 +80,7 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
 
 double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {
   const ForceScales f = m_model.force_scales(y);
-  const double scale = std::max({f.external, f.tendon, f.pin});
+  const double scale = std::max({f.external, f.tendon, f.pin, m_options.force_floor});
   return scale > 1e-12 * m_model.reference_force() ? scale : m_model.reference_force();
 }
 
@@ -109,24 +111,26 @@ bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
   return false;
 }
 
-bool NewtonSolver::lagged_factor_step(double forcing, Eigen::VectorXd& step, SolveSummary& s) {
-  // Preconditioned CG on H p = -g from p = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged L L^T.
+bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative_tolerance,
+                                     int budget, Eigen::VectorXd& x, int& iterations) const {
+  // Preconditioned CG on H x = rhs from x = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged L L^T.
   const auto h = m_h.selfadjointView<Eigen::Lower>();
-  Eigen::VectorXd r = -m_g;
+  Eigen::VectorXd r = rhs;
   Eigen::VectorXd z = m_llt.solve(r);
   Eigen::VectorXd d = z, hd;
-  step.setZero(m_g.size());
+  x.setZero(rhs.size());
   double rz = r.dot(z);
-  const double target = forcing * m_g.norm();
-  for (int k = 0; k < m_pcg_budget; ++k) {
-    ++s.pcg_iterations;
+  const double target = relative_tolerance * rhs.norm();
+  if (!(target > 0.0)) return true;  // rhs = 0: x = 0
+  for (int k = 0; k < budget; ++k) {
+    ++iterations;
     hd.noalias() = h * d;
     const double curvature = d.dot(hd);
     if (!(curvature > 0.0)) return false;  // indefinite Hessian: factorise (and project)
     const double alpha = rz / curvature;
-    step += alpha * d;
+    x += alpha * d;
     r -= alpha * hd;
-    if (r.norm() <= target) return step.allFinite();
+    if (r.norm() <= target) return x.allFinite();
     z = m_llt.solve(r);
     const double rz_next = r.dot(z);
     d = z + (rz_next / rz) * d;
@@ -138,6 +142,7 @@ bool NewtonSolver::lagged_factor_step(double forcing, Eigen::VectorXd& step, Sol
 SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
   const auto start = std::chrono::steady_clock::now();
   m_factor_at_solution = false;
+  m_h_at_solution = false;
   SolveSummary s;
   auto finish = [&](SolveStatus status) {
     s.status = status;
@@ -150,7 +155,8 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     throw InputError("initial positions: expected " + std::to_string(m_model.num_dofs()) +
                      " coordinates, got " + std::to_string(initial.size()));
   m_y = initial;
-  double energy = m_model.hessian(m_y, false, m_h, &m_g);
+  // The gradient first: a warm start that already meets the tolerance costs no Hessian.
+  double energy = m_model.gradient(m_y, m_g);
   double energy_magnitude = m_model.last_energy_magnitude();
   if (!std::isfinite(energy) || !(m_model.min_volume_ratio(m_y) > 0.0)) {
     s.residual = std::numeric_limits<double>::infinity();
@@ -165,6 +171,7 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     if (s.residual <= m_options.tolerance) return finish(SolveStatus::converged);
     if (s.iterations >= m_options.max_iterations) return finish(SolveStatus::max_iterations);
     ++s.iterations;
+    m_model.hessian(m_y, false, m_h);
     // Forcing term eta = min(0.1, sqrt(residual)): superlinear convergence of the inexact
     // Newton iteration (Eisenstat & Walker), exact enough near the solution.
     // A lagged step that did not at least halve the residual (round-off floor near the
@@ -174,9 +181,11 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     const bool try_lagged = m_options.reuse_factorization && m_have_factor &&
                             !(last_step_lagged && s.residual > 0.5 * last_residual);
     last_residual = s.residual;
-    last_step_lagged = try_lagged && lagged_factor_step(forcing, step, s);
+    last_step_lagged =
+        try_lagged && preconditioned_cg(-m_g, forcing, m_pcg_budget, step, s.pcg_iterations);
     if (!last_step_lagged) {
       if (!factorize_newton_hessian(s)) return finish(SolveStatus::line_search_failed);
+      m_h_at_solution = false;  // m_h (perhaps projected) belongs to this iterate, not the answer
       step = m_llt.solve(-m_g);
     }
     const double slope = m_g.dot(step);
@@ -207,18 +216,39 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     }
     if (!accepted) return finish(SolveStatus::line_search_failed);
     m_y = trial;
-    energy = m_model.hessian(m_y, false, m_h, &m_g);
+    energy = m_model.gradient(m_y, m_g);
     energy_magnitude = m_model.last_energy_magnitude();
   }
 }
 
-void NewtonSolver::factorize_at_solution() {
+Eigen::MatrixXd NewtonSolver::solve_at_solution(const Eigen::MatrixXd& rhs) {
   if (!m_summary.converged())
     throw ComputationError(std::string("sensitivities need a converged equilibrium; the last solve "
                                        "ended with status ") +
                            to_string(m_summary.status));
+  if (!m_factor_at_solution && m_options.reuse_factorization && m_have_factor) {
+    // CG with the lagged factor (of the last Newton iterate, a few um away) to 1e-12: the exact
+    // linear sensitivity without a factorisation. Fallback: factorise the exact Hessian.
+    if (!m_h_at_solution) m_model.hessian(m_y, false, m_h);
+    m_h_at_solution = true;
+    Eigen::MatrixXd x(rhs.rows(), rhs.cols());
+    Eigen::VectorXd column;
+    int iterations = 0;
+    bool ok = true;
+    for (Eigen::Index c = 0; ok && c < rhs.cols(); ++c) {
+      ok = preconditioned_cg(rhs.col(c), 1e-12, 3 * m_pcg_budget, column, iterations);
+      if (ok) x.col(c) = column;
+    }
+    if (ok) return x;
+  }
+  factorize_at_solution();
+  return m_llt.solve(rhs);
+}
+
+void NewtonSolver::factorize_at_solution() {
   if (m_factor_at_solution) return;
-  m_model.hessian(m_y, false, m_h);
+  if (!m_h_at_solution) m_model.hessian(m_y, false, m_h);
+  m_h_at_solution = true;
   if (!factorize(m_h))
     throw ComputationError(
         "the Hessian at the equilibrium is not positive definite: dY/dl is "
@@ -227,17 +257,15 @@ void NewtonSolver::factorize_at_solution() {
 }
 
 Eigen::MatrixXd NewtonSolver::actuator_jacobian() {
-  factorize_at_solution();
   const Eigen::MatrixXd b = m_model.rest_length_mixed_derivative(m_y);
-  return -m_llt.solve(b);  // (6.20)
+  return -solve_at_solution(b);  // (6.20)
 }
 
 Eigen::VectorXd NewtonSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy) {
   if (dc_dy.size() != m_model.num_dofs())
     throw InputError("dC/dY: expected " + std::to_string(m_model.num_dofs()) + " entries, got " +
                      std::to_string(dc_dy.size()));
-  factorize_at_solution();
-  const Eigen::VectorXd adjoint = m_llt.solve(dc_dy);
+  const Eigen::VectorXd adjoint = solve_at_solution(dc_dy);
   return -m_model.rest_length_mixed_derivative(m_y).transpose() * adjoint;
 }
 

@@ -5,7 +5,8 @@
 // falls back to per-element PSD projection (and, if still singular, a diagonal shift). The
 // backtracking line search never accepts an inverted element (det F <= 0) or a non-finite energy.
 // Convergence: |grad E|_2 <= tolerance * load scale, where the load scale is the largest 2-norm
-// of the external (gravity), tendon and pin forces at the iterate (mu V^(2/3) if all vanish).
+// of the external (gravity), tendon and pin forces at the iterate and the option force_floor
+// (mu V^(2/3) if all vanish).
 #include <Eigen/CholmodSupport>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -26,6 +27,10 @@ struct NewtonOptions {
   // budget (about a factorisation's worth of triangular solves), or meets negative curvature,
   // is the current Hessian factorised. false: factorise at every iteration (plain Newton).
   bool reuse_factorization = true;
+  // N: the load scale of the convergence test is never below this. For a body whose loads are
+  // tiny (a 1e-2 kg/m^3 gripper: 1e-5 N) the round-off of the pin springs (~1e-12 N per pin)
+  // would otherwise sit above tolerance * load; 0 = no floor.
+  double force_floor = 0.0;
   bool is_valid(std::string* error = nullptr) const;
 };
 
@@ -59,8 +64,10 @@ class NewtonSolver {
   void set_options(const NewtonOptions& options) { m_options = options; }
 
   // dY/dl = -(d2E/dY2)^-1 d2E/dYdl (6.20)-(6.21) at the last converged solve (3N by #groups).
-  // Throws ComputationError if the last solve did not converge or the Hessian there is not
-  // positive definite (the equilibrium is then not a strict minimum and dY/dl is undefined).
+  // With reuse_factorization the linear systems are solved by CG preconditioned with the lagged
+  // factor to a relative residual of 1e-12 (no factorisation); otherwise, or if CG meets
+  // non-positive curvature, the exact Hessian is factorised. Throws ComputationError if the
+  // last solve did not converge or that factorisation finds H not positive definite.
   Eigen::MatrixXd actuator_jacobian();
   // dC/dl = dC/dY dY/dl for DC_DY (3N) with one solve: lambda = H^-1 dC/dY, dC/dl = -B^T lambda.
   Eigen::VectorXd adjoint_gradient(const Eigen::VectorXd& dc_dy);
@@ -70,9 +77,14 @@ class NewtonSolver {
   bool factorize(const Eigen::SparseMatrix<double>& h);
   // Factorises m_h at m_y (with the PSD fallbacks); false if even that fails.
   bool factorize_newton_hessian(SolveSummary& s);
-  // Solves m_h step = -m_g to the relative residual FORCING by CG preconditioned with the
-  // current (lagged) factor; false if the budget runs out or the curvature is not positive.
-  bool lagged_factor_step(double forcing, Eigen::VectorXd& step, SolveSummary& s);
+  // Solves m_h x = RHS to RELATIVE_TOLERANCE by CG preconditioned with the current (lagged)
+  // factor within BUDGET iterations (counted into ITERATIONS); false if the budget runs out or
+  // the curvature is not positive.
+  bool preconditioned_cg(const Eigen::VectorXd& rhs, double relative_tolerance, int budget,
+                         Eigen::VectorXd& x, int& iterations) const;
+  // H^-1 RHS with H the exact Hessian at the converged m_y: CG with the lagged factor to 1e-12,
+  // or a factorisation of H (which also proves H positive definite).
+  Eigen::MatrixXd solve_at_solution(const Eigen::MatrixXd& rhs);
   void factorize_at_solution();
 
   const FemModel& m_model;
@@ -83,6 +95,7 @@ class NewtonSolver {
   SolveSummary m_summary;
   bool m_factor_at_solution = false;  // m_llt holds the exact Hessian at m_y
   bool m_have_factor = false;         // m_llt holds a factor of some SPD (projected) Hessian
+  bool m_h_at_solution = false;       // m_h is the exact Hessian at m_y
   int m_pcg_budget = 0;               // CG iterations worth about one factorisation
   double m_energy_noise = 0.0;        // J: absolute round-off of the elastic energy sum
 };

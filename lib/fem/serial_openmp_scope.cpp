@@ -48,9 +48,10 @@ bool SerialOpenMpScope::active() {
 
 // The libgomp ABI entry point of `#pragma omp parallel` (GCC >= 4.9). See the header.
 extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
-  // Only outside every parallel region: inside one, an orphaned worksharing loop would bind to
-  // the enclosing team and share its iterations with threads that never reach it.
-  if (softdrone::t_serial && omp_get_level() == 0) {
+  // Only where the innermost enclosing team (if any) has one thread: an orphaned worksharing
+  // loop binds to that team, and in a larger one it would share its iterations with threads
+  // that never reach it.
+  if (softdrone::t_serial && omp_get_num_threads() == 1) {
     fn(data);
     return;
   }

@@ -8,11 +8,12 @@
 // factorisation takes 11 ms with those regions and 4 ms without (bench/bench_fem_kernels.cpp).
 //
 // How: this module defines GOMP_parallel, the libgomp entry point of every `omp parallel`, in
-// front of libgomp's. Inside a scope, on a thread that is in no parallel region, a region's body
-// runs directly on the calling thread as an orphaned region (OpenMP semantics for a team of
-// one: omp_get_num_threads() is 1, worksharing loops cover all iterations, barriers return at
-// once). Everywhere else (outside a scope, or inside any enclosing region, where an orphaned loop
-// would bind to the enclosing team) it forwards to libgomp unchanged. The scope also sets the
+// front of libgomp's. Inside a scope, on a thread that is in no parallel region or in a team of
+// one (a study's `num_threads(1)` region), a region's body runs directly on the calling thread
+// as an orphaned region (OpenMP semantics for a team of one: omp_get_num_threads() is 1,
+// worksharing loops cover all iterations, barriers return at once). Everywhere else (outside a
+// scope, or inside a team of several threads, where an orphaned loop would bind to that team)
+// it forwards to libgomp unchanged. The scope also sets the
 // calling thread's nthreads-var to 1, so that an OpenMP build of OpenBLAS plans its split for one
 // thread (it would otherwise wait for partner threads that never come).
 namespace softdrone {

@@ -138,6 +138,50 @@ TEST(Newton, IndependentBodiesSolvedTogetherMatchSeparateSolves) {
   EXPECT_EQ(sab.tendon_tensions().size(), 2);
 }
 
+TEST(Newton, AWarmStartAtTheSolutionCostsNoFactorisationAndOptionsChangeInPlace) {
+  FemScene scene = test::box_scene({0.1, 0.01, 0.01}, {10, 1, 1}, true);
+  const Eigen::VectorXd l = Eigen::VectorXd::Constant(1, 0.08);
+  EquilibriumSolver solver(scene);
+  const SolveSummary first = solver.solve(l);
+  ASSERT_TRUE(first.converged()) << first.report();
+  EXPECT_GT(first.factorizations, 0);
+  const Eigen::MatrixXd y = solver.positions();
+  const SolveSummary again = solver.solve(l, Eigen::Isometry3d::Identity(), &y);
+  ASSERT_TRUE(again.converged());
+  EXPECT_EQ(again.iterations, 0);
+  EXPECT_EQ(again.factorizations, 0);
+  // A tighter tolerance than the round-off floor fails honestly; loosening it in place works.
+  NewtonOptions options = solver.options();
+  options.tolerance = 1e-17;
+  options.max_iterations = 5;
+  solver.set_options(options);
+  EXPECT_EQ(solver.solve(l).status, SolveStatus::max_iterations);
+  options.tolerance = 1e-9;
+  options.max_iterations = 100;
+  solver.set_options(options);
+  EXPECT_TRUE(solver.solve(l).converged());
+  options.tolerance = -1.0;
+  EXPECT_THROW(solver.set_options(options), InputError);
+}
+
+TEST(Newton, TheForceFloorSetsTheLoadScaleOfAnAlmostUnloadedBody) {
+  FemScene scene = test::box_scene({0.1, 0.01, 0.01}, {10, 1, 1});
+  scene.material.density = 1e-2;   // 1e-8 N of weight per node
+  scene.solver.force_floor = 0.1;  // N; the pin springs' round-off alone is ~1e-12 N
+  EquilibriumSolver solver(scene);
+  const SolveSummary s = solver.solve(Eigen::VectorXd());
+  ASSERT_TRUE(s.converged()) << s.report();
+  EXPECT_DOUBLE_EQ(s.load_scale, 0.1);
+  EXPECT_LE(s.residual, 1e-9);
+  // Recomputed: the force left is at most tolerance * floor (N), far below the weight scale.
+  const FemModel& model = solver.model(0);
+  Eigen::VectorXd y(model.num_dofs()), g;
+  const Eigen::MatrixXd p = solver.positions();
+  for (int i = 0; i < model.num_nodes(); ++i) y.segment<3>(3 * i) = p.row(i).transpose();
+  model.gradient(y, g);
+  EXPECT_LE(g.norm(), 1e-9 * 0.1);
+}
+
 TEST(Newton, ParallelBodiesGiveTheSameBitsForAnyThreadCount) {
   FemScene scene = test::box_scene({0.1, 0.01, 0.01}, {10, 1, 2}, true);
   for (int copy = 1; copy < 4; ++copy) {  // four bodies, three of them rotated on the base

@@ -61,5 +61,16 @@ TEST(SerialOpenMpScope, InsideAnEnclosingRegionEveryThreadStillCoversItsWholeLoo
   EXPECT_EQ(sums[1], 499500);
 }
 
+TEST(SerialOpenMpScope, InsideATeamOfOneRegionsRunOnTheCallingThread) {
+  RegionReport r;
+#pragma omp parallel num_threads(1)
+  {
+    const SerialOpenMpScope serial;
+    r = run_region();
+  }
+  EXPECT_EQ(r.team_size, 1);
+  EXPECT_EQ(r.loop_sum, 499500);
+}
+
 }  // namespace
 }  // namespace softdrone

@@ -18,23 +18,28 @@ Registrar::Registrar(std::string name, std::string description, Setup setup) {
   registry().push_back({std::move(name), std::move(description), std::move(setup)});
 }
 
-void print_json(const nlohmann::json& object) { std::cout << object.dump(2) << std::endl; }
+void print_json(const nlohmann::json& object) {
+  std::cout << object.dump(2) << std::endl;
+}
 
 std::array<double, 3> parse_triple(const std::string& option, const std::string& text) {
   std::array<double, 3> out{};
   std::size_t start = 0;
   for (int i = 0; i < 3; ++i) {
     const std::size_t end = text.find(',', start);
-    const std::string part = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const std::string part =
+        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     try {
       std::size_t used = 0;
       out[static_cast<std::size_t>(i)] = std::stod(part, &used);
       if (used != part.size()) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw InputError("", option, "expected three comma-separated numbers X,Y,Z, got \"" + text + "\"");
+      throw InputError("", option,
+                       "expected three comma-separated numbers X,Y,Z, got \"" + text + "\"");
     }
     if ((i < 2) != (end != std::string::npos)) {
-      throw InputError("", option, "expected three comma-separated numbers X,Y,Z, got \"" + text + "\"");
+      throw InputError("", option,
+                       "expected three comma-separated numbers X,Y,Z, got \"" + text + "\"");
     }
     start = end + 1;
   }

@@ -21,7 +21,7 @@ namespace softdrone {
 // depth below the palm-side face, centred at position along the finger; the wedge angle is
 // the joint's range of motion before the cut faces close.
 struct JointCutout {
-  double position = 0.0;    // m from the finger base to the cutout centre
+  double position = 0.0;     // m from the finger base to the cutout centre
   double wedge_angle = 0.0;  // rad, in (0, pi)
   double depth = 0.0;        // m, in (0, thickness)
 
@@ -45,7 +45,7 @@ enum class TendonSide { flexor, extensor };
 // One tendon of one finger in the finger frame: from the fingertip attachment to the base exit.
 struct TendonPath {
   TendonSide side = TendonSide::flexor;
-  int lateral = 0;  // 0 for y < 0, 1 for y > 0
+  int lateral = 0;             // 0 for y < 0, 1 for y > 0
   Eigen::Vector3d attachment;  // near the tip
   Eigen::Vector3d exit;        // on the base face x = 0
 };
@@ -54,11 +54,11 @@ struct FingerDesign {
   std::string name;
   std::filesystem::path source;  // the design file it was read from (empty if built in code)
 
-  double length = 0.0;     // m, finger length from the mounting face to the tip
-  double width = 0.0;      // m
-  double thickness = 0.0;  // m
-  double palm_width = 0.0;          // m
-  double mount_angle = 0.0;         // rad, below the palm plane, pointing outwards
+  double length = 0.0;       // m, finger length from the mounting face to the tip
+  double width = 0.0;        // m
+  double thickness = 0.0;    // m
+  double palm_width = 0.0;   // m
+  double mount_angle = 0.0;  // rad, below the palm plane, pointing outwards
   // metacarpal : proximal : medial : distal; the metacarpal is measured from the middle of the
   // palm, so its finger part is metacarpal_length() - palm_width / 2 (thesis Fig. 3-2).
   std::array<double, 4> segment_ratios{};

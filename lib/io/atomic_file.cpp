@@ -12,9 +12,8 @@ void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write) {
   namespace fs = std::filesystem;
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const fs::path temporary =
-      target.parent_path() /
-      ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path temporary = target.parent_path() / ("." + target.filename().string() + ".tmp." +
+                                                     std::to_string(::getpid()));
   try {
     write(temporary);
     fs::rename(temporary, target);

@@ -33,7 +33,8 @@ void Hdf5File::write_raw(const std::string& name, hid_t type, const void* data, 
   H5Pclose(links);
   H5Sclose(space);
   if (set < 0) throw ComputationError("HDF5: cannot create dataset " + name);
-  const herr_t status = (rows * cols == 0) ? 0 : H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  const herr_t status =
+      (rows * cols == 0) ? 0 : H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
   H5Dclose(set);
   check(status, "writing " + name);
 }

@@ -13,7 +13,9 @@ std::string format_bound(double v) {
   return out.str();
 }
 
-std::string type_name(const nlohmann::json& v) { return v.type_name(); }
+std::string type_name(const nlohmann::json& v) {
+  return v.type_name();
+}
 }  // namespace
 
 bool Range::contains(double v) const {
@@ -48,7 +50,9 @@ JsonReader::JsonReader(nlohmann::json value, std::filesystem::path file, std::st
   }
 }
 
-bool JsonReader::has(const std::string& key) const { return m_value.contains(key); }
+bool JsonReader::has(const std::string& key) const {
+  return m_value.contains(key);
+}
 
 std::string JsonReader::field(const std::string& key) const {
   return m_prefix.empty() ? key : m_prefix + "." + key;
@@ -64,7 +68,9 @@ const nlohmann::json& JsonReader::require(const std::string& key) {
   return m_value.at(key);
 }
 
-const nlohmann::json& JsonReader::raw(const std::string& key) { return require(key); }
+const nlohmann::json& JsonReader::raw(const std::string& key) {
+  return require(key);
+}
 
 double JsonReader::number(const std::string& key, const Range& range) {
   const auto& v = require(key);
@@ -189,7 +195,9 @@ std::filesystem::path JsonReader::resolve(const std::filesystem::path& relative)
   return m_file.parent_path() / relative;
 }
 
-std::filesystem::path JsonReader::path(const std::string& key) { return resolve(string(key)); }
+std::filesystem::path JsonReader::path(const std::string& key) {
+  return resolve(string(key));
+}
 
 JsonReader JsonReader::nested(const nlohmann::json& element, const std::string& field_path) const {
   return JsonReader(element, m_file, field_path);

@@ -20,7 +20,7 @@ struct PlotSpec {
   std::string x_label;
   std::string y_label;
   std::vector<PlotSeries> series;
-  bool equal_axes = false;   // same scale on x and y (for paths and outlines)
+  bool equal_axes = false;  // same scale on x and y (for paths and outlines)
   bool log_y = false;
   int width_px = 1000;
   int height_px = 700;

@@ -11,10 +11,15 @@ namespace softdrone {
 namespace {
 int vtk_cell_type(Eigen::Index nodes_per_cell) {
   switch (nodes_per_cell) {
-    case 2: return 3;   // VTK_LINE
-    case 3: return 5;   // VTK_TRIANGLE
-    case 4: return 10;  // VTK_TETRA
-    default: throw ComputationError("VTU: unsupported cell with " + std::to_string(nodes_per_cell) + " nodes");
+    case 2:
+      return 3;  // VTK_LINE
+    case 3:
+      return 5;  // VTK_TRIANGLE
+    case 4:
+      return 10;  // VTK_TETRA
+    default:
+      throw ComputationError("VTU: unsupported cell with " + std::to_string(nodes_per_cell) +
+                             " nodes");
   }
 }
 
@@ -70,7 +75,8 @@ void write_vtu(const std::filesystem::path& path, const VtuGrid& grid) {
       << "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n         ";
   const int type = m > 0 ? vtk_cell_type(grid.cells.cols()) : 10;
   for (Eigen::Index i = 0; i < m; ++i) out << ' ' << type;
-  out << "\n        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  out << "\n        </DataArray>\n      </Cells>\n    </Piece>\n  "
+         "</UnstructuredGrid>\n</VTKFile>\n";
   write_text_atomically(path, out.str());
 }
 
@@ -81,7 +87,8 @@ void write_pvd(const std::filesystem::path& path, const std::vector<std::string>
   out << std::setprecision(17);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
   for (std::size_t i = 0; i < files.size(); ++i) {
-    out << "    <DataSet timestep=\"" << times[i] << "\" part=\"0\" file=\"" << files[i] << "\"/>\n";
+    out << "    <DataSet timestep=\"" << times[i] << "\" part=\"0\" file=\"" << files[i]
+        << "\"/>\n";
   }
   out << "  </Collection>\n</VTKFile>\n";
   write_text_atomically(path, out.str());

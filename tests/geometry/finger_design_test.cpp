@@ -27,7 +27,8 @@ TEST(FingerDesign, Design2SegmentsFollowTheHumanRatio) {
 
 TEST(FingerDesign, Even60HasEvenlySpacedJoints) {
   const FingerDesign d = load_finger_design(kGeometry / "even60.json");
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(d.joints[static_cast<std::size_t>(i)].position, 0.05 * (i + 1), 1e-12);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(d.joints[static_cast<std::size_t>(i)].position, 0.05 * (i + 1), 1e-12);
 }
 
 TEST(FingerDesign, PlacementsPutTheMountFaceOnThePalmEdge) {
@@ -35,7 +36,8 @@ TEST(FingerDesign, PlacementsPutTheMountFaceOnThePalmEdge) {
   const auto placements = d.finger_placements();
   ASSERT_EQ(placements.size(), 4u);
   for (int f = 0; f < 4; ++f) {
-    const Eigen::Vector3d centre = placements[static_cast<std::size_t>(f)] * Eigen::Vector3d(0, 0, 0.5 * d.thickness);
+    const Eigen::Vector3d centre =
+        placements[static_cast<std::size_t>(f)] * Eigen::Vector3d(0, 0, 0.5 * d.thickness);
     EXPECT_NEAR(std::abs(centre.x()), 0.07, 1e-12);
     EXPECT_NEAR(std::abs(centre.y()), 0.035, 1e-12);
     EXPECT_NEAR(centre.z(), 0.0, 1e-12);

@@ -4,7 +4,9 @@
 
 namespace softdrone {
 namespace {
-JsonReader reader(const char* text) { return JsonReader(nlohmann::json::parse(text), "f.json"); }
+JsonReader reader(const char* text) {
+  return JsonReader(nlohmann::json::parse(text), "f.json");
+}
 
 TEST(JsonReader, UnknownKeysAreErrorsNamingTheKey) {
   auto r = reader(R"({"a": 1, "typo": 2})");

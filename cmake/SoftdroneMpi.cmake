@@ -12,5 +12,11 @@ if(SOFTDRONE_WITH_MPI AND MPI_CXX_FOUND)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/study/mpi_study_test.sh ${MPIEXEC_EXECUTABLE}
                      $<TARGET_FILE:softdrone_mpi_study> $<TARGET_FILE:softdrone_cli> ${PROJECT_SOURCE_DIR})
     set_tests_properties(study.MpiRanksMergedEqualOneRun PROPERTIES TIMEOUT 300)
+    if(SOFTDRONE_SANITIZE)
+      # OpenMPI's dlopen'd plugins and ompi_op_base_op_select leak by design at MPI_Finalize
+      # (~120 kB per rank, no softdrone frame): leak checking stays on for every other test.
+      set_tests_properties(study.MpiRanksMergedEqualOneRun PROPERTIES
+                           ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
   endif()
 endif()

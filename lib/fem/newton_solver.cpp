@@ -64,10 +64,8 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
   // Each elastic element energy cancels ~mu V_e (tr F^T F - 3 against 2 ln J) down to its small
   // strain energy, so the total carries an absolute round-off of ~eps mu V however small the
   // strains are; below that, energy comparisons are noise (generously: 1e-15 mu V).
-  double volume = 0.0;
-  for (int e = 0; e < model.mesh_energy().num_elements(); ++e)
-    volume += model.mesh_energy().rest_volume(e);
-  m_energy_noise = 1e-15 * model.reference_force() * std::cbrt(volume);
+  m_energy_noise =
+      1e-15 * model.reference_force() * std::cbrt(std::abs(mesh_volume(model.body().mesh)));
   // A CG iteration costs two triangular solves (4 lnz flops) and a product with H (4 nnz
   // flops), at a rate some 8 times lower than the supernodal factorisation's dense kernels:
   // the budget is the number of iterations that cost about one factorisation.
@@ -115,13 +113,13 @@ bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative
                                      int budget, Eigen::VectorXd& x, int& iterations) const {
   // Preconditioned CG on H x = rhs from x = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged L L^T.
   const auto h = m_h.selfadjointView<Eigen::Lower>();
+  x.setZero(rhs.size());
+  const double target = relative_tolerance * rhs.norm();
+  if (!(target > 0.0)) return true;  // rhs = 0: x = 0
   Eigen::VectorXd r = rhs;
   Eigen::VectorXd z = m_llt.solve(r);
   Eigen::VectorXd d = z, hd;
-  x.setZero(rhs.size());
   double rz = r.dot(z);
-  const double target = relative_tolerance * rhs.norm();
-  if (!(target > 0.0)) return true;  // rhs = 0: x = 0
   for (int k = 0; k < budget; ++k) {
     ++iterations;
     hd.noalias() = h * d;
@@ -185,7 +183,6 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
         try_lagged && preconditioned_cg(-m_g, forcing, m_pcg_budget, step, s.pcg_iterations);
     if (!last_step_lagged) {
       if (!factorize_newton_hessian(s)) return finish(SolveStatus::line_search_failed);
-      m_h_at_solution = false;  // m_h (perhaps projected) belongs to this iterate, not the answer
       step = m_llt.solve(-m_g);
     }
     const double slope = m_g.dot(step);
@@ -194,6 +191,7 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     // step that does not raise the energy beyond round-off and reduces the force is accepted.
     double alpha = 1.0;
     bool accepted = false;
+    bool have_trial_gradient = false;  // trial_g is the gradient at the accepted trial
     double trial_energy = 0.0;
     for (int k = 0; k < m_options.max_line_search_steps; ++k, alpha *= 0.5) {
       trial = m_y + alpha * step;
@@ -209,14 +207,19 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
       if (trial_energy <= energy + roundoff) {
         m_model.gradient(trial, trial_g);
         if (trial_g.norm() < m_g.norm()) {
-          accepted = true;
+          accepted = have_trial_gradient = true;
           break;
         }
       }
     }
     if (!accepted) return finish(SolveStatus::line_search_failed);
     m_y = trial;
-    energy = m_model.gradient(m_y, m_g);
+    if (have_trial_gradient) {  // evaluated by the line search at this very point
+      m_g.swap(trial_g);
+      energy = trial_energy;
+    } else {
+      energy = m_model.gradient(m_y, m_g);
+    }
     energy_magnitude = m_model.last_energy_magnitude();
   }
 }

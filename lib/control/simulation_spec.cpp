@@ -117,7 +117,10 @@ SimulationSpec load_simulation_spec(const std::filesystem::path& path) {
                                load->vector3_or("offset", Eigen::Vector3d(0.0, 0.0, -0.1)));
       c.load.name = "rigid_gripper";
     } else if (spec.load_type == "fem") {
-      const FemScene scene = load_fem_scene(load->path("scene"));
+      FemScene scene = load_fem_scene(load->path("scene"));
+      // "density" overrides the scene's material (Fig. 4-2 flies one gripper at three densities).
+      scene.material.density =
+          load->number_or("density", scene.material.density, Range::non_negative());
       Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
       mount.translation() = load->vector3_or("mount_offset", Eigen::Vector3d::Zero());
       std::function<Eigen::VectorXd(double)> schedule;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <string>
 
 #include "geometry/finger_design.hpp"
@@ -48,7 +49,9 @@ int farthest_from_pins(const TetMesh& mesh, const std::vector<int>& pins) {
 }
 
 // "mesh": a .msh/.mesh path (one body), {"design": PATH, meshing options..., "fingers": [..]}
-// (one body per finger, placed on the palm), or {"box": [sx, sy, sz], "cells": [nx, ny, nz]}.
+// (one body per finger, placed on the palm), or {"box": [sx, sy, sz], "cells": [nx, ny, nz],
+// "copies": [{"center": [x, y, z], "yaw_deg": a}, ...]} (one box body per copy, e.g. the
+// thesis' SOFA gripper of four fingers).
 std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& finger_count) {
   from_design = false;
   finger_count = 1;
@@ -94,14 +97,43 @@ std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& fing
   const std::vector<int> cells = mesh.indices("cells", 1, 1000);
   if (size.size() != 3) mesh.fail("box", "expected three edge lengths (m)");
   if (cells.size() != 3) mesh.fail("cells", "expected three cell counts");
+  // "copies": one body per entry, the box rotated by yaw_deg about its vertical axis and its
+  // centre moved to "center" (base frame); default one box with its min corner at the origin.
+  std::vector<Eigen::Isometry3d> copies;
+  const Eigen::Vector3d half(0.5 * size[0], 0.5 * size[1], 0.5 * size[2]);
+  if (mesh.has("copies")) {
+    for (JsonReader& c : mesh.objects("copies")) {
+      const double yaw = c.number_or("yaw_deg", 0.0) * std::numbers::pi / 180.0;
+      Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+      t.translate(c.vector3("center"));
+      t.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+      t.translate(-half);
+      c.finish();
+      copies.push_back(t);
+    }
+    if (copies.empty()) mesh.fail("copies", "expected at least one {\"center\": [x, y, z]}");
+  } else {
+    copies.push_back(Eigen::Isometry3d::Identity());
+  }
   mesh.finish();
-  SceneBody body;
-  body.mesh.mesh = structured_box_mesh({size[0], size[1], size[2]}, {cells[0], cells[1], cells[2]});
-  bodies.push_back(std::move(body));
+  const TetMesh box =
+      structured_box_mesh({size[0], size[1], size[2]}, {cells[0], cells[1], cells[2]});
+  for (std::size_t k = 0; k < copies.size(); ++k) {
+    SceneBody body;
+    body.mesh.mesh = box;
+    const Eigen::Isometry3d& t = copies[k];
+    body.mesh.mesh.nodes =
+        (box.nodes * t.linear().transpose()).rowwise() + t.translation().transpose();
+    body.finger = static_cast<int>(k);
+    bodies.push_back(std::move(body));
+  }
   return bodies;
 }
 
-std::vector<int> read_pins(JsonReader& scene, const SceneBody& body, bool multi_body) {
+// The pinned nodes of one body; a node list or box region applies to every body of a box scene
+// (the same local node numbers, or the region in the base frame).
+std::vector<int> read_pins(JsonReader& scene, const SceneBody& body, bool from_design,
+                           std::size_t body_index, std::size_t body_count) {
   const TetMesh& mesh = body.mesh.mesh;
   const int last = static_cast<int>(mesh.nodes.rows()) - 1;
   const nlohmann::json& value = scene.raw("pins");
@@ -111,7 +143,7 @@ std::vector<int> read_pins(JsonReader& scene, const SceneBody& body, bool multi_
       scene.fail("pins", "expected \"mount\", {\"nodes\": [...]} or {\"box\": [[min], [max]]}");
     pins = body.mesh.pins.empty() ? min_x_nodes(mesh) : body.mesh.pins;
   } else {
-    if (multi_body) scene.fail("pins", "a design scene pins its fingers by \"mount\"");
+    if (from_design) scene.fail("pins", "a design scene pins its fingers by \"mount\"");
     if (!value.is_object())
       scene.fail("pins", "expected \"mount\", {\"nodes\": [...]} or {\"box\": [[min], [max]]}");
     JsonReader p = scene.nested(value, scene.field("pins"));
@@ -140,8 +172,9 @@ std::vector<int> read_pins(JsonReader& scene, const SceneBody& body, bool multi_
   }
   if (pins.empty())
     scene.fail("pins",
-               "no mesh node is pinned: the body would have rigid-body modes and no determined "
-               "equilibrium");
+               std::string(body_count > 1 ? "body " + std::to_string(body_index) + ": " : "") +
+                   "no mesh node is pinned: the body would have rigid-body modes and no "
+                   "determined equilibrium");
   std::sort(pins.begin(), pins.end());
   pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
   return pins;
@@ -165,10 +198,11 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     out.material.density = m->number_or("density", out.material.density, Range::non_negative());
     m->finish();
   }
-  for (SceneBody& b : bodies) {
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const SceneBody& b = bodies[k];
     FemBody body;
     body.mesh = b.mesh.mesh;
-    body.pins = read_pins(scene, b, multi_body);
+    body.pins = read_pins(scene, b, from_design, k, bodies.size());
     out.bodies.push_back(std::move(body));
   }
   out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());
@@ -220,7 +254,9 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
       }
     for (std::size_t g = 0; g < lengths.size(); ++g) group_length[static_cast<int>(g)] = lengths[g];
   } else if (scene.has("tendons")) {
-    if (multi_body) scene.fail("tendons", "a design scene takes {\"routing\": \"design\", ...}");
+    if (multi_body)
+      scene.fail("tendons", from_design ? "a design scene takes {\"routing\": \"design\", ...}"
+                                        : "tendon node lists need a scene of one body");
     const int last = static_cast<int>(out.bodies[0].mesh.nodes.rows()) - 1;
     std::vector<JsonReader> tendons = scene.objects("tendons");
     for (std::size_t i = 0; i < tendons.size(); ++i) {
@@ -254,7 +290,9 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     out.rest_lengths[g] = it->second;
   }
   if (scene.has("fingertips")) {
-    if (multi_body) scene.fail("fingertips", "a design scene takes the mesher's fingertips");
+    if (multi_body)
+      scene.fail("fingertips", from_design ? "a design scene takes the mesher's fingertips"
+                                           : "fingertip node lists need a scene of one body");
     out.bodies[0].fingertips =
         scene.indices("fingertips", 0, static_cast<int>(out.bodies[0].mesh.nodes.rows()) - 1);
   } else {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "fem/fem_scene.hpp"
 #include "mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
@@ -80,26 +81,42 @@ TEST(SimulatorFemLoad, DroneWithTheFemGripperStillConverges) {
   EXPECT_LT(r.decay_95_time, 2.0);
 }
 
-// Four Design 1 size fingers (0.18 x 0.025 x 0.025 m, thesis Sec. 4.1.1) hanging from the palm
-// at +-0.1 m, one cell across and 6 along (coarse: the claim is about the gripper's mass and
-// inertia, which this mesh has exactly; 4.5e-4 m^3 as the rigid stand-in), E = 2e4 Pa.
+// The Fig. 4-1/4-2 gripper as shipped (geometry/sofa_gripper_scene.json): four Design 1 size
+// fingers (0.18 x 0.025 x 0.025 m, thesis Sec. 4.1.1) hanging from the frame at +-0.1 m, copy k
+// turned by 90k degrees, 1 x 1 x 6 cells, E = 2e4 Pa (docs/flight.md); 4.5e-4 m^3 in all.
 FemScene design1_box_gripper(double density) {
-  FemScene scene;
-  scene.material.youngs_modulus = 2e4;
-  scene.material.poisson_ratio = 0.25;
+  FemScene scene = load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) /
+                                  "geometry/sofa_gripper_scene.json");
   scene.material.density = density;
-  scene.solver.tolerance = 1e-7;
-  const Eigen::Vector2d places[4] = {{0.1, 0.0}, {0.0, 0.1}, {-0.1, 0.0}, {0.0, -0.1}};
-  for (const auto& c : places) {
-    FemBody body;
-    body.mesh = structured_box_mesh({0.025, 0.025, 0.18}, {1, 1, 6});
-    body.mesh.nodes.rowwise() += Eigen::RowVector3d(c.x() - 0.0125, c.y() - 0.0125, -0.18);
-    for (Eigen::Index i = 0; i < body.mesh.nodes.rows(); ++i) {
-      if (body.mesh.nodes(i, 2) > -1e-12) body.pins.push_back(static_cast<int>(i));
-    }
-    scene.bodies.push_back(std::move(body));
-  }
   return scene;
+}
+
+TEST(SimulatorFemLoad, HeavyShippedGripperHangsWithoutTorque) {
+  // At rho = 1e5 the fingers stretch about tenfold (to ~2 m); an unturned Kuhn-subdivided box
+  // then leans to one side, and four alike put a net pin torque on the drone (a 1.5 cm steady
+  // position error in the Fig. 4-2 study). The shipped copies are turned by 90k degrees, so
+  // the leans cancel: force and torque vanish at hover to the solver's tolerance.
+  const FemScene scene = design1_box_gripper(1e5);
+  const LoadModel load = fem_gripper_load(scene, Eigen::Isometry3d::Identity());
+  const double weight = load.mass * 9.81;
+  EXPECT_NEAR(load.mass, 45.0, 1e-9);
+  const LoadWrench w = load.wrench(LoadInput{});
+  ASSERT_TRUE(w.solve.converged);
+  EXPECT_LT(w.force.norm(), 1e-6 * weight);
+  EXPECT_LT(w.torque.head<2>().norm(), 1e-6 * weight * 0.1);
+  // The unturned arrangement does lean: the check above can fail.
+  FemScene unturned = scene;
+  for (int k = 1; k < 4; ++k) {
+    const Eigen::RowVector3d shift =
+        scene.bodies[static_cast<std::size_t>(k)].mesh.nodes.colwise().mean() -
+        scene.bodies[0].mesh.nodes.colwise().mean();
+    unturned.bodies[static_cast<std::size_t>(k)].mesh.nodes =
+        scene.bodies[0].mesh.nodes.rowwise() + shift;
+  }
+  const LoadWrench u =
+      fem_gripper_load(unturned, Eigen::Isometry3d::Identity()).wrench(LoadInput{});
+  ASSERT_TRUE(u.solve.converged);
+  EXPECT_GT(u.torque.head<2>().norm(), 1e-3 * weight * 0.1);
 }
 
 SimulationResult fly_to_unit_target(double density, double force_scale, double duration) {

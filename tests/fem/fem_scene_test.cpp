@@ -1,7 +1,9 @@
 // Scene files: a valid scene loads and solves; bad input is an InputError naming the key.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -112,6 +114,71 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   std::string bad = text;
   bad.replace(bad.find("\"mount\""), 7, "{\"nodes\": [0]}");
   EXPECT_THROW(load_fem_scene(write_scene("design_bad", bad)), InputError);
+}
+
+TEST(FemScene, BoxCopiesAreOneBodyEachRotatedPlacedAndPinnedByRegion) {
+  // The thesis' SOFA gripper (Sec. 4.1.1): four 0.025 x 0.025 x 0.18 m fingers hanging from the
+  // frame, copy k turned by 90k degrees about the vertical so mesh asymmetries cancel.
+  const FemScene scene = load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) /
+                                        "geometry/sofa_gripper_scene.json");
+  ASSERT_EQ(scene.bodies.size(), 4u);
+  const Eigen::Vector3d centers[4] = {
+      {0.1, 0.0, -0.09}, {0.0, 0.1, -0.09}, {-0.1, 0.0, -0.09}, {0.0, -0.1, -0.09}};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const FemBody& b = scene.bodies[k];
+    const Eigen::Vector3d lo = b.mesh.nodes.colwise().minCoeff().transpose();
+    const Eigen::Vector3d hi = b.mesh.nodes.colwise().maxCoeff().transpose();
+    EXPECT_LT((0.5 * (lo + hi) - centers[k]).norm(), 1e-12) << k;
+    EXPECT_LT((hi - lo - Eigen::Vector3d(0.025, 0.025, 0.18)).norm(), 1e-12) << k;
+    EXPECT_EQ(b.pins.size(), 4u) << k;  // the top face of a 1 x 1 x 6 box
+    for (int p : b.pins) EXPECT_NEAR(b.mesh.nodes(p, 2), 0.0, 1e-12);
+  }
+  // Copy 1 is copy 0 turned by 90 degrees about z (then moved): node by node.
+  const Eigen::Matrix3d quarter =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::MatrixXd turned =
+      ((scene.bodies[0].mesh.nodes.rowwise() - centers[0].transpose()) * quarter.transpose())
+          .rowwise() +
+      centers[1].transpose();
+  EXPECT_LT((turned - scene.bodies[1].mesh.nodes).cwiseAbs().maxCoeff(), 1e-12);
+  // Under gravity the four sag alike: every finger's tip displacement is the first one's turned.
+  EquilibriumSolver solver(scene);
+  const SolveSummary s = solver.solve(scene.rest_lengths);
+  ASSERT_TRUE(s.converged()) << s.report();
+  const std::vector<int> tip_nodes = solver.fingertips();
+  ASSERT_EQ(tip_nodes.size(), 4u);
+  Eigen::MatrixXd tips = solver.fingertip_positions();
+  const Eigen::MatrixXd rest = solver.rest_positions();
+  for (int k = 0; k < 4; ++k) tips.row(k) -= rest.row(tip_nodes[static_cast<std::size_t>(k)]);
+  const double sag = tips.row(0).norm();
+  EXPECT_GT(sag, 1e-3);
+  for (int k = 1; k < 4; ++k) {
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(k * std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    EXPECT_LT((r * tips.row(0).transpose() - tips.row(k).transpose()).norm(), 1e-6 * sag) << k;
+  }
+}
+
+TEST(FemScene, BadBoxCopiesNameTheField) {
+  auto error_of_text = [](const std::string& text) {
+    try {
+      load_fem_scene(write_scene("copies_bad", text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string head = R"({"mesh": {"box": [0.02, 0.02, 0.1], "cells": [1, 1, 2], "copies": )";
+  const std::string pins = R"(}, "pins": {"box": [[-1, -1, -1e-9], [1, 1, 1]]}})";
+  EXPECT_NE(
+      error_of_text(head + R"([{"centre": [0, 0, -0.05]}])" + pins).find("mesh.copies[0].center"),
+      std::string::npos);
+  EXPECT_NE(error_of_text(head + "[]" + pins).find("copies"), std::string::npos);
+  // The second copy hangs lower: the pin region misses it, and the error says which body.
+  const std::string missed =
+      error_of_text(head + R"([{"center": [0, 0, -0.05]}, {"center": [0.1, 0, -0.2]}])" + pins);
+  EXPECT_NE(missed.find("body 1"), std::string::npos) << missed;
+  EXPECT_NE(missed.find("pins"), std::string::npos) << missed;
 }
 
 }  // namespace

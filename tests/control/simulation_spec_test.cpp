@@ -29,8 +29,10 @@ TEST(SimulationSpec, ShippedStudiesLoad) {
   const SimulationSpec circle = load_simulation_spec(studies / "sim_fig4_1_unit_circle.json");
   ASSERT_EQ(circle.targets.size(), 20u);
   for (const auto& t : circle.targets) EXPECT_NEAR(t.head<2>().norm(), 1.0, 1e-12);
+  // The FEM gripper's mass follows the load's density override (the scene says 250 kg/m^3).
   EXPECT_NEAR(load_simulation_spec(studies / "sim_fig4_2_density_1e5.json").config.load.mass, 45.0,
               1e-9);
+  EXPECT_NEAR(circle.config.load.mass, 250 * 4.5e-4, 1e-12);
 }
 
 TEST(SimulationSpec, BadSpecsNameTheField) {
@@ -55,6 +57,12 @@ TEST(SimulationSpec, BadSpecsNameTheField) {
   EXPECT_NE(error_of(R"({"reference": {"type": "setpoint"}, "speed": 3})").find("speed"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"duration": 1})").find("reference"), std::string::npos);
+  const std::string scene =
+      (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/sofa_gripper_scene.json").string();
+  EXPECT_NE(error_of(R"({"reference": {"type": "setpoint"}, "load": {"type": "fem", "scene": ")" +
+                     scene + R"(", "density": -1}})")
+                .find("load.density"),
+            std::string::npos);
 }
 
 TEST(SimulationSpec, CliRunsAndRejectsBadInputWithExitTwo) {

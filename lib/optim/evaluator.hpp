@@ -1,7 +1,7 @@
 #pragma once
 // Internal to lib/optim: the objective as the backends see it. Counts evaluations, caches the
-// last point (Ipopt asks for f and grad f at the same x separately), keeps the best bound-
-// feasible point and knows the deadline.
+// last point (Ipopt asks for f and grad f at the same x separately) and the best bound-
+// feasible one (a backend's answer is usually its best point), and knows the deadline.
 #include <Eigen/Core>
 #include <chrono>
 #include <limits>
@@ -21,6 +21,9 @@ class Evaluator {
   void inequality(const Eigen::VectorXd& x, Eigen::VectorXd& values, Eigen::MatrixXd* jacobian);
   void equality(const Eigen::VectorXd& x, Eigen::VectorXd& values, Eigen::MatrixXd* jacobian);
 
+  // True when value(X, ...) would be answered without calling the objective (the last point,
+  // or the best one, with a gradient when asked for).
+  bool cached(const Eigen::VectorXd& x, bool want_gradient) const;
   bool past_deadline() const;
   double elapsed_s() const;
   int function_evaluations() const { return m_function_evaluations; }
@@ -48,6 +51,8 @@ class Evaluator {
   bool m_has_best = false;
   Eigen::VectorXd m_best_x;
   double m_best_value = std::numeric_limits<double>::infinity();
+  bool m_best_has_gradient = false;
+  Eigen::VectorXd m_best_gradient;
 };
 
 // What a backend found; minimize() completes the Summary (KKT error, projection, report).

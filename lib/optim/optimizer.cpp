@@ -211,12 +211,25 @@ Evaluator::Evaluator(const Problem& problem, const Options& options)
       m_always_gradient(method_uses_gradient(options.method)),
       m_start(std::chrono::steady_clock::now()) {}
 
+bool Evaluator::cached(const Eigen::VectorXd& x, bool want_gradient) const {
+  const bool last = m_cache_valid && x.size() == m_cache_x.size() && x == m_cache_x &&
+                    (m_cache_has_gradient || !want_gradient);
+  const bool best = m_has_best && x.size() == m_best_x.size() && x == m_best_x &&
+                    (m_best_has_gradient || !want_gradient);
+  return last || best;
+}
+
 double Evaluator::value(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) {
   const bool want_gradient = gradient != nullptr;
   if (m_cache_valid && x.size() == m_cache_x.size() && x == m_cache_x &&
       (m_cache_has_gradient || !want_gradient)) {
     if (want_gradient) *gradient = m_cache_gradient;
     return m_cache_value;
+  }
+  if (m_has_best && x.size() == m_best_x.size() && x == m_best_x &&
+      (m_best_has_gradient || !want_gradient)) {
+    if (want_gradient) *gradient = m_best_gradient;
+    return m_best_value;
   }
   const bool compute_gradient = want_gradient || m_always_gradient;
   Eigen::VectorXd g;
@@ -233,6 +246,8 @@ double Evaluator::value(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) {
     m_has_best = true;
     m_best_value = f;
     m_best_x = x;
+    m_best_has_gradient = m_cache_has_gradient;
+    m_best_gradient = g;
   }
   if (want_gradient) *gradient = g;
   return f;

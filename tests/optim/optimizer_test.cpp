@@ -183,6 +183,35 @@ TEST(Optim, InequalityConstrainedHalfplane) {
   }
 }
 
+TEST(Optim, DerivativeFreeMethodsKeepTheEvaluationBudget) {
+  // NLopt's COBYLA asks for one evaluation past maxeval on constrained problems; an evaluation
+  // can be a whole FEM sweep (optimize --refine-fem), so the budget is a hard limit.
+  for (Method m : {Method::nlopt_cobyla, Method::nlopt_bobyqa}) {
+    for (int budget : {2, 3, 5, 8}) {
+      int calls = 0;
+      Problem p = m == Method::nlopt_cobyla ? halfplane_problem() : rosenbrock_problem();
+      if (m == Method::nlopt_bobyqa) {
+        p.lower = Eigen::Vector2d::Constant(-2.0);
+        p.upper = Eigen::Vector2d::Constant(2.0);
+      }
+      const auto f = p.objective;
+      p.objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+        ++calls;
+        return f(x, g);
+      };
+      Options o = options_for(m);
+      o.max_function_evaluations = budget;
+      const Summary s = minimize(p, o);
+      SCOPED_TRACE(s.brief_report());
+      EXPECT_EQ(s.status, Status::max_function_evaluations) << budget;
+      EXPECT_LE(s.function_evaluations, budget);
+      EXPECT_EQ(s.function_evaluations, calls);
+      EXPECT_TRUE(std::isfinite(s.objective));
+      EXPECT_LE(s.objective, s.initial_objective);
+    }
+  }
+}
+
 TEST(Optim, KktErrorDetectsNonStationaryPoints) {
   const Problem p = halfplane_problem();
   EXPECT_LT(kkt_error(p, Eigen::Vector2d(1.0, 0.0)), 1e-12);

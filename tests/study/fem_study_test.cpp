@@ -125,7 +125,7 @@ TEST(FemRefinement, RunsOnATinyBudgetAndWritesADesignFile) {
   ASSERT_TRUE(r.feasible);
   ASSERT_TRUE(r.fem.is_object()) << r.fem.dump();
   EXPECT_EQ(r.fem["method"], "nlopt-cobyla") << r.fem.dump();
-  EXPECT_LE(r.fem["evaluations"].get<int>(), 2);  // NLopt's COBYLA may take one past maxeval
+  EXPECT_EQ(r.fem["evaluations"].get<int>(), 1);  // the budget, the final answer from the cache
   EXPECT_EQ(r.fem["failed_evaluations"].get<int>(), 0);
   const double f0 = r.fem["initial_fem_objective"].get<double>();
   EXPECT_GT(f0, 0.0);

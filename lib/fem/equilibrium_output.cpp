@@ -8,13 +8,26 @@
 namespace softdrone {
 namespace {
 
-Eigen::MatrixXi assembled_tets(const EquilibriumSolver& solver) {
+// True when every body has 10-node tets (FemBody::quadratic_tets).
+bool all_quadratic(const EquilibriumSolver& solver) {
+  for (int b = 0; b < solver.num_bodies(); ++b)
+    if (solver.model(b).body().quadratic_tets.size() == 0) return false;
+  return solver.num_bodies() > 0;
+}
+
+// The bodies' tets in assembled numbering: corner tets (M x 4) or, with QUADRATIC, the 10-node
+// tets (M x 10, VTK_QUADRATIC_TETRA order).
+Eigen::MatrixXi assembled_tets(const EquilibriumSolver& solver, bool quadratic = false) {
+  auto tets_of = [&](int b) -> const Eigen::MatrixXi& {
+    const FemBody& body = solver.model(b).body();
+    return quadratic ? body.quadratic_tets : body.mesh.tets;
+  };
   Eigen::Index count = 0;
-  for (int b = 0; b < solver.num_bodies(); ++b) count += solver.model(b).body().mesh.tets.rows();
-  Eigen::MatrixXi tets(count, 4);
+  for (int b = 0; b < solver.num_bodies(); ++b) count += tets_of(b).rows();
+  Eigen::MatrixXi tets(count, quadratic ? 10 : 4);
   Eigen::Index row = 0;
   for (int b = 0; b < solver.num_bodies(); ++b) {
-    const Eigen::MatrixXi& t = solver.model(b).body().mesh.tets;
+    const Eigen::MatrixXi& t = tets_of(b);
     tets.middleRows(row, t.rows()) = t.array() + solver.body_offsets()[static_cast<std::size_t>(b)];
     row += t.rows();
   }
@@ -29,6 +42,7 @@ void write_equilibrium_hdf5(const std::filesystem::path& path, const Equilibrium
     Hdf5File file(temporary, Hdf5File::Mode::create);
     file.write("mesh/nodes", solver.rest_positions());
     file.write("mesh/tets", assembled_tets(solver));
+    if (all_quadratic(solver)) file.write("mesh/quadratic_tets", assembled_tets(solver, true));
     std::vector<int> pins;
     std::vector<int> offsets(solver.body_offsets().begin(), solver.body_offsets().end());
     int k = 0;
@@ -65,22 +79,18 @@ VtuGrid equilibrium_vtu(const EquilibriumSolver& solver) {
   VtuGrid grid;
   const Eigen::MatrixXd rest = solver.rest_positions();
   grid.points = solver.positions();
-  grid.cells = assembled_tets(solver);
+  grid.cells = assembled_tets(solver, all_quadratic(solver));
   grid.point_data["rest_position"] = rest;
   grid.point_data["displacement"] = grid.points - rest;  // base frame rest vs world: as given
   Eigen::MatrixXd ratio(grid.cells.rows(), 1);
   Eigen::Index row = 0;
-  const Eigen::MatrixXd y = grid.points;
   for (int b = 0; b < solver.num_bodies(); ++b) {
     const FemModel& model = solver.model(b);
     const int offset = solver.body_offsets()[static_cast<std::size_t>(b)];
-    for (int t = 0; t < model.mesh_energy().num_elements(); ++t) {
-      Eigen::Matrix<double, 12, 1> x;
-      const auto nodes = model.mesh_energy().element_nodes(t);
-      for (int a = 0; a < 4; ++a)
-        x.segment<3>(3 * a) = y.row(offset + nodes[static_cast<std::size_t>(a)]).transpose();
-      ratio(row++, 0) = model.mesh_energy().deformation_gradient(t, x.data()).determinant();
-    }
+    const Eigen::MatrixXd y = grid.points.middleRows(offset, model.num_nodes()).transpose();
+    const Eigen::Map<const Eigen::VectorXd> v(y.data(), y.size());
+    for (int t = 0; t < model.elastic_energy().num_elements(); ++t)
+      ratio(row++, 0) = model.element_volume_ratio(t, v);
   }
   grid.cell_data["volume_ratio"] = ratio;
   return grid;

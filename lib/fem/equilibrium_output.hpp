@@ -1,7 +1,8 @@
 #pragma once
 // Result files of an equilibrium (DESIGN.md "HDF5 result layout"):
 //   mesh/nodes (N x 3 rest positions, base frame), mesh/tets (M x 4, zero-based, positively
-//   oriented), mesh/pins, mesh/fingertips, mesh/body_offsets (first node of each body, and N),
+//   oriented; the corner tets of 10-node tets), mesh/quadratic_tets (M x 10, VTK_QUADRATIC_TETRA
+//   order, only when every body has element order 2), mesh/pins, mesh/fingertips, mesh/body_offsets (first node of each body, and N),
 //   tendons/<k>/nodes (assembled indices, tip to base), tendons/<k>/group,
 //   solution/positions (N x 3), solution/tendon_tension (one per tendon, N),
 //   solution/rest_lengths (one per group, m); attributes status, iterations, residual,
@@ -17,7 +18,8 @@ namespace softdrone {
 void write_equilibrium_hdf5(const std::filesystem::path& path, const EquilibriumSolver& solver,
                             const Eigen::VectorXd& rest_lengths);
 // The deformed mesh with point data "displacement" and "rest_position" (m) and cell data
-// "volume_ratio" (det F) for ParaView.
+// "volume_ratio" (det F; the smallest over the quadrature points of 10-node tets) for
+// ParaView. Cells are VTK_QUADRATIC_TETRA (type 24) when every body has element order 2.
 VtuGrid equilibrium_vtu(const EquilibriumSolver& solver);
 
 }  // namespace softdrone

@@ -32,12 +32,19 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
       throw InputError("tendons[" + std::to_string(t) + "].group: " + std::to_string(g) +
                        " outside [0, " + std::to_string(num_groups) + ")");
   }
-  m_mesh = std::make_unique<NeoHookeanEnergy>(m_body.mesh, material);
+  // Linear tets with lumped masses (6.19), or 10-node tets with their consistent load.
+  if (m_body.quadratic_tets.size() > 0)
+    m_mesh_p2 = std::make_unique<NeoHookeanP2Energy>(m_body.mesh.nodes, m_body.quadratic_tets,
+                                                     material);
+  else
+    m_mesh = std::make_unique<NeoHookeanEnergy>(m_body.mesh, material);
   m_tendons = std::make_unique<TendonEnergy>(m_body.tendons);
   m_pins = std::make_unique<PinEnergy>(m_body.pins, pin_stiffness);
-  m_gravity = std::make_unique<GravityEnergy>(m_mesh->lumped_masses(n, material.density));
+  m_gravity = std::make_unique<GravityEnergy>(
+      m_mesh_p2 ? m_mesh_p2->consistent_load_weights(n, material.density)
+                : m_mesh->lumped_masses(n, material.density));
   m_assembler = std::make_unique<SparseAssembler>(
-      n, std::vector<const ElementEnergy*>{m_mesh.get(), m_tendons.get(), m_pins.get(),
+      n, std::vector<const ElementEnergy*>{&elastic_energy(), m_tendons.get(), m_pins.get(),
                                            m_gravity.get()});
   m_reference_force = material.mu() * std::pow(std::abs(mesh_volume(m_body.mesh)), 2.0 / 3.0);
   m_group_rest_lengths = Eigen::VectorXd::Zero(num_groups);
@@ -91,11 +98,21 @@ Eigen::VectorXd FemModel::rest_positions() const {
   return y;
 }
 
+const ElementEnergy& FemModel::elastic_energy() const {
+  if (m_mesh_p2) return *m_mesh_p2;
+  return *m_mesh;
+}
+
+double FemModel::element_volume_ratio(int e, const Eigen::VectorXd& y) const {
+  const Eigen::VectorXd x = local(elastic_energy(), e, y);
+  if (m_mesh_p2) return m_mesh_p2->min_volume_ratio(e, x.data());
+  return m_mesh->deformation_gradient(e, x.data()).determinant();
+}
+
 double FemModel::min_volume_ratio(const Eigen::VectorXd& y) const {
   double lowest = std::numeric_limits<double>::infinity();
-  for (int t = 0; t < m_mesh->num_elements(); ++t)
-    lowest = std::min(lowest,
-                      m_mesh->deformation_gradient(t, local(*m_mesh, t, y).data()).determinant());
+  for (int t = 0; t < elastic_energy().num_elements(); ++t)
+    lowest = std::min(lowest, element_volume_ratio(t, y));
   return lowest;
 }
 

@@ -13,6 +13,7 @@
 #include "fem/gravity_energy.hpp"
 #include "fem/material.hpp"
 #include "fem/neo_hookean_energy.hpp"
+#include "fem/neo_hookean_p2_energy.hpp"
 #include "fem/pin_energy.hpp"
 #include "fem/sparse_assembler.hpp"
 #include "fem/tendon_energy.hpp"
@@ -26,6 +27,9 @@ struct FemBody {
   std::vector<int> pins;        // pinned nodes; each is tied to its rest position on the base
   std::vector<Tendon> tendons;  // groups index the actuators (rest lengths) of the whole scene
   std::vector<int> fingertips;  // nodes reported as fingertips
+  // Element order 2 (quadratic_body.hpp): #tets by 10 nodes, VTK_QUADRATIC_TETRA order, with
+  // mesh.tets its corner tets; empty for linear tets.
+  Eigen::MatrixXi quadratic_tets;
 };
 
 // 2-norms of the force contributions at a configuration (N), for convergence scaling.
@@ -46,7 +50,10 @@ class FemModel {
   int num_dofs() const { return 3 * num_nodes(); }
   int num_groups() const { return m_num_groups; }
   const FemBody& body() const { return m_body; }
+  // The elastic term of linear tets. @pre body().quadratic_tets is empty.
   const NeoHookeanEnergy& mesh_energy() const { return *m_mesh; }
+  // The elastic term, linear (NeoHookeanEnergy) or 10-node (NeoHookeanP2Energy) tets.
+  const ElementEnergy& elastic_energy() const;
   const TendonEnergy& tendon_energy() const { return *m_tendons; }
 
   // X: world from base; EFFECTIVE_GRAVITY: g - a in the world frame (m/s^2).
@@ -72,6 +79,8 @@ class FemModel {
 
   // Smallest det F over all tets (<= 0 means an inverted element).
   double min_volume_ratio(const Eigen::VectorXd& y) const;
+  // det F of element E (the smallest over its quadrature points for 10-node tets).
+  double element_volume_ratio(int e, const Eigen::VectorXd& y) const;
   // Tension sigma (6.13) of each tendon (N), in body order.
   Eigen::VectorXd tendon_tensions(const Eigen::VectorXd& y) const;
   // d2E / dY dl (3N by #groups): column g is -sum_{tendons in g} dsigma/dgamma dgamma/dY.
@@ -85,7 +94,8 @@ class FemModel {
 
   FemBody m_body;
   int m_num_groups;
-  std::unique_ptr<NeoHookeanEnergy> m_mesh;
+  std::unique_ptr<NeoHookeanEnergy> m_mesh;        // element order 1
+  std::unique_ptr<NeoHookeanP2Energy> m_mesh_p2;  // element order 2
   std::unique_ptr<TendonEnergy> m_tendons;
   std::unique_ptr<PinEnergy> m_pins;
   std::unique_ptr<GravityEnergy> m_gravity;

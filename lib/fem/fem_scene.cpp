@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "fem/quadratic_body.hpp"
 #include "geometry/finger_design.hpp"
 #include "io/json_reader.hpp"
 #include "mesh/cgal_finger_mesher.hpp"
@@ -316,6 +317,10 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
         s->number_or("force_floor_N", out.solver.force_floor, Range::non_negative());
     s->finish();
   }
+  // "element_order": 1 linear tets (default), 2 10-node tets; node indices above (pins,
+  // tendons, fingertips) are the mesh's vertices, which keep their numbers.
+  if (scene.integer_or("element_order", 1, 1, 2) == 2)
+    for (FemBody& body : out.bodies) body = quadratic_body(body);
   scene.finish();
   return out;
 }

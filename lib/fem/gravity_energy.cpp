@@ -7,7 +7,7 @@
 namespace softdrone {
 
 GravityEnergy::GravityEnergy(Eigen::VectorXd masses) : m_masses(std::move(masses)) {
-  if ((m_masses.array() < 0.0).any()) throw InputError("nodal masses must be >= 0 kg");
+  if (!m_masses.allFinite()) throw InputError("nodal load weights (kg) must be finite");
   m_nodes.resize(static_cast<std::size_t>(m_masses.size()));
   std::iota(m_nodes.begin(), m_nodes.end(), 0);
   m_reference = Eigen::MatrixXd::Zero(m_masses.size(), 3);

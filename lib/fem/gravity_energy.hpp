@@ -1,6 +1,6 @@
 #pragma once
-// Gravity on lumped nodal masses (thesis (6.19)): E_i = -m_i g^T (y_i - r_i), where g is the
-// effective gravity (gravity minus the base's uniform acceleration, thesis Sec. 2.3.2 fn. 5,
+// Gravity on nodal load weights (thesis (6.19), lumped masses): E_i = -m_i g^T (y_i - r_i), where g
+// is the effective gravity (gravity minus the base's uniform acceleration, thesis Sec. 2.3.2 fn. 5,
 // in the frame the positions live in) and r_i a fixed reference point (it only shifts the
 // energy by a constant, and keeps it small for round-off in the line search).
 #include <Eigen/Core>
@@ -13,7 +13,9 @@ namespace softdrone {
 
 class GravityEnergy final : public ElementEnergy {
  public:
-  // MASSES: one per node (kg), >= 0.
+  // MASSES: one load weight per node (kg), finite: lumped masses (>= 0) for linear tets, or
+  // the consistent load integral rho N_i dV of 10-node tets, whose corner weights are negative
+  // (NeoHookeanP2Energy::consistent_load_weights). The nodal force is m_i g either way.
   explicit GravityEnergy(Eigen::VectorXd masses);
 
   int num_elements() const override { return static_cast<int>(m_masses.size()); }

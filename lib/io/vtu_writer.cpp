@@ -17,6 +17,8 @@ int vtk_cell_type(Eigen::Index nodes_per_cell) {
       return 5;  // VTK_TRIANGLE
     case 4:
       return 10;  // VTK_TETRA
+    case 10:
+      return 24;  // VTK_QUADRATIC_TETRA (corners, then edges 01 12 20 03 13 23)
     default:
       throw ComputationError("VTU: unsupported cell with " + std::to_string(nodes_per_cell) +
                              " nodes");

@@ -9,7 +9,8 @@
 namespace softdrone {
 
 // One unstructured grid: POINTS is #points by 3 (m); CELLS is #cells by k node indices
-// (zero-based), where k = 4 gives tetrahedra, 3 triangles and 2 line segments.
+// (zero-based), where k = 4 gives tetrahedra, 10 quadratic tetrahedra (VTK_QUADRATIC_TETRA
+// order), 3 triangles and 2 line segments.
 struct VtuGrid {
   Eigen::MatrixXd points;
   Eigen::MatrixXi cells;

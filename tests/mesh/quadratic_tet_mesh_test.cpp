@@ -43,7 +43,9 @@ TEST(QuadraticTetMesh, OneNodePerUniqueEdgeAtItsMidpointAfterTheUnchangedVertice
       EXPECT_LT(q.edges(m - n, 0), q.edges(m - n, 1));
       // Conforming: every tet sharing the edge uses the same node.
       const auto [it, inserted] = node_of_edge.emplace(std::minmax(u, v), m);
-      if (!inserted) EXPECT_EQ(it->second, m);
+      if (!inserted) {
+        EXPECT_EQ(it->second, m);
+      }
     }
   EXPECT_EQ(node_of_edge.size(), edges.size());
   // Deterministic.

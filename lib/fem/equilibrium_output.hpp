@@ -2,9 +2,9 @@
 // Result files of an equilibrium (DESIGN.md "HDF5 result layout"):
 //   mesh/nodes (N x 3 rest positions, base frame), mesh/tets (M x 4, zero-based, positively
 //   oriented; the corner tets of 10-node tets), mesh/quadratic_tets (M x 10, VTK_QUADRATIC_TETRA
-//   order, only when every body has element order 2), mesh/pins, mesh/fingertips, mesh/body_offsets (first node of each body, and N),
-//   tendons/<k>/nodes (assembled indices, tip to base), tendons/<k>/group,
-//   solution/positions (N x 3), solution/tendon_tension (one per tendon, N),
+//   order, only when every body has element order 2), mesh/pins, mesh/fingertips, mesh/body_offsets
+//   (first node of each body, and N), tendons/<k>/nodes (assembled indices, tip to base),
+//   tendons/<k>/group, solution/positions (N x 3), solution/tendon_tension (one per tendon, N),
 //   solution/rest_lengths (one per group, m); attributes status, iterations, residual,
 //   solve_s on "/". All indices are zero-based into the assembled node list.
 #include <filesystem>

@@ -34,8 +34,8 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
   }
   // Linear tets with lumped masses (6.19), or 10-node tets with their consistent load.
   if (m_body.quadratic_tets.size() > 0)
-    m_mesh_p2 = std::make_unique<NeoHookeanP2Energy>(m_body.mesh.nodes, m_body.quadratic_tets,
-                                                     material);
+    m_mesh_p2 =
+        std::make_unique<NeoHookeanP2Energy>(m_body.mesh.nodes, m_body.quadratic_tets, material);
   else
     m_mesh = std::make_unique<NeoHookeanEnergy>(m_body.mesh, material);
   m_tendons = std::make_unique<TendonEnergy>(m_body.tendons);

@@ -94,7 +94,7 @@ class FemModel {
 
   FemBody m_body;
   int m_num_groups;
-  std::unique_ptr<NeoHookeanEnergy> m_mesh;        // element order 1
+  std::unique_ptr<NeoHookeanEnergy> m_mesh;       // element order 1
   std::unique_ptr<NeoHookeanP2Energy> m_mesh_p2;  // element order 2
   std::unique_ptr<TendonEnergy> m_tendons;
   std::unique_ptr<PinEnergy> m_pins;

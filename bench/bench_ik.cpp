@@ -1,11 +1,12 @@
 // Approach (C2) plus grasp IK for the Design 2 gripper (geometry/design2_scene.json, default
-// resolution) with each method, and on the kinematic stand-in. Counters: optimizer iterations,
-// equilibrium solves, Newton iterations (worst body, summed over solves), and the wall time in
-// equilibrium and in adjoint solves. Meshing and the FEM model set-up (CHOLMOD analysis) are
-// not timed. Arguments of the FEM case: method (0 ipopt, 1 nlopt L-BFGS, 2 thesis), grasp start
-// (0: the scene's calibrated lengths; 1: l*(t_a), as plan-grasp does: there every tendon is
-// slack and C_grasp is flat, docs/ik.md), start (0: from rest, the first solve included; 1: the
-// calibrated start's equilibrium solved before the clock starts).
+// resolution) as plan-grasp runs them: both from the calibrated lengths (Sec. 4.2), the approach
+// with the target ahead of the palm, the grasp with it below the palm (targets and why in
+// BENCHMARKS.md). Counters: optimizer iterations, equilibrium solves (failed ones separately),
+// Newton iterations (worst body, summed over solves), and the wall time in equilibrium solves
+// and in dY/dl. Meshing and the FEM model set-up (CHOLMOD analysis) are not timed. Arguments of
+// the FEM case: method (0 ipopt, 1 nlopt L-BFGS, 2 thesis), strategy (0 trust region, 1 direct),
+// primed (0: from rest, the equilibrium at the calibrated lengths inside the timing; 1: solved
+// before the clock starts).
 // Run: build/bench/bench_ik --benchmark_repetitions=3 (figures in BENCHMARKS.md).
 #include <benchmark/benchmark.h>
 
@@ -22,8 +23,8 @@ namespace {
 using namespace softdrone;
 
 const Eigen::Vector4d kCalibrated(0.190, 0.190, 0.208, 0.208);  // Sec. 4.2
-const Eigen::Vector3d kApproachTarget(0.05, 0.0, -0.15);        // ahead of the drone
-const Eigen::Vector3d kGraspTarget(0.0, 0.0, -0.15);
+const Eigen::Vector3d kApproachTarget(0.05, 0.0, -0.15);        // ahead of the palm
+const Eigen::Vector3d kGraspTarget(0.0, 0.0, -0.15);            // below the palm
 
 ik::IkProblem problem(const FingerDesign& d, ik::IkObjective c, const Eigen::Vector3d& o) {
   ik::IkProblem p;
@@ -46,60 +47,66 @@ const FemScene& design2_scene() {
 }
 
 struct Counts {
-  int iterations = 0, solves = 0;
+  int iterations = 0, solves = 0, failed = 0;
   bool converged = true;
 };
 
 Counts approach_and_grasp(ik::FingertipModel& model, optim::Method method,
-                          bool grasp_from_approach) {
+                          ik::IkStrategy strategy) {
   ik::IkOptions options;
   options.method = method;
+  options.strategy = strategy;
   const ik::IkResult a = ik::solve_tendon_ik(
       model, problem(design2(), ik::IkObjective::approach_c2, kApproachTarget), options);
-  ik::IkProblem g = problem(design2(), ik::IkObjective::grasp, kGraspTarget);
-  if (grasp_from_approach) g.initial_rest_lengths = a.rest_lengths;
-  const ik::IkResult r = ik::solve_tendon_ik(model, g, options);
-  return {a.iterations + r.iterations, a.solves + r.solves, a.converged() && r.converged()};
+  const ik::IkResult g =
+      ik::solve_tendon_ik(model, problem(design2(), ik::IkObjective::grasp, kGraspTarget), options);
+  return {a.iterations + g.iterations, a.solves + g.solves, a.failed_trials + g.failed_trials,
+          a.converged() && g.converged()};
 }
 
 void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
   const optim::Method methods[] = {optim::Method::ipopt, optim::Method::nlopt_lbfgs,
                                    optim::Method::gradient_descent};
   const optim::Method method = methods[state.range(0)];
+  const ik::IkStrategy strategy =
+      state.range(1) == 0 ? ik::IkStrategy::trust_region : ik::IkStrategy::direct;
   Counts counts;
   int newton = 0;
-  double solve_s = 0.0, adjoint_s = 0.0;
+  double solve_s = 0.0, jacobian_s = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     auto model = std::make_unique<ik::FemFingertipModel>(design2_scene());
     if (state.range(2) == 1) model->solve(kCalibrated, {});
     const int newton0 = model->newton_iterations();
-    const double solve0 = model->solve_seconds(), adjoint0 = model->adjoint_seconds();
+    const double solve0 = model->solve_seconds(), jacobian0 = model->adjoint_seconds();
     state.ResumeTiming();
-    counts = approach_and_grasp(*model, method, state.range(1) == 1);
+    counts = approach_and_grasp(*model, method, strategy);
     newton = model->newton_iterations() - newton0;
     solve_s = model->solve_seconds() - solve0;
-    adjoint_s = model->adjoint_seconds() - adjoint0;
+    jacobian_s = model->adjoint_seconds() - jacobian0;
     if (!counts.converged) state.SkipWithError("IK did not converge");
   }
   state.counters["iterations"] = counts.iterations;
   state.counters["equilibrium_solves"] = counts.solves;
+  state.counters["failed_solves"] = counts.failed;
   state.counters["newton_iterations"] = newton;
   state.counters["solve_s"] = solve_s;
-  state.counters["adjoint_s"] = adjoint_s;
+  state.counters["jacobian_s"] = jacobian_s;
 }
 BENCHMARK(BM_ApproachAndGraspIkDesign2Fem)
-    ->ArgNames({"method", "grasp_from_approach", "primed"})
-    ->ArgsProduct({{0, 1, 2}, {1}, {0, 1}})
-    ->Args({0, 0, 1})          // minutes: large trial steps whose equilibria Newton does not find
+    ->ArgNames({"method", "direct", "primed"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}})
     ->MeasureProcessCPUTime()  // the bodies run on worker threads
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
 void BM_ApproachAndGraspIkKinematic(benchmark::State& state) {
   ik::KinematicGripperModel model(design2(), ik::TendonCoupling::thesis_default(4));
   Counts counts;
-  for (auto _ : state) counts = approach_and_grasp(model, optim::Method::ipopt, true);
+  for (auto _ : state) {
+    counts = approach_and_grasp(model, optim::Method::ipopt, ik::IkStrategy::trust_region);
+  }
   state.counters["iterations"] = counts.iterations;
   state.counters["equilibrium_solves"] = counts.solves;
 }

@@ -1,5 +1,6 @@
 // softdrone ik SCENE.json --objective grasp|approach-c1|approach-c2 --target X,Y,Z
-//   [--pose FILE | --drone-position X,Y,Z] [--method ipopt|nlopt|thesis] [--design FILE] [--json]
+//   [--pose FILE | --drone-position X,Y,Z] [--method ipopt|nlopt|thesis]
+//   [--strategy trust-region|direct] [--design FILE] [--json]
 // The tendon rest lengths that optimise a fingertip objective (thesis Sec. 2.2.1-2.2.2) on the
 // FEM equilibrium of a gripper scene, inside the design's winch travel.
 #include <cmath>
@@ -69,7 +70,8 @@ nlohmann::json vector_json(const Eigen::VectorXd& v) {
 
 Action setup(CLI::App& app) {
   struct Args {
-    std::string scene, objective, target, pose, drone_position, method = "ipopt", design, initial;
+    std::string scene, objective, target, pose, drone_position, method = "ipopt", design, initial,
+                                                                strategy = "trust-region";
     int max_iterations = 200;
     bool json = false;
   };
@@ -84,6 +86,9 @@ Action setup(CLI::App& app) {
   app.add_option("--drone-position", a->drone_position, "Drone position X,Y,Z (m), level")
       ->excludes(pose);
   app.add_option("--method", a->method, "ipopt (default) | nlopt | thesis");
+  app.add_option("--strategy", a->strategy,
+                 "trust-region (default: the method minimises a linearised fingertip model, the "
+                 "FEM is solved at its steps) | direct (every evaluation an FEM solve)");
   app.add_option("--design", a->design, "Design file for the winch travel (default: the scene's)");
   app.add_option("--initial", a->initial, "Initial rest lengths L0,L1,L2,L3 (m; default: scene)");
   app.add_option("--max-iterations", a->max_iterations, "Optimizer iteration limit");
@@ -100,6 +105,11 @@ Action setup(CLI::App& app) {
       options.method = ik::ik_method_from_string(a->method);
     } catch (const std::invalid_argument& e) {
       throw InputError("", "--method", e.what());
+    }
+    try {
+      options.strategy = ik::ik_strategy_from_string(a->strategy);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", "--strategy", e.what());
     }
     if (a->max_iterations < 1) throw InputError("", "--max-iterations", "must be >= 1");
     options.max_iterations = a->max_iterations;
@@ -160,6 +170,8 @@ Action setup(CLI::App& app) {
         {"status", r.status},
         {"objective_name", a->objective},
         {"method", optim::to_string(options.method)},
+        {"strategy", ik::to_string(r.strategy)},
+        {"initial_rest_lengths_m", vector_json(r.initial_rest_lengths)},
         {"rest_lengths_m", vector_json(r.rest_lengths)},
         {"objective", r.objective},
         {"initial_objective", r.initial_objective},
@@ -169,6 +181,7 @@ Action setup(CLI::App& app) {
         {"target_m", {problem.target.x(), problem.target.y(), problem.target.z()}},
         {"iterations", r.iterations},
         {"solves", r.solves},
+        {"failed_trials", r.failed_trials},
         {"newton_iterations", model.newton_iterations()},
         {"time_s", r.time_s},
         {"report", r.brief_report()}};
@@ -181,7 +194,7 @@ Action setup(CLI::App& app) {
       }
       std::cout << "\n";
     }
-    return r.converged() ? 0 : 1;
+    return r.usable() ? 0 : 1;  // solvable_edge: a usable l*, its status says what it is
   };
 }
 

@@ -2,6 +2,7 @@
 // The open-loop grasp plan (thesis Sec. 2.2.4, 2.3.3): t_a by root finding, l*(t_a) and l*(t_g)
 // by tendon IK, the schedule l(t) as CSV, HDF5 and the gripper's serial byte stream, plots and
 // a ParaView series of the gripper along the plan. Formats: docs/ik.md.
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -38,14 +39,18 @@ nlohmann::json matrix_rows(const Eigen::MatrixXd& m) {
 }
 
 nlohmann::json ik_json(const ik::IkResult& r) {
-  return {{"status", r.status},
-          {"rest_lengths_m", vector_json(r.rest_lengths)},
-          {"objective", r.objective},
-          {"initial_objective", r.initial_objective},
-          {"fingertips", matrix_rows(r.fingertips)},
-          {"iterations", r.iterations},
-          {"solves", r.solves},
-          {"time_s", r.time_s}};
+  return {
+      {"status", r.status},
+      {"initial_rest_lengths_m", vector_json(r.initial_rest_lengths)},
+      {"rest_lengths_m", vector_json(r.rest_lengths)},
+      {"objective", r.objective},
+      {"initial_objective", r.initial_objective},
+      {"fingertips", matrix_rows(r.fingertips)},
+      {"iterations", r.iterations},
+      {"solves", r.solves},
+      {"failed_trials", r.failed_trials},
+      {"kkt_error", std::isfinite(r.kkt_error) ? nlohmann::json(r.kkt_error) : nlohmann::json()},
+      {"time_s", r.time_s}};
 }
 
 void write_schedule_csv(const fs::path& path, const ik::TendonSchedule& s, double rate_hz) {
@@ -209,7 +214,13 @@ Action setup(CLI::App& app) {
         {"grasp", ik_json(plan.grasp)},
         {"j_tendon_m_s", plan.j_tendon},
         {"time_s", plan.time_s}};
-    if (plan.status != "converged") {
+    if (plan.status == "solvable_edge") {
+      log_info(
+          "plan-grasp: warning: an IK stopped at the edge of what the FEM can solve (a finger "
+          "pulled past its range without self-contact): the plan is written, its l* is "
+          "as far as the model goes, not a stationary point");
+    }
+    if (plan.status != "converged" && plan.status != "solvable_edge") {
       // Nothing is written for a plan whose IK failed: its bytes must never reach a gripper.
       if (*json) print_json(out);
       std::cerr << "softdrone: plan-grasp: the IK did not converge; no files written\n";

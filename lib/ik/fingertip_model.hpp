@@ -32,12 +32,16 @@ class FingertipModel {
   virtual Eigen::MatrixXd fingertips() const = 0;
   // dC/dl (num_rest_lengths()) at the last solve for DC_DFINGERTIPS = dC/dy_tip (F by 3).
   virtual Eigen::VectorXd adjoint_gradient(const Eigen::MatrixXd& dc_dfingertips) = 0;
+  // d fingertips / d rest lengths at the last successful solve: 3F by num_rest_lengths(), row
+  // 3i + k is coordinate k of fingertip i (the rows of dY/dl (2.16) the objectives see). The
+  // trust-region IK builds its model of the fingertips from it.
+  virtual Eigen::MatrixXd fingertip_jacobian() = 0;
   // Equilibrium solves done so far (each solve() call that computed one).
   virtual int equilibrium_solves() const = 0;
   virtual std::string last_error() const { return {}; }
-  // The gripper at the last solve for ParaView (world frame): the deformed tet mesh, or the
-  // stand-in's segment chains.
-  virtual VtuGrid grid() const = 0;
+  // The gripper at the last successful solve for ParaView (world frame): the deformed tet mesh,
+  // or the stand-in's segment chains.
+  virtual VtuGrid grid() = 0;
 };
 
 }  // namespace softdrone::ik

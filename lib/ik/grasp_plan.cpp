@@ -68,6 +68,8 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   s.approach_objective = objective_from_string(
       r.one_of_or("approach_objective", "approach-c2", {"approach-c1", "approach-c2"}));
   s.method = ik_method_from_string(r.one_of_or("method", "ipopt", ik_method_names()));
+  s.strategy =
+      ik_strategy_from_string(r.one_of_or("strategy", "trust-region", {"trust-region", "direct"}));
   const Range travel = Range::closed(t.rest_length_min, t.rest_length_max);
   if (r.has("initial_rest_lengths_m")) {
     const auto l = r.numbers("initial_rest_lengths_m", travel);
@@ -189,6 +191,7 @@ GraspPlan plan_grasp(const GraspPlanSpec& spec, FingertipModel& model) {
 
   IkOptions options;
   options.method = spec.method;
+  options.strategy = spec.strategy;
   options.max_iterations = spec.max_iterations;
   IkProblem p;
   p.target = spec.target;
@@ -199,13 +202,19 @@ GraspPlan plan_grasp(const GraspPlanSpec& spec, FingertipModel& model) {
   p.base = plan.approach_base;
   p.initial_rest_lengths = spec.initial_rest_lengths;
   plan.approach = solve_tendon_ik(model, p, options);
-  // l*(t_g): C_grasp at the pose at t_g, from l*(t_a).
+  // l*(t_g): C_grasp at the pose at t_g, also from the initial lengths. Sec. 2.2.1 and 2.3.3
+  // solve the two as separate problems ("similarly, we compute optimal tendon lengths for time
+  // t_g"), each from the initial actuation l-bar of Sec. 2.2.2; l*(t_a) is no start for it
+  // either: C2 opens the fingers until their flexors are slack, where C_grasp is flat
+  // (docs/ik.md), so a grasp started there never closes them.
   p.objective = IkObjective::grasp;
   p.base = plan.grasp_base;
-  p.initial_rest_lengths = plan.approach.rest_lengths;
+  p.initial_rest_lengths = spec.initial_rest_lengths;
   plan.grasp = solve_tendon_ik(model, p, options);
 
-  plan.status = plan.approach.converged() && plan.grasp.converged() ? "converged" : "ik_failed";
+  plan.status = plan.approach.converged() && plan.grasp.converged() ? "converged"
+                : plan.approach.usable() && plan.grasp.usable()     ? "solvable_edge"
+                                                                    : "ik_failed";
   plan.schedule.emplace(spec.initial_rest_lengths, plan.approach.rest_lengths,
                         plan.grasp.rest_lengths, plan.approach_time.t_a, spec.grasp_time,
                         spec.final_time);

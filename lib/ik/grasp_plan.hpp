@@ -3,7 +3,8 @@
 // the target centroid o and the grasp time t_g, find the end of the approach t_a by root
 // finding (the leading fingers' base passes over the target), solve the tendon IK for the
 // approach objective at the pose at t_a and for C_grasp at the pose at t_g, and interpolate the
-// rest lengths linearly 0 -> t_a -> t_g, held afterwards.
+// rest lengths linearly 0 -> t_a -> t_g, held afterwards. Both IKs start from the initial
+// rest lengths.
 #include <Eigen/Core>
 #include <filesystem>
 #include <memory>
@@ -30,6 +31,7 @@ struct GraspPlanSpec {
   std::shared_ptr<const DroneTrajectory> trajectory;
   IkObjective approach_objective = IkObjective::approach_c2;
   optim::Method method = optim::Method::ipopt;
+  IkStrategy strategy = IkStrategy::trust_region;
   Eigen::Vector4d initial_rest_lengths = Eigen::Vector4d::Zero();
   // Horizontal distance from the drone's centre to the base of the leading fingers along the
   // direction of travel (default: half the palm width, the mounting edge).
@@ -68,7 +70,9 @@ ApproachTime find_approach_time(const DroneTrajectory& trajectory, const Eigen::
 BaseState base_state_at(const DroneTrajectory& trajectory, double t, bool inertial_load);
 
 struct GraspPlan {
-  std::string status;  // "converged", or "ik_failed" (see the two IK results)
+  // "converged"; "solvable_edge" when an IK stopped at the edge of what the forward model can
+  // solve (IkResult::usable(), the plan is still valid); or "ik_failed" (see the two results).
+  std::string status;
   ApproachTime approach_time;
   BaseState approach_base, grasp_base;
   IkResult approach;  // l*(t_a)

@@ -102,7 +102,7 @@ Eigen::MatrixXd KinematicGripperModel::jacobian() const {
 
 namespace softdrone::ik {
 
-VtuGrid KinematicGripperModel::grid() const {
+VtuGrid KinematicGripperModel::grid() {
   VtuGrid g;
   g.points = m_chain;
   const auto f = m_chain.rows() / 5;

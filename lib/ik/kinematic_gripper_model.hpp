@@ -27,9 +27,10 @@ class KinematicGripperModel : public FingertipModel {
   bool solve(const Eigen::VectorXd& rest_lengths, const BaseState& base) override;
   Eigen::MatrixXd fingertips() const override { return m_tips; }
   Eigen::VectorXd adjoint_gradient(const Eigen::MatrixXd& dc_dfingertips) override;
+  Eigen::MatrixXd fingertip_jacobian() override { return jacobian(); }
   int equilibrium_solves() const override { return m_solves; }
   // Each finger as a chain of line segments base - joints - tip (world frame).
-  VtuGrid grid() const override;
+  VtuGrid grid() override;
 
   // Total bend angle of each finger at the last solve (rad; positive closes).
   const Eigen::VectorXd& bend_angles() const { return m_theta; }

@@ -3,9 +3,13 @@
 // coupled as in Sec. 3.1.
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <stdexcept>
+
 #include "fem/fem_scene.hpp"
 #include "geometry/finger_design.hpp"
 #include "ik/fem_fingertip_model.hpp"
+#include "ik/grasp_plan.hpp"
 #include "ik/tendon_coupling.hpp"
 #include "ik/tendon_ik.hpp"
 #include "ik/translated_copies.hpp"
@@ -157,23 +161,110 @@ TEST(FemIk, SolversConvergeAgreeAndStayInBounds) {
   FemFingertipModel model(box_gripper(d, 6));
   const IkProblem p = problem_for(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.2));
   double reference = 0.0;
-  for (optim::Method m :
-       {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
-    IkOptions o;
-    o.method = m;
-    const IkResult r = solve_tendon_ik(model, p, o);
-    SCOPED_TRACE(r.brief_report());
-    ASSERT_TRUE(r.converged());
-    EXPECT_LT(r.objective, r.initial_objective);
-    EXPECT_TRUE((r.rest_lengths.array() >= p.lower.array()).all());
-    EXPECT_TRUE((r.rest_lengths.array() <= p.upper.array()).all());
-    EXPECT_LT(r.kkt_error, 1e-4 * std::abs(r.initial_objective) / 0.01);
-    if (m == optim::Method::ipopt) {
-      reference = r.objective;
-    } else {
-      EXPECT_NEAR(r.objective, reference, 0.01 * std::abs(reference));
+  bool first = true;
+  for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
+    for (optim::Method m :
+         {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
+      IkOptions o;
+      o.method = m;
+      o.strategy = strategy;
+      const IkResult r = solve_tendon_ik(model, p, o);
+      SCOPED_TRACE(r.brief_report());
+      ASSERT_TRUE(r.converged());
+      EXPECT_LT(r.objective, r.initial_objective);
+      EXPECT_TRUE((r.rest_lengths.array() >= p.lower.array()).all());
+      EXPECT_TRUE((r.rest_lengths.array() <= p.upper.array()).all());
+      // The projected gradient at l*, recomputed by the adjoint (not the solver's own figure).
+      optim::Problem check;
+      check.x0 = r.rest_lengths;
+      check.lower = p.lower;
+      check.upper = p.upper;
+      check.objective = [&](const Eigen::VectorXd& l, Eigen::VectorXd* g) {
+        return ik_objective(model, p, l, g);
+      };
+      EXPECT_LT(optim::kkt_error(check, r.rest_lengths),
+                1e-4 * std::abs(r.initial_objective) / 0.01);
+      if (first) {
+        reference = r.objective;
+        first = false;
+      } else {
+        EXPECT_NEAR(r.objective, reference, 0.01 * std::abs(reference));
+      }
     }
   }
+}
+
+TEST(FemIk, FingertipJacobianMatchesFiniteDifferences) {
+  FemFingertipModel model(box_gripper(design2(), 6));
+  const BaseState base = tilted_base();
+  const Eigen::Vector4d l(0.186, 0.192, 0.203, 0.2);
+  ASSERT_TRUE(model.solve(l, base));
+  const Eigen::MatrixXd j = model.fingertip_jacobian();
+  ASSERT_EQ(j.rows(), 12);
+  ASSERT_EQ(j.cols(), 4);
+  const double h = 1e-6;
+  Eigen::MatrixXd numeric(12, 4);
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector4d lp = l, lm = l;
+    lp[k] += h;
+    lm[k] -= h;
+    ASSERT_TRUE(model.solve(lp, base));
+    const Eigen::MatrixXd tp = model.fingertips();
+    ASSERT_TRUE(model.solve(lm, base));
+    const Eigen::MatrixXd tm = model.fingertips();
+    const Eigen::MatrixXd d = ((tp - tm) / (2.0 * h)).transpose();  // rows 3i + k
+    numeric.col(k) = Eigen::Map<const Eigen::VectorXd>(d.data(), 12);
+  }
+  EXPECT_LT((j - numeric).norm(), 1e-4 * numeric.norm()) << "analytic\n"
+                                                         << j << "\nnumeric\n"
+                                                         << numeric;
+}
+
+TEST(FemIk, FailedSolveIsCappedAndKeepsTheRememberedEquilibria) {
+  FemFingertipModel model(box_gripper(design2(), 6), {.warm_max_newton_iterations = 2});
+  const Eigen::Vector4d l(0.19, 0.19, 0.208, 0.208);
+  ASSERT_TRUE(model.solve(l, {}));
+  const Eigen::MatrixXd tips = model.fingertips();
+  const int newton = model.newton_iterations();
+  // Flexors 35 mm shorter: far more than two Newton iterations from any warm start.
+  EXPECT_FALSE(model.solve(Eigen::Vector4d(0.155, 0.155, 0.208, 0.208), {}));
+  EXPECT_EQ(model.failed_solves(), 1);
+  EXPECT_NE(model.last_error().find("equilibrium"), std::string::npos) << model.last_error();
+  EXPECT_LE(model.newton_iterations() - newton, 2 * 2);  // the cap (and one plain retry)
+  EXPECT_THROW(model.fingertips(), std::logic_error);
+  // The start is remembered: asked again it is not solved, and its gradient is still at hand.
+  const int solves = model.equilibrium_solves();
+  ASSERT_TRUE(model.solve(l, {}));
+  EXPECT_EQ(model.equilibrium_solves(), solves);
+  EXPECT_EQ(model.fingertips(), tips);
+  EXPECT_EQ(model.fingertip_jacobian().rows(), 12);
+}
+
+TEST(FemIk, GraspPlanClosesTheFingers) {
+  // plan-grasp on the box gripper: the grasp IK from the initial lengths closes the fingers
+  // (fingertips nearer the target than at the start and than at the approach).
+  const FingerDesign d = design2();
+  FemFingertipModel model(box_gripper(d, 6));
+  GraspPlanSpec spec;
+  spec.design = d;
+  spec.target = Eigen::Vector3d(0.0, 0.0, 0.0);
+  spec.grasp_time = 2.0;
+  spec.final_time = 3.0;
+  spec.trajectory = std::make_shared<DroneTrajectory>(DroneTrajectory::straight_line(
+      Eigen::Vector3d(-2.0, 0.0, 0.2), Eigen::Vector3d(0.0, 0.0, 0.2), spec.grasp_time));
+  spec.initial_rest_lengths = Eigen::Vector4d(0.19, 0.19, 0.208, 0.208);
+  spec.leading_offset = 0.5 * d.palm_width;
+  const GraspPlan plan = plan_grasp(spec, model);
+  ASSERT_EQ(plan.status, "converged") << plan.approach.brief_report() << "\n"
+                                      << plan.grasp.brief_report();
+  EXPECT_EQ(plan.grasp.initial_rest_lengths, spec.initial_rest_lengths);
+  EXPECT_LT(plan.grasp.objective, 0.9 * plan.grasp.initial_objective);
+  double approach = 0.0;
+  for (int i = 0; i < 4; ++i)
+    approach += (plan.approach.fingertips.row(i).transpose() - spec.target).squaredNorm();
+  EXPECT_LT(plan.grasp.objective, approach);
+  // The flexors shorten to close.
+  EXPECT_LT(plan.grasp.rest_lengths[0], spec.initial_rest_lengths[0]);
 }
 
 TEST(FemIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {

@@ -213,5 +213,26 @@ TEST(GraspPlan, KinematicModelEndToEnd) {
   EXPECT_NO_THROW(encode_schedule(*plan.schedule, spec.stream_rate_hz));
 }
 
+TEST(GraspPlan, BothIksStartFromTheInitialLengths) {
+  // Sec. 2.2.1 / 2.3.3: l*(t_a) and l*(t_g) are separate problems from the initial actuation;
+  // the grasp does not start where the approach ended.
+  nlohmann::json json = base_plan();
+  json["initial_rest_lengths_m"] = {0.192, 0.188, 0.206, 0.21};
+  const GraspPlanSpec spec = load_grasp_plan(write_plan(json, "plan_start.json"));
+  KinematicGripperModel model(spec.design, TendonCoupling::thesis_default(4));
+  const GraspPlan plan = plan_grasp(spec, model);
+  ASSERT_EQ(plan.status, "converged") << plan.grasp.brief_report();
+  const Eigen::VectorXd l0 = spec.initial_rest_lengths;
+  EXPECT_EQ(plan.approach.initial_rest_lengths, l0);
+  EXPECT_EQ(plan.grasp.initial_rest_lengths, l0);
+  ASSERT_GT((plan.approach.rest_lengths - l0).norm(), 1e-3);  // the approach moved
+  // The grasp's starting objective is C_grasp of the initial lengths at the pose at t_g.
+  ASSERT_TRUE(model.solve(l0, plan.grasp_base));
+  const double c0 = fingertip_objective(IkObjective::grasp, model.fingertips(), spec.target);
+  EXPECT_NEAR(plan.grasp.initial_objective, c0, 1e-12 * c0);
+  // The schedule still passes l0 -> l*(t_a) -> l*(t_g).
+  EXPECT_TRUE(plan.schedule->at(0.0).isApprox(l0));
+}
+
 }  // namespace
 }  // namespace softdrone::ik

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
+#include <tuple>
 
 #include "geometry/finger_design.hpp"
 #include "ik/grasp_objective.hpp"
@@ -140,7 +142,7 @@ TEST(TendonIk, ObjectiveGradientByAdjointMatchesFiniteDifferences) {
   }
 }
 
-class IkMethods : public ::testing::TestWithParam<optim::Method> {};
+class IkMethods : public ::testing::TestWithParam<std::tuple<optim::Method, IkStrategy>> {};
 
 TEST_P(IkMethods, ConvergesWithSmallProjectedGradientInsideBounds) {
   const FingerDesign d = design2();
@@ -148,7 +150,8 @@ TEST_P(IkMethods, ConvergesWithSmallProjectedGradientInsideBounds) {
   for (IkObjective c : {IkObjective::grasp, IkObjective::approach_c1, IkObjective::approach_c2}) {
     const IkProblem p = make_problem(d, c, Eigen::Vector3d(0.04, 0.0, -0.2));
     IkOptions o;
-    o.method = GetParam();
+    o.method = std::get<0>(GetParam());
+    o.strategy = std::get<1>(GetParam());
     const IkResult r = solve_tendon_ik(model, p, o);
     SCOPED_TRACE(r.brief_report());
     EXPECT_TRUE(r.converged());
@@ -170,9 +173,11 @@ TEST_P(IkMethods, ConvergesWithSmallProjectedGradientInsideBounds) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Ik, IkMethods,
-                         ::testing::Values(optim::Method::ipopt, optim::Method::nlopt_lbfgs,
-                                           optim::Method::gradient_descent));
+INSTANTIATE_TEST_SUITE_P(
+    Ik, IkMethods,
+    ::testing::Combine(::testing::Values(optim::Method::ipopt, optim::Method::nlopt_lbfgs,
+                                         optim::Method::gradient_descent),
+                       ::testing::Values(IkStrategy::trust_region, IkStrategy::direct)));
 
 TEST(TendonIk, ThreeSolversAgreeOnTheObjective) {
   const FingerDesign d = design2();
@@ -180,17 +185,22 @@ TEST(TendonIk, ThreeSolversAgreeOnTheObjective) {
   for (IkObjective c : {IkObjective::grasp, IkObjective::approach_c2}) {
     const IkProblem p = make_problem(d, c, Eigen::Vector3d(0.03, 0.0, -0.19));
     double reference = 0.0;
-    for (optim::Method m :
-         {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
-      IkOptions o;
-      o.method = m;
-      const IkResult r = solve_tendon_ik(model, p, o);
-      SCOPED_TRACE(r.brief_report());
-      ASSERT_TRUE(r.converged());
-      if (m == optim::Method::ipopt) {
-        reference = r.objective;
-      } else {
-        EXPECT_NEAR(r.objective, reference, 0.01 * std::abs(reference) + 1e-12);
+    bool first = true;
+    for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
+      for (optim::Method m :
+           {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
+        IkOptions o;
+        o.method = m;
+        o.strategy = strategy;
+        const IkResult r = solve_tendon_ik(model, p, o);
+        SCOPED_TRACE(r.brief_report());
+        ASSERT_TRUE(r.converged());
+        if (first) {
+          reference = r.objective;
+          first = false;
+        } else {
+          EXPECT_NEAR(r.objective, reference, 0.01 * std::abs(reference) + 1e-12);
+        }
       }
     }
   }
@@ -202,26 +212,165 @@ TEST(TendonIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {
   const FingerDesign d = design2();
   KinematicGripperModel model(d, TendonCoupling::thesis_default(4));
   IkProblem p = make_problem(d, IkObjective::approach_c2, Eigen::Vector3d(0.12, 0.0, -0.2));
-  const IkResult r = solve_tendon_ik(model, p, {});
-  SCOPED_TRACE(r.brief_report());
-  ASSERT_TRUE(r.converged());
-  model.solve(r.rest_lengths, p.base);
-  const Eigen::Vector4d theta = model.bend_angles();
-  const bool leading_more_open = theta[0] < theta[2] && theta[1] < theta[3];
-  EXPECT_TRUE(leading_more_open) << "bend angles (rad) " << theta.transpose();
+  // Straight fingers at the start (the stand-in's calibrated lengths curl it 2.2 rad, from where
+  // the nearest optimum curls the leading pair past 180 degrees, swinging its tips away from
+  // the target: a local optimum of the stand-in with no physical counterpart). Opening, the
+  // farthest tip positions are about 2.1 rad (leading) and 1.6 rad (trailing) open.
+  p.initial_rest_lengths = Eigen::Vector4d::Constant(0.2);
+  for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
+    IkOptions o;
+    o.strategy = strategy;
+    const IkResult r = solve_tendon_ik(model, p, o);
+    SCOPED_TRACE(r.brief_report());
+    ASSERT_TRUE(r.converged());
+    model.solve(r.rest_lengths, p.base);
+    const Eigen::Vector4d theta = model.bend_angles();
+    const bool leading_more_open = theta[0] < theta[2] && theta[1] < theta[3];
+    EXPECT_TRUE(leading_more_open)
+        << "bend angles (rad) " << theta.transpose() << "\nl* " << r.rest_lengths.transpose();
+  }
+}
+
+// The stand-in without an equilibrium where a flexor group is shorter than FAIL_BELOW, as the
+// FEM gripper has none when a finger is pulled past its range (no self-contact yet).
+class PartlySolvableModel : public FingertipModel {
+ public:
+  PartlySolvableModel(const FingerDesign& d, double fail_below)
+      : m_inner(d, TendonCoupling::thesis_default(4)), m_fail_below(fail_below) {}
+  int num_rest_lengths() const override { return m_inner.num_rest_lengths(); }
+  int num_fingertips() const override { return m_inner.num_fingertips(); }
+  bool solve(const Eigen::VectorXd& l, const BaseState& base) override {
+    m_ok = l[0] >= m_fail_below && l[1] >= m_fail_below && m_inner.solve(l, base);
+    if (!m_ok) ++m_failed;
+    return m_ok;
+  }
+  Eigen::MatrixXd fingertips() const override {
+    if (!m_ok) throw std::logic_error("no equilibrium");
+    return m_inner.fingertips();
+  }
+  Eigen::VectorXd adjoint_gradient(const Eigen::MatrixXd& dc) override {
+    if (!m_ok) throw std::logic_error("no equilibrium");
+    return m_inner.adjoint_gradient(dc);
+  }
+  Eigen::MatrixXd fingertip_jacobian() override {
+    if (!m_ok) throw std::logic_error("no equilibrium");
+    return m_inner.fingertip_jacobian();
+  }
+  int equilibrium_solves() const override { return m_inner.equilibrium_solves() + m_failed; }
+  std::string last_error() const override { return m_ok ? "" : "flexor below the solvable range"; }
+  VtuGrid grid() override { return m_inner.grid(); }
+  int failed() const { return m_failed; }
+
+ private:
+  KinematicGripperModel m_inner;
+  double m_fail_below;
+  bool m_ok = false;
+  int m_failed = 0;
+};
+
+TEST(TendonIk, TrialsWithoutEquilibriumAreSteppedAround) {
+  // The grasp optimum of the stand-in (flexors shortened) lies inside the solvable region; the
+  // region ends between it and the lower travel bound that a long first step would reach.
+  const FingerDesign d = design2();
+  const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  KinematicGripperModel smooth(d, TendonCoupling::thesis_default(4));
+  const IkResult reference = solve_tendon_ik(smooth, p, {});
+  ASSERT_TRUE(reference.converged()) << reference.brief_report();
+  const double optimum_flexor = std::min(reference.rest_lengths[0], reference.rest_lengths[1]);
+  ASSERT_LT(optimum_flexor, 0.19 - 0.005) << "the test needs the flexors to shorten";
+  const double fail_below = optimum_flexor - 0.003;
+  ASSERT_GT(fail_below, p.lower[0] + 0.005);
+  for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
+    for (optim::Method m :
+         {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
+      PartlySolvableModel model(d, fail_below);
+      IkOptions o;
+      o.method = m;
+      o.strategy = strategy;
+      const IkResult r = solve_tendon_ik(model, p, o);
+      SCOPED_TRACE(r.brief_report());
+      EXPECT_TRUE(r.converged());
+      EXPECT_EQ(r.failed_trials, model.failed());
+      EXPECT_NEAR(r.objective, reference.objective, 1e-3 * std::abs(reference.objective));
+      EXPECT_GE(r.rest_lengths[0], fail_below);
+    }
+  }
+}
+
+TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
+  const FingerDesign d = design2();
+  const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
+    for (optim::Method m :
+         {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
+      PartlySolvableModel model(d, 0.187);
+      IkOptions o;
+      o.method = m;
+      o.strategy = strategy;
+      const IkResult r = solve_tendon_ik(model, p, o);
+      SCOPED_TRACE(r.brief_report());
+      EXPECT_NE(r.status, "equilibrium_failed");  // l* itself has an equilibrium
+      EXPECT_GE(r.rest_lengths[0], 0.187);
+      EXPECT_LT(r.objective, r.initial_objective);
+      EXPECT_GT(model.failed(), 0);
+      ASSERT_EQ(r.fingertips.rows(), 4);
+      // The trust region names the edge; it is then usable, not converged.
+      if (strategy == IkStrategy::trust_region) {
+        EXPECT_EQ(r.status, "solvable_edge");
+        EXPECT_FALSE(r.converged());
+        EXPECT_TRUE(r.usable());
+        EXPECT_LT(r.rest_lengths[0], 0.187 + 2 * o.edge_tolerance_m);
+      }
+    }
+  }
+}
+
+TEST(TendonIk, NoEquilibriumAtTheStartIsReported) {
+  const FingerDesign d = design2();
+  const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
+    for (optim::Method m :
+         {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
+      PartlySolvableModel model(d, 0.195);  // the start's flexors are 0.190 m
+      IkOptions o;
+      o.method = m;
+      o.strategy = strategy;
+      const IkResult r = solve_tendon_ik(model, p, o);
+      EXPECT_EQ(r.status, "equilibrium_failed") << r.brief_report();
+      EXPECT_FALSE(r.converged());
+      EXPECT_FALSE(r.usable());
+      EXPECT_NE(r.summary.message.find("initial rest lengths"), std::string::npos)
+          << r.summary.message;
+      EXPECT_EQ(r.rest_lengths, p.initial_rest_lengths);
+    }
+  }
+}
+
+TEST(TendonIk, InvalidOptionsAreRejected) {
+  const FingerDesign d = design2();
+  KinematicGripperModel model(d, TendonCoupling::thesis_default(4));
+  const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  IkOptions o;
+  o.trust_radius_m = 0.0;
+  EXPECT_THROW(solve_tendon_ik(model, p, o), std::invalid_argument);
+  EXPECT_THROW(ik_strategy_from_string("newton"), std::invalid_argument);
+  EXPECT_EQ(ik_strategy_from_string(to_string(IkStrategy::direct)), IkStrategy::direct);
 }
 
 TEST(TendonIk, MaxIterationsIsReportedNotHidden) {
   const FingerDesign d = design2();
   KinematicGripperModel model(d, TendonCoupling::thesis_default(4));
   const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.2));
-  IkOptions o;
-  o.method = optim::Method::gradient_descent;
-  o.max_iterations = 1;
-  o.gradient_tolerance = 1e-12;
-  const IkResult r = solve_tendon_ik(model, p, o);
-  EXPECT_EQ(r.status, "max_iterations");
-  EXPECT_FALSE(r.converged());
+  for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
+    IkOptions o;
+    o.method = optim::Method::gradient_descent;
+    o.strategy = strategy;
+    o.max_iterations = 1;
+    o.gradient_tolerance = 1e-12;
+    const IkResult r = solve_tendon_ik(model, p, o);
+    EXPECT_EQ(r.status, "max_iterations") << r.brief_report();
+    EXPECT_FALSE(r.converged());
+  }
 }
 
 }  // namespace

@@ -48,7 +48,8 @@ const FemScene& design2_scene() {
 
 struct Counts {
   int iterations = 0, solves = 0, failed = 0;
-  bool converged = true;
+  bool converged = true;  // both usable: converged, or (the grasp) at the solvable edge
+  int at_edge = 0;        // IKs that stopped at the solvable edge
 };
 
 Counts approach_and_grasp(ik::FingertipModel& model, optim::Method method,
@@ -61,7 +62,8 @@ Counts approach_and_grasp(ik::FingertipModel& model, optim::Method method,
   const ik::IkResult g =
       ik::solve_tendon_ik(model, problem(design2(), ik::IkObjective::grasp, kGraspTarget), options);
   return {a.iterations + g.iterations, a.solves + g.solves, a.failed_trials + g.failed_trials,
-          a.converged() && g.converged()};
+          a.usable() && g.usable(),
+          (a.status == "solvable_edge" ? 1 : 0) + (g.status == "solvable_edge" ? 1 : 0)};
 }
 
 void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
@@ -84,11 +86,12 @@ void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
     newton = model->newton_iterations() - newton0;
     solve_s = model->solve_seconds() - solve0;
     jacobian_s = model->adjoint_seconds() - jacobian0;
-    if (!counts.converged) state.SkipWithError("IK did not converge");
+    if (!counts.converged) state.SkipWithError("IK failed");
   }
   state.counters["iterations"] = counts.iterations;
   state.counters["equilibrium_solves"] = counts.solves;
   state.counters["failed_solves"] = counts.failed;
+  state.counters["at_solvable_edge"] = counts.at_edge;
   state.counters["newton_iterations"] = newton;
   state.counters["solve_s"] = solve_s;
   state.counters["jacobian_s"] = jacobian_s;

@@ -241,14 +241,11 @@ IkResult solve_direct(const IkOptions& options, Setup setup) {
     }
     total.status = s.status;
     total.message = s.message;
-    if (round >= 100 || total.iterations >= options.max_iterations ||
-        seconds_since(start) > options.time_limit_s) {
-      if (s.converged()) total.status = optim::Status::max_iterations;
-      break;
-    }
+    const bool budget_left = round < 100 && total.iterations < options.max_iterations &&
+                             seconds_since(start) <= options.time_limit_s;
     if (!s.converged()) {
       if (s.status != optim::Status::failed && s.status != optim::Status::line_search_failed) break;
-      if (radius < options.min_trust_radius_m || total.x.size() == 0) break;
+      if (!budget_left || radius < options.min_trust_radius_m || total.x.size() == 0) break;
       centre = total.x;  // back off: the best point, a smaller box
       radius *= 0.5;
       continue;
@@ -266,6 +263,11 @@ IkResult solve_direct(const IkOptions& options, Setup setup) {
                             s.x[i] >= setup.problem.upper[i] - eps && grad[i] < 0.0);
     }
     if (!on_face) break;  // a stationary point of the travel-bounded problem
+    if (!budget_left) {
+      total.status = seconds_since(start) > options.time_limit_s ? optim::Status::time_limit
+                                                                 : optim::Status::max_iterations;
+      break;
+    }
     centre = s.x;
     radius = std::min(2.0 * radius, options.max_trust_radius_m);
   }

@@ -104,6 +104,7 @@ SolveSummary FemFingertipModel::newton(const Eigen::VectorXd& l, const BaseState
 
 SolveSummary FemFingertipModel::warm_newton(const Eigen::VectorXd& l, const BaseState& base,
                                             const Eigen::MatrixXd& warm) {
+  if (!m_trial_mode) return newton(l, base, &warm, 0);
   const int cap = m_options.warm_max_newton_iterations;
   const int check = m_options.warm_check_newton_iterations;
   if (check <= 0 || (cap > 0 && check >= cap)) return newton(l, base, &warm, cap);
@@ -194,6 +195,9 @@ bool FemFingertipModel::solve(const Eigen::VectorXd& rest_lengths, const BaseSta
       if (summary.status == SolveStatus::inverted_input && linearized) {
         // The linearisation overshot into inverted elements: start from Y_near itself.
         summary = warm_newton(rest_lengths, base, moved(e.positions));
+      }
+      if (!summary.converged() && !m_trial_mode) {
+        summary = newton(rest_lengths, base, nullptr, 0);  // full effort: from rest
       }
     }
     m_solve_seconds += seconds_since(start);

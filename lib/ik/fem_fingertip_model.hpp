@@ -24,14 +24,16 @@ struct FemFingertipOptions {
   // Solve one body per class of exact translated copies (translated_copies.hpp) and place the
   // copies by the shift: the four-finger gripper is then two Newton problems, not four.
   bool solve_translated_copies_once = true;
-  // Newton iteration cap of a warm-started solve (an optimizer's trial point; 0: the scene's
-  // solver.max_iterations). A reachable trial near a known equilibrium converges in a handful;
-  // one without an equilibrium (a finger bent past its range with no self-contact) would
-  // otherwise spend the scene's 100 iterations, seconds each time, before it is reported failed.
+  // In trial mode (set_trial_mode(true), as the IK sets it for its trial points): the Newton
+  // iteration cap of a warm-started solve (0: the scene's solver.max_iterations). A reachable trial
+  // near a known equilibrium converges in a handful; one without an equilibrium (a finger bent past
+  // its range with no self-contact) would otherwise spend the scene's 100 iterations, seconds each
+  // time, before it is reported failed.
   int warm_max_newton_iterations = 25;
-  // A warm solve still above this relative residual after warm_check_newton_iterations is
-  // taken to have no equilibrium and stops there (measured on Design 2: converging trials are
-  // at 1e-2 or below after 8 iterations, trials past the flexors' solvable range hover at ~0.9).
+  // In trial mode, a warm solve still above this relative residual after
+  // warm_check_newton_iterations is taken to have no equilibrium and stops there (measured on
+  // Design 2: converging trials are at 1e-2 or below after 8 iterations, trials past the flexors'
+  // solvable range hover at ~0.9).
   int warm_check_newton_iterations = 8;
   double warm_check_residual = 1e-2;
   // Equilibria remembered (lengths, base state, positions, dY/dl once computed): a point asked
@@ -49,7 +51,9 @@ class FemFingertipModel : public FingertipModel {
   // A call with the rest lengths, pose and acceleration of a remembered equilibrium returns it
   // at once (no solve is counted). A failed solve leaves no current equilibrium (fingertips()
   // and the gradients then throw std::logic_error) but keeps the remembered ones.
+  // Outside trial mode a failed warm solve is retried from rest with the scene's iterations.
   bool solve(const Eigen::VectorXd& rest_lengths, const BaseState& base) override;
+  void set_trial_mode(bool on) override { m_trial_mode = on; }
   Eigen::MatrixXd fingertips() const override;
   // J^T dC/dY with J = dY/dl of the current equilibrium (computed once per equilibrium: the
   // same matrix serves the warm starts from it and the fingertip Jacobian).
@@ -110,6 +114,7 @@ class FemFingertipModel : public FingertipModel {
   std::vector<Equilibrium> m_remembered;
   int m_current = -1;
   int m_solver_at = -1;
+  bool m_trial_mode = false;
   // Per fingertip: the solved (assembled) nodes it averages and the scene body it belongs to.
   std::vector<std::vector<int>> m_tip_nodes;
   std::vector<int> m_tip_body;

@@ -36,6 +36,9 @@ class FingertipModel {
   // 3i + k is coordinate k of fingertip i (the rows of dY/dl (2.16) the objectives see). The
   // trust-region IK builds its model of the fingertips from it.
   virtual Eigen::MatrixXd fingertip_jacobian() = 0;
+  // While on, solve() calls are an optimizer's trial points: a model may give up on them early
+  // (a trial without equilibrium is just a rejected step). Off (the default): full effort.
+  virtual void set_trial_mode(bool /*on*/) {}
   // Equilibrium solves done so far (each solve() call that computed one).
   virtual int equilibrium_solves() const = 0;
   virtual std::string last_error() const { return {}; }

@@ -395,6 +395,14 @@ IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
   o.gradient_descent.armijo_beta = 0.1;
 
   IkResult result;
+  // From here on the model's solves are trial points (the start has been solved in full).
+  struct TrialMode {
+    FingertipModel& model;
+    explicit TrialMode(FingertipModel& m) : model(m) { model.set_trial_mode(true); }
+    ~TrialMode() { model.set_trial_mode(false); }
+    TrialMode(const TrialMode&) = delete;
+    TrialMode& operator=(const TrialMode&) = delete;
+  } trial_mode(model);
   if (!start_ok) {
     result.summary.method = options.method;
     result.summary.status = optim::Status::failed;

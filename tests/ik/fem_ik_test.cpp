@@ -224,6 +224,7 @@ TEST(FemIk, FailedSolveIsCappedAndKeepsTheRememberedEquilibria) {
   FemFingertipModel model(box_gripper(design2(), 6), {.warm_max_newton_iterations = 2});
   const Eigen::Vector4d l(0.19, 0.19, 0.208, 0.208);
   ASSERT_TRUE(model.solve(l, {}));
+  model.set_trial_mode(true);  // as the IK does for its trial points
   const Eigen::MatrixXd tips = model.fingertips();
   const int newton = model.newton_iterations();
   // Flexors 35 mm shorter: far more than two Newton iterations from any warm start.
@@ -238,6 +239,10 @@ TEST(FemIk, FailedSolveIsCappedAndKeepsTheRememberedEquilibria) {
   EXPECT_EQ(model.equilibrium_solves(), solves);
   EXPECT_EQ(model.fingertips(), tips);
   EXPECT_EQ(model.fingertip_jacobian().rows(), 12);
+  // Outside trial mode the same lengths get the full effort (the scene's iterations, then a
+  // retry from rest): the box gripper has an equilibrium there.
+  model.set_trial_mode(false);
+  EXPECT_TRUE(model.solve(Eigen::Vector4d(0.155, 0.155, 0.208, 0.208), {})) << model.last_error();
 }
 
 TEST(FemIk, GraspPlanClosesTheFingers) {

@@ -91,8 +91,26 @@ double NeoHookeanEnergy::element_eval(int e, const double* x, double* gradient, 
     Eigen::Map<Eigen::Matrix<double, 3, 4>> g(gradient);
     g.noalias() = volume * p * grad_n.transpose();  // (6.7), with the sign of a gradient
   }
-  if (hessian) {
-    // dP_ij/dF_kl = mu d_ik d_jl + (mu - lambda ln J) A_il A_kj + lambda A_ij A_kl   (6.9)
+  if (hessian && !project_psd) {
+    // (6.9)-(6.10) contracted by hand: with dF = dx_a g_a^T (g_a = grad N_a) and w_a = A g_a,
+    // the 3 x 3 block of nodes a, b is
+    //   H_ab = V [mu (g_a . g_b) I + (mu - lambda ln J) w_b w_a^T + lambda w_a w_b^T],
+    // some 5 times fewer flops than forming the 9 x 9 dP/dF and V G^T C G.
+    const Eigen::Matrix<double, 3, 4> w = a * grad_n.transpose();
+    const Eigen::Matrix4d gg = grad_n * grad_n.transpose();
+    const double vs = volume * (m_mu - m_lambda * log_j), vl = volume * m_lambda,
+                 vm = volume * m_mu;
+    Eigen::Map<Matrix12d> h(hessian);
+    for (int b = 0; b < 4; ++b)
+      for (int na = 0; na < 4; ++na) {
+        Eigen::Matrix3d block =
+            vs * w.col(b) * w.col(na).transpose() + vl * w.col(na) * w.col(b).transpose();
+        block.diagonal().array() += vm * gg(na, b);
+        h.block<3, 3>(3 * na, 3 * b) = block;
+      }
+  } else if (hessian) {
+    // dP_ij/dF_kl = mu d_ik d_jl + (mu - lambda ln J) A_il A_kj + lambda A_ij A_kl   (6.9),
+    // projected onto PSD matrices (its negative eigenvalues clamped).
     Matrix9d c;
     const double s = m_mu - m_lambda * log_j;
     for (int l = 0; l < 3; ++l)
@@ -101,11 +119,9 @@ double NeoHookeanEnergy::element_eval(int e, const double* x, double* gradient, 
           for (int i = 0; i < 3; ++i)
             c(i + 3 * jj, k + 3 * l) = (i == k && jj == l ? m_mu : 0.0) + s * a(i, l) * a(k, jj) +
                                        m_lambda * a(i, jj) * a(k, l);
-    if (project_psd) {
-      const Eigen::SelfAdjointEigenSolver<Matrix9d> eig(c);
-      c = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
-          eig.eigenvectors().transpose();
-    }
+    const Eigen::SelfAdjointEigenSolver<Matrix9d> eig(c);
+    c = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+        eig.eigenvectors().transpose();
     // H = V G^T C G with dvec(F)_{i+3j} / dx_{3a+m} = d_im gradN_a,j (6.8), (6.10); G is
     // sparse, so form C G (9 x 12) and then G^T (C G) directly.
     Eigen::Matrix<double, 9, 12> cg;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "fem/serial_openmp_scope.hpp"
 #include "io/input_error.hpp"
@@ -57,9 +58,74 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
   if (!options.is_valid(&error)) throw InputError("solver: " + error);
   m_llt.cholmod().print = 0;  // not-positive-definite is expected and handled, not a warning
   m_h = model.hessian_pattern();
+  const int n = static_cast<int>(m_h.rows());
   {
     const SerialOpenMpScope serial;
-    m_llt.analyzePattern(m_h);  // symbolic analysis once per mesh
+    // CHOLMOD's fill-reducing ordering of the pattern (its default strategy: AMD, METIS when
+    // AMD's fill is high, then a postorder), from a cheap simplicial analysis.
+    cholmod_common c;
+    cholmod_start(&c);
+    c.print = 0;
+    c.supernodal = CHOLMOD_SIMPLICIAL;
+    cholmod_sparse a = Eigen::viewAsCholmod(std::as_const(m_h).selfadjointView<Eigen::Lower>());
+    cholmod_factor* ordering = cholmod_analyze(&a, &c);
+    if (!ordering) {
+      cholmod_finish(&c);
+      throw ComputationError("CHOLMOD could not order the Hessian pattern");
+    }
+    const int* perm = static_cast<const int*>(ordering->Perm);
+    m_perm.assign(perm, perm + n);
+    cholmod_free_factor(&ordering, &c);
+    cholmod_finish(&c);
+  }
+  // The lower triangle of P H P^T: entry (r, c) of H goes to (max, min) of (P^-1 r, P^-1 c).
+  std::vector<int> inverse(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    inverse[static_cast<std::size_t>(m_perm[static_cast<std::size_t>(k)])] = k;
+  struct Entry {
+    int row, source;
+  };
+  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
+  auto target = [&](int r, int c) {
+    const int i = inverse[static_cast<std::size_t>(r)], j = inverse[static_cast<std::size_t>(c)];
+    return std::pair<int, int>{std::max(i, j), std::min(i, j)};
+  };
+  for (int c = 0; c < n; ++c)
+    for (int k = m_h.outerIndexPtr()[c]; k < m_h.outerIndexPtr()[c + 1]; ++k)
+      ++start[static_cast<std::size_t>(target(m_h.innerIndexPtr()[k], c).second) + 1];
+  for (int c = 0; c < n; ++c)
+    start[static_cast<std::size_t>(c) + 1] += start[static_cast<std::size_t>(c)];
+  std::vector<Entry> entries(static_cast<std::size_t>(m_h.nonZeros()));
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int c = 0; c < n; ++c)
+      for (int k = m_h.outerIndexPtr()[c]; k < m_h.outerIndexPtr()[c + 1]; ++k) {
+        const auto [i, j] = target(m_h.innerIndexPtr()[k], c);
+        entries[static_cast<std::size_t>(fill[static_cast<std::size_t>(j)]++)] = {i, k};
+      }
+  }
+  m_hp.resize(n, n);
+  m_hp.resizeNonZeros(m_h.nonZeros());
+  m_hp_source.resize(entries.size());
+  for (int c = 0; c < n; ++c) {
+    std::sort(entries.begin() + start[static_cast<std::size_t>(c)],
+              entries.begin() + start[static_cast<std::size_t>(c) + 1],
+              [](const Entry& x, const Entry& y) { return x.row < y.row; });
+    m_hp.outerIndexPtr()[c] = start[static_cast<std::size_t>(c)];
+  }
+  m_hp.outerIndexPtr()[n] = start[static_cast<std::size_t>(n)];
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    m_hp.innerIndexPtr()[k] = entries[k].row;
+    m_hp_source[k] = entries[k].source;
+  }
+  permute_hessian();
+  {
+    const SerialOpenMpScope serial;
+    cholmod_common& c = m_llt.cholmod();
+    c.nmethods = 1;  // m_hp is already ordered: natural ordering, no postorder
+    c.method[0].ordering = CHOLMOD_NATURAL;
+    c.postorder = 0;
+    m_llt.analyzePattern(m_hp);  // symbolic analysis once per mesh
   }
   // Each elastic element energy cancels ~mu V_e (tr F^T F - 3 against 2 ln J) down to its small
   // strain energy, so the total carries an absolute round-off of ~eps mu V however small the
@@ -71,7 +137,7 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
   // the budget is the number of iterations that cost about one factorisation.
   const double factor_flops = m_llt.cholmod().fl;
   const double iteration_flops =
-      4.0 * m_llt.cholmod().lnz + 4.0 * static_cast<double>(m_h.nonZeros());
+      4.0 * m_llt.cholmod().lnz + 4.0 * static_cast<double>(m_hp.nonZeros());
   m_pcg_budget = static_cast<int>(std::clamp(factor_flops / (8.0 * iteration_flops), 3.0, 30.0));
   m_y = model.rest_positions();
 }
@@ -80,6 +146,25 @@ double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {
   const ForceScales f = m_model.force_scales(y);
   const double scale = std::max({f.external, f.tendon, f.pin, m_options.force_floor});
   return scale > 1e-12 * m_model.reference_force() ? scale : m_model.reference_force();
+}
+
+void NewtonSolver::permute_hessian() {
+  const double* from = m_h.valuePtr();
+  double* to = m_hp.valuePtr();
+  const std::size_t count = m_hp_source.size();
+  for (std::size_t k = 0; k < count; ++k) to[k] = from[m_hp_source[k]];
+}
+
+Eigen::MatrixXd NewtonSolver::to_permuted(const Eigen::MatrixXd& v) const {
+  Eigen::MatrixXd p(v.rows(), v.cols());
+  for (Eigen::Index k = 0; k < v.rows(); ++k) p.row(k) = v.row(m_perm[static_cast<std::size_t>(k)]);
+  return p;
+}
+
+Eigen::MatrixXd NewtonSolver::from_permuted(const Eigen::MatrixXd& p) const {
+  Eigen::MatrixXd v(p.rows(), p.cols());
+  for (Eigen::Index k = 0; k < p.rows(); ++k) v.row(m_perm[static_cast<std::size_t>(k)]) = p.row(k);
+  return v;
 }
 
 bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
@@ -91,16 +176,17 @@ bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
 
 bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
   ++s.factorizations;
-  if (factorize(m_h)) return true;
+  if (factorize(m_hp)) return true;
   // Not positive definite: project every element Hessian onto PSD matrices.
   ++s.projected_iterations;
   m_model.hessian(m_y, true, m_h);
+  permute_hessian();
   ++s.factorizations;
-  if (factorize(m_h)) return true;
+  if (factorize(m_hp)) return true;
   // Still singular (a node held by nothing but PSD-projected tets): shift the diagonal.
-  double shift = 1e-10 * m_h.diagonal().cwiseAbs().maxCoeff();
+  double shift = 1e-10 * m_hp.diagonal().cwiseAbs().maxCoeff();
   for (int k = 0; k < 12; ++k, shift *= 10.0) {
-    Eigen::SparseMatrix<double> shifted = m_h;
+    Eigen::SparseMatrix<double> shifted = m_hp;
     for (Eigen::Index c = 0; c < shifted.outerSize(); ++c)
       shifted.valuePtr()[shifted.outerIndexPtr()[c]] += shift;  // diagonal comes first
     ++s.factorizations;
@@ -111,12 +197,13 @@ bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
 
 bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative_tolerance,
                                      int budget, Eigen::VectorXd& x, int& iterations) const {
-  // Preconditioned CG on H x = rhs from x = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged L L^T.
-  const auto h = m_h.selfadjointView<Eigen::Lower>();
+  // Preconditioned CG on H x = rhs from x = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged L L^T,
+  // run on P H P^T (P x = xp).
+  const auto h = m_hp.selfadjointView<Eigen::Lower>();
   x.setZero(rhs.size());
   const double target = relative_tolerance * rhs.norm();
   if (!(target > 0.0)) return true;  // rhs = 0: x = 0
-  Eigen::VectorXd r = rhs;
+  Eigen::VectorXd r = to_permuted(rhs), xp = Eigen::VectorXd::Zero(rhs.size());
   Eigen::VectorXd z = m_llt.solve(r);
   Eigen::VectorXd d = z, hd;
   double rz = r.dot(z);
@@ -126,9 +213,12 @@ bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative
     const double curvature = d.dot(hd);
     if (!(curvature > 0.0)) return false;  // indefinite Hessian: factorise (and project)
     const double alpha = rz / curvature;
-    x += alpha * d;
+    xp += alpha * d;
     r -= alpha * hd;
-    if (r.norm() <= target) return x.allFinite();
+    if (r.norm() <= target) {
+      x = from_permuted(xp);
+      return x.allFinite();
+    }
     z = m_llt.solve(r);
     const double rz_next = r.dot(z);
     d = z + (rz_next / rz) * d;
@@ -170,6 +260,7 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     if (s.iterations >= m_options.max_iterations) return finish(SolveStatus::max_iterations);
     ++s.iterations;
     m_model.hessian(m_y, false, m_h);
+    permute_hessian();
     // Forcing term eta = min(0.1, sqrt(residual)): superlinear convergence of the inexact
     // Newton iteration (Eisenstat & Walker), exact enough near the solution.
     // A lagged step that did not at least halve the residual (round-off floor near the
@@ -183,7 +274,7 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
         try_lagged && preconditioned_cg(-m_g, forcing, m_pcg_budget, step, s.pcg_iterations);
     if (!last_step_lagged) {
       if (!factorize_newton_hessian(s)) return finish(SolveStatus::line_search_failed);
-      step = m_llt.solve(-m_g);
+      step = from_permuted(m_llt.solve(to_permuted(-m_g)));
     }
     const double slope = m_g.dot(step);
     if (!step.allFinite() || !(slope < 0.0)) return finish(SolveStatus::line_search_failed);
@@ -232,7 +323,10 @@ Eigen::MatrixXd NewtonSolver::solve_at_solution(const Eigen::MatrixXd& rhs) {
   if (!m_factor_at_solution && m_options.reuse_factorization && m_have_factor) {
     // CG with the lagged factor (of the last Newton iterate, a few um away) to 1e-12: the exact
     // linear sensitivity without a factorisation. Fallback: factorise the exact Hessian.
-    if (!m_h_at_solution) m_model.hessian(m_y, false, m_h);
+    if (!m_h_at_solution) {
+      m_model.hessian(m_y, false, m_h);
+      permute_hessian();
+    }
     m_h_at_solution = true;
     Eigen::MatrixXd x(rhs.rows(), rhs.cols());
     Eigen::VectorXd column;
@@ -245,14 +339,17 @@ Eigen::MatrixXd NewtonSolver::solve_at_solution(const Eigen::MatrixXd& rhs) {
     if (ok) return x;
   }
   factorize_at_solution();
-  return m_llt.solve(rhs);
+  return from_permuted(m_llt.solve(to_permuted(rhs)));
 }
 
 void NewtonSolver::factorize_at_solution() {
   if (m_factor_at_solution) return;
-  if (!m_h_at_solution) m_model.hessian(m_y, false, m_h);
+  if (!m_h_at_solution) {
+    m_model.hessian(m_y, false, m_h);
+    permute_hessian();
+  }
   m_h_at_solution = true;
-  if (!factorize(m_h))
+  if (!factorize(m_hp))
     throw ComputationError(
         "the Hessian at the equilibrium is not positive definite: dY/dl is "
         "undefined there");

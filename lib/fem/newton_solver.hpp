@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <string>
+#include <vector>
 
 #include "fem/fem_model.hpp"
 
@@ -74,12 +75,17 @@ class NewtonSolver {
 
  private:
   double load_scale(const Eigen::VectorXd& y) const;
+  // m_hp = lower triangle of P m_h P^T (values gathered, no CHOLMOD transpose).
+  void permute_hessian();
+  // P v and P^T v for 3N vectors (rows of a matrix).
+  Eigen::MatrixXd to_permuted(const Eigen::MatrixXd& v) const;
+  Eigen::MatrixXd from_permuted(const Eigen::MatrixXd& v) const;
   bool factorize(const Eigen::SparseMatrix<double>& h);
   // Factorises m_h at m_y (with the PSD fallbacks); false if even that fails.
   bool factorize_newton_hessian(SolveSummary& s);
-  // Solves m_h x = RHS to RELATIVE_TOLERANCE by CG preconditioned with the current (lagged)
-  // factor within BUDGET iterations (counted into ITERATIONS); false if the budget runs out or
-  // the curvature is not positive.
+  // Solves H x = RHS (H = m_h, applied as P^T m_hp P) to RELATIVE_TOLERANCE by CG preconditioned
+  // with the current (lagged) factor within BUDGET iterations (counted into ITERATIONS); false if
+  // the budget runs out or the curvature is not positive.
   bool preconditioned_cg(const Eigen::VectorXd& rhs, double relative_tolerance, int budget,
                          Eigen::VectorXd& x, int& iterations) const;
   // H^-1 RHS with H the exact Hessian at the converged m_y: CG with the lagged factor to 1e-12,
@@ -89,8 +95,14 @@ class NewtonSolver {
 
   const FemModel& m_model;
   NewtonOptions m_options;
+  // CHOLMOD factorises the lower triangle of P H P^T in the natural ordering, P its own
+  // fill-reducing ordering of H's pattern (found once): given H and P it would transpose the
+  // matrix twice before every factorisation.
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> m_llt;
-  Eigen::SparseMatrix<double> m_h;
+  Eigen::SparseMatrix<double> m_h;   // lower triangle of H (the model's pattern)
+  Eigen::SparseMatrix<double> m_hp;  // lower triangle of P H P^T
+  std::vector<int> m_perm;           // row k of P H P^T is row m_perm[k] of H
+  std::vector<int> m_hp_source;      // m_hp's value k is m_h's value m_hp_source[k]
   Eigen::VectorXd m_y, m_g;
   SolveSummary m_summary;
   bool m_factor_at_solution = false;  // m_llt holds the exact Hessian at m_y

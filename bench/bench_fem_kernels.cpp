@@ -7,9 +7,13 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
+#include <chrono>
+#include <filesystem>
 #include <optional>
+#include <utility>
 
 #include "fem/fem_model.hpp"
+#include "fem/fem_scene.hpp"
 #include "fem/serial_openmp_scope.hpp"
 #include "mesh/structured_box_mesh.hpp"
 
@@ -89,6 +93,107 @@ BENCHMARK(BM_Factorize<Eigen::SimplicialLLT<Lower, Eigen::Lower>>)
     ->Args({1, 1})
     ->Args({2, 1})
     ->Unit(benchmark::kMicrosecond);
+
+// One Design 2 finger of geometry/design2_scene.json (2636 nodes) at rest (its Hessian is
+// positive definite there: elastic PSD plus the pins).
+struct FingerFixture {
+  std::unique_ptr<FemModel> model;
+  Eigen::VectorXd y;
+  Eigen::SparseMatrix<double> h;
+  FingerFixture() {
+    FemScene scene =
+        load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2_scene.json");
+    model = std::make_unique<FemModel>(std::move(scene.bodies.front()), scene.material,
+                                       scene.pin_stiffness, scene.num_groups);
+    y = model->rest_positions();
+    model->hessian(y, false, h);
+  }
+};
+
+// Fill-reducing orderings of CHOLMOD's supernodal LL^T. First argument: box scale 1 or 2, or 0
+// for the Design 2 finger; second: 0 = CHOLMOD's default (AMD, METIS only if AMD's fill is
+// high), 1 = AMD, 2 = METIS, 3 = NESDIS. Counters: flops and nnz(L) of the analysis, the
+// analysis time (once per mesh) and the numeric factorisation (timed).
+void BM_Ordering(benchmark::State& state) {
+  std::optional<BoxFixture> box;
+  std::optional<FingerFixture> finger;
+  Eigen::SparseMatrix<double>* h = nullptr;
+  if (state.range(0) > 0) {
+    box.emplace(static_cast<int>(state.range(0)));
+    h = &box->h;
+  } else {
+    finger.emplace();
+    h = &finger->h;
+  }
+  const SerialOpenMpScope serial;
+  Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower> solver;
+  cholmod_common& c = solver.cholmod();
+  const int orderings[] = {0, CHOLMOD_AMD, CHOLMOD_METIS, CHOLMOD_NESDIS};
+  if (state.range(1) > 0) {
+    c.nmethods = 1;
+    c.method[0].ordering = orderings[state.range(1)];
+  }
+  const auto start = std::chrono::steady_clock::now();
+  solver.analyzePattern(*h);
+  state.counters["analyse_ms"] =
+      1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  state.counters["Mflop"] = c.fl * 1e-6;
+  state.counters["lnz"] = c.lnz;
+  for (auto _ : state) {
+    solver.factorize(*h);
+    if (solver.info() != Eigen::Success) state.SkipWithError("not positive definite");
+  }
+}
+BENCHMARK(BM_Ordering)->ArgsProduct({{1, 2, 0}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
+
+// The transposes of cholmod_factorize: given the lower triangle of H and a fill-reducing
+// permutation P, CHOLMOD forms triu(P H P^T) and then its transpose before every numeric
+// factorisation; given the lower triangle of P H P^T itself and the natural ordering (no
+// postorder) it factorises the input as it is. Argument: box scale (0: Design 2 finger);
+// second: 0 = H with CHOLMOD's ordering (the solver's way), 1 = P H P^T pre-permuted.
+void BM_FactorizePermuted(benchmark::State& state) {
+  std::optional<BoxFixture> box;
+  std::optional<FingerFixture> finger;
+  Eigen::SparseMatrix<double> h;
+  if (state.range(0) > 0) {
+    box.emplace(static_cast<int>(state.range(0)));
+    h = box->h;
+  } else {
+    finger.emplace();
+    h = finger->h;
+  }
+  const SerialOpenMpScope serial;
+  cholmod_common c;
+  cholmod_start(&c);
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  c.final_asis = 1;
+  cholmod_sparse a = Eigen::viewAsCholmod(std::as_const(h).selfadjointView<Eigen::Lower>());
+  cholmod_factor* factor = cholmod_analyze(&a, &c);
+  if (state.range(1) != 0) {
+    Eigen::VectorXi inverse(h.rows());
+    const int* perm = static_cast<const int*>(factor->Perm);
+    for (int k = 0; k < h.rows(); ++k) inverse[perm[k]] = k;
+    const Eigen::PermutationMatrix<Eigen::Dynamic> p(inverse);
+    Eigen::SparseMatrix<double> full;
+    full = h.selfadjointView<Eigen::Lower>().twistedBy(p);
+    h = full.triangularView<Eigen::Lower>();
+    cholmod_free_factor(&factor, &c);
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_NATURAL;
+    c.postorder = 0;
+    a = Eigen::viewAsCholmod(std::as_const(h).selfadjointView<Eigen::Lower>());
+    factor = cholmod_analyze(&a, &c);
+  }
+  state.counters["Mflop"] = c.fl * 1e-6;
+  state.counters["lnz"] = c.lnz;
+  for (auto _ : state) {
+    cholmod_factorize(&a, factor, &c);
+    if (c.status != CHOLMOD_OK) state.SkipWithError("not positive definite");
+  }
+  cholmod_free_factor(&factor, &c);
+  cholmod_finish(&c);
+}
+BENCHMARK(BM_FactorizePermuted)->ArgsProduct({{1, 2, 0}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace softdrone

@@ -195,6 +195,37 @@ void BM_FactorizePermuted(benchmark::State& state) {
 }
 BENCHMARK(BM_FactorizePermuted)->ArgsProduct({{1, 2, 0}, {0, 1}})->Unit(benchmark::kMillisecond);
 
+// Supernode amalgamation (CHOLMOD's nrelax / zrelax): bigger supernodes run the dense kernels
+// at a higher rate but factorise explicit zeros. Second argument: 0 = defaults (4, 16, 48 /
+// 0.8, 0.1, 0.05), 1 = (16, 64, 128 / 0.8, 0.2, 0.1), 2 = (32, 128, 256 / 0.9, 0.3, 0.15).
+void BM_Relaxation(benchmark::State& state) {
+  std::optional<BoxFixture> box;
+  std::optional<FingerFixture> finger;
+  Eigen::SparseMatrix<double>* h = nullptr;
+  if (state.range(0) > 0) {
+    box.emplace(static_cast<int>(state.range(0)));
+    h = &box->h;
+  } else {
+    finger.emplace();
+    h = &finger->h;
+  }
+  const SerialOpenMpScope serial;
+  Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower> solver;
+  cholmod_common& c = solver.cholmod();
+  const std::size_t nrelax[3][3] = {{4, 16, 48}, {16, 64, 128}, {32, 128, 256}};
+  const double zrelax[3][3] = {{0.8, 0.1, 0.05}, {0.8, 0.2, 0.1}, {0.9, 0.3, 0.15}};
+  for (int k = 0; k < 3; ++k) {
+    c.nrelax[k] = nrelax[state.range(1)][k];
+    c.zrelax[k] = zrelax[state.range(1)][k];
+  }
+  solver.analyzePattern(*h);
+  for (auto _ : state) {
+    solver.factorize(*h);
+    if (solver.info() != Eigen::Success) state.SkipWithError("not positive definite");
+  }
+}
+BENCHMARK(BM_Relaxation)->ArgsProduct({{1, 2, 0}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace softdrone
 

@@ -1,7 +1,7 @@
-// FEM benchmarks (docs/benchmarks_fem.md): quasi-static solves from rest to 1e-9 of the load.
+// FEM benchmarks (BENCHMARKS.md, docs/fem.md): quasi-static solves from rest to 1e-9 of the load.
 //   BM_BoxUnderGravity/1: 0.2 x 0.02 x 0.025 m box, 40 x 4 x 5 cells, 6 tets per cell (1230
 //     nodes), Dragon Skin 30, clamped at x = 0 by pins, gravity; target <= 40 ms.
-//   BM_BoxUnderGravity/2: the same at 80 x 8 x 10 cells (7371 nodes); target <= 600 ms.
+//   BM_BoxUnderGravity/2: the same at 80 x 8 x 10 cells (8019 nodes); target <= 600 ms.
 //   BM_BoxSetup/N: building the model (sparsity pattern, CHOLMOD symbolic analysis), once per mesh.
 //   BM_Design2Scene/F/R: geometry/design2_scene.json with F fingers (1, or 4 in parallel).
 //   BM_Design2Continuation/R: 10 warm-started solves of one finger, the flexors shortened 1 mm

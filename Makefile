@@ -10,7 +10,7 @@ DEB_PACKAGES := cmake g++ make pkg-config ccache libeigen3-dev libsuitesparse-de
   coinor-libipopt-dev libnlopt-cxx-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
   libhdf5-dev libgnuplot-iostream-dev libboost-iostreams-dev libboost-filesystem-dev \
   gnuplot-nox nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev \
-  libopenmpi-dev openmpi-bin libopenblas0-serial
+  libopenmpi-dev openmpi-bin libopenblas0-openmp
 
 .PHONY: all deps configure build demo test test-sanitize bench format clean
 

@@ -64,8 +64,8 @@ EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
   if (scene.bodies.empty()) throw InputError("scene has no bodies");
   m_offsets.push_back(0);
   for (const FemBody& body : scene.bodies) {
-    m_models.push_back(
-        std::make_unique<FemModel>(body, scene.material, scene.pin_stiffness, scene.num_groups));
+    m_models.push_back(std::make_unique<FemModel>(body, scene.material, scene.pin_stiffness,
+                                                  scene.num_groups, scene.self_contact));
     m_solvers.push_back(std::make_unique<NewtonSolver>(*m_models.back(), scene.solver));
     m_offsets.push_back(m_offsets.back() + m_models.back()->num_nodes());
   }

@@ -9,7 +9,8 @@
 
 namespace softdrone {
 
-FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups)
+FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups,
+                   const SelfContactOptions& contact)
     : m_body(std::move(body)), m_num_groups(num_groups) {
   std::string error;
   if (!material.is_valid(&error)) throw InputError("material: " + error);
@@ -43,9 +44,14 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
   m_gravity = std::make_unique<GravityEnergy>(
       m_mesh_p2 ? m_mesh_p2->consistent_load_weights(n, material.density)
                 : m_mesh->lumped_masses(n, material.density));
-  m_assembler = std::make_unique<SparseAssembler>(
-      n, std::vector<const ElementEnergy*>{&elastic_energy(), m_tendons.get(), m_pins.get(),
-                                           m_gravity.get()});
+  std::vector<const ElementEnergy*> terms{&elastic_energy(), m_tendons.get(), m_pins.get(),
+                                          m_gravity.get()};
+  if (contact.enabled && !m_body.contact_surfaces.empty()) {
+    m_contact = std::make_unique<SelfContactEnergy>(m_body.mesh.nodes, m_body.contact_surfaces,
+                                                    material.youngs_modulus, contact);
+    if (m_contact->num_elements() > 0) terms.push_back(m_contact.get());
+  }
+  m_assembler = std::make_unique<SparseAssembler>(n, std::move(terms));
   m_reference_force = material.mu() * std::pow(std::abs(mesh_volume(m_body.mesh)), 2.0 / 3.0);
   m_group_rest_lengths = Eigen::VectorXd::Zero(num_groups);
   set_base(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.0, 0.0, -9.81));

@@ -15,8 +15,10 @@
 #include "fem/neo_hookean_energy.hpp"
 #include "fem/neo_hookean_p2_energy.hpp"
 #include "fem/pin_energy.hpp"
+#include "fem/self_contact_energy.hpp"
 #include "fem/sparse_assembler.hpp"
 #include "fem/tendon_energy.hpp"
+#include "mesh/cutout_faces.hpp"
 #include "mesh/tet_mesh.hpp"
 
 namespace softdrone {
@@ -30,6 +32,10 @@ struct FemBody {
   // Element order 2 (quadratic_body.hpp): #tets by 10 nodes, VTK_QUADRATIC_TETRA order, with
   // mesh.tets its corner tets; empty for linear tets.
   Eigen::MatrixXi quadratic_tets;
+  // Surfaces that may touch each other (a finger's cutout faces, find_cutout_faces); they get
+  // the self-contact energy unless the model's SelfContactOptions disable it. With 10-node tets
+  // only the corner nodes and corner triangles take part.
+  std::vector<FacingSurfaces> contact_surfaces;
 };
 
 // 2-norms of the force contributions at a configuration (N), for convergence scaling.
@@ -42,7 +48,9 @@ struct ForceScales {
 class FemModel {
  public:
   // Validates indices (InputError); NUM_GROUPS is the number of rest lengths of the scene.
-  FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups);
+  // CONTACT: the self-contact of body.contact_surfaces (none if disabled or no surfaces).
+  FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups,
+           const SelfContactOptions& contact = {});
   FemModel(const FemModel&) = delete;
   FemModel& operator=(const FemModel&) = delete;
 
@@ -55,6 +63,8 @@ class FemModel {
   // The elastic term, linear (NeoHookeanEnergy) or 10-node (NeoHookeanP2Energy) tets.
   const ElementEnergy& elastic_energy() const;
   const TendonEnergy& tendon_energy() const { return *m_tendons; }
+  // The self-contact term, or nullptr when the body has none.
+  const SelfContactEnergy* self_contact() const { return m_contact.get(); }
 
   // X: world from base; EFFECTIVE_GRAVITY: g - a in the world frame (m/s^2).
   void set_base(const Eigen::Isometry3d& base_pose, const Eigen::Vector3d& effective_gravity);
@@ -99,6 +109,7 @@ class FemModel {
   std::unique_ptr<TendonEnergy> m_tendons;
   std::unique_ptr<PinEnergy> m_pins;
   std::unique_ptr<GravityEnergy> m_gravity;
+  std::unique_ptr<SelfContactEnergy> m_contact;
   std::unique_ptr<SparseAssembler> m_assembler;
   Eigen::Isometry3d m_base_pose = Eigen::Isometry3d::Identity();
   Eigen::VectorXd m_group_rest_lengths;

@@ -10,6 +10,7 @@
 #include "geometry/finger_design.hpp"
 #include "io/json_reader.hpp"
 #include "mesh/cgal_finger_mesher.hpp"
+#include "mesh/cutout_faces.hpp"
 #include "mesh/finger_mesh.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/structured_box_mesh.hpp"
@@ -20,7 +21,8 @@ namespace {
 // One body as read, before loads: the mesh in the base frame and its markers.
 struct SceneBody {
   FingerMesh mesh;
-  int finger = 0;  // finger index on the palm (0 for plain meshes)
+  int finger = 0;                                // finger index on the palm (0 for plain meshes)
+  std::vector<FacingSurfaces> contact_surfaces;  // the cutout faces of a design's finger
 };
 
 // Nodes on the mounting face: the smallest x of the mesh (within a relative 1e-9).
@@ -84,9 +86,10 @@ std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& fing
     if (mesh.has("fingers")) fingers = mesh.indices("fingers", 0, design.finger_count - 1);
     mesh.finish();
     const FingerMesh finger = mesh_finger(design, options);
+    const std::vector<FacingSurfaces> cutouts = find_cutout_faces(design, finger.mesh);
     const auto placements = design.finger_placements();
     for (int f : fingers) {
-      SceneBody body{finger, f};
+      SceneBody body{finger, f, cutouts};
       const Eigen::Isometry3d& p = placements[static_cast<std::size_t>(f)];
       body.mesh.mesh.nodes =
           (finger.mesh.nodes * p.linear().transpose()).rowwise() + p.translation().transpose();
@@ -181,6 +184,31 @@ std::vector<int> read_pins(JsonReader& scene, const SceneBody& body, bool from_d
   return pins;
 }
 
+// "self_contact": true / false, or {"enabled", "stiffness_scale", "margin_scale"}. Only a design
+// scene knows its cutout faces; elsewhere the key may only say false.
+void read_self_contact(JsonReader& scene, bool from_design, SelfContactOptions& options) {
+  options.enabled = from_design;
+  if (!scene.has("self_contact")) return;
+  const nlohmann::json& value = scene.raw("self_contact");
+  if (value.is_boolean()) {
+    options.enabled = value.get<bool>();
+  } else if (value.is_object()) {
+    JsonReader c = scene.nested(value, scene.field("self_contact"));
+    options.enabled = c.boolean_or("enabled", true);
+    options.stiffness_scale =
+        c.number_or("stiffness_scale", options.stiffness_scale, Range::positive());
+    options.margin_scale = c.number_or("margin_scale", options.margin_scale, Range::open(0.0, 1.0));
+    c.finish();
+  } else {
+    scene.fail("self_contact",
+               "expected true, false or {\"enabled\", \"stiffness_scale\", \"margin_scale\"}");
+  }
+  if (options.enabled && !from_design)
+    scene.fail("self_contact",
+               "only a design scene ({\"mesh\": {\"design\": ...}}) knows its cutout faces; "
+               "use false or leave the key out");
+}
+
 }  // namespace
 
 FemScene load_fem_scene(const std::filesystem::path& path) {
@@ -204,8 +232,10 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     FemBody body;
     body.mesh = b.mesh.mesh;
     body.pins = read_pins(scene, b, from_design, k, bodies.size());
+    body.contact_surfaces = b.contact_surfaces;
     out.bodies.push_back(std::move(body));
   }
+  read_self_contact(scene, from_design, out.self_contact);
   out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());
 
   // Tendons: a list of {nodes, rest_length, stiffness, group, smoothing} (one-body scenes), or

@@ -22,6 +22,8 @@ struct FemScene {
   int num_groups = 0;                                           // actuators (coupled rest lengths)
   Eigen::VectorXd rest_lengths;                                 // one per group (m)
   NewtonOptions solver;
+  // Self-contact of the bodies' contact_surfaces (a design scene's cutout faces; on by default).
+  SelfContactOptions self_contact;
 };
 
 // Reads a scene file (strict: unknown keys, bad ranges and bad node indices are InputErrors

@@ -69,6 +69,13 @@ TEST(FemScene, BadInputNamesTheKey) {
       {"\"gravity\"", "\"gravty\"", "gravty"},
       {"\"max_iterations\": 100", "\"max_iterations\": 100, \"tolerence\": 1", "solver.tolerence"},
       {"{\"box\": [0.1, 0.01, 0.01], \"cells\": [10, 1, 1]}", "\"missing.msh\"", "mesh"},
+      // A box has no cutout faces; a design scene's self-contact options are range-checked.
+      {"\"gravity\"", "\"self_contact\": true, \"gravity\"", "self_contact"},
+      {"\"gravity\"", "\"self_contact\": 1, \"gravity\"", "self_contact"},
+      {"\"gravity\"", "\"self_contact\": {\"margin_scale\": 1.5}, \"gravity\"",
+       "self_contact.margin_scale"},
+      {"\"gravity\"", "\"self_contact\": {\"enabled\": false, \"stiffnes\": 1}, \"gravity\"",
+       "self_contact.stiffnes"},
   };
   for (const Case& c : cases) {
     const std::string message = error_of("bad", c.from, c.to);
@@ -110,6 +117,24 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   const Eigen::VectorXd t = solver.tendon_tensions();
   EXPECT_GT(t[0], 0.0);
   EXPECT_EQ(t[2], 0.0);
+  // Self-contact is on by default for a design scene: the three cutouts' faces, with pairs.
+  ASSERT_EQ(body.contact_surfaces.size(), 3u);
+  ASSERT_NE(solver.model(0).self_contact(), nullptr);
+  EXPECT_GT(solver.model(0).self_contact()->num_elements(), 0);
+  EXPECT_EQ(scene.self_contact.stiffness_scale, SelfContactOptions{}.stiffness_scale);
+  // ... and the scene key sets or disables it.
+  std::string tuned = text;
+  tuned.replace(tuned.find("\"pins\""), 6,
+                "\"self_contact\": {\"stiffness_scale\": 20, \"margin_scale\": 0.2}, \"pins\"");
+  const FemScene tuned_scene = load_fem_scene(write_scene("design_tuned", tuned));
+  EXPECT_TRUE(tuned_scene.self_contact.enabled);
+  EXPECT_EQ(tuned_scene.self_contact.stiffness_scale, 20.0);
+  EXPECT_EQ(tuned_scene.self_contact.margin_scale, 0.2);
+  std::string off = text;
+  off.replace(off.find("\"pins\""), 6, "\"self_contact\": false, \"pins\"");
+  const FemScene off_scene = load_fem_scene(write_scene("design_off", off));
+  EXPECT_FALSE(off_scene.self_contact.enabled);
+  EXPECT_EQ(EquilibriumSolver(off_scene).model(0).self_contact(), nullptr);
   // A design scene refuses per-node pins (node indices are per finger).
   std::string bad = text;
   bad.replace(bad.find("\"mount\""), 7, "{\"nodes\": [0]}");

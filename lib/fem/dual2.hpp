@@ -1,0 +1,78 @@
+#pragma once
+// Forward-mode second-order dual numbers: a value with its gradient and Hessian with respect to
+// N variables, propagated exactly through +, -, * and smooth scalar functions by the chain rule.
+// Used for the small geometric kernels (self-contact) whose hand-written Hessians would be long
+// and error-prone; every use is still checked against finite differences in tests/fem.
+#include <Eigen/Core>
+
+namespace softdrone {
+
+template <int N>
+struct Dual2 {
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  double v = 0.0;
+  Vector g = Vector::Zero();
+  Matrix h = Matrix::Zero();
+
+  static Dual2 constant(double value) {
+    Dual2 d;
+    d.v = value;
+    return d;
+  }
+  // Variable I (0-based) with VALUE.
+  static Dual2 variable(double value, int i) {
+    Dual2 d;
+    d.v = value;
+    d.g[i] = 1.0;
+    return d;
+  }
+};
+
+template <int N>
+Dual2<N> operator+(const Dual2<N>& a, const Dual2<N>& b) {
+  Dual2<N> r;
+  r.v = a.v + b.v;
+  r.g = a.g + b.g;
+  r.h = a.h + b.h;
+  return r;
+}
+
+template <int N>
+Dual2<N> operator-(const Dual2<N>& a, const Dual2<N>& b) {
+  Dual2<N> r;
+  r.v = a.v - b.v;
+  r.g = a.g - b.g;
+  r.h = a.h - b.h;
+  return r;
+}
+
+template <int N>
+Dual2<N> operator*(const Dual2<N>& a, const Dual2<N>& b) {
+  Dual2<N> r;
+  r.v = a.v * b.v;
+  r.g = a.v * b.g + b.v * a.g;
+  r.h = a.v * b.h + b.v * a.h + a.g * b.g.transpose() + b.g * a.g.transpose();
+  return r;
+}
+
+template <int N>
+Dual2<N> operator*(double s, const Dual2<N>& a) {
+  Dual2<N> r;
+  r.v = s * a.v;
+  r.g = s * a.g;
+  r.h = s * a.h;
+  return r;
+}
+
+// f(A) for a scalar function with value F, derivative F1 and second derivative F2 at A.v.
+template <int N>
+Dual2<N> chain(const Dual2<N>& a, double f, double f1, double f2) {
+  Dual2<N> r;
+  r.v = f;
+  r.g = f1 * a.g;
+  r.h = f1 * a.h + f2 * a.g * a.g.transpose();
+  return r;
+}
+
+}  // namespace softdrone

@@ -1,0 +1,268 @@
+// Self-contact (lib/fem/self_contact_energy.hpp): derivatives against finite differences at
+// seeded random configurations, zero energy and force while the faces are apart, a repelling
+// force when they interpenetrate, invariance under rigid motions, PSD projection.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <random>
+
+#include "fem/derivative_checker.hpp"
+#include "fem/self_contact_energy.hpp"
+#include "fem_test_util.hpp"
+#include "io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
+
+// Two facing square plates of 2 x 2 triangles (edge 10 mm): the first at z = 0 with its
+// outward normal +z, the second at z = GAP with its outward normal -z (nodes 9..17).
+struct Plates {
+  Eigen::MatrixXd nodes;
+  std::vector<FacingSurfaces> surfaces;
+};
+
+Plates plates(double gap) {
+  Plates p;
+  p.nodes.resize(18, 3);
+  for (int s = 0; s < 2; ++s)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) p.nodes.row(9 * s + 3 * j + i) << 0.01 * i, 0.01 * j, s * gap;
+  FacingSurfaces f;
+  f.name = "plates";
+  f.first.resize(8, 3);
+  f.second.resize(8, 3);
+  int k = 0;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i, k += 2) {
+      const int a = 3 * j + i, b = a + 1, c = a + 4, d = a + 3;
+      f.first.row(k) << a, b, c;  // counter-clockwise from +z
+      f.first.row(k + 1) << a, c, d;
+      f.second.row(k) << 9 + a, 9 + c, 9 + b;  // counter-clockwise from -z
+      f.second.row(k + 1) << 9 + a, 9 + d, 9 + c;
+    }
+  p.surfaces.push_back(f);
+  return p;
+}
+
+Eigen::VectorXd flat(const Eigen::MatrixXd& nodes) {
+  Eigen::VectorXd x(3 * nodes.rows());
+  for (Eigen::Index i = 0; i < nodes.rows(); ++i) x.segment<3>(3 * i) = nodes.row(i).transpose();
+  return x;
+}
+
+// Local coordinates of element E at global positions Y.
+Vector12d local(const SelfContactEnergy& energy, int e, const Eigen::VectorXd& y) {
+  Vector12d x;
+  const auto nodes = energy.element_nodes(e);
+  for (int a = 0; a < 4; ++a)
+    x.segment<3>(3 * a) = y.segment<3>(3 * nodes[static_cast<std::size_t>(a)]);
+  return x;
+}
+
+// Total energy and gradient (3N) over all pairs.
+double total(const SelfContactEnergy& energy, const Eigen::VectorXd& y, Eigen::VectorXd* g) {
+  double sum = 0.0;
+  if (g) g->setZero(y.size());
+  for (int e = 0; e < energy.num_elements(); ++e) {
+    Vector12d x = local(energy, e, y), ge;
+    sum += energy.element_eval(e, x.data(), ge.data(), nullptr, false);
+    if (g) {
+      const auto nodes = energy.element_nodes(e);
+      for (int a = 0; a < 4; ++a)
+        g->segment<3>(3 * nodes[static_cast<std::size_t>(a)]) += ge.segment<3>(3 * a);
+    }
+  }
+  return sum;
+}
+
+ScalarFunction element_function(const SelfContactEnergy& term, bool project = false) {
+  return [&term, project](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
+    if (g) g->resize(x.size());
+    if (h) h->resize(x.size(), x.size());
+    return term.element_eval(0, x.data(), g ? g->data() : nullptr, h ? h->data() : nullptr,
+                             project);
+  };
+}
+
+// A node at signed distance D from the triangle (0,0,0), (L,0,0), (0,L,0) (outward +z), whose
+// projection has barycentric coordinates (l0, l1, 1 - l0 - l1), then rigidly moved.
+Vector12d pair_configuration(double d, double l0, double l1, unsigned seed) {
+  const double length = 0.01;
+  const Eigen::Vector3d a(0, 0, 0), b(length, 0, 0), c(0, length, 0);
+  const Eigen::Vector3d q = l0 * a + l1 * b + (1.0 - l0 - l1) * c;
+  Vector12d x;
+  x << q + Eigen::Vector3d(0, 0, d), a, b, c;
+  x = test::perturbed(x, 2e-4, seed);  // a non-trivial (skewed) triangle and offset
+  const Eigen::Matrix3d r = test::random_rotation(seed);
+  for (int k = 0; k < 4; ++k)
+    x.segment<3>(3 * k) = r * x.segment<3>(3 * k) + Eigen::Vector3d(0.1, -0.2, 0.3);
+  return x;
+}
+
+TEST(SelfContact, ScalesFollowTheEdgeLengthAndYoungsModulus) {
+  const Plates p = plates(0.01);
+  const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+  // Mean edge: each triangle has two 10 mm legs and a 14.1 mm diagonal.
+  EXPECT_NEAR(energy.edge_length(), 0.01 * (2.0 + std::sqrt(2.0)) / 3.0, 1e-15);
+  EXPECT_NEAR(energy.margin(), 0.125 * energy.edge_length(), 1e-15);
+  EXPECT_NEAR(energy.stiffness(), 10.0 * 1e6 / 0.125, 1e-6);
+  // Every node of one plate against every triangle of the other: 2 x 9 x 8 pairs.
+  EXPECT_EQ(energy.num_elements(), 144);
+}
+
+TEST(SelfContact, DerivativesMatchFiniteDifferencesAtRandomConfigurations) {
+  const Plates p = plates(0.01);
+  const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+  const double m = energy.margin();
+  DerivativeCheckOptions options;
+  options.step = 1e-8;  // m, against a margin of 1.4 mm and a 10 mm triangle
+  struct Case {
+    double d, l0, l1;
+  };
+  // Inside, inside the edge blend, near a vertex, interpenetrated (d < 0).
+  const std::vector<Case> cases = {{0.5 * m, 0.3, 0.3},   {0.2 * m, 0.5, -0.05},
+                                   {0.7 * m, 0.95, 0.03}, {-0.4 * m, 0.2, 0.45},
+                                   {0.9 * m, 0.06, 0.08}, {-1.5 * m, 0.4, 0.4}};
+  int checked = 0;
+  for (const Case& c : cases)
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      const Vector12d x = pair_configuration(c.d, c.l0, c.l1, seed);
+      ASSERT_GT(energy.element_eval(0, x.data(), nullptr, nullptr, false), 0.0);
+      const DerivativeCheckResult r = check_derivatives(element_function(energy), x, options);
+      EXPECT_TRUE(r.ok) << "d/m " << c.d / m << " seed " << seed << ": " << r.report();
+      ++checked;
+    }
+  EXPECT_EQ(checked, 30);
+}
+
+TEST(SelfContact, ValueAgreesWithTheClosedFormInsideTheTriangle) {
+  const Plates p = plates(0.01);
+  const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+  const double m = energy.margin(), k = energy.stiffness();
+  // Unperturbed, away from the blend: E = k/3 (m - d)^3 exactly; the force is along the normal.
+  Vector12d x;
+  x << 0.002, 0.003, 0.4 * m, 0, 0, 0, 0.01, 0, 0, 0, 0.01, 0;
+  Vector12d g;
+  const double e = energy.element_eval(0, x.data(), g.data(), nullptr, false);
+  EXPECT_NEAR(e, k / 3.0 * std::pow(0.6 * m, 3), 1e-12 * e);
+  EXPECT_NEAR(g[2], -k * std::pow(0.6 * m, 2), 1e-9 * std::abs(g[2]));
+  EXPECT_NEAR(g[0], 0.0, 1e-12 * std::abs(g[2]));
+}
+
+TEST(SelfContact, ZeroEnergyAndForceWhileApart) {
+  for (double gap : {0.01, 0.002}) {
+    const Plates p = plates(0.01);
+    const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+    ASSERT_LT(energy.margin(), gap);
+    Eigen::MatrixXd moved = p.nodes;
+    moved.bottomRows(9).col(2).setConstant(gap);  // the second plate closer, still beyond margin
+    Eigen::VectorXd g;
+    EXPECT_EQ(total(energy, flat(moved), &g), 0.0);
+    EXPECT_EQ(g.norm(), 0.0);
+    EXPECT_EQ(energy.state(flat(moved)).active_pairs, 0);
+  }
+  // Just beyond the margin too (the penalty starts at d = margin with zero value and slope).
+  const Plates p = plates(0.01);
+  const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+  Eigen::MatrixXd moved = p.nodes;
+  moved.bottomRows(9).col(2).setConstant(1.0001 * energy.margin());
+  Eigen::VectorXd g;
+  EXPECT_EQ(total(energy, flat(moved), &g), 0.0);
+  EXPECT_EQ(g.norm(), 0.0);
+}
+
+TEST(SelfContact, InterpenetratingFacesArePushedApartWithBalancedForces) {
+  const Plates p = plates(0.01);
+  const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+  Eigen::MatrixXd moved = p.nodes;
+  // The second plate 0.3 margins *below* the first (passed through), slightly tilted.
+  for (int i = 9; i < 18; ++i) moved(i, 2) = -0.3 * energy.margin() + 1e-5 * moved(i, 0);
+  const Eigen::VectorXd y = flat(moved);
+  Eigen::VectorXd g;
+  const double e = total(energy, y, &g);
+  EXPECT_GT(e, 0.0);
+  EXPECT_GT(energy.state(y).active_pairs, 0);
+  EXPECT_LT(energy.state(y).min_distance, 0.0);
+  // Force -g: the first plate is pushed down (-z), the second up (+z), i.e. back apart.
+  double first = 0.0, second = 0.0;
+  for (int i = 0; i < 9; ++i) first -= g[3 * i + 2];
+  for (int i = 9; i < 18; ++i) second -= g[3 * i + 2];
+  EXPECT_LT(first, 0.0);
+  EXPECT_GT(second, 0.0);
+  // Internal forces: zero resultant and zero moment (a consequence of rigid invariance).
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 18; ++i) {
+    force += g.segment<3>(3 * i);
+    moment += y.segment<3>(3 * i).cross(g.segment<3>(3 * i));
+  }
+  EXPECT_LT(force.norm(), 1e-9 * g.norm());
+  EXPECT_LT(moment.norm(), 1e-9 * g.norm() * 0.02);
+  // Pushing the faces apart lowers the energy: the force is repelling.
+  Eigen::MatrixXd apart = moved;
+  apart.bottomRows(9).col(2).array() += 0.1 * energy.margin();
+  EXPECT_LT(total(energy, flat(apart), nullptr), e);
+}
+
+TEST(SelfContact, InvariantUnderRigidMotions) {
+  const Plates p = plates(0.01);
+  const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+  Eigen::MatrixXd moved = p.nodes;
+  for (int i = 9; i < 18; ++i) moved(i, 2) = 0.5 * energy.margin();
+  const Eigen::VectorXd y = test::perturbed(flat(moved), 1e-4, 7);
+  Eigen::VectorXd g;
+  const double e = total(energy, y, &g);
+  ASSERT_GT(e, 0.0);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Eigen::Matrix3d r = test::random_rotation(seed);
+    const Eigen::Vector3d t(0.3, -0.1, 0.05 * seed);
+    Eigen::VectorXd z(y.size());
+    for (int i = 0; i < 18; ++i) z.segment<3>(3 * i) = r * y.segment<3>(3 * i) + t;
+    Eigen::VectorXd gz;
+    EXPECT_NEAR(total(energy, z, &gz), e, 1e-10 * e);
+    for (int i = 0; i < 18; ++i)
+      EXPECT_LT((gz.segment<3>(3 * i) - r * g.segment<3>(3 * i)).norm(), 1e-8 * g.norm());
+  }
+}
+
+TEST(SelfContact, ProjectedHessianIsPositiveSemiDefinite) {
+  const Plates p = plates(0.01);
+  const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+  int indefinite = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Vector12d x = pair_configuration(0.3 * energy.margin(), 0.6, -0.04, seed);
+    Matrix12d h, hp;
+    energy.element_eval(0, x.data(), nullptr, h.data(), false);
+    energy.element_eval(0, x.data(), nullptr, hp.data(), true);
+    const double lo = Eigen::SelfAdjointEigenSolver<Matrix12d>(h).eigenvalues().minCoeff();
+    const double lo_p = Eigen::SelfAdjointEigenSolver<Matrix12d>(hp).eigenvalues().minCoeff();
+    indefinite += lo < -1e-9 * h.norm();
+    EXPECT_GT(lo_p, -1e-9 * hp.norm());
+    EXPECT_LT((hp - hp.transpose()).norm(), 1e-12 * hp.norm());
+  }
+  EXPECT_GT(indefinite, 0);  // the exact Hessian (curvature of d) is indefinite: projection matters
+}
+
+TEST(SelfContact, PairsTooCloseAtRestAreLeftOutAndOptionsAreValidated) {
+  // Plates only 1.5 margins apart at rest (as near a cutout apex): no pairs, zero energy.
+  const Plates far = plates(0.01);
+  const double margin = SelfContactEnergy(far.nodes, far.surfaces, 1e6).margin();
+  const Plates near = plates(1.5 * margin);
+  const SelfContactEnergy energy(near.nodes, near.surfaces, 1e6);
+  EXPECT_EQ(energy.num_elements(), 0);
+  SelfContactOptions bad;
+  bad.margin_scale = 1.5;
+  EXPECT_THROW(SelfContactEnergy(far.nodes, far.surfaces, 1e6, bad), InputError);
+  bad = {};
+  bad.stiffness_scale = 0.0;
+  EXPECT_THROW(SelfContactEnergy(far.nodes, far.surfaces, 1e6, bad), InputError);
+  std::vector<FacingSurfaces> out_of_range = far.surfaces;
+  out_of_range[0].first(0, 0) = 18;
+  EXPECT_THROW(SelfContactEnergy(far.nodes, out_of_range, 1e6), InputError);
+}
+
+}  // namespace
+}  // namespace softdrone

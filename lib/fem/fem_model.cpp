@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "fem/active_set_assembly.hpp"
 #include "io/input_error.hpp"
 
 namespace softdrone {
@@ -44,14 +45,15 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
   m_gravity = std::make_unique<GravityEnergy>(
       m_mesh_p2 ? m_mesh_p2->consistent_load_weights(n, material.density)
                 : m_mesh->lumped_masses(n, material.density));
-  std::vector<const ElementEnergy*> terms{&elastic_energy(), m_tendons.get(), m_pins.get(),
-                                          m_gravity.get()};
+  m_assembler = std::make_unique<SparseAssembler>(
+      n, std::vector<const ElementEnergy*>{&elastic_energy(), m_tendons.get(), m_pins.get(),
+                                           m_gravity.get()});
   if (contact.enabled && !m_body.contact_surfaces.empty()) {
     m_contact = std::make_unique<SelfContactEnergy>(m_body.mesh.nodes, m_body.contact_surfaces,
                                                     material.youngs_modulus, contact);
-    if (m_contact->num_elements() > 0) terms.push_back(m_contact.get());
+    if (has_contact())
+      m_pattern = pattern_with_couplings(m_assembler->pattern(), *m_contact, m_base_to_pattern);
   }
-  m_assembler = std::make_unique<SparseAssembler>(n, std::move(terms));
   m_reference_force = material.mu() * std::pow(std::abs(mesh_volume(m_body.mesh)), 2.0 / 3.0);
   m_group_rest_lengths = Eigen::VectorXd::Zero(num_groups);
   set_base(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.0, 0.0, -9.81));
@@ -64,6 +66,37 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
         break;
       }
   set_rest_lengths(m_group_rest_lengths);
+}
+
+double FemModel::contact_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g,
+                               Eigen::SparseMatrix<double>* h, bool project_psd) const {
+  m_contact->active_elements(y, m_active);
+  return add_elements(*m_contact, m_active, y, g, h, project_psd, &m_contact_magnitude);
+}
+
+double FemModel::energy(const Eigen::VectorXd& y) const {
+  m_contact_magnitude = 0.0;
+  const double e = m_assembler->energy(y);
+  return has_contact() ? e + contact_terms(y, nullptr, nullptr, false) : e;
+}
+
+double FemModel::gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const {
+  m_contact_magnitude = 0.0;
+  const double e = m_assembler->gradient(y, g);
+  return has_contact() ? e + contact_terms(y, &g, nullptr, false) : e;
+}
+
+double FemModel::hessian(const Eigen::VectorXd& y, bool project_psd, Eigen::SparseMatrix<double>& h,
+                         Eigen::VectorXd* g) const {
+  m_contact_magnitude = 0.0;
+  if (!has_contact()) return m_assembler->hessian(y, project_psd, h, g);
+  const double e = m_assembler->hessian(y, project_psd, m_base_hessian, g);
+  if (h.nonZeros() != m_pattern.nonZeros() || h.rows() != m_pattern.rows()) h = m_pattern;
+  double* values = h.valuePtr();
+  std::fill(values, values + h.nonZeros(), 0.0);
+  const double* base = m_base_hessian.valuePtr();
+  for (std::size_t k = 0; k < m_base_to_pattern.size(); ++k) values[m_base_to_pattern[k]] = base[k];
+  return e + contact_terms(y, g, &h, project_psd);
 }
 
 Eigen::VectorXd FemModel::local(const ElementEnergy& term, int e, const Eigen::VectorXd& y) const {

@@ -74,18 +74,21 @@ class FemModel {
   // The stress-free configuration at the current base pose (3N, m).
   Eigen::VectorXd rest_positions() const;
 
-  double energy(const Eigen::VectorXd& y) const { return m_assembler->energy(y); }
-  double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const {
-    return m_assembler->gradient(y, g);
-  }
+  // The element terms go through SparseAssembler; the self-contact, whose active pairs change
+  // with Y, through active_set_assembly (only the pairs in contact are evaluated).
+  double energy(const Eigen::VectorXd& y) const;
+  double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const;
   // Lower triangle of the Hessian (fixed pattern), optionally with per-element PSD projection.
   double hessian(const Eigen::VectorXd& y, bool project_psd, Eigen::SparseMatrix<double>& h,
-                 Eigen::VectorXd* g = nullptr) const {
-    return m_assembler->hessian(y, project_psd, h, g);
-  }
+                 Eigen::VectorXd* g = nullptr) const;
   // Round-off scale of the last energy evaluation (J), see SparseAssembler.
-  double last_energy_magnitude() const { return m_assembler->last_energy_magnitude(); }
-  const Eigen::SparseMatrix<double>& hessian_pattern() const { return m_assembler->pattern(); }
+  double last_energy_magnitude() const {
+    return m_assembler->last_energy_magnitude() + m_contact_magnitude;
+  }
+  // Every coupling of the elastic mesh, tendons and all candidate contact pairs.
+  const Eigen::SparseMatrix<double>& hessian_pattern() const {
+    return has_contact() ? m_pattern : m_assembler->pattern();
+  }
 
   // Smallest det F over all tets (<= 0 means an inverted element).
   double min_volume_ratio(const Eigen::VectorXd& y) const;
@@ -101,6 +104,10 @@ class FemModel {
 
  private:
   Eigen::VectorXd local(const ElementEnergy& term, int e, const Eigen::VectorXd& y) const;
+  bool has_contact() const { return m_contact && m_contact->num_elements() > 0; }
+  // Energy of the active contact pairs at Y, adding their derivatives where non-null.
+  double contact_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g, Eigen::SparseMatrix<double>* h,
+                       bool project_psd) const;
 
   FemBody m_body;
   int m_num_groups;
@@ -111,6 +118,11 @@ class FemModel {
   std::unique_ptr<GravityEnergy> m_gravity;
   std::unique_ptr<SelfContactEnergy> m_contact;
   std::unique_ptr<SparseAssembler> m_assembler;
+  Eigen::SparseMatrix<double> m_pattern;  // with the contact couplings (when there are any)
+  std::vector<int> m_base_to_pattern;     // the assembler's nonzeros in m_pattern
+  mutable Eigen::SparseMatrix<double> m_base_hessian;
+  mutable std::vector<int> m_active;
+  mutable double m_contact_magnitude = 0.0;
   Eigen::Isometry3d m_base_pose = Eigen::Isometry3d::Identity();
   Eigen::VectorXd m_group_rest_lengths;
   double m_reference_force = 0.0;

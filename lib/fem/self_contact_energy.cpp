@@ -183,6 +183,19 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
   return energy.v;
 }
 
+void SelfContactEnergy::active_elements(const Eigen::VectorXd& y, std::vector<int>& active) const {
+  active.clear();
+  double x[12];
+  for (int e = 0; e < num_elements(); ++e) {
+    const int* nodes = m_pairs.data() + 4 * static_cast<std::size_t>(e);
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 3; ++c) x[3 * a + c] = y[3 * nodes[a] + c];
+    const PairGeometry g = pair_geometry(x);
+    if (g.distance<m_margin&& * std::min_element(g.lambda.begin(), g.lambda.end())> - kBlend)
+      active.push_back(e);
+  }
+}
+
 SelfContactState SelfContactEnergy::state(const Eigen::VectorXd& y) const {
   SelfContactState s;
   s.min_distance = m_margin;

@@ -4,7 +4,8 @@
 // joint pass through each other and the tets between them invert (docs/fem.md "Self-contact").
 //
 // Elements are node-triangle pairs: every node of one surface against every triangle of the
-// facing one, and vice versa. With d the signed distance of the node from the deformed
+// facing one, and vice versa. FemModel assembles only the active ones (active_elements,
+// lib/fem/active_set_assembly.hpp). With d the signed distance of the node from the deformed
 // triangle's plane (positive on the outward side, i.e. in the gap) and lambda_i the barycentric
 // coordinates of its projection onto that plane,
 //   E = k/3 max(0, margin - d)^3 * S(lambda_0) S(lambda_1) S(lambda_2),
@@ -66,7 +67,9 @@ class SelfContactEnergy final : public ElementEnergy {
   double margin() const { return m_margin; }        // m
   double stiffness() const { return m_stiffness; }  // k, Pa
   double edge_length() const { return m_edge_length; }
-  // Global positions Y (3 #nodes, node-major).
+  // The pairs with nonzero energy at global positions Y (3 #nodes, node-major), in element
+  // order, into ACTIVE (a cheap test per pair: the distance and barycentric coordinates).
+  void active_elements(const Eigen::VectorXd& y, std::vector<int>& active) const;
   SelfContactState state(const Eigen::VectorXd& y) const;
 
   // Width of the barycentric blend (beta above).

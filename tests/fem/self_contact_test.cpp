@@ -4,13 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "fem/derivative_checker.hpp"
+#include "fem/fem_model.hpp"
+#include "fem/newton_solver.hpp"
 #include "fem/self_contact_energy.hpp"
 #include "fem_test_util.hpp"
 #include "io/input_error.hpp"
+#include "mesh/structured_box_mesh.hpp"
+#include "mesh/surface_topology.hpp"
 
 namespace softdrone {
 namespace {
@@ -262,6 +267,125 @@ TEST(SelfContact, PairsTooCloseAtRestAreLeftOutAndOptionsAreValidated) {
   std::vector<FacingSurfaces> out_of_range = far.surfaces;
   out_of_range[0].first(0, 0) = 18;
   EXPECT_THROW(SelfContactEnergy(far.nodes, out_of_range, 1e6), InputError);
+}
+
+// Two 20 x 10 x 10 mm blocks of CELLS side by side along x, GAP apart, each pinned at its outer
+// end; the facing faces x = 0.02 (outward +x) and x = 0.02 + GAP (-x) can touch.
+FemBody two_blocks(double gap, const Eigen::Vector3i& cells) {
+  const TetMesh block = structured_box_mesh({0.02, 0.01, 0.01}, cells);
+  FemBody body;
+  const auto n = block.nodes.rows();
+  body.mesh.nodes.resize(2 * n, 3);
+  body.mesh.nodes.topRows(n) = block.nodes;
+  body.mesh.nodes.bottomRows(n) = block.nodes;
+  body.mesh.nodes.bottomRows(n).col(0).array() += 0.02 + gap;
+  body.mesh.tets.resize(2 * block.tets.rows(), 4);
+  body.mesh.tets.topRows(block.tets.rows()) = block.tets;
+  body.mesh.tets.bottomRows(block.tets.rows()) = block.tets.array() + static_cast<int>(n);
+  const TriMesh boundary = boundary_surface(body.mesh);
+  std::vector<Eigen::Vector3i> first, second;
+  for (Eigen::Index f = 0; f < boundary.faces.rows(); ++f) {
+    bool at_a = true, at_b = true;
+    for (int k = 0; k < 3; ++k) {
+      const double x = body.mesh.nodes(boundary.faces(f, k), 0);
+      at_a = at_a && std::abs(x - 0.02) < 1e-12;
+      at_b = at_b && std::abs(x - 0.02 - gap) < 1e-12;
+    }
+    if (at_a) first.push_back(boundary.faces.row(f).transpose());
+    if (at_b) second.push_back(boundary.faces.row(f).transpose());
+  }
+  FacingSurfaces facing;
+  facing.name = "gap";
+  facing.first.resize(static_cast<Eigen::Index>(first.size()), 3);
+  facing.second.resize(static_cast<Eigen::Index>(second.size()), 3);
+  for (std::size_t k = 0; k < first.size(); ++k)
+    facing.first.row(static_cast<Eigen::Index>(k)) = first[k].transpose();
+  for (std::size_t k = 0; k < second.size(); ++k)
+    facing.second.row(static_cast<Eigen::Index>(k)) = second[k].transpose();
+  body.contact_surfaces.push_back(facing);
+  for (Eigen::Index i = 0; i < body.mesh.nodes.rows(); ++i) {
+    const double x = body.mesh.nodes(i, 0);
+    if (x < 1e-12 || x > 0.04 + gap - 1e-12) body.pins.push_back(static_cast<int>(i));
+  }
+  body.fingertips = {0};
+  return body;
+}
+
+TEST(SelfContact, AssembledModelDerivativesMatchFiniteDifferencesWhileInContact) {
+  const FemBody body = two_blocks(0.01, {2, 1, 1});
+  ASSERT_EQ(body.contact_surfaces[0].first.rows(), 2);  // one quad face, two triangles
+  FemModel model(body, Material{}, 1e6, 0);
+  ASSERT_NE(model.self_contact(), nullptr);
+  EXPECT_EQ(model.self_contact()->num_elements(), 2 * 4 * 2);
+  // The second block moved to 0.4 margins from the first, and everything perturbed.
+  const double margin = model.self_contact()->margin();
+  Eigen::VectorXd y = model.rest_positions();
+  for (int i = 0; i < model.num_nodes(); ++i)
+    if (y[3 * i] > 0.025) y[3 * i] -= 0.01 - 0.4 * margin;
+  y = test::perturbed(y, 0.05 * margin, 3);
+  ASSERT_GT(model.self_contact()->state(y).active_pairs, 0);
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
+    if (h) {
+      Eigen::SparseMatrix<double> lower;
+      const double e = model.hessian(x, false, lower, g);
+      const Eigen::MatrixXd dense(lower);
+      *h = dense.selfadjointView<Eigen::Lower>();
+      return e;
+    }
+    if (g) return model.gradient(x, *g);
+    return model.energy(x);
+  };
+  DerivativeCheckOptions options;
+  options.step = 1e-8;
+  const DerivativeCheckResult r = check_derivatives(f, y, options);
+  EXPECT_TRUE(r.ok) << r.report();
+  // The contact energy is part of the model's: with contact disabled the energy drops by it.
+  SelfContactOptions off;
+  off.enabled = false;
+  FemModel without(body, Material{}, 1e6, 0, off);
+  EXPECT_EQ(without.self_contact(), nullptr);
+  EXPECT_GT(model.self_contact()->state(y).energy, 0.0);
+  EXPECT_NEAR(model.energy(y) - without.energy(y), model.self_contact()->state(y).energy,
+              1e-9 * model.energy(y));
+}
+
+TEST(SelfContact, NewtonStopsAStretchedBlockAtTheOtherInsteadOfPassingThrough) {
+  // The first block is held entirely; the second hangs from its far end under a strong
+  // gravity along -x that would stretch its free face 4-5 mm, across the 3 mm gap.
+  FemBody body = two_blocks(0.003, {2, 2, 2});
+  for (int i = 0; i < static_cast<int>(body.mesh.nodes.rows()); ++i)
+    if (body.mesh.nodes(i, 0) < 0.0201) body.pins.push_back(i);
+  std::sort(body.pins.begin(), body.pins.end());
+  body.pins.erase(std::unique(body.pins.begin(), body.pins.end()), body.pins.end());
+  int centre = -1;  // the free face's centre node
+  for (int i = 0; i < static_cast<int>(body.mesh.nodes.rows()); ++i)
+    if ((body.mesh.nodes.row(i) - Eigen::RowVector3d(0.023, 0.005, 0.005)).norm() < 1e-12)
+      centre = i;
+  ASSERT_GE(centre, 0);
+  const Eigen::Vector3d gravity(-2.25e4, 0.0, 0.0);
+  for (const bool contact : {true, false}) {
+    SelfContactOptions options;
+    options.enabled = contact;
+    FemModel model(body, Material{}, 1e6, 0, options);
+    model.set_base(Eigen::Isometry3d::Identity(), gravity);
+    NewtonSolver solver(model);
+    const SolveSummary s = solver.solve(model.rest_positions());
+    ASSERT_TRUE(s.converged()) << s.report();
+    const Eigen::VectorXd& y = solver.positions();
+    EXPECT_GT(model.min_volume_ratio(y), 0.0);
+    const double face_gap = y[3 * centre] - 0.02;  // the held face stays at x = 0.02
+    if (contact) {
+      // Stopped in front of the face, in the penalty's range: 0 < d < margin.
+      const SelfContactState state = model.self_contact()->state(y);
+      EXPECT_GT(state.active_pairs, 0);
+      EXPECT_GT(state.min_distance, 0.0);
+      EXPECT_LT(state.min_distance, model.self_contact()->margin());
+      EXPECT_GT(face_gap, 0.0);
+      EXPECT_LT(face_gap, model.self_contact()->margin());
+    } else {
+      EXPECT_LT(face_gap, -0.5e-3);  // passed through the held block
+    }
+  }
 }
 
 }  // namespace

@@ -1,0 +1,33 @@
+#pragma once
+// Assembly of an energy term over a changing subset of its elements (self-contact: of some 13k
+// candidate node-triangle pairs of a Design 2 finger, a few hundred touch). SparseAssembler
+// evaluates and gathers every element of every term at every call, which for contact would
+// cost more than the whole elastic mesh; here only the elements the caller found active are
+// evaluated and scattered, into a Hessian pattern that already holds every coupling any
+// element of the term can make (pattern_with_couplings).
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <span>
+#include <vector>
+
+#include "fem/element_energy.hpp"
+
+namespace softdrone {
+
+// The lower-triangle pattern of BASE (square, 3N) extended by every coupling of TERM's
+// elements. BASE_TO_UNION[k] is the position of BASE's k-th nonzero in the result.
+Eigen::SparseMatrix<double> pattern_with_couplings(const Eigen::SparseMatrix<double>& base,
+                                                   const ElementEnergy& term,
+                                                   std::vector<int>& base_to_union);
+
+// Adds the ELEMENTS of TERM at POSITIONS (3N): returns their energy sum; adds their gradients
+// to GRADIENT and their Hessians (PSD-projected with PROJECT_PSD) to the lower triangle of
+// HESSIAN when those are non-null (HESSIAN must hold the couplings, e.g. from
+// pattern_with_couplings). MAGNITUDE, if non-null, gets the sum of |element energy|. Elements
+// are added one after the other in the given order (deterministic).
+double add_elements(const ElementEnergy& term, std::span<const int> elements,
+                    const Eigen::VectorXd& positions, Eigen::VectorXd* gradient,
+                    Eigen::SparseMatrix<double>* hessian, bool project_psd,
+                    double* magnitude = nullptr);
+
+}  // namespace softdrone

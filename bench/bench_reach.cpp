@@ -66,11 +66,11 @@ BENCHMARK(BM_ReachAt)->ArgNames({"gradient"})->Arg(0)->Arg(1);
 
 // The FEM reach sweep (issue 5 target: 30 continuation steps of one Design 2 finger at the
 // default mesh resolution in <= 1 s). Meshing is done once outside the timing; the sweep stops
-// early at contact or when a cutout closes (the FEM has no self-contact). Arguments: steps, the
-// predictor (0 none, 1 secant after the first step, 2 actuator-Jacobian tangent), the Newton
-// tolerance as -log10 (9: the solver default), and the end flexor rest length in 0.1 mm (0: the
-// design's rest_length_min_m, 0.15 m; the sweep to it stops where Newton fails, near 0.174 m,
-// docs/reach.md).
+// early at fingertip contact. Arguments: steps, the predictor (0 none, 1 secant after the first
+// step, 2 actuator-Jacobian tangent), the Newton tolerance as -log10 (9: the solver default),
+// the end flexor rest length in 0.1 mm (0: the design's rest_length_min_m, 0.15 m), and
+// self-contact (1, the default; 0: off, when the sweep to 0.15 m fails near 0.174 m as a cutout's
+// faces pass through each other, docs/reach.md).
 void BM_FemReachSweep(benchmark::State& state) {
   static const FingerDesign design = load_finger_design(kDesign2);
   static const FingerMesh mesh = mesh_finger(design);
@@ -80,6 +80,10 @@ void BM_FemReachSweep(benchmark::State& state) {
   o.secant_predictor = state.range(1) != 2;
   o.flexor_rest_length_end = 1e-4 * static_cast<double>(state.range(3));
   o.solver.tolerance = std::pow(10.0, -static_cast<double>(state.range(2)));
+  o.self_contact.enabled = state.range(4) != 0;
+  // Intermediate tolerance as -log10 (0: all equilibria to the tolerance above).
+  o.intermediate_tolerance =
+      state.range(5) > 0 ? std::pow(10.0, -static_cast<double>(state.range(5))) : 0.0;
   o.verbose = std::getenv("SOFTDRONE_BENCH_VERBOSE") != nullptr;  // per-step log on stderr
   FemReachResult r;
   for (auto _ : state) {
@@ -97,16 +101,24 @@ void BM_FemReachSweep(benchmark::State& state) {
   state.counters["predictors"] = r.predictor_solves;
   state.counters["secants"] = r.secant_predictions;
   state.counters["joint1_deg"] = r.final_joint1 * 180.0 / 3.141592653589793;
+  state.counters["contact_pairs"] = r.contact_candidates;
+  state.counters["path_mm"] = r.max_path_distance * 1e3;
+  state.counters["end_mm"] = r.steps.empty() ? 0.0 : r.steps.back().flexor_rest_length * 1e3;
   state.SetLabel(r.status + "/" + r.stop_reason);
 }
 BENCHMARK(BM_FemReachSweep)
-    ->ArgNames({"steps", "predictor", "tol", "end_0.1mm"})
-    ->Args({30, 1, 9, 0})
-    ->Args({30, 0, 9, 0})
-    ->Args({30, 1, 9, 1770})
-    ->Args({30, 2, 9, 1770})
-    ->Args({30, 0, 9, 1770})
-    ->Args({30, 1, 6, 1770})
+    ->ArgNames({"steps", "predictor", "tol", "end_0.1mm", "contact", "mid_tol"})
+    ->Args({30, 1, 9, 0, 1, 0})
+    ->Args({30, 1, 9, 0, 1, 3})
+    ->Args({30, 1, 9, 0, 1, 4})
+    ->Args({30, 1, 9, 0, 1, 6})
+    ->Args({30, 0, 9, 0, 1, 0})
+    ->Args({30, 1, 9, 1770, 1, 0})
+    ->Args({30, 1, 9, 0, 0, 0})
+    ->Args({30, 1, 9, 1770, 0, 0})
+    ->Args({30, 2, 9, 1770, 0, 0})
+    ->Args({30, 0, 9, 1770, 0, 0})
+    ->Args({30, 1, 6, 1770, 0, 0})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

@@ -17,9 +17,17 @@
 #include "fem/serial_openmp_scope.hpp"
 #include "io/input_error.hpp"
 #include "io/log.hpp"
+#include "mesh/cutout_faces.hpp"
 
 namespace softdrone {
 namespace {
+
+// N x 3 positions as a node-major 3N vector.
+Eigen::VectorXd flatten(const Eigen::MatrixXd& y) {
+  Eigen::VectorXd v(3 * y.rows());
+  for (Eigen::Index n = 0; n < y.rows(); ++n) v.segment<3>(3 * n) = y.row(n).transpose();
+  return v;
+}
 
 double routed_length(const Eigen::MatrixXd& nodes, const std::vector<int>& path) {
   double length = 0.0;
@@ -85,6 +93,9 @@ bool FemReachOptions::is_valid(std::string* error) const {
   std::string why;
   if (!material.is_valid(&why)) return fail("material: " + why);
   if (!solver.is_valid(&why)) return fail("solver: " + why);
+  if (!self_contact.is_valid(&why)) return fail("self_contact: " + why);
+  if (!(intermediate_tolerance >= 0.0 && intermediate_tolerance < 1.0))
+    return fail("intermediate_tolerance must be in [0, 1)");
   return true;
 }
 
@@ -99,6 +110,9 @@ void read_fem_reach_options(JsonReader& reader, FemReachOptions& options) {
       reader.number_or("edge_length_m", options.meshing.edge_length, Range::positive());
   options.solver.tolerance =
       reader.number_or("tolerance", options.solver.tolerance, Range::open(0.0, 1.0));
+  options.intermediate_tolerance = reader.number_or(
+      "intermediate_tolerance", options.intermediate_tolerance, Range{0.0, 1.0, false, true});
+  options.self_contact.enabled = reader.boolean_or("self_contact", options.self_contact.enabled);
 }
 
 std::vector<double> FemReachResult::joint1() const {
@@ -186,6 +200,7 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   }
   body.pins = finger.pins;
   body.fingertips = finger.fingertips;
+  if (options.self_contact.enabled) body.contact_surfaces = find_cutout_faces(design, finger.mesh);
   double flexor_slack = 0.0, extensor_slack = 0.0;
   std::vector<int> flexor_index;
   for (const auto& t : finger.tendons) {
@@ -223,11 +238,14 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   scene.gravity = options.gravity ? Eigen::Vector3d(0.0, 0.0, -9.81) : Eigen::Vector3d::Zero();
   scene.num_groups = 2;
   scene.solver = options.solver;
+  scene.self_contact = options.self_contact;
   EquilibriumSolver solver(scene);
 
   FemReachResult out;
   out.nodes = static_cast<int>(rest_finger.rows());
   out.tets = static_cast<int>(finger.mesh.tets.rows());
+  if (const SelfContactEnergy* contact = solver.model(0).self_contact())
+    out.contact_candidates = contact->num_elements();
   out.base = placement * Eigen::Vector3d(0.0, 0.0, 0.5 * design.thickness);
   // The extensors stay slack (1 m of extra rest length): only the flexors close
   // the finger.
@@ -243,6 +261,13 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
     step.tip = tips.colwise().mean().transpose();
     step.reach = (step.tip - out.base).norm();
     const Eigen::MatrixXd y = solver.positions();
+    const Eigen::VectorXd yv = flatten(y);
+    step.min_volume_ratio = solver.model(0).min_volume_ratio(yv);
+    if (const SelfContactEnergy* contact = solver.model(0).self_contact()) {
+      const SelfContactState state = contact->state(yv);
+      step.contact_pairs = state.active_pairs;
+      step.contact_min_distance = state.min_distance;
+    }
     Eigen::MatrixXd deformed(y.rows(), 3);
     for (Eigen::Index n = 0; n < y.rows(); ++n) {
       deformed.row(n) = (inverse * Eigen::Vector3d(y.row(n).transpose())).transpose();
@@ -254,6 +279,14 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
     out.steps.push_back(step);
   };
 
+  // Intermediate equilibria to options.intermediate_tolerance, the last one (and the straight
+  // finger) to options.solver.tolerance.
+  auto set_tolerance = [&](bool final_point) {
+    NewtonOptions o = options.solver;
+    if (!final_point && options.intermediate_tolerance > 0.0)
+      o.tolerance = std::max(options.intermediate_tolerance, options.solver.tolerance);
+    if (o.tolerance != solver.options().tolerance) solver.set_options(o);
+  };
   // Every equilibrium solve of the sweep goes through here (counts, cancellation).
   SolveSummary summary;
   auto solve = [&](const Eigen::MatrixXd* guess) {
@@ -319,6 +352,7 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   bool cancelled = false;
   for (int i = 1; i <= options.steps && !cancelled; ++i) {
     const double target = flexor_slack + (l_end - flexor_slack) * i / options.steps;
+    set_tolerance(i == options.steps);
     bool ok = false;
     const int iterations_before = out.newton_iterations;
     // Continuation: each sub-step starts from the predictor Y + dY/dl dl (or the last
@@ -377,22 +411,32 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
       msg << "fem reach: step " << i << "/" << options.steps << " flexor " << target
           << " m, joint 1 " << out.steps.back().joint_angles[0] * 180.0 / 3.141592653589793
           << " deg, " << out.steps.back().newton_iterations << " Newton iterations, "
-          << summary.report();
+          << out.steps.back().contact_pairs << " contact pairs (closest "
+          << out.steps.back().contact_min_distance * 1e3 << " mm), min det F "
+          << out.steps.back().min_volume_ratio << ", " << summary.report();
       log_info(msg.str());
     }
-    if (options.stop_at_contact && out.steps.back().tip.x() <= options.contact_clearance) {
-      out.stop_reason = "contact";
-      break;
-    }
-    // The FEM has no self-contact: once a cutout's faces meet (equivalent angle = wedge angle)
-    // the model is no longer the finger (and the tendon span across the closed gap degenerates).
-    bool closed = false;
-    for (std::size_t j = 0; j < 3; ++j) {
-      closed = closed || out.steps.back().joint_angles[static_cast<Eigen::Index>(j)] >=
-                             design.joints[j].wedge_angle;
-    }
-    if (closed) {
-      out.stop_reason = "joint_limit";
+    std::string stop;
+    if (options.stop_at_contact && out.steps.back().tip.x() <= options.contact_clearance)
+      stop = "contact";
+    // Without self-contact, once a cutout's faces meet (equivalent angle = wedge angle) the model
+    // is no longer the finger (and the tendon span across the closed gap degenerates).
+    if (stop.empty() && solver.model(0).self_contact() == nullptr)
+      for (std::size_t j = 0; j < 3; ++j)
+        if (out.steps.back().joint_angles[static_cast<Eigen::Index>(j)] >=
+            design.joints[j].wedge_angle)
+          stop = "joint_limit";
+    if (!stop.empty()) {
+      out.stop_reason = stop;
+      // The last equilibrium of the sweep is always solved to the full tolerance.
+      if (solver.options().tolerance != options.solver.tolerance) {
+        set_tolerance(true);
+        if (solve(&warm) && summary.converged()) {
+          out.steps.pop_back();
+          record(target);
+          out.steps.back().newton_iterations = out.newton_iterations - iterations_before;
+        }
+      }
       break;
     }
     if (i < options.steps) update_tangent();

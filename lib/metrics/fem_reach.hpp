@@ -13,6 +13,7 @@
 
 #include "fem/material.hpp"
 #include "fem/newton_solver.hpp"
+#include "fem/self_contact_energy.hpp"
 #include "geometry/finger_design.hpp"
 #include "io/json_reader.hpp"
 #include "mesh/cgal_finger_mesher.hpp"
@@ -38,8 +39,17 @@ struct FemReachOptions {
     o.max_iterations = 40;  // warm-started steps take 10-15; fail fast otherwise
     return o;
   }();
+  // Newton tolerance (relative force residual) of the intermediate equilibria; the last one of
+  // the sweep (at the end length or wherever it stops) is solved to solver.tolerance. 0: all to
+  // solver.tolerance. 1e-3 moves the intermediate fingertips by 25 um at most against solving
+  // every step to 1e-9 and saves about a third of the Newton iterations (docs/reach.md).
+  double intermediate_tolerance = 1e-3;
   MeshingOptions meshing;  // used by the overload that meshes the design
-  bool verbose = false;    // log each step to stderr
+  // Self-contact of the cutout faces (lib/fem/self_contact_energy.hpp): with it the joints
+  // close onto their faces; without it the sweep stops when a cutout's faces meet
+  // ("joint_limit").
+  SelfContactOptions self_contact;
+  bool verbose = false;  // log each step to stderr
   // Continuation predictor: start each step's Newton solve from the linearisation
   // Y(l) + dY/dl dl (thesis (6.20)-(6.21), EquilibriumSolver::actuator_jacobian) instead of the
   // last equilibrium. Off: plain warm start (for comparison in bench_reach).
@@ -64,7 +74,10 @@ struct FemReachStep {
   Eigen::Vector3d joint_angles = Eigen::Vector3d::Zero();  // equivalent joint angles (rad)
   double flexor_tension = 0.0;                             // N, mean of the two flexors
   SolveSummary summary;                                    // of the last solve of the step
-  int newton_iterations = 0;  // of the step, over its sub-steps and retries
+  int newton_iterations = 0;          // of the step, over its sub-steps and retries
+  double min_volume_ratio = 1.0;      // smallest det F over the tets (> 0: none inverted)
+  int contact_pairs = 0;              // active self-contact pairs
+  double contact_min_distance = 0.0;  // m, smallest node-to-face distance of an active pair
 };
 
 struct FemReachResult {
@@ -73,6 +86,7 @@ struct FemReachResult {
   std::string stop_reason;     // "contact", "joint_limit" (a cutout closed), "rest_length_limit",
                                // "newton_failed" or "cancelled"
   int nodes = 0, tets = 0;     // mesh size
+  int contact_candidates = 0;  // node-triangle pairs of the self-contact (0 without it)
   double seconds = 0.0;        // wall time of the sweep (without meshing)
   int newton_iterations = 0;   // all Newton iterations of the sweep (failed attempts included)
   int solves = 0;              // equilibrium solves (sub-steps and retries included)
@@ -105,8 +119,9 @@ struct FemReachResult {
 
 // Reads the sweep keys of a study's "fem" object into OPTIONS (reach studies, design studies and
 // the FEM refinement share them): steps, flexor_rest_length_end_m, tendon_stiffness_n_per_m,
-// gravity, edge_length_m, tolerance (Newton, relative force residual). Leaves other keys to the
-// caller, who calls finish().
+// gravity, edge_length_m, tolerance (Newton, relative force residual, of the last equilibrium),
+// intermediate_tolerance (of the others), self_contact (bool). Leaves other keys to the caller,
+// who calls finish().
 void read_fem_reach_options(JsonReader& reader, FemReachOptions& options);
 
 // The sweep on a given mesh of DESIGN (finger frame, as mesh_finger returns it).

@@ -183,8 +183,12 @@ nlohmann::json fem_reach_json(const FemReachResult& fem) {
   nlohmann::json rest = nlohmann::json::array(), joint1 = nlohmann::json::array(),
                  joints = nlohmann::json::array(), reach = nlohmann::json::array(),
                  path = nlohmann::json::array(), tension = nlohmann::json::array(),
-                 iterations = nlohmann::json::array();
+                 iterations = nlohmann::json::array(), pairs = nlohmann::json::array(),
+                 gap = nlohmann::json::array(), volume = nlohmann::json::array();
   for (const auto& s : fem.steps) {
+    pairs.push_back(s.contact_pairs);
+    gap.push_back(s.contact_min_distance);
+    volume.push_back(s.min_volume_ratio);
     rest.push_back(s.flexor_rest_length);
     joint1.push_back(s.joint_angles[0] / kDeg);
     joints.push_back(
@@ -206,6 +210,10 @@ nlohmann::json fem_reach_json(const FemReachResult& fem) {
           {"tip_path_m", path},
           {"flexor_tension_n", tension},
           {"newton_iterations", iterations},
+          {"contact_pairs", pairs},
+          {"contact_min_distance_m", gap},
+          {"min_volume_ratio", volume},
+          {"contact_candidates", fem.contact_candidates},
           {"workspace_m2", fem.workspace},
           {"stop_joint1_deg", fem.final_joint1 / kDeg},
           {"max_path_distance_m", fem.max_path_distance},

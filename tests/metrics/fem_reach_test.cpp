@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -86,8 +87,11 @@ TEST(FemReach, Design2SweepConvergesAndCloses) {
   ASSERT_EQ(r.steps.size(), 7u);
   for (const auto& s : r.steps) {
     EXPECT_TRUE(s.summary.converged()) << s.summary.report();
-    EXPECT_LE(s.summary.residual, 1e-9 * 1.0001);
+    EXPECT_LE(s.summary.residual, FemReachOptions{}.intermediate_tolerance * 1.0001);
   }
+  // The straight finger and the last equilibrium to the full tolerance.
+  EXPECT_LE(r.steps.front().summary.residual, 1e-9 * 1.0001);
+  EXPECT_LE(r.steps.back().summary.residual, 1e-9 * 1.0001);
   // Straight at slack: the fingertip is where the design puts it and no tendon
   // pulls.
   const auto& first = r.steps.front();
@@ -120,6 +124,51 @@ TEST(FemReach, Design2PathAgreesWithTheKinematicModel) {
   EXPECT_LT(r.rms_path_distance, 0.006);
   EXPECT_LT(r.max_tip_offplane,
             1e-3);  // symmetric tendons keep the finger planar
+}
+
+TEST(FemReach, LooseIntermediateEquilibriaMoveTheTipByHundredthsOfAMillimetre) {
+  // The default sweep solves the intermediate steps to 1e-3 and the last to 1e-9. Against
+  // every step to 1e-9 the fingertips move by 25 um at most (measured on this sweep): 0.4 % of
+  // the FEM-to-kinematic path distance the sweep exists to measure. Bound: 0.1 mm.
+  FemReachOptions tight;
+  tight.steps = 6;
+  tight.flexor_rest_length_end = 0.186;
+  tight.intermediate_tolerance = 0.0;
+  const FemReachResult t = fem_reach(design2(), design2_mesh(), tight);
+  const FemReachResult& r = design2_sweep();
+  ASSERT_EQ(t.steps.size(), r.steps.size());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < t.steps.size(); ++i)
+    largest = std::max(largest, (t.steps[i].tip - r.steps[i].tip).norm());
+  EXPECT_LT(largest, 1e-4) << largest;
+  EXPECT_LT(std::abs(r.max_path_distance - t.max_path_distance), 1e-4);
+  EXPECT_LT(r.newton_iterations, t.newton_iterations);
+}
+
+// Self-contact lets the finger close past the point where the FEM without it failed (flexor
+// 0.174 m, joint 1 25.5 degrees, a cutout's faces passing through each other and tets
+// inverting): 14 steps of 2 mm to 0.167 m.
+TEST(FemReach, SelfContactClosesPastTheOldFailurePointWithoutInvertedElements) {
+  FemReachOptions o;
+  o.steps = 14;
+  o.flexor_rest_length_end = 0.167;
+  const FemReachResult r = fem_reach(design2(), design2_mesh(), o);
+  ASSERT_EQ(r.status, "ok") << r.stop_reason;
+  EXPECT_EQ(r.stop_reason, "rest_length_limit");
+  ASSERT_EQ(r.steps.size(), 15u);
+  EXPECT_GT(r.contact_candidates, 0);
+  for (const auto& s : r.steps) {
+    EXPECT_TRUE(s.summary.converged()) << s.summary.report();
+    EXPECT_GT(s.min_volume_ratio, 0.5) << s.flexor_rest_length;  // no tet near inversion
+    // Contact holds the faces apart: no node reaches the facing triangle's plane.
+    EXPECT_GT(s.contact_min_distance, 0.0) << s.flexor_rest_length;
+  }
+  const FemReachStep& last = r.steps.back();
+  EXPECT_GT(last.contact_pairs, 0);
+  EXPECT_GT(r.final_joint1, 35 * kDeg);  // measured 40 degrees at 0.167 m
+  // Joint 3 (30-degree wedge) is held at its faces; the path still follows the 1-DOF model.
+  EXPECT_LT(last.joint_angles[2], design2().joints[2].wedge_angle + 2 * kDeg);
+  EXPECT_LT(r.max_path_distance, 0.010);
 }
 
 TEST(FemReach, BadOptionsAreRejected) {

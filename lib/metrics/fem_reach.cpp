@@ -220,6 +220,10 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   }
   if (flexor_index.empty())
     throw InputError(design.source, "tendons", "the mesh has no flexor tendon");
+  // Strictly slack by 1 nm: at exactly its routed length round-off (the path is re-measured in
+  // the placed frame) decides whether a flexor is taut, and a taut one adds its stiffness to the
+  // straight finger's Hessian (Design 2's fingertip stiffness was 12.7 instead of 5.5 N/m).
+  flexor_slack += 1e-9;
   if (body.fingertips.empty())
     throw InputError(design.source, "", "the mesh has no fingertip node");
   const double l_end = options.flexor_rest_length_end > 0.0 ? options.flexor_rest_length_end

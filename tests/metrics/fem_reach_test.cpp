@@ -171,6 +171,23 @@ TEST(FemReach, SelfContactClosesPastTheOldFailurePointWithoutInvertedElements) {
   EXPECT_LT(r.max_path_distance, 0.010);
 }
 
+TEST(FemReach, StraightFingerStiffnessDoesNotDependOnTheSlackTendons) {
+  // At the start of the sweep the flexors are slack, so the tendon stiffness cannot enter the
+  // fingertip stiffness; a flexor left at exactly its routed length was taut by round-off on
+  // Design 2 (12.7 instead of 5.5 N/m).
+  auto stiffness = [](double tendon_stiffness) {
+    FemReachOptions o;
+    o.steps = 1;
+    o.flexor_rest_length_end = 0.1935;
+    o.fingertip_stiffness = true;
+    o.tendon_stiffness = tendon_stiffness;
+    return fem_reach(design2(), design2_mesh(), o).fingertip_stiffness;
+  };
+  const double k = stiffness(1e4);
+  EXPECT_GT(k, 1.0);
+  EXPECT_NEAR(stiffness(1e2), k, 1e-9 * k);
+}
+
 TEST(FemReach, BadOptionsAreRejected) {
   FemReachOptions o;
   o.steps = 0;

@@ -2,9 +2,12 @@
 // Shared fixtures for the FEM tests: small structured boxes, beams and seeded perturbations.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <Eigen/SparseCore>
 #include <random>
 #include <vector>
 
+#include "fem/derivative_checker.hpp"
+#include "fem/fem_model.hpp"
 #include "fem/fem_scene.hpp"
 #include "mesh/structured_box_mesh.hpp"
 
@@ -37,6 +40,21 @@ inline FemScene box_scene(const Eigen::Vector3d& size, const Eigen::Vector3i& ce
 }
 
 // X plus uniform noise of AMPLITUDE (seeded).
+// MODEL's total energy as the derivative checker's function (the Hessian from the assembled
+// lower triangle).
+inline ScalarFunction model_energy_function(const FemModel& model) {
+  return [&model](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
+    if (h) {
+      Eigen::SparseMatrix<double> lower;
+      const double e = model.hessian(x, false, lower, g);
+      *h = Eigen::MatrixXd(lower).selfadjointView<Eigen::Lower>();
+      return e;
+    }
+    if (g) return model.gradient(x, *g);
+    return model.energy(x);
+  };
+}
+
 inline Eigen::VectorXd perturbed(const Eigen::VectorXd& x, double amplitude, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-amplitude, amplitude);

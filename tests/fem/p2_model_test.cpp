@@ -54,16 +54,7 @@ TEST(QuadraticBody, AssembledModelDerivativesMatchFiniteDifferences) {
   model.set_base(Eigen::Isometry3d(Eigen::Translation3d(0.1, 0.2, 0.3)), {0.0, 0.0, -9.81});
   model.set_rest_lengths(Eigen::VectorXd::Constant(1, 0.039));
   const Eigen::VectorXd y = test::perturbed(model.rest_positions(), 4e-4, 11);
-  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
-    if (h) {
-      Eigen::SparseMatrix<double> lower;
-      const double e = model.hessian(x, false, lower, g);
-      *h = Eigen::MatrixXd(lower).selfadjointView<Eigen::Lower>();
-      return e;
-    }
-    if (g) return model.gradient(x, *g);
-    return model.energy(x);
-  };
+  const ScalarFunction f = test::model_energy_function(model);
   DerivativeCheckOptions options;
   options.step = 1e-7;
   const DerivativeCheckResult r = check_derivatives(f, y, options);

@@ -324,17 +324,7 @@ TEST(SelfContact, AssembledModelDerivativesMatchFiniteDifferencesWhileInContact)
     if (y[3 * i] > 0.025) y[3 * i] -= 0.01 - 0.4 * margin;
   y = test::perturbed(y, 0.05 * margin, 3);
   ASSERT_GT(model.self_contact()->state(y).active_pairs, 0);
-  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
-    if (h) {
-      Eigen::SparseMatrix<double> lower;
-      const double e = model.hessian(x, false, lower, g);
-      const Eigen::MatrixXd dense(lower);
-      *h = dense.selfadjointView<Eigen::Lower>();
-      return e;
-    }
-    if (g) return model.gradient(x, *g);
-    return model.energy(x);
-  };
+  const ScalarFunction f = test::model_energy_function(model);
   DerivativeCheckOptions options;
   options.step = 1e-8;
   const DerivativeCheckResult r = check_derivatives(f, y, options);

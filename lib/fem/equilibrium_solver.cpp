@@ -176,6 +176,15 @@ Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
   return j;
 }
 
+Eigen::MatrixXd EquilibriumSolver::solve_hessian(int body, const Eigen::MatrixXd& rhs) {
+  if (body < 0 || body >= num_bodies())
+    throw InputError("body " + std::to_string(body) + " out of range");
+  if (rhs.rows() != model(body).num_dofs())
+    throw InputError("Hessian solve: expected " + std::to_string(model(body).num_dofs()) +
+                     " rows, got " + std::to_string(rhs.rows()));
+  return m_solvers[static_cast<std::size_t>(body)]->solve_at_solution(rhs);
+}
+
 Eigen::VectorXd EquilibriumSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy) {
   if (dc_dy.size() != 3 * num_nodes())
     throw InputError("dC/dY: expected " + std::to_string(3 * num_nodes()) + " entries, got " +

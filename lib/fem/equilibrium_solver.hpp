@@ -57,6 +57,9 @@ class EquilibriumSolver {
   Eigen::MatrixXd actuator_jacobian();
   // dC/dl for the objective gradient DC_DY (3 num_nodes()), one extra solve per body.
   Eigen::VectorXd adjoint_gradient(const Eigen::VectorXd& dc_dy);
+  // H_b^-1 RHS for body B's exact Hessian at the last solve (RHS: 3 model(b).num_dofs() by k);
+  // throws ComputationError unless that body converged to a strict minimum.
+  Eigen::MatrixXd solve_hessian(int body, const Eigen::MatrixXd& rhs);
 
  private:
   std::vector<std::unique_ptr<FemModel>> m_models;

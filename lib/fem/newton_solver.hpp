@@ -72,6 +72,10 @@ class NewtonSolver {
   Eigen::MatrixXd actuator_jacobian();
   // dC/dl = dC/dY dY/dl for DC_DY (3N) with one solve: lambda = H^-1 dC/dY, dC/dl = -B^T lambda.
   Eigen::VectorXd adjoint_gradient(const Eigen::VectorXd& dc_dy);
+  // H^-1 RHS (3N by k) with H the exact Hessian at the last converged solve: CG with the lagged
+  // factor to 1e-12, or a factorisation of H (which also proves H positive definite). Throws
+  // ComputationError as actuator_jacobian().
+  Eigen::MatrixXd solve_at_solution(const Eigen::MatrixXd& rhs);
 
  private:
   double load_scale(const Eigen::VectorXd& y) const;
@@ -88,9 +92,6 @@ class NewtonSolver {
   // the budget runs out or the curvature is not positive.
   bool preconditioned_cg(const Eigen::VectorXd& rhs, double relative_tolerance, int budget,
                          Eigen::VectorXd& x, int& iterations) const;
-  // H^-1 RHS with H the exact Hessian at the converged m_y: CG with the lagged factor to 1e-12,
-  // or a factorisation of H (which also proves H positive definite).
-  Eigen::MatrixXd solve_at_solution(const Eigen::MatrixXd& rhs);
   void factorize_at_solution();
 
   const FemModel& m_model;

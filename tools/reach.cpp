@@ -10,6 +10,7 @@
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
 #include "io/log.hpp"
+#include "mesh/cgal_finger_mesher.hpp"
 #include "metrics/reach_study.hpp"
 #include "subcommand.hpp"
 
@@ -28,6 +29,7 @@ struct Options {
   int fem_steps = 0;
   bool fem_gravity = false;
   double edge_length = 0.0;
+  int element_order = 0;  // 0: the study's (or the default)
   std::string out;
   bool json = false;
 };
@@ -62,6 +64,7 @@ ReachStudy build_study(const Options& o) {
   if (o.fem_steps != 0) study.fem.steps = o.fem_steps;
   if (o.fem_gravity) study.fem.gravity = true;
   if (o.edge_length != 0.0) study.fem.meshing.edge_length = o.edge_length;
+  if (o.element_order != 0) study.fem.element_order = o.element_order;
   study.fem.contact_clearance = study.options.contact_clearance;
   study.fem.stop_at_contact = study.options.stop_at_contact;
   if (study.model == "fem") {
@@ -94,8 +97,13 @@ Action setup(CLI::App& app) {
   app.add_option("--fem-steps", o->fem_steps, "FEM: continuation steps (default 30)")
       ->check(CLI::Range(1, 100000));
   app.add_flag("--fem-gravity", o->fem_gravity, "FEM: include gravity (default off)");
-  app.add_option("--edge-length-m", o->edge_length, "FEM: mesh edge length (default 0.004 m)")
+  app.add_option("--edge-length-m", o->edge_length,
+                 "FEM: mesh edge length (default " + std::to_string(kDefaultEdgeLength) + " m)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--element-order", o->element_order,
+                 "FEM: 1 linear or 2 10-node tets (default " +
+                     std::to_string(kDefaultElementOrder) + ")")
+      ->check(CLI::Range(1, 2));
   app.add_option("--out", o->out, "Output folder (JSON, CSV, PNG plots)")->required();
   app.add_flag("--json", o->json, "Print one JSON object on stdout");
   return [o]() {

@@ -347,9 +347,12 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
         s->number_or("force_floor_N", out.solver.force_floor, Range::non_negative());
     s->finish();
   }
-  // "element_order": 1 linear tets (default), 2 10-node tets; node indices above (pins,
-  // tendons, fingertips) are the mesh's vertices, which keep their numbers.
-  if (scene.integer_or("element_order", 1, 1, 2) == 2)
+  // "element_order": 1 linear tets, 2 10-node tets; node indices above (pins, tendons,
+  // fingertips) are the mesh's vertices, which keep their numbers. Default: the FEM default
+  // resolution (kDefaultElementOrder, with kDefaultEdgeLength) for a designed finger; linear for
+  // box and file meshes, whose resolution the scene gives itself.
+  const int default_order = from_design ? kDefaultElementOrder : 1;
+  if (scene.integer_or("element_order", default_order, 1, 2) == 2)
     for (FemBody& body : out.bodies) body = quadratic_body(body);
   scene.finish();
   return out;

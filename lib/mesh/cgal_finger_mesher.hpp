@@ -10,9 +10,14 @@
 
 namespace softdrone {
 
-// The default target edge length (m). With it a Design 2 finger has about 2-3k nodes, which the
-// FEM solves in well under a second; tune it by mesh convergence (one constant on purpose).
-inline constexpr double kDefaultEdgeLength = 0.004;
+// The default FEM resolution of a designed finger: 10-node tets (quadratic_body) on a mesh of
+// this target edge length (m). Chosen by issue 3's criterion, the coarsest edge length whose
+// fingertip displacement under gravity is within 2 % of the mesh at half that edge length
+// (README "Mesh convergence"): P2 at 8 mm is 1.5 % from 4 mm, and 3 % stiff against the
+// Richardson limit; linear tets would need 1 mm (74k nodes) for the same. At 8 mm a Design 2
+// finger has about 2k vertices (the feature protection sets the count) and 13k P2 nodes.
+inline constexpr double kDefaultEdgeLength = 0.008;
+inline constexpr int kDefaultElementOrder = 2;
 // The default facet distance (m): how far boundary facets may stray from the input surface.
 // All finger faces are planar, so this only matters near sharp edges and cutout apexes.
 inline constexpr double kDefaultFacetDistance = 0.0005;

@@ -1,6 +1,3 @@
-// GCC 12 reports a false -Wnull-dereference inside Eigen's CHOLMOD wrapper (as in
-// lib/fem/newton_solver.cpp).
-#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include "metrics/fem_reach.hpp"
 
 #include <algorithm>
@@ -9,12 +6,9 @@
 #include <limits>
 #include <sstream>
 
-#include <Eigen/CholmodSupport>
-#include <Eigen/SparseCore>
-
 #include "fem/equilibrium_solver.hpp"
 #include "fem/fem_scene.hpp"
-#include "fem/serial_openmp_scope.hpp"
+#include "fem/quadratic_body.hpp"
 #include "io/input_error.hpp"
 #include "io/log.hpp"
 #include "mesh/cutout_faces.hpp"
@@ -52,29 +46,17 @@ std::array<std::pair<double, double>, 4> segment_spans(const FingerDesign& d) {
 
 // 1 / (w^T H^-1 w) at the last equilibrium of SOLVER (one body): w spreads a unit force equally
 // over the TIPS nodes along the palm-side normal (finger-frame -z, placed by PLACEMENT).
-double fingertip_stiffness(const EquilibriumSolver& solver, const Eigen::Isometry3d& placement,
+double fingertip_stiffness(EquilibriumSolver& solver, const Eigen::Isometry3d& placement,
                            const std::vector<int>& tips) {
-  const FemModel& model = solver.model(0);
-  const Eigen::MatrixXd y = solver.positions();
-  Eigen::VectorXd yv(3 * y.rows());
-  for (Eigen::Index n = 0; n < y.rows(); ++n) yv.segment<3>(3 * n) = y.row(n).transpose();
-  Eigen::SparseMatrix<double> h = model.hessian_pattern();
-  model.hessian(yv, false, h);
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
-  llt.cholmod().print = 0;
-  {
-    const SerialOpenMpScope serial;  // as NewtonSolver: CHOLMOD's per-supernode teams
-    llt.compute(h);
-  }
-  if (llt.info() != Eigen::Success)
-    throw ComputationError(
-        "fingertip stiffness: the Hessian of the straight finger is not "
-        "positive definite");
   const Eigen::Vector3d normal = placement.linear() * Eigen::Vector3d(0.0, 0.0, -1.0);
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(model.num_dofs());
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(solver.model(0).num_dofs());
   for (int t : tips) w.segment<3>(3 * t) = normal / static_cast<double>(tips.size());
-  const double compliance = w.dot(llt.solve(w));
-  return 1.0 / compliance;
+  try {
+    return 1.0 / w.dot(solver.solve_hessian(0, w).col(0));
+  } catch (const ComputationError&) {
+    throw ComputationError(
+        "fingertip stiffness: the Hessian of the straight finger is not positive definite");
+  }
 }
 
 }  // namespace
@@ -93,6 +75,7 @@ bool FemReachOptions::is_valid(std::string* error) const {
   std::string why;
   if (!material.is_valid(&why)) return fail("material: " + why);
   if (!solver.is_valid(&why)) return fail("solver: " + why);
+  if (element_order != 1 && element_order != 2) return fail("element_order must be 1 or 2");
   if (!self_contact.is_valid(&why)) return fail("self_contact: " + why);
   if (!(intermediate_tolerance >= 0.0 && intermediate_tolerance < 1.0))
     return fail("intermediate_tolerance must be in [0, 1)");
@@ -108,6 +91,7 @@ void read_fem_reach_options(JsonReader& reader, FemReachOptions& options) {
   options.gravity = reader.boolean_or("gravity", options.gravity);
   options.meshing.edge_length =
       reader.number_or("edge_length_m", options.meshing.edge_length, Range::positive());
+  options.element_order = reader.integer_or("element_order", options.element_order, 1, 2);
   options.solver.tolerance =
       reader.number_or("tolerance", options.solver.tolerance, Range::open(0.0, 1.0));
   options.intermediate_tolerance = reader.number_or(
@@ -201,6 +185,7 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   body.pins = finger.pins;
   body.fingertips = finger.fingertips;
   if (options.self_contact.enabled) body.contact_surfaces = find_cutout_faces(design, finger.mesh);
+  const auto vertices = rest_finger.rows();  // 10-node tets append edge nodes after these
   double flexor_slack = 0.0, extensor_slack = 0.0;
   std::vector<int> flexor_index;
   for (const auto& t : finger.tendons) {
@@ -236,7 +221,7 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   }
 
   FemScene scene;
-  scene.bodies.push_back(std::move(body));
+  scene.bodies.push_back(options.element_order == 2 ? quadratic_body(body) : std::move(body));
   scene.material = options.material;
   scene.pin_stiffness = options.pin_stiffness;
   scene.gravity = options.gravity ? Eigen::Vector3d(0.0, 0.0, -9.81) : Eigen::Vector3d::Zero();
@@ -246,7 +231,7 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   EquilibriumSolver solver(scene);
 
   FemReachResult out;
-  out.nodes = static_cast<int>(rest_finger.rows());
+  out.nodes = solver.model(0).num_nodes();
   out.tets = static_cast<int>(finger.mesh.tets.rows());
   if (const SelfContactEnergy* contact = solver.model(0).self_contact())
     out.contact_candidates = contact->num_elements();
@@ -272,8 +257,8 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
       step.contact_pairs = state.active_pairs;
       step.contact_min_distance = state.min_distance;
     }
-    Eigen::MatrixXd deformed(y.rows(), 3);
-    for (Eigen::Index n = 0; n < y.rows(); ++n) {
+    Eigen::MatrixXd deformed(vertices, 3);
+    for (Eigen::Index n = 0; n < vertices; ++n) {
       deformed.row(n) = (inverse * Eigen::Vector3d(y.row(n).transpose())).transpose();
     }
     step.joint_angles = equivalent_joint_angles(design, rest_finger, deformed);
@@ -320,9 +305,12 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
     // The force acts on the whole tip face (x = length in the finger frame), not on the single
     // fingertip node the mesher marks: a point load on one node of a linear tet mesh has no
     // mesh-independent stiffness (the local indentation grows as the mesh is refined).
+    // With 10-node tets the face's edge nodes share the force too.
+    const Eigen::MatrixXd rest = solver.rest_positions();
     std::vector<int> face;
-    for (Eigen::Index n = 0; n < rest_finger.rows(); ++n)
-      if (rest_finger(n, 0) >= design.length - 1e-6) face.push_back(static_cast<int>(n));
+    for (Eigen::Index n = 0; n < rest.rows(); ++n)
+      if ((inverse * Eigen::Vector3d(rest.row(n).transpose())).x() >= design.length - 1e-6)
+        face.push_back(static_cast<int>(n));
     if (face.empty()) face = finger.fingertips;
     out.fingertip_stiffness = fingertip_stiffness(solver, placement, face);
   }

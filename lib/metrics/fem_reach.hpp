@@ -45,6 +45,9 @@ struct FemReachOptions {
   // every step to 1e-9 and saves about a third of the Newton iterations (docs/reach.md).
   double intermediate_tolerance = 1e-3;
   MeshingOptions meshing;  // used by the overload that meshes the design
+  // 1: linear tets; 2: 10-node tets on the same mesh (quadratic_body). The default pairs with
+  // meshing.edge_length as the FEM default resolution (kDefaultElementOrder).
+  int element_order = kDefaultElementOrder;
   // Self-contact of the cutout faces (lib/fem/self_contact_energy.hpp): with it the joints
   // close onto their faces; without it the sweep stops when a cutout's faces meet
   // ("joint_limit").
@@ -119,7 +122,7 @@ struct FemReachResult {
 
 // Reads the sweep keys of a study's "fem" object into OPTIONS (reach studies, design studies and
 // the FEM refinement share them): steps, flexor_rest_length_end_m, tendon_stiffness_n_per_m,
-// gravity, edge_length_m, tolerance (Newton, relative force residual, of the last equilibrium),
+// gravity, edge_length_m, element_order, tolerance (Newton, relative force residual, of the last equilibrium),
 // intermediate_tolerance (of the others), self_contact (bool). Leaves other keys to the caller,
 // who calls finish().
 void read_fem_reach_options(JsonReader& reader, FemReachOptions& options);

@@ -9,6 +9,7 @@
 
 #include "fem/equilibrium_solver.hpp"
 #include "fem/fem_scene.hpp"
+#include "mesh/cgal_finger_mesher.hpp"
 #include "io/input_error.hpp"
 
 namespace softdrone {
@@ -89,12 +90,14 @@ TEST(FemScene, BadInputNamesTheKey) {
 }
 
 TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
-  // One finger (index 2, on the -x edge) of Design 2 at a coarse 8 mm edge, routed tendons.
+  // One finger (index 2, on the -x edge) of Design 2 at a coarse 8 mm edge, linear tets (the
+  // default resolution's 10-node tets cost ~6 x per solve; see the end), routed tendons.
   const std::string text =
       R"({
     "mesh": {"design": ")" +
       (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string() +
       R"(", "edge_length_m": 0.008, "fingers": [2]},
+    "element_order": 1,
     "pins": "mount",
     "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [0.19, 0.19, 0.208, 0.208]}
   })";
@@ -139,6 +142,19 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   std::string bad = text;
   bad.replace(bad.find("\"mount\""), 7, "{\"nodes\": [0]}");
   EXPECT_THROW(load_fem_scene(write_scene("design_bad", bad)), InputError);
+  // Without element_order a design scene has the default resolution: 10-node tets on the
+  // 8 mm mesh (kDefaultElementOrder, kDefaultEdgeLength), vertices first.
+  std::string fallback = text;
+  fallback.replace(fallback.find("\"element_order\": 1,"), 19, "");
+  fallback.replace(fallback.find("\"edge_length_m\": 0.008, "), 24, "");
+  const FemScene quadratic = load_fem_scene(write_scene("design_default", fallback));
+  ASSERT_EQ(kDefaultElementOrder, 2);
+  ASSERT_EQ(quadratic.bodies.size(), 1u);
+  EXPECT_EQ(quadratic.bodies[0].quadratic_tets.rows(), body.mesh.tets.rows());
+  EXPECT_EQ(quadratic.bodies[0].quadratic_tets.cols(), 10);
+  EXPECT_TRUE(quadratic.bodies[0].mesh.nodes.topRows(body.mesh.nodes.rows()).isApprox(
+      body.mesh.nodes, 1e-15));
+  EXPECT_EQ(quadratic.bodies[0].tendons[0].nodes, body.tendons[0].nodes);
 }
 
 TEST(FemScene, BoxCopiesAreOneBodyEachRotatedPlacedAndPinnedByRegion) {

@@ -18,19 +18,32 @@ const FingerDesign& design2() {
   return d;
 }
 
+// The sweep tests run linear tets at 4 mm (the resolution they were measured at, about 6 x
+// cheaper per Newton iteration than the default 10-node tets at 8 mm); the default resolution
+// has its own test below.
 const FingerMesh& design2_mesh() {
-  static const FingerMesh m = mesh_finger(design2());
+  static const FingerMesh m = [] {
+    MeshingOptions o;
+    o.edge_length = 0.004;
+    return mesh_finger(design2(), o);
+  }();
   return m;
 }
 
-// A short Design 2 sweep at the default mesh resolution (6 continuation steps of 1.5 mm, flexor
+FemReachOptions linear_options() {
+  FemReachOptions o;
+  o.element_order = 1;
+  return o;
+}
+
+// A short Design 2 sweep, linear tets at 4 mm (6 continuation steps of 1.5 mm, flexor
 // from slack to 0.186 m, about 12 degrees of joint 1), computed once: the 30-step sweep is the
 // benchmark's job (bench_reach), a unit test must stay fast. Short steps are the cheap way
 // there: Newton needs ~6 iterations for a 1.5 mm step with the tangent predictor, but a 4.5 mm
 // step costs more than three 1.5 mm steps (and a 9 mm step from slack far more, with halvings).
 const FemReachResult& design2_sweep() {
   static const FemReachResult r = [] {
-    FemReachOptions o;
+    FemReachOptions o = linear_options();
     o.steps = 6;
     o.flexor_rest_length_end = 0.186;
     return fem_reach(design2(), design2_mesh(), o);
@@ -130,7 +143,7 @@ TEST(FemReach, LooseIntermediateEquilibriaMoveTheTipByHundredthsOfAMillimetre) {
   // The default sweep solves the intermediate steps to 1e-3 and the last to 1e-9. Against
   // every step to 1e-9 the fingertips move by 25 um at most (measured on this sweep): 0.4 % of
   // the FEM-to-kinematic path distance the sweep exists to measure. Bound: 0.1 mm.
-  FemReachOptions tight;
+  FemReachOptions tight = linear_options();
   tight.steps = 6;
   tight.flexor_rest_length_end = 0.186;
   tight.intermediate_tolerance = 0.0;
@@ -149,7 +162,7 @@ TEST(FemReach, LooseIntermediateEquilibriaMoveTheTipByHundredthsOfAMillimetre) {
 // 0.174 m, joint 1 25.5 degrees, a cutout's faces passing through each other and tets
 // inverting): 14 steps of 2 mm to 0.167 m.
 TEST(FemReach, SelfContactClosesPastTheOldFailurePointWithoutInvertedElements) {
-  FemReachOptions o;
+  FemReachOptions o = linear_options();
   o.steps = 14;
   o.flexor_rest_length_end = 0.167;
   const FemReachResult r = fem_reach(design2(), design2_mesh(), o);
@@ -176,7 +189,7 @@ TEST(FemReach, StraightFingerStiffnessDoesNotDependOnTheSlackTendons) {
   // fingertip stiffness; a flexor left at exactly its routed length was taut by round-off on
   // Design 2 (12.7 instead of 5.5 N/m).
   auto stiffness = [](double tendon_stiffness) {
-    FemReachOptions o;
+    FemReachOptions o = linear_options();
     o.steps = 1;
     o.flexor_rest_length_end = 0.1935;
     o.fingertip_stiffness = true;
@@ -195,6 +208,44 @@ TEST(FemReach, BadOptionsAreRejected) {
   o = FemReachOptions{};
   o.flexor_rest_length_end = 0.5;  // longer than the slack tendon
   EXPECT_THROW(fem_reach(design2(), design2_mesh(), o), InputError);
+  o = FemReachOptions{};
+  o.element_order = 3;
+  EXPECT_THROW(fem_reach(design2(), design2_mesh(), o), InputError);
+}
+
+// The default resolution (10-node tets on the 8 mm mesh, kDefaultElementOrder and
+// kDefaultEdgeLength): the sweep runs on the quadratic body (edge nodes appended after the
+// vertices), measures the joints on the vertices, and closes the finger like the linear 4 mm
+// model. One step of 2 mm to 0.1915 m.
+TEST(FemReach, DefaultQuadraticTetsCloseTheFingerLikeTheLinearModel) {
+  FemReachOptions o;
+  ASSERT_EQ(o.element_order, 2);
+  o.steps = 1;
+  o.flexor_rest_length_end = 0.1915;
+  o.fingertip_stiffness = true;
+  const FingerMesh coarse = mesh_finger(design2());  // the default 8 mm
+  const FemReachResult q = fem_reach(design2(), coarse, o);
+  ASSERT_EQ(q.status, "ok") << q.stop_reason;
+  ASSERT_EQ(q.steps.size(), 2u);
+  EXPECT_GT(q.nodes, 4 * coarse.mesh.nodes.rows());  // edge nodes: about 6 x the vertices
+  for (const auto& s : q.steps) EXPECT_TRUE(s.summary.converged()) << s.summary.report();
+  EXPECT_LE(q.steps.back().summary.residual, 1e-9 * 1.0001);
+  FemReachOptions l = linear_options();
+  l.steps = 1;
+  l.flexor_rest_length_end = 0.1915;
+  l.fingertip_stiffness = true;
+  const FemReachResult r = fem_reach(design2(), design2_mesh(), l);
+  ASSERT_EQ(r.steps.size(), 2u);
+  // The joints close by the tendon's travel, which the stiffness hardly changes: measured
+  // joint 1 4.506 vs 4.571 degrees, fingertips 0.24 mm apart; bounds 0.5 degree and 1 mm.
+  for (std::size_t i = 1; i < 2; ++i) {
+    EXPECT_NEAR(q.steps[i].joint_angles[0], r.steps[i].joint_angles[0], 0.5 * kDeg) << i;
+    EXPECT_LT((q.steps[i].tip - r.steps[i].tip).norm(), 1e-3) << i;
+  }
+  // Linear tets lock in bending: the quadratic finger is softer at its tip (measured 4.72 vs
+  // 5.51 N/m; README mesh table).
+  EXPECT_GT(q.fingertip_stiffness, 0.0);
+  EXPECT_LT(q.fingertip_stiffness, r.fingertip_stiffness);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 //   BM_BoxUnderGravity/1: 0.2 x 0.02 x 0.025 m box, 40 x 4 x 5 cells, 6 tets per cell (1230
 //     nodes), Dragon Skin 30, clamped at x = 0 by pins, gravity; target <= 40 ms.
 //   BM_BoxUnderGravity/2: the same at 80 x 8 x 10 cells (8019 nodes); target <= 600 ms.
+//     Third argument 1: NewtonOptions::threaded_factorization (OpenBLAS on every thread for
+//     factors of >= 1e9 flops, i.e. the 8019-node box only; not bitwise thread-independent).
 //   BM_BoxSetup/N: building the model (sparsity pattern, CHOLMOD symbolic analysis), once per mesh.
 //   BM_Design2Scene/F/R: geometry/design2_scene.json with F fingers (1, or 4 in parallel).
 //   BM_Design2Continuation/R: 10 warm-started solves of one finger, the flexors shortened 1 mm
@@ -49,17 +51,20 @@ void time_solves_from_rest(benchmark::State& state, const FemScene& scene) {
   }
 }
 
-// Second argument: 1 = inexact Newton with the lagged factor (the default), 0 = plain Newton.
+// Second argument: 1 = inexact Newton with the lagged factor (the default), 0 = plain Newton;
+// third: 1 = threaded factorisation of a large factor (off by default).
 void BM_BoxUnderGravity(benchmark::State& state) {
   FemScene scene = box_scene(static_cast<int>(state.range(0)));
   scene.solver.reuse_factorization = state.range(1) != 0;
+  scene.solver.threaded_factorization = state.range(2) != 0;
   time_solves_from_rest(state, scene);
 }
 BENCHMARK(BM_BoxUnderGravity)
-    ->Args({1, 1})
-    ->Args({1, 0})
-    ->Args({2, 1})
-    ->Args({2, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 0, 0})
+    ->Args({2, 1, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -61,12 +61,15 @@ BENCHMARK(BM_Hessian)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // Numeric factorisation of the fixture's Hessian. Second argument: 1 = inside a
 // SerialOpenMpScope as the Newton solver runs it (lib/fem), 0 = without, so that CHOLMOD 3 opens
-// its 4-thread OpenMP teams in every supernode.
+// its 4-thread OpenMP teams in every supernode, 2 = inside a threaded scope (CHOLMOD's regions
+// serial, OpenBLAS on omp_get_max_threads() threads: NewtonOptions::threaded_factorization).
 template <typename Solver>
 void BM_Factorize(benchmark::State& state) {
   BoxFixture f(static_cast<int>(state.range(0)));
   std::optional<SerialOpenMpScope> serial;
-  if (state.range(1) != 0) serial.emplace();
+  if (state.range(1) != 0)
+    serial.emplace(state.range(1) == 2 ? SerialOpenMpScope::Blas::threaded
+                                       : SerialOpenMpScope::Blas::serial);
   Solver solver;
   solver.analyzePattern(f.h);
   for (auto _ : state) {
@@ -80,6 +83,8 @@ BENCHMARK(BM_Factorize<Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower>>)
     ->Args({2, 1})
     ->Args({1, 0})
     ->Args({2, 0})
+    ->Args({1, 2})
+    ->Args({2, 2})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Factorize<Eigen::CholmodSimplicialLLT<Lower, Eigen::Lower>>)
     ->Args({1, 1})

@@ -3,6 +3,8 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include "fem/newton_solver.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -26,6 +28,8 @@ bool NewtonOptions::is_valid(std::string* error) const {
   if (!(armijo > 0.0 && armijo < 1.0)) return fail("armijo must be in (0, 1)");
   if (!(force_floor >= 0.0 && std::isfinite(force_floor)))
     return fail("force_floor_N must be in [0, inf)");
+  if (!(threaded_factorization_min_flops >= 0.0))
+    return fail("threaded_factorization_min_flops must be in [0, inf]");
   return true;
 }
 
@@ -135,10 +139,10 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
   // A CG iteration costs two triangular solves (4 lnz flops) and a product with H (4 nnz
   // flops), at a rate some 8 times lower than the supernodal factorisation's dense kernels:
   // the budget is the number of iterations that cost about one factorisation.
-  const double factor_flops = m_llt.cholmod().fl;
+  m_factor_flops = m_llt.cholmod().fl;
   const double iteration_flops =
       4.0 * m_llt.cholmod().lnz + 4.0 * static_cast<double>(m_hp.nonZeros());
-  m_pcg_budget = static_cast<int>(std::clamp(factor_flops / (8.0 * iteration_flops), 3.0, 30.0));
+  m_pcg_budget = static_cast<int>(std::clamp(m_factor_flops / (8.0 * iteration_flops), 3.0, 30.0));
   m_y = model.rest_positions();
 }
 
@@ -167,11 +171,30 @@ Eigen::MatrixXd NewtonSolver::from_permuted(const Eigen::MatrixXd& p) const {
   return v;
 }
 
+bool NewtonSolver::threaded_blas() const {
+  // Alone: not inside a scope (a body worker thread) nor any parallel region (a study).
+  return m_options.threaded_factorization &&
+         m_factor_flops >= m_options.threaded_factorization_min_flops &&
+         !SerialOpenMpScope::active() && omp_get_level() == 0 && omp_get_max_threads() > 1;
+}
+
 bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
-  const SerialOpenMpScope serial;  // CHOLMOD 3 opens a 4-thread team per supernode
+  // CHOLMOD 3 opens a 4-thread team per supernode: always run those on this thread.
+  const SerialOpenMpScope scope(threaded_blas() ? SerialOpenMpScope::Blas::threaded
+                                                : SerialOpenMpScope::Blas::serial);
   m_llt.factorize(h);
   m_have_factor = m_llt.info() == Eigen::Success;
   return m_have_factor;
+}
+
+Eigen::VectorXd NewtonSolver::factor_solve(const Eigen::VectorXd& rhs) const {
+  const SerialOpenMpScope serial;
+  return m_llt.solve(rhs);
+}
+
+Eigen::MatrixXd NewtonSolver::factor_solve(const Eigen::MatrixXd& rhs) const {
+  const SerialOpenMpScope serial;
+  return m_llt.solve(rhs);
 }
 
 bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
@@ -204,7 +227,7 @@ bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative
   const double target = relative_tolerance * rhs.norm();
   if (!(target > 0.0)) return true;  // rhs = 0: x = 0
   Eigen::VectorXd r = to_permuted(rhs), xp = Eigen::VectorXd::Zero(rhs.size());
-  Eigen::VectorXd z = m_llt.solve(r);
+  Eigen::VectorXd z = factor_solve(r);
   Eigen::VectorXd d = z, hd;
   double rz = r.dot(z);
   for (int k = 0; k < budget; ++k) {
@@ -219,7 +242,7 @@ bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative
       x = from_permuted(xp);
       return x.allFinite();
     }
-    z = m_llt.solve(r);
+    z = factor_solve(r);
     const double rz_next = r.dot(z);
     d = z + (rz_next / rz) * d;
     rz = rz_next;
@@ -274,7 +297,7 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
         try_lagged && preconditioned_cg(-m_g, forcing, m_pcg_budget, step, s.pcg_iterations);
     if (!last_step_lagged) {
       if (!factorize_newton_hessian(s)) return finish(SolveStatus::line_search_failed);
-      step = from_permuted(m_llt.solve(to_permuted(-m_g)));
+      step = from_permuted(factor_solve(to_permuted(-m_g)));
     }
     const double slope = m_g.dot(step);
     if (!step.allFinite() || !(slope < 0.0)) return finish(SolveStatus::line_search_failed);
@@ -339,7 +362,7 @@ Eigen::MatrixXd NewtonSolver::solve_at_solution(const Eigen::MatrixXd& rhs) {
     if (ok) return x;
   }
   factorize_at_solution();
-  return from_permuted(m_llt.solve(to_permuted(rhs)));
+  return from_permuted(factor_solve(to_permuted(rhs)));
 }
 
 void NewtonSolver::factorize_at_solution() {

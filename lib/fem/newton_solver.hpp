@@ -32,6 +32,16 @@ struct NewtonOptions {
   // tiny (a 1e-2 kg/m^3 gripper: 1e-5 N) the round-off of the pin springs (~1e-12 N per pin)
   // would otherwise sit above tolerance * load; 0 = no floor.
   double force_floor = 0.0;
+  // A body solved alone (no enclosing parallel region, not on a body worker thread) whose factor
+  // has at least threaded_factorization_min_flops flops is factorised with OpenBLAS on
+  // omp_get_max_threads() threads (SerialOpenMpScope::Blas::threaded; CHOLMOD's own regions
+  // stay serial). Meant for an idle machine (under load it is many times slower: OpenBLAS's
+  // threads wait for each other; BENCHMARKS.md, "FEM, session 4"), and the factor, hence the
+  // solution, then differs in the last bits between thread counts and from the same body solved
+  // on a worker thread; false (default): every CHOLMOD call is single-threaded and results are
+  // bitwise identical for any thread count.
+  bool threaded_factorization = false;
+  double threaded_factorization_min_flops = 1e9;  // smaller factors lose (BENCHMARKS.md)
   bool is_valid(std::string* error = nullptr) const;
 };
 
@@ -85,6 +95,12 @@ class NewtonSolver {
   Eigen::MatrixXd to_permuted(const Eigen::MatrixXd& v) const;
   Eigen::MatrixXd from_permuted(const Eigen::MatrixXd& v) const;
   bool factorize(const Eigen::SparseMatrix<double>& h);
+  // Whether factorize() lets OpenBLAS use several threads (see threaded_factorization).
+  bool threaded_blas() const;
+  // F^-1 RHS with the current factor F of P H P^T (RHS permuted), single-threaded: OpenBLAS's
+  // 2-thread dgemv in CHOLMOD's supernodal solve would change its bits with the thread count.
+  Eigen::VectorXd factor_solve(const Eigen::VectorXd& rhs) const;
+  Eigen::MatrixXd factor_solve(const Eigen::MatrixXd& rhs) const;
   // Factorises m_h at m_y (with the PSD fallbacks); false if even that fails.
   bool factorize_newton_hessian(SolveSummary& s);
   // Solves H x = RHS (H = m_h, applied as P^T m_hp P) to RELATIVE_TOLERANCE by CG preconditioned
@@ -109,6 +125,7 @@ class NewtonSolver {
   bool m_factor_at_solution = false;  // m_llt holds the exact Hessian at m_y
   bool m_have_factor = false;         // m_llt holds a factor of some SPD (projected) Hessian
   bool m_h_at_solution = false;       // m_h is the exact Hessian at m_y
+  double m_factor_flops = 0.0;        // of one numeric factorisation (CHOLMOD's analysis)
   int m_pcg_budget = 0;               // CG iterations worth about one factorisation
   double m_energy_noise = 0.0;        // J: absolute round-off of the elastic energy sum
 };

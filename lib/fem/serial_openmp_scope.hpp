@@ -16,20 +16,35 @@
 // it forwards to libgomp unchanged. The scope also sets the
 // calling thread's nthreads-var to 1, so that an OpenMP build of OpenBLAS plans its split for one
 // thread (it would otherwise wait for partner threads that never come).
+//
+// Blas::threaded (a single large factorisation, NewtonOptions::threaded_factorization): only
+// the regions opened from CHOLMOD's own code (found by the return address of GOMP_parallel in
+// libcholmod's executable segments) run on the calling thread; every other region, i.e.
+// OpenBLAS's, forwards to libgomp, and nthreads-var is left alone, so that the dense supernodal
+// kernels use omp_get_max_threads() threads. Its results depend on that thread count (OpenBLAS
+// splits dpotrf/dsyrk/dgemm/dtrsm differently). Nested in a serial scope it stays serial; where
+// libcholmod cannot be located it is a serial scope.
 namespace softdrone {
 
 class SerialOpenMpScope {
  public:
-  SerialOpenMpScope();
+  enum class Blas { serial, threaded };
+  explicit SerialOpenMpScope(Blas blas = Blas::serial);
   ~SerialOpenMpScope();
   SerialOpenMpScope(const SerialOpenMpScope&) = delete;
   SerialOpenMpScope& operator=(const SerialOpenMpScope&) = delete;
 
   // True while a scope is open on the calling thread.
   static bool active();
+  // True while the innermost scope on the calling thread lets OpenBLAS's regions through.
+  static bool blas_threaded();
+  // True if ADDRESS lies in the code of the loaded object that defines cholmod_factorize: the
+  // test a threaded scope applies to the return address of every region it sees.
+  static bool is_cholmod_code(const void* address);
 
  private:
-  bool m_outer;  // the outermost scope on this thread restores the state
+  bool m_saved_active;
+  bool m_saved_threaded;
   int m_saved_threads;
 };
 

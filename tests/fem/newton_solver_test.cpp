@@ -1,10 +1,11 @@
 // Newton with CHOLMOD: convergence (checked by the residual recomputed here), the clamped
-// cantilever against beam theory, honest statuses, warm starts and parallel bodies.
+// cantilever against beam theory, honest statuses, warm starts, parallel bodies and threads.
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <cmath>
+#include <string>
 
 #include "fem/equilibrium_solver.hpp"
 #include "fem_test_util.hpp"
@@ -208,6 +209,75 @@ TEST(Newton, ParallelBodiesGiveTheSameBitsForAnyThreadCount) {
   EXPECT_EQ((y1 - y2).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ((a1 - a2).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT(a1.norm(), 0.0);
+}
+
+// One body solved on its own, with 1 and 2 threads: positions and a Hessian solve at the
+// equilibrium. The block's cross-section of 6 x 6 cells gives supernodes large enough for
+// OpenBLAS to split the dgemv of CHOLMOD's triangular solves over 2 threads, which changed the
+// last bits when those solves ran outside a SerialOpenMpScope.
+struct SingleBodyRun {
+  Eigen::MatrixXd y;
+  Eigen::MatrixXd h_inverse_rhs;
+  SolveSummary summary;
+};
+
+SingleBodyRun solve_block(int threads, const NewtonOptions& options) {
+  FemScene scene = test::box_scene({0.04, 0.03, 0.03}, {8, 6, 6});
+  scene.solver = options;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  EquilibriumSolver solver(scene);
+  SingleBodyRun run;
+  run.summary = solver.solve(Eigen::VectorXd());
+  run.y = solver.positions();
+  run.h_inverse_rhs = solver.solve_hessian(0, Eigen::MatrixXd::Ones(3 * solver.num_nodes(), 1));
+  omp_set_num_threads(saved);
+  return run;
+}
+
+TEST(Newton, ASingleBodyGivesTheSameBitsForAnyThreadCount) {
+  const SingleBodyRun one = solve_block(1, NewtonOptions{});
+  const SingleBodyRun two = solve_block(2, NewtonOptions{});
+  ASSERT_TRUE(one.summary.converged()) << one.summary.report();
+  ASSERT_TRUE(two.summary.converged()) << two.summary.report();
+  EXPECT_EQ((one.y - two.y).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((one.h_inverse_rhs - two.h_inverse_rhs).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(one.h_inverse_rhs.norm(), 0.0);
+}
+
+TEST(Newton, ThreadedFactorisationAgreesAndStaysSerialOnBodyWorkerThreads) {
+  NewtonOptions threaded;
+  threaded.threaded_factorization = true;
+  threaded.threaded_factorization_min_flops = 0.0;  // this small block too
+  // Alone: OpenBLAS may split the factorisation, the answer agrees to round-off.
+  const SingleBodyRun serial = solve_block(2, NewtonOptions{});
+  const SingleBodyRun parallel = solve_block(2, threaded);
+  ASSERT_TRUE(parallel.summary.converged()) << parallel.summary.report();
+  const double sag =
+      (serial.y - test::box_scene({0.04, 0.03, 0.03}, {8, 6, 6}).bodies[0].mesh.nodes)
+          .cwiseAbs()
+          .maxCoeff();
+  EXPECT_GT(sag, 1e-5);
+  EXPECT_LT((serial.y - parallel.y).cwiseAbs().maxCoeff(), 1e-9 * sag);
+  // Several bodies run on worker threads, whose CHOLMOD calls stay single-threaded: the same
+  // bits as without the option.
+  FemScene scene = test::box_scene({0.04, 0.03, 0.03}, {8, 6, 6});
+  scene.bodies.push_back(scene.bodies[0]);
+  auto run = [&](const NewtonOptions& options) {
+    scene.solver = options;
+    EquilibriumSolver solver(scene);
+    EXPECT_TRUE(solver.solve(Eigen::VectorXd()).converged());
+    return Eigen::MatrixXd(solver.positions());
+  };
+  EXPECT_EQ((run(NewtonOptions{}) - run(threaded)).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Newton, ThreadedFactorisationThresholdMustNotBeNegative) {
+  NewtonOptions options;
+  options.threaded_factorization_min_flops = -1.0;
+  std::string error;
+  EXPECT_FALSE(options.is_valid(&error));
+  EXPECT_NE(error.find("threaded_factorization_min_flops"), std::string::npos);
 }
 
 }  // namespace

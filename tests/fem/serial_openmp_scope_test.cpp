@@ -1,7 +1,9 @@
 // SerialOpenMpScope: regions opened inside a scope run on the calling thread, completely;
-// outside a scope, or nested in an enclosing region, OpenMP behaves as usual.
+// outside a scope, or nested in an enclosing region, OpenMP behaves as usual; a threaded scope
+// serialises only CHOLMOD's regions.
 #include "fem/serial_openmp_scope.hpp"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -70,6 +72,41 @@ TEST(SerialOpenMpScope, InsideATeamOfOneRegionsRunOnTheCallingThread) {
   }
   EXPECT_EQ(r.team_size, 1);
   EXPECT_EQ(r.loop_sum, 499500);
+}
+
+TEST(SerialOpenMpScope, AThreadedScopeSerialisesOnlyCholmodsRegions) {
+  const int threads = omp_get_max_threads();
+  {
+    const SerialOpenMpScope threaded(SerialOpenMpScope::Blas::threaded);
+    EXPECT_TRUE(SerialOpenMpScope::active());
+    EXPECT_TRUE(SerialOpenMpScope::blas_threaded());
+    EXPECT_EQ(omp_get_max_threads(), threads);  // OpenBLAS plans for every thread
+    EXPECT_EQ(run_region().team_size, 2);       // not opened from CHOLMOD: a real team
+    {
+      const SerialOpenMpScope serial;  // a serial scope inside is serial
+      EXPECT_FALSE(SerialOpenMpScope::blas_threaded());
+      EXPECT_EQ(omp_get_max_threads(), 1);
+      EXPECT_EQ(run_region().team_size, 1);
+    }
+    EXPECT_TRUE(SerialOpenMpScope::blas_threaded());
+    EXPECT_EQ(omp_get_max_threads(), threads);
+  }
+  EXPECT_FALSE(SerialOpenMpScope::active());
+  {
+    const SerialOpenMpScope serial;
+    const SerialOpenMpScope threaded(SerialOpenMpScope::Blas::threaded);  // stays serial
+    EXPECT_FALSE(SerialOpenMpScope::blas_threaded());
+    EXPECT_EQ(omp_get_max_threads(), 1);
+    EXPECT_EQ(run_region().team_size, 1);
+  }
+  EXPECT_EQ(omp_get_max_threads(), threads);
+}
+
+TEST(SerialOpenMpScope, TellsCholmodsCodeFromOpenBlasAndOurs) {
+  EXPECT_TRUE(SerialOpenMpScope::is_cholmod_code(dlsym(RTLD_DEFAULT, "cholmod_factorize")));
+  EXPECT_TRUE(SerialOpenMpScope::is_cholmod_code(dlsym(RTLD_DEFAULT, "cholmod_super_numeric")));
+  EXPECT_FALSE(SerialOpenMpScope::is_cholmod_code(dlsym(RTLD_DEFAULT, "dgemm_")));
+  EXPECT_FALSE(SerialOpenMpScope::is_cholmod_code(reinterpret_cast<const void*>(&run_region)));
 }
 
 }  // namespace

@@ -16,6 +16,17 @@
 #include "io/input_error.hpp"
 
 namespace softdrone {
+namespace {
+
+// Forcing term of the inexact Newton step: eta = min(0.1, sqrt(residual)) (Eisenstat & Walker),
+// safeguarded against oversolving the last step, eta >= 0.5 tolerance / residual, and capped at
+// 0.1 (Kelley, Iterative Methods for Linear and Nonlinear Equations, 1995, eq. 6.20): a step
+// that reduces the linear residual by eta leaves about eta * residual < tolerance.
+double forcing_term(double residual, double tolerance) {
+  return std::min(0.1, std::max(std::sqrt(residual), 0.5 * tolerance / residual));
+}
+
+}  // namespace
 
 bool NewtonOptions::is_valid(std::string* error) const {
   auto fail = [&](const char* message) {
@@ -284,12 +295,12 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     ++s.iterations;
     m_model.hessian(m_y, false, m_h);
     permute_hessian();
-    // Forcing term eta = min(0.1, sqrt(residual)): superlinear convergence of the inexact
-    // Newton iteration (Eisenstat & Walker), exact enough near the solution.
+    // Forcing term (forcing_term): superlinear convergence of the inexact Newton iteration,
+    // without oversolving the step that reaches the tolerance.
     // A lagged step that did not at least halve the residual (round-off floor near the
     // solution, or a factor too far from the current Hessian) is not tried again: the next
     // iteration factorises.
-    const double forcing = std::min(0.1, std::sqrt(s.residual));
+    const double forcing = forcing_term(s.residual, m_options.tolerance);
     const bool try_lagged = m_options.reuse_factorization && m_have_factor &&
                             !(last_step_lagged && s.residual > 0.5 * last_residual);
     last_residual = s.residual;

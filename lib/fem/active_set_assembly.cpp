@@ -10,7 +10,7 @@
 namespace softdrone {
 
 Eigen::SparseMatrix<double> pattern_with_couplings(const Eigen::SparseMatrix<double>& base,
-                                                   const ElementEnergy& term,
+                                                   std::span<const std::span<const int>> node_sets,
                                                    std::vector<int>& base_to_union) {
   const auto n = static_cast<int>(base.rows());
   // Column lists of the union: the base entries, then the term's couplings (row >= col).
@@ -18,8 +18,7 @@ Eigen::SparseMatrix<double> pattern_with_couplings(const Eigen::SparseMatrix<dou
   for (int c = 0; c < n; ++c)
     for (Eigen::SparseMatrix<double>::InnerIterator it(base, c); it; ++it)
       columns[static_cast<std::size_t>(c)].push_back(static_cast<int>(it.row()));
-  for (int e = 0; e < term.num_elements(); ++e) {
-    const auto nodes = term.element_nodes(e);
+  for (const std::span<const int> nodes : node_sets) {
     for (int a : nodes)
       for (int b : nodes)
         for (int i = 0; i < 3; ++i)
@@ -54,6 +53,34 @@ Eigen::SparseMatrix<double> pattern_with_couplings(const Eigen::SparseMatrix<dou
   return out;
 }
 
+std::vector<std::span<const int>> element_node_sets(const ElementEnergy& term) {
+  std::vector<std::span<const int>> sets;
+  sets.reserve(static_cast<std::size_t>(term.num_elements()));
+  for (int e = 0; e < term.num_elements(); ++e) sets.push_back(term.element_nodes(e));
+  return sets;
+}
+
+void add_element_hessian(std::span<const int> nodes, const double* local,
+                         Eigen::SparseMatrix<double>& hessian) {
+  const auto size = static_cast<int>(3 * nodes.size());
+  auto dof = [&](int p) { return 3 * nodes[static_cast<std::size_t>(p / 3)] + p % 3; };
+  for (int q = 0; q < size; ++q) {
+    const int c = dof(q);
+    const int* first = hessian.innerIndexPtr() + hessian.outerIndexPtr()[c];
+    const int* last = hessian.innerIndexPtr() + hessian.outerIndexPtr()[c + 1];
+    for (int p = 0; p < size; ++p) {
+      const int r = dof(p);
+      if (r < c) continue;
+      const int* at = std::lower_bound(first, last, r);
+      if (at == last || *at != r)
+        throw ComputationError("active-set assembly: coupling missing from the pattern");
+      hessian.valuePtr()[at - hessian.innerIndexPtr()] +=
+          local[static_cast<std::size_t>(p) +
+                static_cast<std::size_t>(size) * static_cast<std::size_t>(q)];
+    }
+  }
+}
+
 double add_elements(const ElementEnergy& term, std::span<const int> elements,
                     const Eigen::VectorXd& positions, Eigen::VectorXd* gradient,
                     Eigen::SparseMatrix<double>* hessian, bool project_psd, double* magnitude) {
@@ -73,25 +100,11 @@ double add_elements(const ElementEnergy& term, std::span<const int> elements,
     total += energy;
     abs_total += std::abs(energy);
     if (!std::isfinite(energy)) continue;  // derivatives undefined; the total says so
-    auto dof = [&](int p) { return 3 * nodes[static_cast<std::size_t>(p / 3)] + p % 3; };
     if (gradient)
-      for (int p = 0; p < size; ++p) (*gradient)[dof(p)] += g[static_cast<std::size_t>(p)];
-    if (hessian)
-      for (int q = 0; q < size; ++q) {
-        const int c = dof(q);
-        const int* first = hessian->innerIndexPtr() + hessian->outerIndexPtr()[c];
-        const int* last = hessian->innerIndexPtr() + hessian->outerIndexPtr()[c + 1];
-        for (int p = 0; p < size; ++p) {
-          const int r = dof(p);
-          if (r < c) continue;
-          const int* at = std::lower_bound(first, last, r);
-          if (at == last || *at != r)
-            throw ComputationError("active-set assembly: coupling missing from the pattern");
-          hessian->valuePtr()[at - hessian->innerIndexPtr()] +=
-              h[static_cast<std::size_t>(p) +
-                static_cast<std::size_t>(size) * static_cast<std::size_t>(q)];
-        }
-      }
+      for (int p = 0; p < size; ++p)
+        (*gradient)[3 * nodes[static_cast<std::size_t>(p / 3)] + p % 3] +=
+            g[static_cast<std::size_t>(p)];
+    if (hessian) add_element_hessian(nodes, h.data(), *hessian);
   }
   if (magnitude) *magnitude = abs_total;
   return std::isnan(total) ? std::numeric_limits<double>::infinity() : total;

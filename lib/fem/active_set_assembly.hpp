@@ -14,11 +14,19 @@
 
 namespace softdrone {
 
-// The lower-triangle pattern of BASE (square, 3N) extended by every coupling of TERM's
-// elements. BASE_TO_UNION[k] is the position of BASE's k-th nonzero in the result.
+// The lower-triangle pattern of BASE (square, 3N) extended by the couplings of NODE_SETS: every
+// dof of a set's nodes with every other dof of that set. BASE_TO_UNION[k] is the position of
+// BASE's k-th nonzero in the result.
 Eigen::SparseMatrix<double> pattern_with_couplings(const Eigen::SparseMatrix<double>& base,
-                                                   const ElementEnergy& term,
+                                                   std::span<const std::span<const int>> node_sets,
                                                    std::vector<int>& base_to_union);
+// The node sets of TERM's elements (element_nodes), for pattern_with_couplings.
+std::vector<std::span<const int>> element_node_sets(const ElementEnergy& term);
+
+// Adds LOCAL (3n by 3n, column-major), the Hessian of a term on the n NODES, to the lower
+// triangle of HESSIAN, whose pattern must hold those couplings (ComputationError otherwise).
+void add_element_hessian(std::span<const int> nodes, const double* local,
+                         Eigen::SparseMatrix<double>& hessian);
 
 // Adds the ELEMENTS of TERM at POSITIONS (3N): returns their energy sum; adds their gradients
 // to GRADIENT and their Hessians (PSD-projected with PROJECT_PSD) to the lower triangle of

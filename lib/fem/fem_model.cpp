@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
+#include <utility>
 
 #include "fem/active_set_assembly.hpp"
 #include "io/input_error.hpp"
@@ -46,14 +48,30 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
       m_mesh_p2 ? m_mesh_p2->consistent_load_weights(n, material.density)
                 : m_mesh->lumped_masses(n, material.density));
   m_assembler = std::make_unique<SparseAssembler>(
-      n, std::vector<const ElementEnergy*>{&elastic_energy(), m_tendons.get(), m_pins.get(),
-                                           m_gravity.get()});
-  if (contact.enabled && !m_body.contact_surfaces.empty()) {
+      n, std::vector<const ElementEnergy*>{&elastic_energy(), m_pins.get(), m_gravity.get()});
+  if (contact.enabled && !m_body.contact_surfaces.empty())
     m_contact = std::make_unique<SelfContactEnergy>(m_body.mesh.nodes, m_body.contact_surfaces,
                                                     material.youngs_modulus, contact);
-    if (has_contact())
-      m_pattern = pattern_with_couplings(m_assembler->pattern(), *m_contact, m_base_to_pattern);
+  // The full pattern couples all via points of a tendon (6.15); the low-rank one only
+  // consecutive via points (6.16)-(6.17).
+  std::vector<std::span<const int>> full_sets, segment_sets;
+  for (const Tendon& t : m_body.tendons) {
+    full_sets.emplace_back(t.nodes);
+    for (std::size_t k = 0; k + 1 < t.nodes.size(); ++k)
+      segment_sets.push_back(std::span<const int>(t.nodes).subspan(k, 2));
   }
+  if (has_contact())
+    for (const std::span<const int> pair : element_node_sets(*m_contact)) {
+      full_sets.push_back(pair);
+      segment_sets.push_back(pair);
+    }
+  if (!full_sets.empty())
+    m_full.pattern =
+        pattern_with_couplings(m_assembler->pattern(), full_sets, m_full.base_to_union);
+  if (!segment_sets.empty())
+    m_low_rank.pattern =
+        pattern_with_couplings(m_assembler->pattern(), segment_sets, m_low_rank.base_to_union);
+  for (int t = 0; t < m_tendons->num_elements(); ++t) m_all_tendons.push_back(t);
   m_reference_force = material.mu() * std::pow(std::abs(mesh_volume(m_body.mesh)), 2.0 / 3.0);
   m_group_rest_lengths = Eigen::VectorXd::Zero(num_groups);
   set_base(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.0, 0.0, -9.81));
@@ -74,29 +92,96 @@ double FemModel::contact_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g,
   return add_elements(*m_contact, m_active, y, g, h, project_psd, &m_contact_magnitude);
 }
 
+double FemModel::tendon_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g,
+                              Eigen::SparseMatrix<double>* h) const {
+  return add_elements(*m_tendons, m_all_tendons, y, g, h, false, &m_tendon_magnitude);
+}
+
+double FemModel::split_tendon_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g,
+                                    LowRankHessian& split) const {
+  // The same arithmetic as tendon_terms for energy and gradient (the same bits).
+  double total = 0.0, magnitude = 0.0;
+  std::vector<Eigen::VectorXd> columns;
+  std::vector<double> slopes;
+  std::vector<Eigen::Matrix3d> segments;
+  Eigen::Matrix<double, 6, 6> block;
+  for (int t = 0; t < m_tendons->num_elements(); ++t) {
+    const auto nodes = m_tendons->element_nodes(t);
+    const Eigen::VectorXd x = local(*m_tendons, t, y);
+    Eigen::VectorXd dgamma(x.size());
+    segments.resize(nodes.size() - 1);
+    const TendonLaw w = m_tendons->hessian_parts(t, x.data(), dgamma.data(), segments.data());
+    total += w.energy;
+    magnitude += std::abs(w.energy);
+    if (g)
+      for (Eigen::Index p = 0; p < x.size(); ++p)
+        (*g)[3 * nodes[static_cast<std::size_t>(p / 3)] + p % 3] += w.tension * dgamma[p];
+    if (w.tension != 0.0)
+      for (std::size_t k = 0; k < segments.size(); ++k) {  // (6.16)-(6.17) into K
+        const Eigen::Matrix3d& b = segments[k];
+        block << b, -b, -b, b;
+        add_element_hessian(nodes.subspan(k, 2), block.data(), split.k);
+      }
+    if (w.tension_derivative > 0.0) {  // (6.15): sigma' dgamma dgamma^T as a column of U
+      Eigen::VectorXd column = Eigen::VectorXd::Zero(num_dofs());
+      for (std::size_t a = 0; a < nodes.size(); ++a)
+        column.segment<3>(3 * nodes[a]) += dgamma.segment<3>(3 * static_cast<Eigen::Index>(a));
+      columns.push_back(std::move(column));
+      slopes.push_back(w.tension_derivative);
+    }
+  }
+  const auto taut = static_cast<Eigen::Index>(columns.size());
+  split.u.resize(num_dofs(), taut);
+  split.d.resize(taut);
+  for (Eigen::Index c = 0; c < taut; ++c) {
+    split.u.col(c) = columns[static_cast<std::size_t>(c)];
+    split.d[c] = slopes[static_cast<std::size_t>(c)];
+  }
+  m_tendon_magnitude = magnitude;
+  return total;
+}
+
 double FemModel::energy(const Eigen::VectorXd& y) const {
   m_contact_magnitude = 0.0;
-  const double e = m_assembler->energy(y);
+  const double e = m_assembler->energy(y) + tendon_terms(y, nullptr, nullptr);
   return has_contact() ? e + contact_terms(y, nullptr, nullptr, false) : e;
 }
 
 double FemModel::gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const {
   m_contact_magnitude = 0.0;
-  const double e = m_assembler->gradient(y, g);
+  const double e = m_assembler->gradient(y, g) + tendon_terms(y, &g, nullptr);
   return has_contact() ? e + contact_terms(y, &g, nullptr, false) : e;
 }
 
 double FemModel::hessian(const Eigen::VectorXd& y, bool project_psd, Eigen::SparseMatrix<double>& h,
                          Eigen::VectorXd* g) const {
+  return assemble_hessian(y, project_psd, m_full, h, nullptr, g);
+}
+
+double FemModel::hessian(const Eigen::VectorXd& y, bool project_psd, LowRankHessian& h,
+                         Eigen::VectorXd* g) const {
+  return assemble_hessian(y, project_psd, m_low_rank, h.k, &h, g);
+}
+
+double FemModel::assemble_hessian(const Eigen::VectorXd& y, bool project_psd,
+                                  const ExtendedPattern& pattern, Eigen::SparseMatrix<double>& h,
+                                  LowRankHessian* split, Eigen::VectorXd* g) const {
   m_contact_magnitude = 0.0;
-  if (!has_contact()) return m_assembler->hessian(y, project_psd, h, g);
-  const double e = m_assembler->hessian(y, project_psd, m_base_hessian, g);
-  if (h.nonZeros() != m_pattern.nonZeros() || h.rows() != m_pattern.rows()) h = m_pattern;
-  double* values = h.valuePtr();
-  std::fill(values, values + h.nonZeros(), 0.0);
-  const double* base = m_base_hessian.valuePtr();
-  for (std::size_t k = 0; k < m_base_to_pattern.size(); ++k) values[m_base_to_pattern[k]] = base[k];
-  return e + contact_terms(y, g, &h, project_psd);
+  double e = 0.0;
+  if (pattern.base_to_union.empty()) {
+    e = m_assembler->hessian(y, project_psd, h, g);
+  } else {
+    e = m_assembler->hessian(y, project_psd, m_base_hessian, g);
+    if (h.nonZeros() != pattern.pattern.nonZeros() || h.rows() != pattern.pattern.rows())
+      h = pattern.pattern;
+    double* values = h.valuePtr();
+    std::fill(values, values + h.nonZeros(), 0.0);
+    const double* base = m_base_hessian.valuePtr();
+    for (std::size_t k = 0; k < pattern.base_to_union.size(); ++k)
+      values[pattern.base_to_union[k]] = base[k];
+  }
+  e += split ? split_tendon_terms(y, g, *split) : tendon_terms(y, g, &h);
+  return has_contact() ? e + contact_terms(y, g, &h, project_psd) : e;
 }
 
 Eigen::VectorXd FemModel::local(const ElementEnergy& term, int e, const Eigen::VectorXd& y) const {

@@ -38,6 +38,18 @@ struct FemBody {
   std::vector<FacingSurfaces> contact_surfaces;
 };
 
+// The Hessian split as H = K + U D U^T for the Newton solver (thesis (6.15)-(6.17)). A taut
+// tendon's (6.15) term sigma' dgamma/dY dgamma/dY^T couples each of its via-point nodes with every
+// other, a dense block that multiplies the fill of a sparse Cholesky factor (Design 2 finger:
+// 666 vs 100 Mflop); here it is kept apart as a rank-one term. K holds everything else: elastic,
+// pins, gravity, self-contact and the tendons' per-segment blocks (6.16)-(6.17), which couple
+// consecutive via points only, on FemModel::low_rank_pattern().
+struct LowRankHessian {
+  Eigen::SparseMatrix<double> k;  // lower triangle of K
+  Eigen::MatrixXd u;  // 3N by #tendons with sigma' > 0 (body order): dgamma/dY (6.14) of each
+  Eigen::VectorXd d;  // sigma' = dsigma/dgamma (6.13) of each (N/m, > 0)
+};
+
 // 2-norms of the force contributions at a configuration (N), for convergence scaling.
 struct ForceScales {
   double external = 0.0;  // gravity and body acceleration
@@ -74,21 +86,26 @@ class FemModel {
   // The stress-free configuration at the current base pose (3N, m).
   Eigen::VectorXd rest_positions() const;
 
-  // The element terms go through SparseAssembler; the self-contact, whose active pairs change
-  // with Y, through active_set_assembly (only the pairs in contact are evaluated).
+  // The element terms (tets, pins, gravity) go through SparseAssembler; the tendons (few,
+  // long elements) and the self-contact (whose active pairs change with Y) through
+  // active_set_assembly (only the contact pairs that touch are evaluated).
   double energy(const Eigen::VectorXd& y) const;
   double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const;
   // Lower triangle of the Hessian (fixed pattern), optionally with per-element PSD projection.
   double hessian(const Eigen::VectorXd& y, bool project_psd, Eigen::SparseMatrix<double>& h,
                  Eigen::VectorXd* g = nullptr) const;
+  // The same Hessian split as K + U D U^T (LowRankHessian), K on low_rank_pattern(); PROJECT_PSD
+  // projects the element Hessians of K (the tendon terms are PSD as they are).
+  double hessian(const Eigen::VectorXd& y, bool project_psd, LowRankHessian& h,
+                 Eigen::VectorXd* g = nullptr) const;
   // Round-off scale of the last energy evaluation (J), see SparseAssembler.
   double last_energy_magnitude() const {
-    return m_assembler->last_energy_magnitude() + m_contact_magnitude;
+    return m_assembler->last_energy_magnitude() + m_tendon_magnitude + m_contact_magnitude;
   }
   // Every coupling of the elastic mesh, tendons and all candidate contact pairs.
-  const Eigen::SparseMatrix<double>& hessian_pattern() const {
-    return has_contact() ? m_pattern : m_assembler->pattern();
-  }
+  const Eigen::SparseMatrix<double>& hessian_pattern() const { return pattern(m_full); }
+  // The same without the tendons' couplings of non-consecutive via points (the pattern of K).
+  const Eigen::SparseMatrix<double>& low_rank_pattern() const { return pattern(m_low_rank); }
 
   // Smallest det F over all tets (<= 0 means an inverted element).
   double min_volume_ratio(const Eigen::VectorXd& y) const;
@@ -103,8 +120,29 @@ class FemModel {
   double reference_force() const { return m_reference_force; }
 
  private:
+  // The assembler's pattern extended by the couplings of the tendons and contact pairs;
+  // empty BASE_TO_UNION: nothing to add, the assembler's pattern itself.
+  struct ExtendedPattern {
+    Eigen::SparseMatrix<double> pattern;
+    std::vector<int> base_to_union;
+  };
+  const Eigen::SparseMatrix<double>& pattern(const ExtendedPattern& p) const {
+    return p.base_to_union.empty() ? m_assembler->pattern() : p.pattern;
+  }
+  // Energy, gradient (if non-null) and Hessian on PATTERN; with SPLIT the tendons' rank-one
+  // terms go to SPLIT's U and D instead of H (then H is SPLIT->k and PATTERN m_low_rank).
+  double assemble_hessian(const Eigen::VectorXd& y, bool project_psd,
+                          const ExtendedPattern& pattern, Eigen::SparseMatrix<double>& h,
+                          LowRankHessian* split, Eigen::VectorXd* g) const;
   Eigen::VectorXd local(const ElementEnergy& term, int e, const Eigen::VectorXd& y) const;
   bool has_contact() const { return m_contact && m_contact->num_elements() > 0; }
+  // Energy of the tendons at Y, adding their derivatives where non-null (H on the full pattern).
+  double tendon_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g,
+                      Eigen::SparseMatrix<double>* h) const;
+  // The same with the Hessian split: the segment blocks (6.16)-(6.17) into K, the rank-one
+  // terms (6.15) into U and D.
+  double split_tendon_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g,
+                            LowRankHessian& split) const;
   // Energy of the active contact pairs at Y, adding their derivatives where non-null.
   double contact_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g, Eigen::SparseMatrix<double>* h,
                        bool project_psd) const;
@@ -117,12 +155,13 @@ class FemModel {
   std::unique_ptr<PinEnergy> m_pins;
   std::unique_ptr<GravityEnergy> m_gravity;
   std::unique_ptr<SelfContactEnergy> m_contact;
-  std::unique_ptr<SparseAssembler> m_assembler;
-  Eigen::SparseMatrix<double> m_pattern;  // with the contact couplings (when there are any)
-  std::vector<int> m_base_to_pattern;     // the assembler's nonzeros in m_pattern
+  std::unique_ptr<SparseAssembler> m_assembler;  // tets, pins, gravity
+  ExtendedPattern m_full;          // + every tendon's via points with each other, contact pairs
+  ExtendedPattern m_low_rank;      // + consecutive via points only, contact pairs
+  std::vector<int> m_all_tendons;  // 0, 1, ..., #tendons - 1
   mutable Eigen::SparseMatrix<double> m_base_hessian;
   mutable std::vector<int> m_active;
-  mutable double m_contact_magnitude = 0.0;
+  mutable double m_contact_magnitude = 0.0, m_tendon_magnitude = 0.0;
   Eigen::Isometry3d m_base_pose = Eigen::Isometry3d::Identity();
   Eigen::VectorXd m_group_rest_lengths;
   double m_reference_force = 0.0;

@@ -72,8 +72,23 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
   std::string error;
   if (!options.is_valid(&error)) throw InputError("solver: " + error);
   m_llt.cholmod().print = 0;  // not-positive-definite is expected and handled, not a warning
-  m_h = model.hessian_pattern();
-  const int n = static_cast<int>(m_h.rows());
+  analyse(wants_low_rank());
+  // Each elastic element energy cancels ~mu V_e (tr F^T F - 3 against 2 ln J) down to its small
+  // strain energy, so the total carries an absolute round-off of ~eps mu V however small the
+  // strains are; below that, energy comparisons are noise (generously: 1e-15 mu V).
+  m_energy_noise =
+      1e-15 * model.reference_force() * std::cbrt(std::abs(mesh_volume(model.body().mesh)));
+  m_y = model.rest_positions();
+}
+
+void NewtonSolver::analyse(bool low_rank) {
+  m_low_rank = low_rank;
+  m_have_factor = m_factor_at_solution = m_h_at_solution = false;
+  m_h.k = low_rank ? m_model.low_rank_pattern() : m_model.hessian_pattern();
+  m_h.u.resize(m_h.k.rows(), 0);
+  m_h.d.resize(0);
+  const Eigen::SparseMatrix<double>& pattern = m_h.k;
+  const int n = static_cast<int>(pattern.rows());
   {
     const SerialOpenMpScope serial;
     // CHOLMOD's fill-reducing ordering of the pattern (its default strategy: AMD, METIS when
@@ -82,7 +97,7 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
     cholmod_start(&c);
     c.print = 0;
     c.supernodal = CHOLMOD_SIMPLICIAL;
-    cholmod_sparse a = Eigen::viewAsCholmod(std::as_const(m_h).selfadjointView<Eigen::Lower>());
+    cholmod_sparse a = Eigen::viewAsCholmod(pattern.selfadjointView<Eigen::Lower>());
     cholmod_factor* ordering = cholmod_analyze(&a, &c);
     if (!ordering) {
       cholmod_finish(&c);
@@ -106,21 +121,21 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
     return std::pair<int, int>{std::max(i, j), std::min(i, j)};
   };
   for (int c = 0; c < n; ++c)
-    for (int k = m_h.outerIndexPtr()[c]; k < m_h.outerIndexPtr()[c + 1]; ++k)
-      ++start[static_cast<std::size_t>(target(m_h.innerIndexPtr()[k], c).second) + 1];
+    for (int k = pattern.outerIndexPtr()[c]; k < pattern.outerIndexPtr()[c + 1]; ++k)
+      ++start[static_cast<std::size_t>(target(pattern.innerIndexPtr()[k], c).second) + 1];
   for (int c = 0; c < n; ++c)
     start[static_cast<std::size_t>(c) + 1] += start[static_cast<std::size_t>(c)];
-  std::vector<Entry> entries(static_cast<std::size_t>(m_h.nonZeros()));
+  std::vector<Entry> entries(static_cast<std::size_t>(pattern.nonZeros()));
   {
     std::vector<int> fill(start.begin(), start.end() - 1);
     for (int c = 0; c < n; ++c)
-      for (int k = m_h.outerIndexPtr()[c]; k < m_h.outerIndexPtr()[c + 1]; ++k) {
-        const auto [i, j] = target(m_h.innerIndexPtr()[k], c);
+      for (int k = pattern.outerIndexPtr()[c]; k < pattern.outerIndexPtr()[c + 1]; ++k) {
+        const auto [i, j] = target(pattern.innerIndexPtr()[k], c);
         entries[static_cast<std::size_t>(fill[static_cast<std::size_t>(j)]++)] = {i, k};
       }
   }
   m_hp.resize(n, n);
-  m_hp.resizeNonZeros(m_h.nonZeros());
+  m_hp.resizeNonZeros(pattern.nonZeros());
   m_hp_source.resize(entries.size());
   for (int c = 0; c < n; ++c) {
     std::sort(entries.begin() + start[static_cast<std::size_t>(c)],
@@ -140,21 +155,16 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
     c.nmethods = 1;  // m_hp is already ordered: natural ordering, no postorder
     c.method[0].ordering = CHOLMOD_NATURAL;
     c.postorder = 0;
-    m_llt.analyzePattern(m_hp);  // symbolic analysis once per mesh
+    m_llt.analyzePattern(m_hp);  // symbolic analysis once per mesh (and pattern)
   }
-  // Each elastic element energy cancels ~mu V_e (tr F^T F - 3 against 2 ln J) down to its small
-  // strain energy, so the total carries an absolute round-off of ~eps mu V however small the
-  // strains are; below that, energy comparisons are noise (generously: 1e-15 mu V).
-  m_energy_noise =
-      1e-15 * model.reference_force() * std::cbrt(std::abs(mesh_volume(model.body().mesh)));
   // A CG iteration costs two triangular solves (4 lnz flops) and a product with H (4 nnz
   // flops), at a rate some 8 times lower than the supernodal factorisation's dense kernels:
   // the budget is the number of iterations that cost about one factorisation.
   m_factor_flops = m_llt.cholmod().fl;
+  m_factor_nonzeros = m_llt.cholmod().lnz;
   const double iteration_flops =
-      4.0 * m_llt.cholmod().lnz + 4.0 * static_cast<double>(m_hp.nonZeros());
+      4.0 * m_factor_nonzeros + 4.0 * static_cast<double>(m_hp.nonZeros());
   m_pcg_budget = static_cast<int>(std::clamp(m_factor_flops / (8.0 * iteration_flops), 3.0, 30.0));
-  m_y = model.rest_positions();
 }
 
 double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {
@@ -163,11 +173,23 @@ double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {
   return scale > 1e-12 * m_model.reference_force() ? scale : m_model.reference_force();
 }
 
+void NewtonSolver::assemble_hessian(bool project_psd) {
+  if (m_low_rank) {
+    m_model.hessian(m_y, project_psd, m_h);
+  } else {
+    m_model.hessian(m_y, project_psd, m_h.k);
+    m_h.u.resize(m_h.k.rows(), 0);
+    m_h.d.resize(0);
+  }
+  permute_hessian();
+}
+
 void NewtonSolver::permute_hessian() {
-  const double* from = m_h.valuePtr();
+  const double* from = m_h.k.valuePtr();
   double* to = m_hp.valuePtr();
   const std::size_t count = m_hp_source.size();
   for (std::size_t k = 0; k < count; ++k) to[k] = from[m_hp_source[k]];
+  m_vp = to_permuted(m_h.u) * m_h.d.cwiseSqrt().asDiagonal();  // sigma' > 0: V = U D^1/2
 }
 
 Eigen::MatrixXd NewtonSolver::to_permuted(const Eigen::MatrixXd& v) const {
@@ -208,15 +230,38 @@ Eigen::MatrixXd NewtonSolver::factor_solve(const Eigen::MatrixXd& rhs) const {
   return m_llt.solve(rhs);
 }
 
+bool NewtonSolver::factorize_with_tendons(const Eigen::SparseMatrix<double>& kp) {
+  if (!factorize(kp)) return false;
+  // Woodbury: (K + V V^T)^-1 = K^-1 - W S^-1 W^T with W = K^-1 V and S = I + V^T W, which is
+  // SPD when K is (else the factor is refused and the caller falls back).
+  m_factor_v = m_vp;
+  if (m_factor_v.cols() == 0) return true;
+  m_factor_w = factor_solve(m_factor_v);
+  Eigen::MatrixXd s = m_factor_v.transpose() * m_factor_w;
+  s = 0.5 * (s + s.transpose()).eval();
+  s.diagonal().array() += 1.0;
+  m_capacitance.compute(s);
+  m_have_factor = m_factor_w.allFinite() && m_capacitance.info() == Eigen::Success;
+  return m_have_factor;
+}
+
+Eigen::MatrixXd NewtonSolver::solve_with_factor(const Eigen::MatrixXd& rp) const {
+  Eigen::MatrixXd z = factor_solve(rp);
+  if (m_factor_v.cols() > 0)
+    z -= m_factor_w * m_capacitance.solve(m_factor_v.transpose() * z).eval();
+  return z;
+}
+
 bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
   ++s.factorizations;
-  if (factorize(m_hp)) return true;
-  // Not positive definite: project every element Hessian onto PSD matrices.
+  if (factorize_with_tendons(m_hp)) return true;
+  // Not positive definite: project every element Hessian onto PSD matrices. (With the low-rank
+  // split K may be indefinite where H is not; the projected K + U D U^T is SPD either way, so
+  // the step stays a descent direction, and the CG steps still solve with the exact H.)
   ++s.projected_iterations;
-  m_model.hessian(m_y, true, m_h);
-  permute_hessian();
+  assemble_hessian(true);
   ++s.factorizations;
-  if (factorize(m_hp)) return true;
+  if (factorize_with_tendons(m_hp)) return true;
   // Still singular (a node held by nothing but PSD-projected tets): shift the diagonal.
   double shift = 1e-10 * m_hp.diagonal().cwiseAbs().maxCoeff();
   for (int k = 0; k < 12; ++k, shift *= 10.0) {
@@ -224,26 +269,27 @@ bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
     for (Eigen::Index c = 0; c < shifted.outerSize(); ++c)
       shifted.valuePtr()[shifted.outerIndexPtr()[c]] += shift;  // diagonal comes first
     ++s.factorizations;
-    if (factorize(shifted)) return true;
+    if (factorize_with_tendons(shifted)) return true;
   }
   return false;
 }
 
 bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative_tolerance,
                                      int budget, Eigen::VectorXd& x, int& iterations) const {
-  // Preconditioned CG on H x = rhs from x = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged L L^T,
-  // run on P H P^T (P x = xp).
-  const auto h = m_hp.selfadjointView<Eigen::Lower>();
+  // Preconditioned CG on H x = rhs from x = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged
+  // factor (K_f + V_f V_f^T), run on P H P^T = P K P^T + V V^T (P x = xp).
+  const auto kp = m_hp.selfadjointView<Eigen::Lower>();
   x.setZero(rhs.size());
   const double target = relative_tolerance * rhs.norm();
   if (!(target > 0.0)) return true;  // rhs = 0: x = 0
   Eigen::VectorXd r = to_permuted(rhs), xp = Eigen::VectorXd::Zero(rhs.size());
-  Eigen::VectorXd z = factor_solve(r);
+  Eigen::VectorXd z = solve_with_factor(r);
   Eigen::VectorXd d = z, hd;
   double rz = r.dot(z);
   for (int k = 0; k < budget; ++k) {
     ++iterations;
-    hd.noalias() = h * d;
+    hd.noalias() = kp * d;
+    if (m_vp.cols() > 0) hd.noalias() += m_vp * (m_vp.transpose() * d);
     const double curvature = d.dot(hd);
     if (!(curvature > 0.0)) return false;  // indefinite Hessian: factorise (and project)
     const double alpha = rz / curvature;
@@ -253,7 +299,7 @@ bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative
       x = from_permuted(xp);
       return x.allFinite();
     }
-    z = factor_solve(r);
+    z = solve_with_factor(r);
     const double rz_next = r.dot(z);
     d = z + (rz_next / rz) * d;
     rz = rz_next;
@@ -263,6 +309,7 @@ bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative
 
 SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
   const auto start = std::chrono::steady_clock::now();
+  if (wants_low_rank() != m_low_rank) analyse(wants_low_rank());
   m_factor_at_solution = false;
   m_h_at_solution = false;
   SolveSummary s;
@@ -293,8 +340,7 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     if (s.residual <= m_options.tolerance) return finish(SolveStatus::converged);
     if (s.iterations >= m_options.max_iterations) return finish(SolveStatus::max_iterations);
     ++s.iterations;
-    m_model.hessian(m_y, false, m_h);
-    permute_hessian();
+    assemble_hessian(false);
     // Forcing term (forcing_term): superlinear convergence of the inexact Newton iteration,
     // without oversolving the step that reaches the tolerance.
     // A lagged step that did not at least halve the residual (round-off floor near the
@@ -308,7 +354,7 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
         try_lagged && preconditioned_cg(-m_g, forcing, m_pcg_budget, step, s.pcg_iterations);
     if (!last_step_lagged) {
       if (!factorize_newton_hessian(s)) return finish(SolveStatus::line_search_failed);
-      step = from_permuted(factor_solve(to_permuted(-m_g)));
+      step = from_permuted(solve_with_factor(to_permuted(-m_g)));
     }
     const double slope = m_g.dot(step);
     if (!step.allFinite() || !(slope < 0.0)) return finish(SolveStatus::line_search_failed);
@@ -357,10 +403,7 @@ Eigen::MatrixXd NewtonSolver::solve_at_solution(const Eigen::MatrixXd& rhs) {
   if (!m_factor_at_solution && m_options.reuse_factorization && m_have_factor) {
     // CG with the lagged factor (of the last Newton iterate, a few um away) to 1e-12: the exact
     // linear sensitivity without a factorisation. Fallback: factorise the exact Hessian.
-    if (!m_h_at_solution) {
-      m_model.hessian(m_y, false, m_h);
-      permute_hessian();
-    }
+    if (!m_h_at_solution) assemble_hessian(false);
     m_h_at_solution = true;
     Eigen::MatrixXd x(rhs.rows(), rhs.cols());
     Eigen::VectorXd column;
@@ -373,17 +416,23 @@ Eigen::MatrixXd NewtonSolver::solve_at_solution(const Eigen::MatrixXd& rhs) {
     if (ok) return x;
   }
   factorize_at_solution();
-  return from_permuted(factor_solve(to_permuted(rhs)));
+  return from_permuted(solve_with_factor(to_permuted(rhs)));
 }
 
 void NewtonSolver::factorize_at_solution() {
   if (m_factor_at_solution) return;
-  if (!m_h_at_solution) {
-    m_model.hessian(m_y, false, m_h);
-    permute_hessian();
-  }
+  if (!m_h_at_solution) assemble_hessian(false);
   m_h_at_solution = true;
-  if (!factorize(m_hp))
+  bool ok = factorize_with_tendons(m_hp);
+  if (!ok && m_low_rank) {
+    // K = H - U D U^T may be indefinite where H is positive definite: factorise H itself on the
+    // full pattern (the next solve() returns to the low-rank pattern).
+    analyse(false);
+    assemble_hessian(false);
+    m_h_at_solution = true;
+    ok = factorize_with_tendons(m_hp);
+  }
+  if (!ok)
     throw ComputationError(
         "the Hessian at the equilibrium is not positive definite: dY/dl is "
         "undefined there");

@@ -4,9 +4,12 @@
 // reused across iterations and solves. When the Hessian is not positive definite the iteration
 // falls back to per-element PSD projection (and, if still singular, a diagonal shift). The
 // backtracking line search never accepts an inverted element (det F <= 0) or a non-finite energy.
+// With tendons the factorised matrix is K of H = K + U D U^T (LowRankHessian, thesis
+// (6.15)-(6.17)) and H is solved by Sherman-Morrison-Woodbury (low_rank_tendons).
 // Convergence: |grad E|_2 <= tolerance * load scale, where the load scale is the largest 2-norm
 // of the external (gravity), tendon and pin forces at the iterate and the option force_floor
 // (mu V^(2/3) if all vanish).
+#include <Eigen/Cholesky>
 #include <Eigen/CholmodSupport>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -42,6 +45,11 @@ struct NewtonOptions {
   // bitwise identical for any thread count.
   bool threaded_factorization = false;
   double threaded_factorization_min_flops = 1e9;  // smaller factors lose (BENCHMARKS.md)
+  // Factorise H = K + U D U^T without the taut tendons' dense rank-one terms (6.15) (K on the
+  // sparse low_rank_pattern, a 6.7 times cheaper factor for a Design 2 finger) and solve with H
+  // exactly by Woodbury: H^-1 = K^-1 - W S^-1 W^T, V = U D^1/2, W = K^-1 V, S = I + V^T W (k
+  // extra solves per factorisation). false: factorise H on the full pattern.
+  bool low_rank_tendons = true;
   bool is_valid(std::string* error = nullptr) const;
 };
 
@@ -72,7 +80,13 @@ class NewtonSolver {
   const Eigen::VectorXd& gradient() const { return m_g; }
   const SolveSummary& summary() const { return m_summary; }
   const NewtonOptions& options() const { return m_options; }
+  // A change of low_rank_tendons takes effect (a new symbolic analysis) at the next solve().
   void set_options(const NewtonOptions& options) { m_options = options; }
+  // The pattern factorised: K's (low_rank_tendons, with tendons) or the full Hessian's.
+  bool factorizes_low_rank() const { return m_low_rank; }
+  // CHOLMOD's flop count and nnz(L) of the factor's symbolic analysis.
+  double factor_flops() const { return m_factor_flops; }
+  double factor_nonzeros() const { return m_factor_nonzeros; }
 
   // dY/dl = -(d2E/dY2)^-1 d2E/dYdl (6.20)-(6.21) at the last converged solve (3N by #groups).
   // With reuse_factorization the linear systems are solved by CG preconditioned with the lagged
@@ -88,8 +102,15 @@ class NewtonSolver {
   Eigen::MatrixXd solve_at_solution(const Eigen::MatrixXd& rhs);
 
  private:
+  // Orders and analyses K's pattern (LOW_RANK) or H's, and sets up the gather into m_hp.
+  void analyse(bool low_rank);
+  bool wants_low_rank() const {
+    return m_options.low_rank_tendons && !m_model.body().tendons.empty();
+  }
   double load_scale(const Eigen::VectorXd& y) const;
-  // m_hp = lower triangle of P m_h P^T (values gathered, no CHOLMOD transpose).
+  // m_h at m_y (PSD-projected on request), then permute_hessian().
+  void assemble_hessian(bool project_psd);
+  // m_hp = lower triangle of P m_h.k P^T (values gathered, no CHOLMOD transpose), m_vp = P U D^1/2.
   void permute_hessian();
   // P v and P^T v for 3N vectors (rows of a matrix).
   Eigen::MatrixXd to_permuted(const Eigen::MatrixXd& v) const;
@@ -101,11 +122,17 @@ class NewtonSolver {
   // 2-thread dgemv in CHOLMOD's supernodal solve would change its bits with the thread count.
   Eigen::VectorXd factor_solve(const Eigen::VectorXd& rhs) const;
   Eigen::MatrixXd factor_solve(const Eigen::MatrixXd& rhs) const;
+  // Factorises KP (P K P^T, possibly projected or shifted) and sets up the Woodbury terms with
+  // the current m_vp: the factor then stands for KP + m_vp m_vp^T. False unless K and the
+  // capacitance matrix S are positive definite.
+  bool factorize_with_tendons(const Eigen::SparseMatrix<double>& kp);
+  // (K_f + V_f V_f^T)^-1 RP for the factorised K_f, V_f (permuted vectors, Woodbury).
+  Eigen::MatrixXd solve_with_factor(const Eigen::MatrixXd& rp) const;
   // Factorises m_h at m_y (with the PSD fallbacks); false if even that fails.
   bool factorize_newton_hessian(SolveSummary& s);
-  // Solves H x = RHS (H = m_h, applied as P^T m_hp P) to RELATIVE_TOLERANCE by CG preconditioned
-  // with the current (lagged) factor within BUDGET iterations (counted into ITERATIONS); false if
-  // the budget runs out or the curvature is not positive.
+  // Solves H x = RHS (H = m_h, applied as P^T (m_hp + m_vp m_vp^T) P) to RELATIVE_TOLERANCE by CG
+  // preconditioned with the current (lagged) factor (solve_with_factor) within BUDGET iterations
+  // (counted into ITERATIONS); false if the budget runs out or the curvature is not positive.
   bool preconditioned_cg(const Eigen::VectorXd& rhs, double relative_tolerance, int budget,
                          Eigen::VectorXd& x, int& iterations) const;
   void factorize_at_solution();
@@ -116,10 +143,17 @@ class NewtonSolver {
   // fill-reducing ordering of H's pattern (found once): given H and P it would transpose the
   // matrix twice before every factorisation.
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> m_llt;
-  Eigen::SparseMatrix<double> m_h;   // lower triangle of H (the model's pattern)
-  Eigen::SparseMatrix<double> m_hp;  // lower triangle of P H P^T
-  std::vector<int> m_perm;           // row k of P H P^T is row m_perm[k] of H
-  std::vector<int> m_hp_source;      // m_hp's value k is m_h's value m_hp_source[k]
+  // H = m_h.k + m_h.u diag(m_h.d) m_h.u^T: K (low rank) or H itself with no columns in u.
+  LowRankHessian m_h;                // k: the lower triangle on the model's pattern
+  Eigen::SparseMatrix<double> m_hp;  // lower triangle of P K P^T
+  Eigen::MatrixXd m_vp;              // P U D^1/2 of m_h
+  // Woodbury terms of the factor: V_f = m_vp when factorised, W = K_f^-1 V_f, S = I + V_f^T W.
+  Eigen::MatrixXd m_factor_v, m_factor_w;
+  Eigen::LLT<Eigen::MatrixXd> m_capacitance;
+  bool m_low_rank = false;         // m_h.k is K on the model's low_rank_pattern()
+  double m_factor_nonzeros = 0.0;  // nnz(L) of CHOLMOD's analysis
+  std::vector<int> m_perm;         // row k of P H P^T is row m_perm[k] of H
+  std::vector<int> m_hp_source;    // m_hp's value k is m_h's value m_hp_source[k]
   Eigen::VectorXd m_y, m_g;
   SolveSummary m_summary;
   bool m_factor_at_solution = false;  // m_llt holds the exact Hessian at m_y

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "io/input_error.hpp"
 
@@ -70,33 +71,43 @@ void TendonEnergy::length_gradient(int e, const double* x, double* gradient) con
   }
 }
 
+TendonLaw TendonEnergy::hessian_parts(int e, const double* x, double* dgamma,
+                                      Eigen::Matrix3d* segments) const {
+  const TendonLaw w = law(e, x);
+  length_gradient(e, x, dgamma);
+  if (!segments) return w;
+  const auto n = static_cast<int>(m_tendons[static_cast<std::size_t>(e)].nodes.size());
+  for (int k = 0; k + 1 < n; ++k) {  // (6.16)-(6.17): unit-vector Jacobians per segment
+    segments[k].setZero();
+    const Eigen::Vector3d q = Eigen::Map<const Eigen::Vector3d>(x + 3 * (k + 1)) -
+                              Eigen::Map<const Eigen::Vector3d>(x + 3 * k);
+    const double len = q.norm();
+    if (w.tension == 0.0 || len == 0.0) continue;
+    const Eigen::Vector3d u = q / len;
+    segments[k] = w.tension * (Eigen::Matrix3d::Identity() - u * u.transpose()) / len;
+  }
+  return w;
+}
+
 double TendonEnergy::element_eval(int e, const double* x, double* gradient, double* hessian,
                                   bool /*project_psd*/) const {
   // The Hessian below is PSD by construction (sigma >= 0, dsigma/dgamma >= 0 and each segment's
   // length Hessian (I - q q^T)/|q| is PSD), so projection leaves it unchanged.
-  const TendonLaw w = law(e, x);
-  if (!gradient && !hessian) return w.energy;
+  if (!gradient && !hessian) return law(e, x).energy;
   const auto n = static_cast<int>(m_tendons[static_cast<std::size_t>(e)].nodes.size());
   Eigen::VectorXd dgamma(3 * n);
-  length_gradient(e, x, dgamma.data());
+  std::vector<Eigen::Matrix3d> segments(hessian ? static_cast<std::size_t>(n - 1) : 0);
+  const TendonLaw w = hessian_parts(e, x, dgamma.data(), hessian ? segments.data() : nullptr);
   if (gradient) Eigen::Map<Eigen::VectorXd>(gradient, 3 * n) = w.tension * dgamma;
   if (hessian) {
     Eigen::Map<Eigen::MatrixXd> h(hessian, 3 * n, 3 * n);
     h.noalias() = w.tension_derivative * dgamma * dgamma.transpose();  // (6.15), first term
-    if (w.tension != 0.0) {
-      for (int k = 0; k + 1 < n; ++k) {  // (6.16)-(6.17): unit-vector Jacobians per segment
-        const Eigen::Vector3d q = Eigen::Map<const Eigen::Vector3d>(x + 3 * (k + 1)) -
-                                  Eigen::Map<const Eigen::Vector3d>(x + 3 * k);
-        const double len = q.norm();
-        if (len == 0.0) continue;
-        const Eigen::Vector3d u = q / len;
-        const Eigen::Matrix3d block =
-            w.tension * (Eigen::Matrix3d::Identity() - u * u.transpose()) / len;
-        h.block<3, 3>(3 * k, 3 * k) += block;
-        h.block<3, 3>(3 * (k + 1), 3 * (k + 1)) += block;
-        h.block<3, 3>(3 * k, 3 * (k + 1)) -= block;
-        h.block<3, 3>(3 * (k + 1), 3 * k) -= block;
-      }
+    for (int k = 0; k + 1 < n; ++k) {
+      const Eigen::Matrix3d& block = segments[static_cast<std::size_t>(k)];
+      h.block<3, 3>(3 * k, 3 * k) += block;
+      h.block<3, 3>(3 * (k + 1), 3 * (k + 1)) += block;
+      h.block<3, 3>(3 * k, 3 * (k + 1)) -= block;
+      h.block<3, 3>(3 * (k + 1), 3 * k) -= block;
     }
   }
   return w.energy;

@@ -50,6 +50,13 @@ class TendonEnergy final : public ElementEnergy {
   TendonLaw law(int e, const double* x) const;
   // Writes dgamma/dx (6.14) of tendon E at local coordinates X into GRADIENT (3n).
   void length_gradient(int e, const double* x, double* gradient) const;
+  // The two parts of tendon E's Hessian (6.15) at local coordinates X (n via points): the dense
+  // rank-one sigma' dgamma dgamma^T, given as DGAMMA (3n, written) and the returned law's
+  // tension_derivative sigma', and the local terms (6.16)-(6.17), one 3 x 3 block per segment,
+  // SEGMENTS[k] = sigma (I - u u^T) / |q| for q = y_{k+1} - y_k, u = q / |q| (n - 1 blocks,
+  // written when non-null; zero for sigma = 0 or |q| = 0), which enters the Hessian as
+  // [B -B; -B B] on nodes k and k + 1.
+  TendonLaw hessian_parts(int e, const double* x, double* dgamma, Eigen::Matrix3d* segments) const;
 
  private:
   std::vector<Tendon> m_tendons;

@@ -5,7 +5,9 @@
 //     Third argument 1: NewtonOptions::threaded_factorization (OpenBLAS on every thread for
 //     factors of >= 1e9 flops, i.e. the 8019-node box only; not bitwise thread-independent).
 //   BM_BoxSetup/N: building the model (sparsity pattern, CHOLMOD symbolic analysis), once per mesh.
-//   BM_Design2Scene/F/R: geometry/design2_scene.json with F fingers (1, or 4 in parallel).
+//   BM_Design2Scene/F/R/L: geometry/design2_scene.json with F fingers (1, or 4 in parallel);
+//     L = 1: the factor of K without the tendons' rank-one terms and Woodbury (default), L = 0:
+//     the factor of the full Hessian (NewtonOptions::low_rank_tendons).
 //   BM_Design2Continuation/R: 10 warm-started solves of one finger, the flexors shortened 1 mm
 //   each. R = 1: inexact Newton with the lagged factor (default); R = 0: plain Newton.
 #include <benchmark/benchmark.h>
@@ -77,32 +79,34 @@ void BM_BoxSetup(benchmark::State& state) {
 }
 BENCHMARK(BM_BoxSetup)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-FemScene design2_scene(long fingers, bool reuse) {
+FemScene design2_scene(long fingers, bool reuse, bool low_rank = true) {
   FemScene scene =
       load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2_scene.json");
   if (fingers < static_cast<long>(scene.bodies.size()))
     scene.bodies.resize(static_cast<std::size_t>(fingers));
   scene.solver.reuse_factorization = reuse;
+  scene.solver.low_rank_tendons = low_rank;
   return scene;
 }
 
-// Args: fingers (1, or 4 in parallel), lagged factor (1) or plain Newton (0); from rest.
+// Args: fingers (1, or 4 in parallel), lagged factor (1) or plain Newton (0), low-rank tendons
+// (1) or the full Hessian's factor (0); from rest.
 void BM_Design2Scene(benchmark::State& state) {
-  time_solves_from_rest(state, design2_scene(state.range(0), state.range(1) != 0));
+  time_solves_from_rest(state,
+                        design2_scene(state.range(0), state.range(1) != 0, state.range(2) != 0));
 }
 BENCHMARK(BM_Design2Scene)
-    ->Args({1, 1})
-    ->Args({1, 0})
-    ->Args({4, 1})
-    ->Args({4, 0})
+    ->ArgsProduct({{1, 4}, {1, 0}, {1, 0}})
+    ->MeasureProcessCPUTime()  // four fingers run on worker threads
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // A continuation as the IK, reach sweep and simulator run it: one Design 2 finger, the flexor
 // group shortened by 1 mm per step for 10 steps, each solve warm-started from the last
-// equilibrium. Reported time: the 10 solves. Arg: lagged factor (1) or plain Newton (0).
+// equilibrium. Reported time: the 10 solves. Args: lagged factor (1) or plain Newton (0),
+// low-rank tendons (1) or not (0).
 void BM_Design2Continuation(benchmark::State& state) {
-  const FemScene scene = design2_scene(1, state.range(0) != 0);
+  const FemScene scene = design2_scene(1, state.range(0) != 0, state.range(1) != 0);
   for (auto _ : state) {
     state.PauseTiming();
     EquilibriumSolver solver(scene);
@@ -122,7 +126,10 @@ void BM_Design2Continuation(benchmark::State& state) {
     state.counters["cg_iterations"] = cg;
   }
 }
-BENCHMARK(BM_Design2Continuation)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Design2Continuation)
+    ->ArgsProduct({{1, 0}, {1, 0}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace softdrone

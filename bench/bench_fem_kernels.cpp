@@ -105,22 +105,30 @@ struct FingerFixture {
   std::unique_ptr<FemModel> model;
   Eigen::VectorXd y;
   Eigen::SparseMatrix<double> h;
-  // WITH_TENDONS = false drops the finger's tendons (to see what their dense blocks cost).
-  explicit FingerFixture(bool with_tendons = true) {
+  // WITH_TENDONS = false drops the finger's tendons (to see what their dense blocks cost);
+  // LOW_RANK: h is K of the split H = K + U D U^T (FemModel::low_rank_pattern, no dense blocks).
+  explicit FingerFixture(bool with_tendons = true, bool low_rank = false) {
     FemScene scene =
         load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2_scene.json");
     if (!with_tendons) scene.bodies.front().tendons.clear();
     model = std::make_unique<FemModel>(std::move(scene.bodies.front()), scene.material,
                                        scene.pin_stiffness, scene.num_groups);
     y = model->rest_positions();
-    model->hessian(y, false, h);
+    if (low_rank) {
+      LowRankHessian split;
+      model->hessian(y, false, split);
+      h = split.k;
+    } else {
+      model->hessian(y, false, h);
+    }
   }
 };
 
 // Fill-reducing orderings of CHOLMOD's supernodal LL^T. First argument: box scale 1 or 2, 0 for
-// the Design 2 finger, -1 for the finger without its tendons; second: 0 = CHOLMOD's default (AMD,
-// METIS only if AMD's fill is high), 1 = AMD, 2 = METIS, 3 = NESDIS. Counters: flops and nnz(L) of
-// the analysis, the analysis time (once per mesh) and the numeric factorisation (timed).
+// the Design 2 finger, -1 for the finger without its tendons, -2 for its K (the Hessian without
+// the tendons' rank-one terms, what the Newton solver factorises); second: 0 = CHOLMOD's default
+// (AMD, METIS only if AMD's fill is high), 1 = AMD, 2 = METIS, 3 = NESDIS. Counters: flops and
+// nnz(L) of the analysis, the analysis time (once per mesh) and the numeric factorisation (timed).
 void BM_Ordering(benchmark::State& state) {
   std::optional<BoxFixture> box;
   std::optional<FingerFixture> finger;
@@ -129,7 +137,7 @@ void BM_Ordering(benchmark::State& state) {
     box.emplace(static_cast<int>(state.range(0)));
     h = &box->h;
   } else {
-    finger.emplace(state.range(0) == 0);
+    finger.emplace(state.range(0) != -1, state.range(0) == -2);
     h = &finger->h;
   }
   const SerialOpenMpScope serial;
@@ -151,7 +159,9 @@ void BM_Ordering(benchmark::State& state) {
     if (solver.info() != Eigen::Success) state.SkipWithError("not positive definite");
   }
 }
-BENCHMARK(BM_Ordering)->ArgsProduct({{1, 2, 0, -1}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ordering)
+    ->ArgsProduct({{1, 2, 0, -1, -2}, {0, 1, 2, 3}})
+    ->Unit(benchmark::kMillisecond);
 
 // The transposes of cholmod_factorize: given the lower triangle of H and a fill-reducing
 // permutation P, CHOLMOD forms triu(P H P^T) and then its transpose before every numeric

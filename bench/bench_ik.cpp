@@ -6,7 +6,8 @@
 // and in dY/dl. Meshing and the FEM model set-up (CHOLMOD analysis) are not timed. Arguments of
 // the FEM case: method (0 ipopt, 1 nlopt L-BFGS, 2 thesis), strategy (0 trust region, 1 direct),
 // primed (0: from rest, the equilibrium at the calibrated lengths inside the timing; 1: solved
-// before the clock starts).
+// before the clock starts), low_rank (1: the Newton solver factorises K without the tendons'
+// rank-one terms, the default; 0: the full Hessian, NewtonOptions::low_rank_tendons).
 // Run: build/bench/bench_ik --benchmark_repetitions=3 (figures in BENCHMARKS.md).
 #include <benchmark/benchmark.h>
 
@@ -41,9 +42,11 @@ const FingerDesign& design2() {
   return d;
 }
 
-const FemScene& design2_scene() {
+FemScene design2_scene(bool low_rank) {
   static const FemScene s = load_fem_scene(SOFTDRONE_SOURCE_DIR "/geometry/design2_scene.json");
-  return s;
+  FemScene scene = s;
+  scene.solver.low_rank_tendons = low_rank;
+  return scene;
 }
 
 struct Counts {
@@ -77,7 +80,7 @@ void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
   double solve_s = 0.0, jacobian_s = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    auto model = std::make_unique<ik::FemFingertipModel>(design2_scene());
+    auto model = std::make_unique<ik::FemFingertipModel>(design2_scene(state.range(3) != 0));
     if (state.range(2) == 1) model->solve(kCalibrated, {});
     const int newton0 = model->newton_iterations();
     const double solve0 = model->solve_seconds(), jacobian0 = model->adjoint_seconds();
@@ -97,8 +100,8 @@ void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
   state.counters["jacobian_s"] = jacobian_s;
 }
 BENCHMARK(BM_ApproachAndGraspIkDesign2Fem)
-    ->ArgNames({"method", "direct", "primed"})
-    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"method", "direct", "primed", "low_rank"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}, {1, 0}})
     ->MeasureProcessCPUTime()  // the bodies run on worker threads
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)

@@ -70,7 +70,8 @@ BENCHMARK(BM_ReachAt)->ArgNames({"gradient"})->Arg(0)->Arg(1);
 // step, 2 actuator-Jacobian tangent), the Newton tolerance as -log10 (9: the solver default),
 // the end flexor rest length in 0.1 mm (0: the design's rest_length_min_m, 0.15 m), and
 // self-contact (1, the default; 0: off, when the sweep to 0.15 m fails near 0.174 m as a cutout's
-// faces pass through each other, docs/reach.md).
+// faces pass through each other, docs/reach.md), the intermediate tolerance, and the low-rank
+// tendon split of the Newton solver (1, the default; 0: factorise the full Hessian).
 void BM_FemReachSweep(benchmark::State& state) {
   static const FingerDesign design = load_finger_design(kDesign2);
   static const FingerMesh mesh = mesh_finger(design);
@@ -84,6 +85,7 @@ void BM_FemReachSweep(benchmark::State& state) {
   // Intermediate tolerance as -log10 (0: all equilibria to the tolerance above).
   o.intermediate_tolerance =
       state.range(5) > 0 ? std::pow(10.0, -static_cast<double>(state.range(5))) : 0.0;
+  o.solver.low_rank_tendons = state.range(6) != 0;
   o.verbose = std::getenv("SOFTDRONE_BENCH_VERBOSE") != nullptr;  // per-step log on stderr
   FemReachResult r;
   for (auto _ : state) {
@@ -107,18 +109,20 @@ void BM_FemReachSweep(benchmark::State& state) {
   state.SetLabel(r.status + "/" + r.stop_reason);
 }
 BENCHMARK(BM_FemReachSweep)
-    ->ArgNames({"steps", "predictor", "tol", "end_0.1mm", "contact", "mid_tol"})
-    ->Args({30, 1, 9, 0, 1, 0})
-    ->Args({30, 1, 9, 0, 1, 3})
-    ->Args({30, 1, 9, 0, 1, 4})
-    ->Args({30, 1, 9, 0, 1, 6})
-    ->Args({30, 0, 9, 0, 1, 0})
-    ->Args({30, 1, 9, 1770, 1, 0})
-    ->Args({30, 1, 9, 0, 0, 0})
-    ->Args({30, 1, 9, 1770, 0, 0})
-    ->Args({30, 2, 9, 1770, 0, 0})
-    ->Args({30, 0, 9, 1770, 0, 0})
-    ->Args({30, 1, 6, 1770, 0, 0})
+    ->ArgNames({"steps", "predictor", "tol", "end_0.1mm", "contact", "mid_tol", "low_rank"})
+    ->Args({30, 1, 9, 0, 1, 0, 1})
+    ->Args({30, 1, 9, 0, 1, 3, 1})
+    ->Args({30, 1, 9, 0, 1, 3, 0})
+    ->Args({30, 1, 9, 0, 1, 4, 1})
+    ->Args({30, 1, 9, 0, 1, 6, 1})
+    ->Args({30, 0, 9, 0, 1, 0, 1})
+    ->Args({30, 1, 9, 1770, 1, 0, 1})
+    ->Args({30, 1, 9, 0, 0, 0, 1})
+    ->Args({30, 1, 9, 1770, 0, 0, 1})
+    ->Args({30, 1, 9, 1770, 0, 0, 0})
+    ->Args({30, 2, 9, 1770, 0, 0, 1})
+    ->Args({30, 0, 9, 1770, 0, 0, 1})
+    ->Args({30, 1, 6, 1770, 0, 0, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

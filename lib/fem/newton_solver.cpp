@@ -252,16 +252,23 @@ Eigen::MatrixXd NewtonSolver::solve_with_factor(const Eigen::MatrixXd& rp) const
   return z;
 }
 
-bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
+bool NewtonSolver::factorize_newton_hessian(SolveSummary& s, bool& exact) {
+  exact = true;
   ++s.factorizations;
   if (factorize_with_tendons(m_hp)) return true;
   // Not positive definite: project every element Hessian onto PSD matrices. (With the low-rank
   // split K may be indefinite where H is not; the projected K + U D U^T is SPD either way, so
-  // the step stays a descent direction, and the CG steps still solve with the exact H.)
+  // the step stays a descent direction.) m_hp gets H's exact values back afterwards, for CG.
+  exact = false;
   ++s.projected_iterations;
+  const std::vector<double> values(m_hp.valuePtr(), m_hp.valuePtr() + m_hp.nonZeros());
+  auto restore = [&] {
+    std::copy(values.begin(), values.end(), m_hp.valuePtr());
+    return true;
+  };
   assemble_hessian(true);
   ++s.factorizations;
-  if (factorize_with_tendons(m_hp)) return true;
+  if (factorize_with_tendons(m_hp)) return restore();
   // Still singular (a node held by nothing but PSD-projected tets): shift the diagonal.
   double shift = 1e-10 * m_hp.diagonal().cwiseAbs().maxCoeff();
   for (int k = 0; k < 12; ++k, shift *= 10.0) {
@@ -269,7 +276,7 @@ bool NewtonSolver::factorize_newton_hessian(SolveSummary& s) {
     for (Eigen::Index c = 0; c < shifted.outerSize(); ++c)
       shifted.valuePtr()[shifted.outerIndexPtr()[c]] += shift;  // diagonal comes first
     ++s.factorizations;
-    if (factorize_with_tendons(shifted)) return true;
+    if (factorize_with_tendons(shifted)) return restore();
   }
   return false;
 }
@@ -353,8 +360,13 @@ SolveSummary NewtonSolver::solve(const Eigen::VectorXd& initial) {
     last_step_lagged =
         try_lagged && preconditioned_cg(-m_g, forcing, m_pcg_budget, step, s.pcg_iterations);
     if (!last_step_lagged) {
-      if (!factorize_newton_hessian(s)) return finish(SolveStatus::line_search_failed);
-      step = from_permuted(solve_with_factor(to_permuted(-m_g)));
+      bool exact = true;
+      if (!factorize_newton_hessian(s, exact)) return finish(SolveStatus::line_search_failed);
+      // K indefinite does not make H so: with the split, the exact H's step by CG preconditioned
+      // with the projected factor first (positive curvature throughout: a descent direction).
+      if (exact || !m_low_rank ||
+          !preconditioned_cg(-m_g, forcing, m_pcg_budget, step, s.pcg_iterations))
+        step = from_permuted(solve_with_factor(to_permuted(-m_g)));
     }
     const double slope = m_g.dot(step);
     if (!step.allFinite() || !(slope < 0.0)) return finish(SolveStatus::line_search_failed);

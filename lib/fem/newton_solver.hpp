@@ -128,8 +128,9 @@ class NewtonSolver {
   bool factorize_with_tendons(const Eigen::SparseMatrix<double>& kp);
   // (K_f + V_f V_f^T)^-1 RP for the factorised K_f, V_f (permuted vectors, Woodbury).
   Eigen::MatrixXd solve_with_factor(const Eigen::MatrixXd& rp) const;
-  // Factorises m_h at m_y (with the PSD fallbacks); false if even that fails.
-  bool factorize_newton_hessian(SolveSummary& s);
+  // Factorises m_h at m_y (with the PSD fallbacks; EXACT: none was needed, else m_hp keeps the
+  // exact values and the factor is of the projected or shifted matrix); false if all fail.
+  bool factorize_newton_hessian(SolveSummary& s, bool& exact);
   // Solves H x = RHS (H = m_h, applied as P^T (m_hp + m_vp m_vp^T) P) to RELATIVE_TOLERANCE by CG
   // preconditioned with the current (lagged) factor (solve_with_factor) within BUDGET iterations
   // (counted into ITERATIONS); false if the budget runs out or the curvature is not positive.

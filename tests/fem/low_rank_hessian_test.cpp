@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "fem/equilibrium_solver.hpp"
 #include "fem/newton_solver.hpp"
@@ -237,8 +238,21 @@ TEST(LowRankHessian, NewtonWithAndWithoutTheSplitAgreeWithTenNodeTets) {
 }
 
 TEST(LowRankHessian, NewtonWithAndWithoutTheSplitAgreeOnADesign2FingerWithSelfContact) {
-  const FemScene scene =
-      load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2_scene.json");
+  // Finger 0 of geometry/design2_scene.json, linear tets at 4 mm (the cheap resolution).
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "softdrone_low_rank_design2.json";
+  {
+    std::ofstream out(path);
+    out << R"({"mesh": {"design": ")"
+        << (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string()
+        << R"(", "edge_length_m": 0.004, "fingers": [0]}, "element_order": 1,
+      "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
+      "pins": "mount", "pin_stiffness": 1.0e6,
+      "tendons": {"routing": "design", "stiffness": 1.0e4, "smoothing": 0.0,
+                  "rest_lengths": [0.190, 0.190, 0.208, 0.208]}})";
+  }
+  const FemScene scene = load_fem_scene(path);
+  std::filesystem::remove(path);
   ASSERT_TRUE(scene.self_contact.enabled);
   ASSERT_FALSE(scene.bodies[0].contact_surfaces.empty());
   expect_same_solution(scene.bodies[0], scene, 1e-7);

@@ -146,6 +146,7 @@ std::vector<ReachEvaluation> evaluate_reach_study(const ReachStudy& study) {
       FemReachOptions o = study.fem;
       o.contact_clearance = study.options.contact_clearance;
       o.stop_at_contact = study.options.stop_at_contact;
+      o.verbose = true;  // one line per step: a sweep at the default resolution takes ~30 s
       log_info("reach: meshing and sweeping " + d.name + " with the FEM (" +
                std::to_string(o.steps) + " steps)");
       e.fem = fem_reach(*d.design, o);

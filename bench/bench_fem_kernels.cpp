@@ -8,6 +8,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <utility>
@@ -124,22 +125,31 @@ struct FingerFixture {
   }
 };
 
-// Fill-reducing orderings of CHOLMOD's supernodal LL^T. First argument: box scale 1 or 2, 0 for
-// the Design 2 finger, -1 for the finger without its tendons, -2 for its K (the Hessian without
-// the tendons' rank-one terms, what the Newton solver factorises); second: 0 = CHOLMOD's default
-// (AMD, METIS only if AMD's fill is high), 1 = AMD, 2 = METIS, 3 = NESDIS. Counters: flops and
-// nnz(L) of the analysis, the analysis time (once per mesh) and the numeric factorisation (timed).
-void BM_Ordering(benchmark::State& state) {
+// The Hessian a factorisation benchmark runs on, chosen by its first argument: box scale 1 or
+// 2, 0 for the Design 2 finger, -1 for the finger without its tendons, -2 for its K (the Hessian
+// without the tendons' rank-one terms, what the Newton solver factorises).
+struct BenchmarkHessian {
   std::optional<BoxFixture> box;
   std::optional<FingerFixture> finger;
   Eigen::SparseMatrix<double>* h = nullptr;
-  if (state.range(0) > 0) {
-    box.emplace(static_cast<int>(state.range(0)));
-    h = &box->h;
-  } else {
-    finger.emplace(state.range(0) != -1, state.range(0) == -2);
-    h = &finger->h;
+  explicit BenchmarkHessian(std::int64_t which) {
+    if (which > 0) {
+      box.emplace(static_cast<int>(which));
+      h = &box->h;
+    } else {
+      finger.emplace(which != -1, which == -2);
+      h = &finger->h;
+    }
   }
+};
+
+// Fill-reducing orderings of CHOLMOD's supernodal LL^T. First argument: BenchmarkHessian's;
+// second: 0 = CHOLMOD's default
+// (AMD, METIS only if AMD's fill is high), 1 = AMD, 2 = METIS, 3 = NESDIS. Counters: flops and
+// nnz(L) of the analysis, the analysis time (once per mesh) and the numeric factorisation (timed).
+void BM_Ordering(benchmark::State& state) {
+  const BenchmarkHessian fixture(state.range(0));
+  Eigen::SparseMatrix<double>* h = fixture.h;
   const SerialOpenMpScope serial;
   Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower> solver;
   cholmod_common& c = solver.cholmod();
@@ -169,16 +179,8 @@ BENCHMARK(BM_Ordering)
 // postorder) it factorises the input as it is. Argument: box scale (0: Design 2 finger);
 // second: 0 = H with CHOLMOD's ordering (the solver's way), 1 = P H P^T pre-permuted.
 void BM_FactorizePermuted(benchmark::State& state) {
-  std::optional<BoxFixture> box;
-  std::optional<FingerFixture> finger;
-  Eigen::SparseMatrix<double> h;
-  if (state.range(0) > 0) {
-    box.emplace(static_cast<int>(state.range(0)));
-    h = box->h;
-  } else {
-    finger.emplace();
-    h = finger->h;
-  }
+  const BenchmarkHessian fixture(state.range(0));
+  Eigen::SparseMatrix<double> h = *fixture.h;
   const SerialOpenMpScope serial;
   cholmod_common c;
   cholmod_start(&c);
@@ -216,16 +218,8 @@ BENCHMARK(BM_FactorizePermuted)->ArgsProduct({{1, 2, 0}, {0, 1}})->Unit(benchmar
 // at a higher rate but factorise explicit zeros. Second argument: 0 = defaults (4, 16, 48 /
 // 0.8, 0.1, 0.05), 1 = (16, 64, 128 / 0.8, 0.2, 0.1), 2 = (32, 128, 256 / 0.9, 0.3, 0.15).
 void BM_Relaxation(benchmark::State& state) {
-  std::optional<BoxFixture> box;
-  std::optional<FingerFixture> finger;
-  Eigen::SparseMatrix<double>* h = nullptr;
-  if (state.range(0) > 0) {
-    box.emplace(static_cast<int>(state.range(0)));
-    h = &box->h;
-  } else {
-    finger.emplace();
-    h = &finger->h;
-  }
+  const BenchmarkHessian fixture(state.range(0));
+  Eigen::SparseMatrix<double>* h = fixture.h;
   const SerialOpenMpScope serial;
   Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower> solver;
   cholmod_common& c = solver.cholmod();

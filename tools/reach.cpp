@@ -100,9 +100,9 @@ Action setup(CLI::App& app) {
   app.add_option("--edge-length-m", o->edge_length,
                  "FEM: mesh edge length (default " + std::to_string(kDefaultEdgeLength) + " m)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--element-order", o->element_order,
-                 "FEM: 1 linear or 2 10-node tets (default " +
-                     std::to_string(kDefaultElementOrder) + ")")
+  app.add_option(
+         "--element-order", o->element_order,
+         "FEM: 1 linear or 2 10-node tets (default " + std::to_string(kDefaultElementOrder) + ")")
       ->check(CLI::Range(1, 2));
   app.add_option("--out", o->out, "Output folder (JSON, CSV, PNG plots)")->required();
   app.add_flag("--json", o->json, "Print one JSON object on stdout");

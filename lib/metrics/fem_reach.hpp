@@ -122,9 +122,9 @@ struct FemReachResult {
 
 // Reads the sweep keys of a study's "fem" object into OPTIONS (reach studies, design studies and
 // the FEM refinement share them): steps, flexor_rest_length_end_m, tendon_stiffness_n_per_m,
-// gravity, edge_length_m, element_order, tolerance (Newton, relative force residual, of the last equilibrium),
-// intermediate_tolerance (of the others), self_contact (bool). Leaves other keys to the caller,
-// who calls finish().
+// gravity, edge_length_m, element_order, tolerance (Newton, relative force residual, of the last
+// equilibrium), intermediate_tolerance (of the others), self_contact (bool). Leaves other keys to
+// the caller, who calls finish().
 void read_fem_reach_options(JsonReader& reader, FemReachOptions& options);
 
 // The sweep on a given mesh of DESIGN (finger frame, as mesh_finger returns it).

@@ -9,8 +9,8 @@
 
 #include "fem/equilibrium_solver.hpp"
 #include "fem/fem_scene.hpp"
-#include "mesh/cgal_finger_mesher.hpp"
 #include "io/input_error.hpp"
+#include "mesh/cgal_finger_mesher.hpp"
 
 namespace softdrone {
 namespace {
@@ -152,8 +152,9 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   ASSERT_EQ(quadratic.bodies.size(), 1u);
   EXPECT_EQ(quadratic.bodies[0].quadratic_tets.rows(), body.mesh.tets.rows());
   EXPECT_EQ(quadratic.bodies[0].quadratic_tets.cols(), 10);
-  EXPECT_TRUE(quadratic.bodies[0].mesh.nodes.topRows(body.mesh.nodes.rows()).isApprox(
-      body.mesh.nodes, 1e-15));
+  EXPECT_TRUE(quadratic.bodies[0]
+                  .mesh.nodes.topRows(body.mesh.nodes.rows())
+                  .isApprox(body.mesh.nodes, 1e-15));
   EXPECT_EQ(quadratic.bodies[0].tendons[0].nodes, body.tendons[0].nodes);
 }
 

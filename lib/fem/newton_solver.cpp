@@ -39,6 +39,8 @@ bool NewtonOptions::is_valid(std::string* error) const {
   if (!(armijo > 0.0 && armijo < 1.0)) return fail("armijo must be in (0, 1)");
   if (!(force_floor >= 0.0 && std::isfinite(force_floor)))
     return fail("force_floor_N must be in [0, inf)");
+  if (!(split_factorization_min_flops >= 0.0))
+    return fail("split_factorization_min_flops must be in [0, inf]");
   if (!(threaded_factorization_min_flops >= 0.0))
     return fail("threaded_factorization_min_flops must be in [0, inf]");
   return true;
@@ -71,7 +73,6 @@ NewtonSolver::NewtonSolver(const FemModel& model, const NewtonOptions& options)
     : m_model(model), m_options(options) {
   std::string error;
   if (!options.is_valid(&error)) throw InputError("solver: " + error);
-  m_llt.cholmod().print = 0;  // not-positive-definite is expected and handled, not a warning
   analyse(wants_low_rank());
   // Each elastic element energy cancels ~mu V_e (tr F^T F - 3 against 2 ln J) down to its small
   // strain energy, so the total carries an absolute round-off of ~eps mu V however small the
@@ -89,79 +90,32 @@ void NewtonSolver::analyse(bool low_rank) {
   m_h.d.resize(0);
   const Eigen::SparseMatrix<double>& pattern = m_h.k;
   const int n = static_cast<int>(pattern.rows());
-  {
-    const SerialOpenMpScope serial;
-    // CHOLMOD's fill-reducing ordering of the pattern (its default strategy: AMD, METIS when
-    // AMD's fill is high, then a postorder), from a cheap simplicial analysis.
-    cholmod_common c;
-    cholmod_start(&c);
-    c.print = 0;
-    c.supernodal = CHOLMOD_SIMPLICIAL;
-    cholmod_sparse a = Eigen::viewAsCholmod(pattern.selfadjointView<Eigen::Lower>());
-    cholmod_factor* ordering = cholmod_analyze(&a, &c);
-    if (!ordering) {
-      cholmod_finish(&c);
-      throw ComputationError("CHOLMOD could not order the Hessian pattern");
-    }
-    const int* perm = static_cast<const int*>(ordering->Perm);
-    m_perm.assign(perm, perm + n);
-    cholmod_free_factor(&ordering, &c);
-    cholmod_finish(&c);
-  }
+  m_perm = fill_reducing_ordering(pattern);
   // The lower triangle of P H P^T: entry (r, c) of H goes to (max, min) of (P^-1 r, P^-1 c).
   std::vector<int> inverse(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k)
     inverse[static_cast<std::size_t>(m_perm[static_cast<std::size_t>(k)])] = k;
-  struct Entry {
-    int row, source;
-  };
-  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
-  auto target = [&](int r, int c) {
-    const int i = inverse[static_cast<std::size_t>(r)], j = inverse[static_cast<std::size_t>(c)];
-    return std::pair<int, int>{std::max(i, j), std::min(i, j)};
-  };
-  for (int c = 0; c < n; ++c)
-    for (int k = pattern.outerIndexPtr()[c]; k < pattern.outerIndexPtr()[c + 1]; ++k)
-      ++start[static_cast<std::size_t>(target(pattern.innerIndexPtr()[k], c).second) + 1];
-  for (int c = 0; c < n; ++c)
-    start[static_cast<std::size_t>(c) + 1] += start[static_cast<std::size_t>(c)];
-  std::vector<Entry> entries(static_cast<std::size_t>(pattern.nonZeros()));
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int c = 0; c < n; ++c)
-      for (int k = pattern.outerIndexPtr()[c]; k < pattern.outerIndexPtr()[c + 1]; ++k) {
-        const auto [i, j] = target(pattern.innerIndexPtr()[k], c);
-        entries[static_cast<std::size_t>(fill[static_cast<std::size_t>(j)]++)] = {i, k};
-      }
-  }
-  m_hp.resize(n, n);
-  m_hp.resizeNonZeros(pattern.nonZeros());
-  m_hp_source.resize(entries.size());
-  for (int c = 0; c < n; ++c) {
-    std::sort(entries.begin() + start[static_cast<std::size_t>(c)],
-              entries.begin() + start[static_cast<std::size_t>(c) + 1],
-              [](const Entry& x, const Entry& y) { return x.row < y.row; });
-    m_hp.outerIndexPtr()[c] = start[static_cast<std::size_t>(c)];
-  }
-  m_hp.outerIndexPtr()[n] = start[static_cast<std::size_t>(n)];
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    m_hp.innerIndexPtr()[k] = entries[k].row;
-    m_hp_source[k] = entries[k].source;
-  }
+  LowerGather permuted = make_lower_gather(pattern, inverse, n);
+  m_hp = std::move(permuted.lower);
+  m_hp_source = std::move(permuted.source);
   permute_hessian();
-  {
-    const SerialOpenMpScope serial;
-    cholmod_common& c = m_llt.cholmod();
-    c.nmethods = 1;  // m_hp is already ordered: natural ordering, no postorder
-    c.method[0].ordering = CHOLMOD_NATURAL;
-    c.postorder = 0;
-    m_llt.analyzePattern(m_hp);  // symbolic analysis once per mesh (and pattern)
+  m_llt.analyze_ordered(m_hp, false);  // symbolic analysis once per mesh (and pattern)
+  m_factor_flops = m_llt.cholmod().fl;
+  m_factor_nonzeros = m_llt.cholmod().lnz;
+  m_split.reset();
+  if (m_factor_flops >= m_options.split_factorization_min_flops) {
+    try {
+      m_split = std::make_unique<SchurCholesky>(m_hp);
+      m_factor_flops = m_split->flops();
+      m_factor_nonzeros = m_split->nonzeros();
+    } catch (const ComputationError&) {
+      m_split.reset();  // no usable bisection: one factor
+    }
   }
+  if (!m_split) m_llt.allocate_values();
   // A CG iteration costs two triangular solves (4 lnz flops) and a product with H (4 nnz
   // flops), at a rate some 8 times lower than the supernodal factorisation's dense kernels:
   // the budget is the number of iterations that cost about one factorisation.
-  m_factor_flops = m_llt.cholmod().fl;
-  m_factor_nonzeros = m_llt.cholmod().lnz;
   const double iteration_flops =
       4.0 * m_factor_nonzeros + 4.0 * static_cast<double>(m_hp.nonZeros());
   m_pcg_budget = static_cast<int>(std::clamp(m_factor_flops / (8.0 * iteration_flops), 3.0, 30.0));
@@ -212,6 +166,10 @@ bool NewtonSolver::threaded_blas() const {
 }
 
 bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
+  if (m_split) {  // runs its halves in serial scopes of its own
+    m_have_factor = m_split->factorize(h);
+    return m_have_factor;
+  }
   // CHOLMOD 3 opens a 4-thread team per supernode: always run those on this thread.
   const SerialOpenMpScope scope(threaded_blas() ? SerialOpenMpScope::Blas::threaded
                                                 : SerialOpenMpScope::Blas::serial);
@@ -221,11 +179,13 @@ bool NewtonSolver::factorize(const Eigen::SparseMatrix<double>& h) {
 }
 
 Eigen::VectorXd NewtonSolver::factor_solve(const Eigen::VectorXd& rhs) const {
+  if (m_split) return m_split->solve(rhs);
   const SerialOpenMpScope serial;
   return m_llt.solve(rhs);
 }
 
 Eigen::MatrixXd NewtonSolver::factor_solve(const Eigen::MatrixXd& rhs) const {
+  if (m_split) return m_split->solve(rhs);
   const SerialOpenMpScope serial;
   return m_llt.solve(rhs);
 }

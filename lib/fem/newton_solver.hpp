@@ -5,7 +5,9 @@
 // falls back to per-element PSD projection (and, if still singular, a diagonal shift). The
 // backtracking line search never accepts an inverted element (det F <= 0) or a non-finite energy.
 // With tendons the factorised matrix is K of H = K + U D U^T (LowRankHessian, thesis
-// (6.15)-(6.17)) and H is solved by Sherman-Morrison-Woodbury (low_rank_tendons).
+// (6.15)-(6.17)) and H is solved by Sherman-Morrison-Woodbury (low_rank_tendons). A large
+// factor is split in two halves and a separator that factorise on two threads (SchurCholesky,
+// split_factorization_min_flops); the factor's storage is allocated once, with the analysis.
 // Convergence: |grad E|_2 <= tolerance * load scale, where the load scale is the largest 2-norm
 // of the external (gravity), tendon and pin forces at the iterate and the option force_floor
 // (mu V^(2/3) if all vanish).
@@ -17,6 +19,9 @@
 #include <vector>
 
 #include "fem/fem_model.hpp"
+#include "fem/lower_gather.hpp"
+#include "fem/schur_cholesky.hpp"
+#include "fem/supernodal_cholesky.hpp"
 
 namespace softdrone {
 
@@ -50,6 +55,11 @@ struct NewtonOptions {
   // exactly by Woodbury: H^-1 = K^-1 - W S^-1 W^T, V = U D^1/2, W = K^-1 V, S = I + V^T W (k
   // extra solves per factorisation). false: factorise H on the full pattern.
   bool low_rank_tendons = true;
+  // A factor of at least this many flops (CHOLMOD's analysis) is computed as two halves and a
+  // separator (SchurCholesky: METIS bisection, the halves factorised and solved on two threads
+  // when the body is solved alone); smaller ones, and any whose bisection fails, by one CHOLMOD
+  // factor. The choice depends on the pattern only, never on the thread count. inf: never.
+  double split_factorization_min_flops = 5e8;
   bool is_valid(std::string* error = nullptr) const;
 };
 
@@ -84,7 +94,10 @@ class NewtonSolver {
   void set_options(const NewtonOptions& options) { m_options = options; }
   // The pattern factorised: K's (low_rank_tendons, with tendons) or the full Hessian's.
   bool factorizes_low_rank() const { return m_low_rank; }
-  // CHOLMOD's flop count and nnz(L) of the factor's symbolic analysis.
+  // Whether the factor is split in two halves and a separator (split_factorization_min_flops).
+  bool splits_factor() const { return m_split != nullptr; }
+  // CHOLMOD's flop count and nnz(L) of the factor's symbolic analysis (both halves' and the
+  // separator's when split).
   double factor_flops() const { return m_factor_flops; }
   double factor_nonzeros() const { return m_factor_nonzeros; }
 
@@ -118,8 +131,9 @@ class NewtonSolver {
   bool factorize(const Eigen::SparseMatrix<double>& h);
   // Whether factorize() lets OpenBLAS use several threads (see threaded_factorization).
   bool threaded_blas() const;
-  // F^-1 RHS with the current factor F of P H P^T (RHS permuted), single-threaded: OpenBLAS's
-  // 2-thread dgemv in CHOLMOD's supernodal solve would change its bits with the thread count.
+  // F^-1 RHS with the current factor F of P H P^T (RHS permuted); each CHOLMOD solve is
+  // single-threaded (OpenBLAS's 2-thread dgemv in CHOLMOD's supernodal solve would change its
+  // bits with the thread count), a split factor's halves run on two threads.
   Eigen::VectorXd factor_solve(const Eigen::VectorXd& rhs) const;
   Eigen::MatrixXd factor_solve(const Eigen::MatrixXd& rhs) const;
   // Factorises KP (P K P^T, possibly projected or shifted) and sets up the Woodbury terms with
@@ -143,7 +157,10 @@ class NewtonSolver {
   // CHOLMOD factorises the lower triangle of P H P^T in the natural ordering, P its own
   // fill-reducing ordering of H's pattern (found once): given H and P it would transpose the
   // matrix twice before every factorisation.
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> m_llt;
+  SupernodalCholesky m_llt;
+  // Set when the factor is split (split_factorization_min_flops): factorize() and
+  // factor_solve() then use it instead of m_llt.
+  std::unique_ptr<SchurCholesky> m_split;
   // H = m_h.k + m_h.u diag(m_h.d) m_h.u^T: K (low rank) or H itself with no columns in u.
   LowRankHessian m_h;                // k: the lower triangle on the model's pattern
   Eigen::SparseMatrix<double> m_hp;  // lower triangle of P K P^T

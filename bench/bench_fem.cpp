@@ -88,24 +88,26 @@ void BM_BoxSetup(benchmark::State& state) {
 }
 BENCHMARK(BM_BoxSetup)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-FemScene design2_scene(long fingers, bool reuse, bool low_rank = true) {
+FemScene design2_scene(long fingers, bool reuse, bool low_rank = true, bool split = true) {
   FemScene scene =
       load_fem_scene(std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2_scene.json");
   if (fingers < static_cast<long>(scene.bodies.size()))
     scene.bodies.resize(static_cast<std::size_t>(fingers));
   scene.solver.reuse_factorization = reuse;
   scene.solver.low_rank_tendons = low_rank;
+  if (!split) scene.solver.split_factorization_min_flops = std::numeric_limits<double>::infinity();
   return scene;
 }
 
 // Args: fingers (1, or 4 in parallel), lagged factor (1) or plain Newton (0), low-rank tendons
-// (1) or the full Hessian's factor (0); from rest.
+// (1) or the full Hessian's factor (0), the split factor (1, default; a P2 finger's factor
+// qualifies) or one CHOLMOD factor (0); from rest.
 void BM_Design2Scene(benchmark::State& state) {
-  time_solves_from_rest(state,
-                        design2_scene(state.range(0), state.range(1) != 0, state.range(2) != 0));
+  time_solves_from_rest(state, design2_scene(state.range(0), state.range(1) != 0,
+                                             state.range(2) != 0, state.range(3) != 0));
 }
 BENCHMARK(BM_Design2Scene)
-    ->ArgsProduct({{1, 4}, {1, 0}, {1, 0}})
+    ->ArgsProduct({{1, 4}, {1, 0}, {1, 0}, {1, 0}})
     ->MeasureProcessCPUTime()  // four fingers run on worker threads
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -114,11 +114,17 @@ void NewtonSolver::analyse(bool low_rank) {
   }
   if (!m_split) m_llt.allocate_values();
   // A CG iteration costs two triangular solves (4 lnz flops) and a product with H (4 nnz
-  // flops), at a rate some 8 times lower than the supernodal factorisation's dense kernels:
-  // the budget is the number of iterations that cost about one factorisation.
+  // flops), at a rate r times lower than the supernodal factorisation's: the budget is the
+  // number of iterations that cost about one factorisation. r grows with the supernodes' size,
+  // i.e. with the flops per factor nonzero: measured (BENCHMARKS.md, "FEM, session 5") 2.3 for
+  // the 1230-node box (130 flops per nonzero), 7 for the 8019-node box (460): r = fl / (60 lnz)
+  // within [2, 8]. A deterministic model, not a timing: the iteration must not depend on the
+  // machine's load.
   const double iteration_flops =
       4.0 * m_factor_nonzeros + 4.0 * static_cast<double>(m_hp.nonZeros());
-  m_pcg_budget = static_cast<int>(std::clamp(m_factor_flops / (8.0 * iteration_flops), 3.0, 30.0));
+  const double rate_ratio = std::clamp(m_factor_flops / (60.0 * m_factor_nonzeros), 2.0, 8.0);
+  m_pcg_budget =
+      static_cast<int>(std::clamp(m_factor_flops / (rate_ratio * iteration_flops), 3.0, 30.0));
 }
 
 double NewtonSolver::load_scale(const Eigen::VectorXd& y) const {

@@ -95,17 +95,15 @@ void NewtonSolver::analyse(bool low_rank) {
   std::vector<int> inverse(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k)
     inverse[static_cast<std::size_t>(m_perm[static_cast<std::size_t>(k)])] = k;
-  LowerGather permuted = make_lower_gather(pattern, inverse, n);
-  m_hp = std::move(permuted.lower);
-  m_hp_source = std::move(permuted.source);
+  m_hp = make_lower_gather(pattern, inverse, n);
   permute_hessian();
-  m_llt.analyze_ordered(m_hp, false);  // symbolic analysis once per mesh (and pattern)
+  m_llt.analyze_ordered(m_hp.lower, false);  // symbolic analysis once per mesh (and pattern)
   m_factor_flops = m_llt.cholmod().fl;
   m_factor_nonzeros = m_llt.cholmod().lnz;
   m_split.reset();
   if (m_factor_flops >= m_options.split_factorization_min_flops) {
     try {
-      m_split = std::make_unique<SchurCholesky>(m_hp);
+      m_split = std::make_unique<SchurCholesky>(m_hp.lower);
       m_factor_flops = m_split->flops();
       m_factor_nonzeros = m_split->nonzeros();
     } catch (const ComputationError&) {
@@ -121,7 +119,7 @@ void NewtonSolver::analyse(bool low_rank) {
   // within [2, 8]. A deterministic model, not a timing: the iteration must not depend on the
   // machine's load.
   const double iteration_flops =
-      4.0 * m_factor_nonzeros + 4.0 * static_cast<double>(m_hp.nonZeros());
+      4.0 * m_factor_nonzeros + 4.0 * static_cast<double>(m_hp.lower.nonZeros());
   const double rate_ratio = std::clamp(m_factor_flops / (60.0 * m_factor_nonzeros), 2.0, 8.0);
   m_pcg_budget =
       static_cast<int>(std::clamp(m_factor_flops / (rate_ratio * iteration_flops), 3.0, 30.0));
@@ -145,10 +143,7 @@ void NewtonSolver::assemble_hessian(bool project_psd) {
 }
 
 void NewtonSolver::permute_hessian() {
-  const double* from = m_h.k.valuePtr();
-  double* to = m_hp.valuePtr();
-  const std::size_t count = m_hp_source.size();
-  for (std::size_t k = 0; k < count; ++k) to[k] = from[m_hp_source[k]];
+  m_hp.gather(m_h.k);
   m_vp = to_permuted(m_h.u) * m_h.d.cwiseSqrt().asDiagonal();  // sigma' > 0: V = U D^1/2
 }
 
@@ -221,24 +216,25 @@ Eigen::MatrixXd NewtonSolver::solve_with_factor(const Eigen::MatrixXd& rp) const
 bool NewtonSolver::factorize_newton_hessian(SolveSummary& s, bool& exact) {
   exact = true;
   ++s.factorizations;
-  if (factorize_with_tendons(m_hp)) return true;
+  if (factorize_with_tendons(m_hp.lower)) return true;
   // Not positive definite: project every element Hessian onto PSD matrices. (With the low-rank
   // split K may be indefinite where H is not; the projected K + U D U^T is SPD either way, so
   // the step stays a descent direction.) m_hp gets H's exact values back afterwards, for CG.
   exact = false;
   ++s.projected_iterations;
-  const std::vector<double> values(m_hp.valuePtr(), m_hp.valuePtr() + m_hp.nonZeros());
+  const std::vector<double> values(m_hp.lower.valuePtr(),
+                                   m_hp.lower.valuePtr() + m_hp.lower.nonZeros());
   auto restore = [&] {
-    std::copy(values.begin(), values.end(), m_hp.valuePtr());
+    std::copy(values.begin(), values.end(), m_hp.lower.valuePtr());
     return true;
   };
   assemble_hessian(true);
   ++s.factorizations;
-  if (factorize_with_tendons(m_hp)) return restore();
+  if (factorize_with_tendons(m_hp.lower)) return restore();
   // Still singular (a node held by nothing but PSD-projected tets): shift the diagonal.
-  double shift = 1e-10 * m_hp.diagonal().cwiseAbs().maxCoeff();
+  double shift = 1e-10 * m_hp.lower.diagonal().cwiseAbs().maxCoeff();
   for (int k = 0; k < 12; ++k, shift *= 10.0) {
-    Eigen::SparseMatrix<double> shifted = m_hp;
+    Eigen::SparseMatrix<double> shifted = m_hp.lower;
     for (Eigen::Index c = 0; c < shifted.outerSize(); ++c)
       shifted.valuePtr()[shifted.outerIndexPtr()[c]] += shift;  // diagonal comes first
     ++s.factorizations;
@@ -251,7 +247,7 @@ bool NewtonSolver::preconditioned_cg(const Eigen::VectorXd& rhs, double relative
                                      int budget, Eigen::VectorXd& x, int& iterations) const {
   // Preconditioned CG on H x = rhs from x = 0 (Nocedal & Wright, Alg. 5.3), M = the lagged
   // factor (K_f + V_f V_f^T), run on P H P^T = P K P^T + V V^T (P x = xp).
-  const auto kp = m_hp.selfadjointView<Eigen::Lower>();
+  const auto kp = m_hp.lower.selfadjointView<Eigen::Lower>();
   x.setZero(rhs.size());
   const double target = relative_tolerance * rhs.norm();
   if (!(target > 0.0)) return true;  // rhs = 0: x = 0
@@ -401,14 +397,14 @@ void NewtonSolver::factorize_at_solution() {
   if (m_factor_at_solution) return;
   if (!m_h_at_solution) assemble_hessian(false);
   m_h_at_solution = true;
-  bool ok = factorize_with_tendons(m_hp);
+  bool ok = factorize_with_tendons(m_hp.lower);
   if (!ok && m_low_rank) {
     // K = H - U D U^T may be indefinite where H is positive definite: factorise H itself on the
     // full pattern (the next solve() returns to the low-rank pattern).
     analyse(false);
     assemble_hessian(false);
     m_h_at_solution = true;
-    ok = factorize_with_tendons(m_hp);
+    ok = factorize_with_tendons(m_hp.lower);
   }
   if (!ok)
     throw ComputationError(

@@ -162,16 +162,15 @@ class NewtonSolver {
   // factor_solve() then use it instead of m_llt.
   std::unique_ptr<SchurCholesky> m_split;
   // H = m_h.k + m_h.u diag(m_h.d) m_h.u^T: K (low rank) or H itself with no columns in u.
-  LowRankHessian m_h;                // k: the lower triangle on the model's pattern
-  Eigen::SparseMatrix<double> m_hp;  // lower triangle of P K P^T
-  Eigen::MatrixXd m_vp;              // P U D^1/2 of m_h
+  LowRankHessian m_h;    // k: the lower triangle on the model's pattern
+  LowerGather m_hp;      // lower triangle of P K P^T, gathered from m_h.k
+  Eigen::MatrixXd m_vp;  // P U D^1/2 of m_h
   // Woodbury terms of the factor: V_f = m_vp when factorised, W = K_f^-1 V_f, S = I + V_f^T W.
   Eigen::MatrixXd m_factor_v, m_factor_w;
   Eigen::LLT<Eigen::MatrixXd> m_capacitance;
   bool m_low_rank = false;         // m_h.k is K on the model's low_rank_pattern()
   double m_factor_nonzeros = 0.0;  // nnz(L) of CHOLMOD's analysis
   std::vector<int> m_perm;         // row k of P H P^T is row m_perm[k] of H
-  std::vector<int> m_hp_source;    // m_hp's value k is m_h's value m_hp_source[k]
   Eigen::VectorXd m_y, m_g;
   SolveSummary m_summary;
   bool m_factor_at_solution = false;  // m_llt holds the exact Hessian at m_y

@@ -60,6 +60,13 @@ std::vector<std::span<const int>> element_node_sets(const ElementEnergy& term) {
   return sets;
 }
 
+void add_element_gradient(std::span<const int> nodes, const double* local,
+                          Eigen::VectorXd& gradient) {
+  const auto size = static_cast<std::size_t>(3 * nodes.size());
+  for (std::size_t p = 0; p < size; ++p)
+    gradient[3 * nodes[p / 3] + static_cast<int>(p % 3)] += local[p];
+}
+
 void add_element_hessian(std::span<const int> nodes, const double* local,
                          Eigen::SparseMatrix<double>& hessian) {
   const auto size = static_cast<int>(3 * nodes.size());
@@ -100,10 +107,7 @@ double add_elements(const ElementEnergy& term, std::span<const int> elements,
     total += energy;
     abs_total += std::abs(energy);
     if (!std::isfinite(energy)) continue;  // derivatives undefined; the total says so
-    if (gradient)
-      for (int p = 0; p < size; ++p)
-        (*gradient)[3 * nodes[static_cast<std::size_t>(p / 3)] + p % 3] +=
-            g[static_cast<std::size_t>(p)];
+    if (gradient) add_element_gradient(nodes, g.data(), *gradient);
     if (hessian) add_element_hessian(nodes, h.data(), *hessian);
   }
   if (magnitude) *magnitude = abs_total;

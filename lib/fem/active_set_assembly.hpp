@@ -23,6 +23,9 @@ Eigen::SparseMatrix<double> pattern_with_couplings(const Eigen::SparseMatrix<dou
 // The node sets of TERM's elements (element_nodes), for pattern_with_couplings.
 std::vector<std::span<const int>> element_node_sets(const ElementEnergy& term);
 
+// Adds LOCAL (3n), the gradient of a term on the n NODES, to GRADIENT (3N).
+void add_element_gradient(std::span<const int> nodes, const double* local,
+                          Eigen::VectorXd& gradient);
 // Adds LOCAL (3n by 3n, column-major), the Hessian of a term on the n NODES, to the lower
 // triangle of HESSIAN, whose pattern must hold those couplings (ComputationError otherwise).
 void add_element_hessian(std::span<const int> nodes, const double* local,

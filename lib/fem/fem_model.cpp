@@ -113,9 +113,7 @@ double FemModel::split_tendon_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g
     const TendonLaw w = m_tendons->hessian_parts(t, x.data(), dgamma.data(), segments.data());
     total += w.energy;
     magnitude += std::abs(w.energy);
-    if (g)
-      for (Eigen::Index p = 0; p < x.size(); ++p)
-        (*g)[3 * nodes[static_cast<std::size_t>(p / 3)] + p % 3] += w.tension * dgamma[p];
+    if (g) add_element_gradient(nodes, Eigen::VectorXd(w.tension * dgamma).data(), *g);
     if (w.tension != 0.0)
       for (std::size_t k = 0; k < segments.size(); ++k) {  // (6.16)-(6.17) into K
         const Eigen::Matrix3d& b = segments[k];

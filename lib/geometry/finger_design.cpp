@@ -26,13 +26,58 @@ double FingerDesign::metacarpal_length() const {
   return 0.5 * palm_width + segment_lengths()[0];
 }
 
-std::array<double, 4> FingerDesign::ratio_segment_lengths() const {
+std::array<double, 4> segment_lengths_from_ratios(double length, double palm_width,
+                                                  const std::array<double, 4>& ratios) {
   double sum = 0.0;
-  for (double r : segment_ratios) sum += r;
-  // The chain from the palm middle to the tip has length palm/2 + length (Fig. 3-2).
+  for (double r : ratios) sum += r;
   const double unit = (length + 0.5 * palm_width) / sum;
-  return {unit * segment_ratios[0] - 0.5 * palm_width, unit * segment_ratios[1],
-          unit * segment_ratios[2], unit * segment_ratios[3]};
+  return {unit * ratios[0] - 0.5 * palm_width, unit * ratios[1], unit * ratios[2],
+          unit * ratios[3]};
+}
+
+std::array<double, 4> FingerDesign::ratio_segment_lengths() const {
+  return segment_lengths_from_ratios(length, palm_width, segment_ratios);
+}
+
+double CutoutInequality::value(const std::array<double, 4>& s, const std::array<double, 3>& h,
+                               double tip_inset_m) const {
+  double g = tip_inset * tip_inset_m;
+  for (std::size_t k = 0; k < 4; ++k) g += segment[k] * s[k];
+  for (std::size_t i = 0; i < 3; ++i) g += half_width[i] * h[i];
+  return g;
+}
+
+const std::vector<CutoutInequality>& cutout_inequalities() {
+  static const std::vector<CutoutInequality> list = [] {
+    using Kind = CutoutInequality::Kind;
+    std::vector<CutoutInequality> out;
+    for (int i = 0; i < 3; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const std::string joint = "joints[" + std::to_string(i) + "]";
+      for (int side = 0; side < 2; ++side) {  // h_i < s_i (before), h_i < s_i+1 (after)
+        CutoutInequality c{Kind::inside_segment, i, "", {}, {}, 0.0};
+        c.name = joint + " cutout fits the segment " + (side == 0 ? "before" : "after") + " it";
+        c.half_width[ui] = 1.0;
+        c.segment[ui + static_cast<std::size_t>(side)] = -1.0;
+        out.push_back(c);
+      }
+    }
+    for (int i = 1; i < 3; ++i) {  // h_i-1 + h_i < s_i
+      const auto ui = static_cast<std::size_t>(i);
+      CutoutInequality c{Kind::no_overlap, i, "", {}, {}, 0.0};
+      c.name = "joints[" + std::to_string(i) + "] cutout does not overlap joints[" +
+               std::to_string(i - 1) + "]";
+      c.half_width[ui - 1] = c.half_width[ui] = 1.0;
+      c.segment[ui] = -1.0;
+      out.push_back(c);
+    }
+    CutoutInequality tip{
+        Kind::tip_attachment, 2,  "tendon attachment beyond the last cutout", {0.0, 0.0, 0.0, -1.0},
+        {0.0, 0.0, 1.0},      1.0};
+    out.push_back(tip);  // h_2 + tip_inset < s_3
+    return out;
+  }();
+  return list;
 }
 
 std::array<double, 4> FingerDesign::segment_lengths() const {
@@ -119,8 +164,12 @@ void validate_finger_design(const FingerDesign& d, const std::filesystem::path& 
         << min_ratio;
     fail("segment_ratios.metacarpal", msg.str());
   }
-  // Each cutout alone: its half-opening must stay short of the neighbouring joint centres
-  // (or the base and the tip), i.e. inside the two segments it is cut into.
+  // Each cutout alone: its half-opening must stay short of the neighbouring joint centres (or
+  // the base and the tip), i.e. inside the two segments it is cut into.
+  const auto s = d.segment_lengths();
+  const std::array<double, 3> h = {d.joints[0].half_width(), d.joints[1].half_width(),
+                                   d.joints[2].half_width()};
+  using Kind = CutoutInequality::Kind;
   for (int i = 0; i < 3; ++i) {
     const auto& j = d.joints[static_cast<std::size_t>(i)];
     const std::string field = "joints[" + std::to_string(i) + "]";
@@ -137,23 +186,20 @@ void validate_finger_design(const FingerDesign& d, const std::filesystem::path& 
     if (j.position <= before || after <= j.position) {
       fail(field + ".position_m", "joint positions must increase from the base to the tip");
     }
-    const double segment = std::min(j.position - before, after - j.position);
-    if (j.half_width() >= segment) {
-      fail(field, "cutout is wider (" + mm(2.0 * j.half_width()) +
-                      " at the palm face) than its segment allows (" + mm(2.0 * segment) +
+    for (const auto& c : cutout_inequalities()) {
+      if (c.kind != Kind::inside_segment || c.joint != i || c.value(s, h, 0.0) < 0.0) continue;
+      const auto ui = static_cast<std::size_t>(i);
+      fail(field, "cutout is wider (" + mm(2.0 * h[ui]) + " at the palm face) than its segment " +
+                      "allows (" + mm(2.0 * std::min(s[ui], s[ui + 1])) +
                       "); reduce wedge_angle_deg or depth_m");
     }
   }
   // Neighbouring cutouts must not overlap.
-  for (int i = 1; i < 3; ++i) {
-    const auto& a = d.joints[static_cast<std::size_t>(i - 1)];
-    const auto& b = d.joints[static_cast<std::size_t>(i)];
-    if (a.position + a.half_width() >= b.position - b.half_width()) {
-      fail("joints[" + std::to_string(i) + "]",
-           "cutout overlaps the cutout of joints[" + std::to_string(i - 1) + "]");
-    }
+  for (const auto& c : cutout_inequalities()) {
+    if (c.kind != Kind::no_overlap || c.value(s, h, 0.0) < 0.0) continue;
+    fail("joints[" + std::to_string(c.joint) + "]",
+         "cutout overlaps the cutout of joints[" + std::to_string(c.joint - 1) + "]");
   }
-  const double last_cutout_end = d.joints[2].position + d.joints[2].half_width();
 
   const auto& t = d.tendons;
   if (!(t.flexor_offset > 0.0 && t.flexor_offset < d.thickness)) {
@@ -177,8 +223,9 @@ void validate_finger_design(const FingerDesign& d, const std::filesystem::path& 
                                          " is outside the body; allowed (0, " + mm(0.5 * d.width) +
                                          ")");
   }
-  const double distal_free = d.length - last_cutout_end;
-  if (!(t.tip_inset > 0.0 && t.tip_inset < distal_free)) {
+  const auto& tip = cutout_inequalities().back();
+  if (!(t.tip_inset > 0.0 && tip.value(s, h, t.tip_inset) < 0.0)) {
+    const double distal_free = s[3] - h[2];
     fail("tendons.tip_inset_m",
          "attachment must lie on the distal segment beyond the last cutout; "
          "allowed (0, " +
@@ -212,7 +259,7 @@ FingerDesign load_finger_design(const std::filesystem::path& path) {
 
   JsonReader palm = root.object("palm");
   d.palm_width = palm.number("width_m", Range::positive());
-  d.mount_angle = palm.number_or("mount_angle_deg", 45.0, Range::open(0.0, 90.0)) * kDeg;
+  d.mount_angle = palm.number_or("mount_angle_deg", 45.0, kMountAngleDegRange) * kDeg;
   palm.finish();
 
   JsonReader ratios = root.object("segment_ratios");
@@ -235,7 +282,7 @@ FingerDesign load_finger_design(const std::filesystem::path& path) {
   for (std::size_t i = 0; i < 3; ++i) {
     auto& j = joints[i];
     auto& cut = d.joints[i];
-    cut.wedge_angle = j.number("wedge_angle_deg", Range::open(0.0, 180.0)) * kDeg;
+    cut.wedge_angle = j.number("wedge_angle_deg", kWedgeAngleDegRange) * kDeg;
     if (j.has("depth_m") == j.has("bridge_m")) {
       j.fail("", "give exactly one of depth_m (cutout depth) or bridge_m (remaining thickness)");
     }

@@ -15,7 +15,19 @@
 #include <string>
 #include <vector>
 
+#include "io/json_reader.hpp"
+
 namespace softdrone {
+
+// Bounds of single design values, shared by the design file reader and the study parameters.
+inline const Range kMountAngleDegRange = Range::open(0.0, 90.0);   // palm.mount_angle_deg
+inline const Range kWedgeAngleDegRange = Range::open(0.0, 180.0);  // joints[i].wedge_angle_deg
+
+// The segment lengths the ratios imply (thesis Fig. 3-2): the chain from the palm middle to the
+// tip, palm/2 + length, is split by the ratios, unit = (length + palm/2) / sum(ratios), and the
+// first segment is the metacarpal's share minus half the palm. No positivity checks.
+std::array<double, 4> segment_lengths_from_ratios(double length, double palm_width,
+                                                  const std::array<double, 4>& ratios);
 
 // A wedge (V-shaped) cutout across the full width on the palm side. Its apex lies at
 // depth below the palm-side face, centred at position along the finger; the wedge angle is
@@ -88,6 +100,26 @@ struct FingerDesign {
   // fingers 0, 1 on the +x edge (y < 0, y > 0), fingers 2, 3 on the -x edge facing them.
   std::vector<Eigen::Isometry3d> finger_placements() const;
 };
+
+// One cutout inequality of validate_finger_design, linear in the four segment lengths s (joint
+// centre to joint centre, FingerDesign::segment_lengths) and the three cutout half-openings h at
+// the palm face: g = segment . s + half_width . h + tip_inset * tendons.tip_inset, buildable iff
+// g < 0. The design optimizer imposes the same inequalities with a margin (g + margin <= 0).
+struct CutoutInequality {
+  enum class Kind { inside_segment, no_overlap, tip_attachment };
+  Kind kind = Kind::inside_segment;
+  int joint = 0;     // the cutout the inequality is reported on (joints[joint])
+  std::string name;  // for the optimizer's constraint names
+  std::array<double, 4> segment{};
+  std::array<double, 3> half_width{};
+  double tip_inset = 0.0;
+
+  double value(const std::array<double, 4>& s, const std::array<double, 3>& h,
+               double tip_inset_m) const;
+};
+// Each cutout inside the two segments it is cut into (before, after), neighbouring cutouts not
+// overlapping, and the tendon attachment on the distal segment beyond the last cutout.
+const std::vector<CutoutInequality>& cutout_inequalities();
 
 // Reads and validates a design file. Throws InputError naming the file, field and allowed
 // range for any invalid value, unknown key or wrong type.

@@ -206,12 +206,9 @@ std::array<double, 4> ratio_segment_lengths(const RatioFingerParameters& p,
                                             RatioJacobian* jacobian) {
   double sum = 0.0;
   for (double r : p.ratios) sum += r;
-  // Fig. 3-2: the chain from the palm middle to the tip (palm/2 + length) is split by the
-  // ratios; the metacarpal's finger part is its share minus half the palm.
-  const double unit = (p.length + 0.5 * p.palm_width) / sum;
-  const std::array<double, 4> lengths = {unit * p.ratios[0] - 0.5 * p.palm_width,
-                                         unit * p.ratios[1], unit * p.ratios[2],
-                                         unit * p.ratios[3]};
+  const double unit = (p.length + 0.5 * p.palm_width) / sum;  // as in the lengths (Fig. 3-2)
+  const std::array<double, 4> lengths =
+      segment_lengths_from_ratios(p.length, p.palm_width, p.ratios);
   if (jacobian != nullptr) {
     RatioJacobian& J = *jacobian;
     J.setZero();

@@ -67,7 +67,7 @@ KinematicFinger kinematic_finger(const FingerDesign& design);
 
 // A design given by the thesis' parameters: total length, palm width and segment ratios
 // metacarpal : proximal : medial : distal with the metacarpal measured from the palm middle
-// (Fig. 3-2; the same rule as FingerDesign::ratio_segment_lengths).
+// (Fig. 3-2; segment_lengths_from_ratios of lib/geometry).
 struct RatioFingerParameters {
   double length = 0.0;                   // m, finger length from the mounting face to the tip
   double palm_width = 0.0;               // m

@@ -23,7 +23,8 @@ struct StudyDesign {
   StudyMaterial material;
 };
 
-// Names accepted for varied parameters (SI units unless the name says _deg):
+// Names accepted for varied parameters (SI units unless the name says _deg; the registry of
+// design_parameter_registry.hpp):
 //   length_m, width_m, thickness_m, palm_width_m, mount_angle_deg,
 //   segment_ratios.metacarpal|proximal|medial|distal   (the raw ratio of one segment),
 //   segment_split.proximal|distal   (fraction of the phalanges' ratio sum given to that segment;
@@ -32,7 +33,7 @@ struct StudyDesign {
 //   material.youngs_modulus, material.poisson_ratio, material.density.
 // Returns an empty string if NAME is accepted, otherwise a message listing the accepted names.
 std::string check_parameter_name(const std::string& name);
-const std::vector<std::string>& accepted_parameter_names();
+std::vector<std::string> accepted_parameter_names();
 
 // The value of parameter NAME in DESIGN (the inverse of apply_parameters for one name).
 double parameter_value(const StudyDesign& design, const std::string& name);

@@ -1,33 +1,28 @@
 #include "study/design_writer.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "io/atomic_file.hpp"
+#include "study/design_parameter_registry.hpp"
 
 namespace softdrone {
 
 nlohmann::json design_to_json(const FingerDesign& d, const std::string& description) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   nlohmann::json j;
   j["name"] = d.name;
   if (!description.empty()) j["description"] = description;
-  j["finger"] = {{"length_m", d.length}, {"width_m", d.width}, {"thickness_m", d.thickness}};
-  j["palm"] = {{"width_m", d.palm_width}, {"mount_angle_deg", d.mount_angle * kDeg}};
-  j["segment_ratios"] = {{"metacarpal", d.segment_ratios[0]},
-                         {"proximal", d.segment_ratios[1]},
-                         {"medial", d.segment_ratios[2]},
-                         {"distal", d.segment_ratios[3]}};
+  // Every registry parameter with a design file key, in its unit (the joints array grows in
+  // order: joints/0 first).
+  const StudyDesign design{d, {}};
+  for (const auto& p : design_parameters()) {
+    if (!p.file_key.empty()) j[nlohmann::json::json_pointer(p.file_key)] = p.get(design);
+  }
   const auto s = d.ratio_segment_lengths();
   const double boundaries[3] = {s[0], s[0] + s[1], s[0] + s[1] + s[2]};
-  nlohmann::json joints = nlohmann::json::array();
   for (std::size_t i = 0; i < 3; ++i) {
-    const auto& cut = d.joints[i];
-    nlohmann::json joint = {{"wedge_angle_deg", cut.wedge_angle * kDeg}, {"depth_m", cut.depth}};
-    if (std::abs(cut.position - boundaries[i]) > 1e-12) joint["position_m"] = cut.position;
-    joints.push_back(joint);
+    const double position = d.joints[i].position;
+    if (std::abs(position - boundaries[i]) > 1e-12) j["joints"][i]["position_m"] = position;
   }
-  j["joints"] = joints;
   const auto& t = d.tendons;
   j["tendons"] = {
       {"flexor_offset_m", t.flexor_offset},     {"extensor_offset_m", t.extensor_offset},

@@ -13,7 +13,9 @@
 #include "geometry/finger_design.hpp"
 #include "io/input_error.hpp"
 #include "metrics/kinematic_reach.hpp"
+#include "study/design_parameter_registry.hpp"
 #include "study/design_parameters.hpp"
+#include "study/design_writer.hpp"
 #include "study/sampling.hpp"
 #include "study/study_evaluator.hpp"
 #include "study/study_runner.hpp"
@@ -88,6 +90,22 @@ TEST(Sampling, SobolMatchesTheFirstPointsOfTheStandardSequence) {
   }
 }
 
+TEST(Sampling, SobolKeepsTheHandWrittenGeneratorsPointsDeepInTheSequence) {
+  // boost::random::sobol replaced our Joe-Kuo generator; these are the old generator's points
+  // 1000 and 4095 (all 10 dimensions), so shipped Sobol studies sample the same designs.
+  const double expected[2][10] = {
+      {0.2197265625, 0.0966796875, 0.5185546875, 0.6767578125, 0.2802734375, 0.9072265625,
+       0.0458984375, 0.8994140625, 0.5009765625, 0.0693359375},
+      {0.000244140625, 0.941162109375, 0.334228515625, 0.901611328125, 0.940185546875,
+       0.078857421875, 0.949462890625, 0.390869140625, 0.191650390625, 0.246337890625}};
+  const auto p = sobol_points(4096, kSobolMaxDimension, 0);
+  for (int d = 0; d < kSobolMaxDimension; ++d) {
+    EXPECT_EQ(p[1000][static_cast<std::size_t>(d)], expected[0][d]) << d;
+    EXPECT_EQ(p[4095][static_cast<std::size_t>(d)], expected[1][d]) << d;
+  }
+  EXPECT_EQ(sobol_points(3, 2, 7)[2][1], 0.69930120278149843);  // with the digital shift
+}
+
 TEST(Sampling, SobolPointsAreStratifiedInEveryDimensionAndAreANetInTheFirstTwo) {
   for (std::uint64_t seed : {0ull, 7ull}) {
     const int m = 8, n = 1 << m;
@@ -156,6 +174,65 @@ TEST(DesignParameters, TheHumanSplitReproducesDesign2) {
                InputError);  // too wide
   EXPECT_FALSE(check_parameter_name("joints[3].depth_m").empty());
   EXPECT_TRUE(check_parameter_name("joints[2].depth_m").empty());
+}
+
+TEST(DesignParameters, EveryRegistryEntryRoundTripsThroughApplyParameters) {
+  StudyDesign base{load_finger_design(kSource / "geometry" / "design2.json"), {}};
+  std::set<std::string> names;
+  for (const auto& p : design_parameters()) {
+    EXPECT_TRUE(names.insert(p.name).second) << "listed twice: " << p.name;
+    EXPECT_FALSE(p.unit.empty()) << p.name;
+    const double v = p.get(base);
+    EXPECT_TRUE(p.range.contains(v)) << p.name << " = " << v;
+    // Writing the base value back leaves the design (and the value) unchanged.
+    const StudyDesign same = apply_parameters(base, {p.name}, {v});
+    EXPECT_NEAR(p.get(same), v, 1e-12 * std::abs(v)) << p.name;
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(same.finger.joints[i].position, base.finger.joints[i].position, 1e-12) << p.name;
+    }
+    // A value outside the entry's bounds is refused with the field named.
+    const double outside = std::isfinite(p.range.lo) ? p.range.lo : p.range.hi;
+    try {
+      (void)apply_parameters(base, {p.name}, {outside});
+      ADD_FAILURE() << p.name << " accepted " << outside;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(p.name), std::string::npos) << e.what();
+    }
+  }
+  // The joint entries exist for i = 0, 1, 2 only, with their design file keys.
+  for (int i = 0; i < 3; ++i) {
+    const std::string j = "joints[" + std::to_string(i) + "].";
+    ASSERT_NE(find_design_parameter(j + "wedge_angle_deg"), nullptr);
+    EXPECT_EQ(find_design_parameter(j + "depth_m")->file_key,
+              "/joints/" + std::to_string(i) + "/depth_m");
+  }
+  EXPECT_EQ(find_design_parameter("joints[3].wedge_angle_deg"), nullptr);
+  EXPECT_EQ(find_design_parameter("joints[0].wedge_angle_degx"), nullptr);
+  EXPECT_EQ(names.size(), 20u);  // 5 sizes and angles, 4 ratios, 2 splits, 3 x 2 joint, 3 material
+  // The writer writes every entry with a file key: the written file has Design 2's values.
+  const nlohmann::json file = design_to_json(base.finger);
+  for (const auto& p : design_parameters()) {
+    if (p.file_key.empty()) continue;
+    EXPECT_NEAR(file.at(nlohmann::json::json_pointer(p.file_key)).get<double>(), p.get(base),
+                1e-12 * std::abs(p.get(base)))
+        << p.name;
+  }
+}
+
+TEST(HeadlineFigures, Fig34ReachRatioAndContactAngleAtTheReadmesPrecision) {
+  // README "Readings of the thesis": Design 2 stops by fingertip contact at a joint-1 angle of
+  // 60.55 degrees and reaches 55% farther than the even 60/60/60 finger at 60 degrees (Fig. 3-4).
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const KinematicFinger d2 =
+      kinematic_finger(load_finger_design(kSource / "geometry" / "design2.json"));
+  const KinematicFinger even =
+      kinematic_finger(load_finger_design(kSource / "geometry" / "even60.json"));
+  const double ratio = reach_at_joint1(d2, 60.0 * kDeg) / reach_at_joint1(even, 60.0 * kDeg);
+  EXPECT_NEAR(ratio, 1.55, 0.005) << ratio;  // "55%": whole percent
+  KinematicReachOptions options;
+  const KinematicReachResult r = kinematic_reach(d2, options);
+  EXPECT_EQ(r.stop_reason, ReachStop::contact);
+  EXPECT_NEAR(r.stop_joint1 / kDeg, 60.55, 0.005) << r.stop_joint1 / kDeg;
 }
 
 // --- Study files ---

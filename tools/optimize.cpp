@@ -19,8 +19,9 @@ Action setup(CLI::App& app) {
   app.add_option("--out", *out, "Output folder for the optimized design file")->required();
   app.add_flag("--json", *json, "Print one JSON object on stdout");
   app.add_flag("--refine-fem", *refine,
-               "Then refine the kinematic optimum with the FEM in the loop (NLopt COBYLA or "
-               "BOBYQA as the file's fem_refinement says, remeshing every candidate)");
+               "Then refine the kinematic optimum with the FEM in the loop, remeshing every "
+               "candidate (NLopt COBYLA with the kinematic constraints unless the file's "
+               "fem_refinement.method says nlopt-bobyqa)");
   app.add_option("--fem-evaluations", *evaluations,
                  "FEM evaluations of the refinement (default: fem_refinement.max_evaluations, 30)")
       ->check(CLI::Range(1, 100000))

@@ -4,8 +4,8 @@
 // ratios, palm width and cutout (wedge) angles, at fixed total length, subject to
 //   - proximal, medial, distal <= longest_rigid_segment_max (adaptability, Sec. 3.2.1),
 //   - optionally metacarpal length >= metacarpal_min (the tendon-force proxy),
-//   - every cutout fitting inside its two segments with a margin, and the tendon attachment
-//     beyond the last cutout (the constraints validate_finger_design checks),
+//   - the cutout inequalities of validate_finger_design (each cutout inside its two segments,
+//     neighbours not overlapping, the tendon attachment beyond the last cutout) with a margin,
 //   - optionally the fingertips touching before the joint limits (require_contact),
 //   - joint-range bounds (variable bounds).
 // The kinematic model stops at fingertip contact, so the workspace is the area swept until the
@@ -20,13 +20,20 @@
 #include <string>
 #include <vector>
 
+#include "metrics/kinematic_reach.hpp"
 #include "optim/optimizer.hpp"
 #include "study/design_parameters.hpp"
 
 namespace softdrone {
 
+struct DesignParameter;
+
+// The FEM refinement's method unless the file's fem_refinement.method says otherwise: COBYLA,
+// which keeps the kinematic constraints (BOBYQA takes bounds only).
+inline constexpr optim::Method kDefaultFemRefinementMethod = optim::Method::nlopt_cobyla;
+
 struct OptimizationVariable {
-  std::string name;  // a parameter name of design_parameters.hpp (kinematic ones only)
+  std::string name;  // a registry parameter with a ratio derivative (design_parameter_registry)
   double min = 0.0;
   double max = 0.0;
 };
@@ -54,7 +61,7 @@ struct DesignOptimizationSpec {
   std::string design_name;
   // FEM-in-the-loop refinement (derivative-free, remeshing each candidate).
   bool fem_refinement = false;
-  optim::Method fem_method = optim::Method::nlopt_bobyqa;
+  optim::Method fem_method = kDefaultFemRefinementMethod;
   int fem_max_evaluations = 30;
   double fem_time_limit_s = 600.0;
   nlohmann::json fem_options;  // passed to the FEM refinement model
@@ -87,9 +94,13 @@ class KinematicDesignProblem {
   StudyDesign design(const Eigen::VectorXd& x) const;
 
  private:
+  // The ratio parameters at X (no checks: the optimizer evaluates everywhere).
+  RatioFingerParameters ratio_parameters(const Eigen::VectorXd& x) const;
+
   const DesignOptimizationSpec& m_spec;
+  std::vector<const DesignParameter*> m_parameters;  // of the variables
+  Eigen::MatrixXd m_ratio_derivative;                // d(ratio parameters) / dx, constant in x
   double m_scale = 1.0;
-  double m_phalanx_sum = 0.0;
   std::vector<std::string> m_constraint_names;
 };
 

@@ -116,25 +116,32 @@ TEST(FemStudy, TheTimeLimitCutsTheSweepAndBadFemKeysNameTheField) {
   EXPECT_THROW(load_study_json(j, kData / "fem_small.json"), InputError);  // fem needs model fem
 }
 
-TEST(FemRefinement, RunsOnATinyBudgetAndWritesADesignFile) {
-  DesignOptimizationSpec spec = load_design_optimization(kData / "fem_refinement.json");
+TEST(FemRefinement, ImprovesOnAPoorKinematicOptimumAndWritesItsDesignFile) {
+  DesignOptimizationSpec spec = load_design_optimization(kData / "fem_refinement_improves.json");
   EXPECT_FALSE(spec.fem_refinement);  // off unless enabled or --refine-fem
   spec.fem_refinement = true;
   const fs::path out = scratch("refine");
   const DesignOptimizationResult r = optimize_design(spec, out);
   ASSERT_TRUE(r.feasible);
+  // The kinematic optimum is the 0.6 bound: the poor start for the FEM metric.
+  EXPECT_NEAR(r.x[0], 0.6, 1e-6);
   ASSERT_TRUE(r.fem.is_object()) << r.fem.dump();
-  EXPECT_EQ(r.fem["method"], "nlopt-cobyla") << r.fem.dump();
-  EXPECT_EQ(r.fem["evaluations"].get<int>(), 1);  // the budget, the final answer from the cache
+  EXPECT_EQ(r.fem["method"], "nlopt-cobyla") << r.fem.dump();  // the default
+  EXPECT_LE(r.fem["evaluations"].get<int>(), 2) << r.fem.dump();
   EXPECT_EQ(r.fem["failed_evaluations"].get<int>(), 0);
   const double f0 = r.fem["initial_fem_objective"].get<double>();
-  EXPECT_GT(f0, 0.0);
-  EXPECT_GE(r.fem["fem_objective"].get<double>(), f0);
-  // The kinematic optimum's file, and the refined one when it improved, load as designs.
+  const double f = r.fem["fem_objective"].get<double>();
+  ASSERT_GT(f0, 0.0);
+  // Better by more than the remeshing noise (~0.6% for a change of 1e-10 in the split).
+  EXPECT_GT(f, 1.01 * f0) << r.fem.dump();
+  const double split = r.fem["parameters"]["segment_split.proximal"].get<double>();
+  EXPECT_LT(split, 0.6 - 0.01) << r.fem.dump();  // towards the shorter proximal segment
+  // The kinematic optimum's file and the refined one load as designs with their splits.
   EXPECT_NO_THROW(load_finger_design(r.design_file));
-  if (r.fem.contains("design_file")) {
-    EXPECT_NO_THROW(load_finger_design(r.fem["design_file"].get<std::string>()));
-  }
+  ASSERT_TRUE(r.fem.contains("design_file")) << r.fem.dump();
+  const FingerDesign refined = load_finger_design(r.fem["design_file"].get<std::string>());
+  const auto& q = refined.segment_ratios;
+  EXPECT_NEAR(q[1] / (q[1] + q[2] + q[3]), split, 1e-12);
 }
 
 TEST(FemRefinement, FailedCandidatesArePenalisedNotFatal) {

@@ -10,6 +10,7 @@
 #include "optim/gradient_check.hpp"
 #include "study/design_optimizer.hpp"
 #include "study/design_writer.hpp"
+#include "study/fem_study_model.hpp"
 
 namespace softdrone {
 namespace {
@@ -75,10 +76,42 @@ TEST(DesignOptimizer, ConstraintsAreSatisfiedExactlyWhenTheDesignValidates) {
   problem.constraints(problem.base_point(), g, nullptr);
   ASSERT_EQ(g.size(), problem.constraint_count());
   EXPECT_NEAR(g[0], 2.5 * 0.27 / 8.5 - 0.07, 1e-12);
-  for (int i = 3; i < 10; ++i)
+  const int cutouts = static_cast<int>(cutout_inequalities().size());
+  ASSERT_EQ(cutouts, 9);  // 6 inside a segment, 2 overlaps, the tendon attachment
+  for (int i = 3; i < 3 + cutouts; ++i)
     EXPECT_LT(g[i], 0.0) << problem.constraint_names()[static_cast<std::size_t>(i)];
-  EXPECT_LT(g[10], 0.0);  // metacarpal 3.5 / 8.5 * 0.27 = 0.111 m >= 0.1 m
-  EXPECT_LT(g[11], 0.0);  // Design 2's fingertips touch near 60 degrees, before the 90-degree limit
+  EXPECT_LT(g[3 + cutouts], 0.0);  // metacarpal 3.5 / 8.5 * 0.27 = 0.111 m >= 0.1 m
+  // Design 2's fingertips touch near 60 degrees, before the 90-degree limit.
+  EXPECT_LT(g[4 + cutouts], 0.0);
+}
+
+TEST(DesignOptimizer, CutoutConstraintsAreTheDesignValidationsInequalities) {
+  // Without a margin the optimizer's cutout constraints hold exactly where the design file
+  // validates: one inequality in one place (the old optimizer required 2 h + margin <= s).
+  DesignOptimizationSpec spec;
+  spec.base.finger = load_finger_design(kSource / "geometry" / "design2.json");
+  spec.cutout_margin = 0.0;
+  for (const char* name :
+       {"joints[0].wedge_angle_deg", "joints[1].wedge_angle_deg", "joints[2].wedge_angle_deg"}) {
+    spec.variables = {{name, 1.0, 179.0}};
+    const KinematicDesignProblem problem(spec);
+    int feasible = 0, infeasible = 0;
+    for (double angle = 20.0; angle < 178.0; angle += 1.0) {
+      Eigen::VectorXd x(1), g;
+      x << angle;
+      problem.constraints(x, g, nullptr);
+      bool validates = true;
+      try {
+        (void)problem.design(x);
+      } catch (const InputError&) {
+        validates = false;
+      }
+      EXPECT_EQ(g.maxCoeff() < 0.0, validates) << name << " = " << angle << " deg";
+      (validates ? feasible : infeasible) += 1;
+    }
+    EXPECT_GT(feasible, 0) << name;  // the sweep crosses the boundary
+    EXPECT_GT(infeasible, 0) << name;
+  }
 }
 
 TEST(DesignOptimizer, FindsTheClosedFormOptimumAndWritesALoadableDesign) {
@@ -137,6 +170,31 @@ TEST(DesignOptimizer, BadOptimizationFilesNameTheField) {
   const int rc = std::system(command.c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 2);
   EXPECT_FALSE(fs::exists(scratch("bad_out")));
+}
+
+TEST(DesignOptimizer, RefineFemWithoutAFemRefinementBlockKeepsTheKinematicConstraints) {
+  // `softdrone optimize --refine-fem` on a file without "fem_refinement": the one default
+  // method (COBYLA) keeps the kinematic constraints; the old struct default (BOBYQA, bounds
+  // only) dropped them.
+  DesignOptimizationSpec spec = load_design_optimization(kData / "refine_without_block.json");
+  EXPECT_FALSE(spec.fem_refinement);
+  EXPECT_EQ(spec.fem_method, kDefaultFemRefinementMethod);
+  spec.fem_refinement = true;  // what --refine-fem does
+  spec.fem_max_evaluations = 20;
+  // A stand-in FEM metric growing with the palm: unconstrained, the refinement would take the
+  // 0.2 m bound, past the rigid-segment bound at 0.1508 m.
+  set_fem_design_objective(
+      [](const StudyDesign& d, const nlohmann::json&) { return d.finger.palm_width; });
+  const DesignOptimizationResult r = optimize_design(spec, scratch("refine_default"));
+  set_fem_design_objective(fem_design_objective);
+  ASSERT_TRUE(r.feasible) << r.status;
+  ASSERT_TRUE(r.fem.is_object()) << r.fem.dump();
+  EXPECT_EQ(r.fem["method"], "nlopt-cobyla") << r.fem.dump();
+  Eigen::VectorXd x(1), g;
+  x << r.fem["parameters"]["palm_width_m"].get<double>();
+  KinematicDesignProblem(spec).constraints(x, g, nullptr);
+  EXPECT_LE(g.maxCoeff(), 1e-6) << r.fem.dump();
+  EXPECT_LE(x[0], 0.1508 + 1e-6) << r.fem.dump();
 }
 
 TEST(DesignWriter, RoundTripsADesign) {

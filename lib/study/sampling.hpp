@@ -7,7 +7,8 @@
 
 namespace softdrone {
 
-// The largest dimension sobol_points supports (Joe-Kuo new-joe-kuo-6.21201 direction numbers).
+// The largest dimension sobol_points accepts (boost::random::sobol has 3667; studies keep the
+// 10 whose stratification the tests check).
 inline constexpr int kSobolMaxDimension = 10;
 
 // All combinations of the level indices, LEVEL_COUNTS[j] levels in dimension j; row i is the

@@ -133,7 +133,7 @@ TEST(FemRefinement, ImprovesOnAPoorKinematicOptimumAndWritesItsDesignFile) {
   const double f = r.fem["fem_objective"].get<double>();
   ASSERT_GT(f0, 0.0);
   // Better by more than the remeshing noise (~0.6% for a change of 1e-10 in the split).
-  EXPECT_GT(f, 1.01 * f0) << r.fem.dump();
+  EXPECT_GT(f, 1.02 * f0) << r.fem.dump();
   const double split = r.fem["parameters"]["segment_split.proximal"].get<double>();
   EXPECT_LT(split, 0.6 - 0.01) << r.fem.dump();  // towards the shorter proximal segment
   // The kinematic optimum's file and the refined one load as designs with their splits.

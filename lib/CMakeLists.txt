@@ -1,5 +1,5 @@
 # One static library per module (lib/<module>/*.cpp), bundled into softdrone::softdrone.
-# A module links only the modules to its left in DESIGN.md's data flow, so a test of one
+# A module links only the modules below it in docs/architecture.md, so a test of one
 # module builds only what it needs (CGAL stays inside mesh and mold).
 # Files named cgal_*.cpp in lib/mesh and lib/mold form their own targets (mesher, moldmaker) so
 # that modules which only need the plain TetMesh/TriMesh structs never compile CGAL.

@@ -1,4 +1,4 @@
-// The softdrone command-line program. Exit codes (DESIGN.md): 0 success, 1 the computation
+// The softdrone command-line program. Exit codes (docs/architecture.md): 0 success, 1 the computation
 // failed, 2 bad input or usage.
 #include <algorithm>
 #include <iostream>

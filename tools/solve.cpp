@@ -28,7 +28,7 @@ Action setup(CLI::App& app) {
   auto vtu = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   app.add_option("SCENE", *scene_path, "Scene file (JSON, SI units; see docs/fem.md)")->required();
-  app.add_option("--out", *out, "Result file (HDF5, layout of DESIGN.md)")->required();
+  app.add_option("--out", *out, "Result file (HDF5; layout: docs/architecture.md)")->required();
   app.add_option("--vtu", *vtu, "Also write the deformed mesh for ParaView (.vtu)");
   app.add_flag("--json", *json, "Print one JSON object on stdout");
   return [=]() {

@@ -1,7 +1,7 @@
 #pragma once
 // Each tools/<name>.cpp defines one subcommand and registers it with a static Registrar;
 // main.cpp builds the CLI11 app from the registry. Subcommands only parse, call the
-// library and print (DESIGN.md).
+// library and print (docs/architecture.md).
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Result files of an equilibrium (DESIGN.md "HDF5 result layout"):
+// Result files of an equilibrium (docs/architecture.md "HDF5 layouts"):
 //   mesh/nodes (N x 3 rest positions, base frame), mesh/tets (M x 4, zero-based, positively
 //   oriented; the corner tets of 10-node tets), mesh/quadratic_tets (M x 10, VTK_QUADRATIC_TETRA
 //   order, only when every body has element order 2), mesh/pins, mesh/fingertips, mesh/body_offsets

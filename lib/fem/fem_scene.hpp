@@ -1,6 +1,6 @@
 #pragma once
 // A scene: the bodies (one per finger, or one pinned mesh), the material, the loads and the
-// solver options; what a scene file (DESIGN.md "Scene file", docs/fem.md) describes.
+// solver options; what a scene file (docs/fem.md) describes.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>

@@ -2,7 +2,7 @@
 // Pins (thesis Sec. 6.1.4): springs tying mesh nodes to points on the rigid base. The thesis
 // writes the energy (6.18) as kappa |y - x|, but the force it then states, -kappa (y - x), is
 // that of the quadratic spring E = kappa/2 |y - x|^2, which is also the only one of the two that
-// is smooth at y = x. We use the quadratic energy (DESIGN.md).
+// is smooth at y = x. We use the quadratic energy (docs/fem.md).
 #include <Eigen/Core>
 #include <span>
 #include <vector>

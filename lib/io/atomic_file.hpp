@@ -1,6 +1,6 @@
 #pragma once
 // Files are written under a temporary name in the same folder and renamed when complete,
-// so an interrupted run never leaves a truncated result (DESIGN.md contract).
+// so an interrupted run never leaves a truncated result (docs/architecture.md).
 #include <filesystem>
 #include <functional>
 #include <string>

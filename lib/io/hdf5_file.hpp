@@ -1,5 +1,5 @@
 #pragma once
-// A small RAII wrapper over the HDF5 C API for the result layout of DESIGN.md:
+// A small RAII wrapper over the HDF5 C API for the result layouts of docs/architecture.md:
 // datasets are created with their intermediate groups ("mesh/nodes"), matrices are stored
 // row-major with their Eigen shape (N x 3 stays N x 3 in h5py).
 #include <hdf5.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Error types that map onto the command-line exit codes of DESIGN.md:
+// Error types that map onto the command-line exit codes of docs/architecture.md:
 // InputError -> exit 2 (bad input or usage), ComputationError -> exit 1.
 #include <filesystem>
 #include <stdexcept>

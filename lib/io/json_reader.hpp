@@ -1,5 +1,5 @@
 #pragma once
-// Strict reader for JSON input files (DESIGN.md contracts): every key must be consumed
+// Strict reader for JSON input files (docs/architecture.md): every key must be consumed
 // (unknown keys are errors, usually typos), values are type- and range-checked where they
 // enter, and every message names the file, the dotted field path and the allowed range.
 #include <Eigen/Core>
@@ -61,7 +61,7 @@ class JsonReader {
   Eigen::Vector3d vector3_or(const std::string& key, const Eigen::Vector3d& fallback);
   std::vector<double> numbers(const std::string& key, const Range& range = Range::any());
   std::vector<int> indices(const std::string& key, int lo, int hi);
-  // A path relative to this file's folder (DESIGN.md: paths inside JSON are file-relative).
+  // A path relative to this file's folder (docs/architecture.md: paths inside JSON are file-relative).
   std::filesystem::path path(const std::string& key);
   std::filesystem::path resolve(const std::filesystem::path& relative) const;
 

@@ -1,5 +1,5 @@
 #pragma once
-// Logs and progress go to stderr; stdout is reserved for --json output (DESIGN.md).
+// Logs and progress go to stderr; stdout is reserved for --json output (docs/architecture.md).
 #include <chrono>
 #include <cstddef>
 #include <mutex>

@@ -1,7 +1,7 @@
 #pragma once
 // Mesh files (plain C++, no CGAL). All readers return zero-based, positively oriented tets and
 // throw InputError naming the file and line for malformed input (wrong counts, bad indices,
-// non-tet elements); writers write atomically (DESIGN.md).
+// non-tet elements); writers write atomically (docs/architecture.md).
 //
 // Marker conventions (see docs/mesh.md):
 // - Gmsh .msh: physical groups "finger" (dim 3, the tets), "pins" and "fingertips" (dim 0,
@@ -11,7 +11,7 @@
 // - MEDIT .mesh: vertex reference = 1 (pin) + 2 (fingertip), bits combined; tendon k is the
 //   chain of "Edges" with reference k + 1 (side and lateral follow the standard order
 //   flexor 0, flexor 1, extensor 0, extensor 1).
-// - HDF5 (DESIGN.md layout): mesh/nodes, mesh/tets, mesh/pins, mesh/fingertips,
+// - HDF5 (docs/architecture.md layout): mesh/nodes, mesh/tets, mesh/pins, mesh/fingertips,
 //   tendons/<k>/nodes with attributes side ("flexor"/"extensor") and lateral.
 #include <filesystem>
 

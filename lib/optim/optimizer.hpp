@@ -1,5 +1,5 @@
 #pragma once
-// The one optimizer interface of softdrone (DESIGN.md: studies never touch an Ipopt TNLP or an
+// The one optimizer interface of softdrone (docs/architecture.md: studies never touch an Ipopt TNLP or an
 // nlopt_opt directly). A Problem describes a smooth (or, for the derivative-free methods, merely
 // continuous) minimisation
 //

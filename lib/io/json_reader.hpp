@@ -61,7 +61,7 @@ class JsonReader {
   Eigen::Vector3d vector3_or(const std::string& key, const Eigen::Vector3d& fallback);
   std::vector<double> numbers(const std::string& key, const Range& range = Range::any());
   std::vector<int> indices(const std::string& key, int lo, int hi);
-  // A path relative to this file's folder (docs/architecture.md: paths inside JSON are file-relative).
+  // A path relative to this file's folder (paths inside JSON are file-relative).
   std::filesystem::path path(const std::string& key);
   std::filesystem::path resolve(const std::filesystem::path& relative) const;
 

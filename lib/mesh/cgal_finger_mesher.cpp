@@ -1,6 +1,6 @@
 #include "mesh/cgal_finger_mesher.hpp"
 
-// CGAL stays in this translation unit (docs/architecture.md). Its halfedge lists trip GCC's flow-sensitive
+// CGAL stays in this unit (docs/architecture.md). Its halfedge lists trip GCC's flow-sensitive
 // -Wnull-dereference, and boost graph edges -Wmaybe-uninitialized, once inlined here (false
 // positives inside /usr/include/CGAL and boost).
 #pragma GCC diagnostic ignored "-Wnull-dereference"

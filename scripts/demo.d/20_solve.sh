@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Stage 20 (issue 3): quasi-static FEM equilibrium of the Design 2 gripper (four fingers, Dragon
 # Skin 30, calibrated rest lengths 190/190/208/208 mm, gravity) into results/solve/:
-# design2.h5 (layout: docs/architecture.md), design2.vtu (ParaView) and design2.json (status, fingertips).
+# design2.h5 (docs/architecture.md layout), design2.vtu (ParaView), design2.json (status, tips).
 set -euo pipefail
 cli="$1"
 out=results/solve

@@ -95,22 +95,10 @@ Action setup(CLI::App& app) {
   app.add_flag("--json", a->json, "Print one JSON object on stdout");
   return [a]() {
     ik::IkProblem problem;
-    try {
-      problem.objective = ik::objective_from_string(a->objective);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("", "--objective", e.what());
-    }
+    problem.objective = ik::objective_from_string(a->objective, "--objective");
     ik::IkOptions options;
-    try {
-      options.method = ik::ik_method_from_string(a->method);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("", "--method", e.what());
-    }
-    try {
-      options.strategy = ik::ik_strategy_from_string(a->strategy);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("", "--strategy", e.what());
-    }
+    options.method = ik::ik_method_from_string(a->method, "--method");
+    options.strategy = ik::ik_strategy_from_string(a->strategy, "--strategy");
     if (a->max_iterations < 1) throw InputError("", "--max-iterations", "must be >= 1");
     options.max_iterations = a->max_iterations;
     const auto o = parse_triple("--target", a->target);

@@ -1,6 +1,7 @@
-// The softdrone command-line program. Exit codes (docs/architecture.md): 0 success, 1 the computation
-// failed, 2 bad input or usage.
+// The softdrone command-line program. Exit codes (docs/architecture.md): 0 success, 1 the
+// computation failed or an internal error, 2 bad input or usage (InputError, CLI11 parse errors).
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -46,6 +47,33 @@ std::array<double, 3> parse_triple(const std::string& option, const std::string&
   return out;
 }
 
+namespace {
+
+// Prints the exception being handled and returns its exit code.
+int report_exception() {
+  const auto fail = [](const char* kind, const char* what, int code) {
+    std::cerr << "softdrone: " << kind << ": " << what << std::endl;
+    return code;
+  };
+  try {
+    throw;
+  } catch (const InputError& e) {
+    return fail("bad input", e.what(), 2);
+  } catch (const ComputationError& e) {
+    return fail("computation failed", e.what(), 1);
+  } catch (const std::filesystem::filesystem_error& e) {  // a result that cannot be written
+    return fail("computation failed", e.what(), 1);
+  } catch (const std::bad_alloc&) {
+    return fail("computation failed", "out of memory", 1);
+  } catch (const std::exception& e) {  // a broken invariant, never the user's input
+    return fail("internal error", e.what(), 1);
+  } catch (...) {
+    return fail("internal error", "unknown exception", 1);
+  }
+}
+
+}  // namespace
+
 }  // namespace softdrone::cli
 
 int main(int argc, char** argv) {
@@ -70,21 +98,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
-  } catch (const InputError& e) {
-    std::cerr << "softdrone: error: " << e.what() << std::endl;
-    return 2;
+  } catch (...) {
+    return cli::report_exception();
   }
 
   for (const auto& [sub, action] : actions) {
     if (!sub->parsed()) continue;
     try {
       return action();
-    } catch (const InputError& e) {
-      std::cerr << "softdrone: error: " << e.what() << std::endl;
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "softdrone: computation failed: " << e.what() << std::endl;
-      return 1;
+    } catch (...) {
+      return cli::report_exception();
     }
   }
   return 2;

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "io/input_error.hpp"
+
 namespace softdrone::ik {
 
 std::string to_string(IkObjective objective) {
@@ -20,12 +22,11 @@ std::vector<std::string> objective_names() {
   return {"grasp", "approach-c1", "approach-c2"};
 }
 
-IkObjective objective_from_string(const std::string& name) {
+IkObjective objective_from_string(const std::string& name, const std::string& field) {
   if (name == "grasp") return IkObjective::grasp;
   if (name == "approach-c1") return IkObjective::approach_c1;
   if (name == "approach-c2") return IkObjective::approach_c2;
-  throw std::invalid_argument("unknown IK objective '" + name +
-                              "' (allowed: grasp, approach-c1, approach-c2)");
+  throw unknown_name_error(field, "IK objective", name, objective_names());
 }
 
 bool is_approach(IkObjective objective) {

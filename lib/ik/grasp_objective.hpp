@@ -17,8 +17,8 @@ enum class IkObjective {
 
 // "grasp", "approach-c1", "approach-c2".
 std::string to_string(IkObjective objective);
-// Throws std::invalid_argument listing the allowed names.
-IkObjective objective_from_string(const std::string& name);
+// Throws InputError naming FIELD (a JSON key or an option) and the allowed names.
+IkObjective objective_from_string(const std::string& name, const std::string& field = "objective");
 std::vector<std::string> objective_names();
 bool is_approach(IkObjective objective);
 

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "io/input_error.hpp"
+
 namespace softdrone::ik {
 namespace {
 
@@ -287,10 +289,10 @@ std::string to_string(IkStrategy strategy) {
   return strategy == IkStrategy::direct ? "direct" : "trust-region";
 }
 
-IkStrategy ik_strategy_from_string(const std::string& name) {
+IkStrategy ik_strategy_from_string(const std::string& name, const std::string& field) {
   if (name == "trust-region") return IkStrategy::trust_region;
   if (name == "direct") return IkStrategy::direct;
-  throw std::invalid_argument("unknown IK strategy '" + name + "' (allowed: trust-region, direct)");
+  throw unknown_name_error(field, "IK strategy", name, {"trust-region", "direct"});
 }
 
 bool IkOptions::is_valid(std::string* error) const {
@@ -317,14 +319,12 @@ std::vector<std::string> ik_method_names() {
           "nlopt-slsqp", "thesis", "gradient-descent"};
 }
 
-optim::Method ik_method_from_string(const std::string& name) {
+optim::Method ik_method_from_string(const std::string& name, const std::string& field) {
   if (name == "nlopt") return optim::Method::nlopt_lbfgs;
   for (const auto& allowed : ik_method_names()) {
     if (name == allowed) return optim::method_from_string(name);
   }
-  std::string list;
-  for (const auto& n : ik_method_names()) list += (list.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown IK method '" + name + "' (allowed: " + list + ")");
+  throw unknown_name_error(field, "IK method", name, ik_method_names());
 }
 
 double ik_objective(FingertipModel& model, const IkProblem& problem, const Eigen::VectorXd& l,

@@ -38,8 +38,8 @@ enum class IkStrategy {
   direct,
 };
 std::string to_string(IkStrategy strategy);
-// "trust-region" or "direct"; throws std::invalid_argument otherwise.
-IkStrategy ik_strategy_from_string(const std::string& name);
+// "trust-region" or "direct"; throws InputError naming FIELD otherwise.
+IkStrategy ik_strategy_from_string(const std::string& name, const std::string& field = "strategy");
 
 struct IkOptions {
   optim::Method method = optim::Method::ipopt;
@@ -106,8 +106,8 @@ struct IkResult {
 // The IK's method names: "ipopt" (default), "nlopt" (= "nlopt-lbfgs"), "nlopt-mma",
 // "nlopt-slsqp", "thesis" (= "gradient-descent"): the gradient-based methods of lib/optim.
 std::vector<std::string> ik_method_names();
-// Throws std::invalid_argument listing ik_method_names() for anything else.
-optim::Method ik_method_from_string(const std::string& name);
+// Throws InputError naming FIELD and listing ik_method_names() for anything else.
+optim::Method ik_method_from_string(const std::string& name, const std::string& field = "method");
 
 // Throws std::invalid_argument if the sizes in PROBLEM disagree with MODEL or lower > upper.
 IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,

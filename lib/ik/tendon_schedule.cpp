@@ -92,14 +92,15 @@ std::vector<std::uint8_t> encode_schedule(const TendonSchedule& schedule, double
 
 std::vector<std::array<int, 4>> decode_setpoints(const std::vector<std::uint8_t>& bytes) {
   if (bytes.size() % setpoint_frame_size != 0) {
-    throw std::invalid_argument("setpoint stream: " + std::to_string(bytes.size()) +
-                                " bytes is not a whole number of 6-byte frames");
+    throw InputError(
+        "", "setpoint stream",
+        std::to_string(bytes.size()) + " bytes is not a whole number of 6-byte frames");
   }
   std::vector<std::array<int, 4>> frames;
   for (std::size_t offset = 0; offset < bytes.size(); offset += setpoint_frame_size) {
     if (bytes[offset] != setpoint_header || bytes[offset + 5] != setpoint_footer) {
-      throw std::invalid_argument("setpoint stream: bad header or footer in the frame at byte " +
-                                  std::to_string(offset));
+      throw InputError("", "setpoint stream, byte " + std::to_string(offset),
+                       "expected the frame markers 0xA5 ... 0x5A");
     }
     frames.push_back({bytes[offset + 1], bytes[offset + 2], bytes[offset + 3], bytes[offset + 4]});
   }

@@ -12,7 +12,8 @@ namespace softdrone::ik {
 
 class TendonSchedule {
  public:
-  // @pre 0 < t_a < t_g <= t_f; all length vectors of one size (m). Throws std::invalid_argument.
+  // @pre 0 < t_a < t_g <= t_f; all length vectors of one size (m); a broken
+  // precondition is an internal error (std::invalid_argument): callers validate their input.
   TendonSchedule(Eigen::VectorXd initial, Eigen::VectorXd approach, Eigen::VectorXd grasp,
                  double t_a, double t_g, double t_f);
 
@@ -50,8 +51,8 @@ inline constexpr int setpoint_frame_size = 6;
 std::vector<std::uint8_t> encode_setpoints(const Eigen::Vector4d& rest_lengths_m);
 // Frames of SCHEDULE sampled at RATE_HZ from t = 0 to t_f, concatenated.
 std::vector<std::uint8_t> encode_schedule(const TendonSchedule& schedule, double rate_hz);
-// Splits BYTES into frames and returns the setpoints (mm) of each; throws std::invalid_argument
-// naming the byte offset if the length is not a multiple of 6 or a marker is wrong.
+// Splits BYTES into frames and returns the setpoints (mm) of each; throws InputError naming the
+// byte offset if the length is not a multiple of 6 or a marker is wrong.
 std::vector<std::array<int, 4>> decode_setpoints(const std::vector<std::uint8_t>& bytes);
 
 }  // namespace softdrone::ik

@@ -17,4 +17,11 @@ InputError::InputError(const std::filesystem::path& file, const std::string& fie
 
 InputError::InputError(const std::string& message) : std::runtime_error(message) {}
 
+InputError unknown_name_error(const std::string& field, const std::string& kind,
+                              const std::string& name, const std::vector<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  return InputError("", field, "unknown " + kind + " '" + name + "' (allowed: " + list + ")");
+}
+
 }  // namespace softdrone

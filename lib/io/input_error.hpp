@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace softdrone {
 
@@ -22,6 +23,10 @@ class InputError : public std::runtime_error {
   std::string m_file;
   std::string m_field;
 };
+
+// "FIELD: unknown KIND 'NAME' (allowed: A, B, ...)", for name parsers that do not know the file.
+InputError unknown_name_error(const std::string& field, const std::string& kind,
+                              const std::string& name, const std::vector<std::string>& allowed);
 
 // A computation that could not finish (for example a mesher that failed).
 class ComputationError : public std::runtime_error {

@@ -7,6 +7,7 @@
 #include <exception>
 #include <stdexcept>
 
+#include "io/input_error.hpp"
 #include "optim/evaluator.hpp"
 
 namespace softdrone::optim {
@@ -124,15 +125,12 @@ std::vector<std::string> method_names() {
   return names;
 }
 
-Method method_from_string(const std::string& name) {
+Method method_from_string(const std::string& name, const std::string& field) {
   if (name == "thesis") return Method::gradient_descent;
   for (const auto& m : method_table) {
     if (name == m.name) return m.method;
   }
-  std::string allowed;
-  for (const auto& n : method_names()) allowed += (allowed.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown optimization method '" + name + "' (allowed: " + allowed +
-                              ")");
+  throw unknown_name_error(field, "optimization method", name, method_names());
 }
 
 bool method_uses_gradient(Method method) {

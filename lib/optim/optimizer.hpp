@@ -1,7 +1,7 @@
 #pragma once
-// The one optimizer interface of softdrone (docs/architecture.md: studies never touch an Ipopt TNLP or an
-// nlopt_opt directly). A Problem describes a smooth (or, for the derivative-free methods, merely
-// continuous) minimisation
+// The one optimizer interface of softdrone (docs/architecture.md: studies never touch an Ipopt TNLP
+// or an nlopt_opt directly). A Problem describes a smooth (or, for the derivative-free methods,
+// merely continuous) minimisation
 //
 //   min_x f(x)   subject to   lower <= x <= upper,   g(x) <= 0,   h(x) = 0,
 //
@@ -61,8 +61,8 @@ enum class Method {
 // "ipopt", "nlopt-lbfgs", "nlopt-mma", "nlopt-slsqp", "nlopt-bobyqa", "nlopt-cobyla",
 // "gradient-descent" (alias "thesis").
 std::string to_string(Method method);
-// Throws std::invalid_argument listing the allowed names.
-Method method_from_string(const std::string& name);
+// Throws InputError naming FIELD (a JSON key or an option) and the allowed names.
+Method method_from_string(const std::string& name, const std::string& field = "method");
 std::vector<std::string> method_names();
 bool method_uses_gradient(Method method);
 bool method_supports_inequality(Method method);

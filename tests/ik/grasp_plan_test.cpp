@@ -11,16 +11,16 @@
 #include "ik/kinematic_gripper_model.hpp"
 #include "ik/tendon_schedule.hpp"
 #include "io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone::ik {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch_dir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("softdrone_ik_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+// This process's folder (ctest runs each test in its own process).
+const fs::path& scratch_dir() {
+  static const test::TempDir dir("softdrone_ik");
   return dir;
 }
 
@@ -149,9 +149,9 @@ TEST(ByteStream, RoundTripAndNoWrapping) {
   EXPECT_NO_THROW(encode_setpoints(Eigen::Vector4d(0.0, 0.2554, 0.2, 0.2)));
   auto corrupt = bytes;
   corrupt[6] = 0x00;
-  EXPECT_THROW(decode_setpoints(corrupt), std::invalid_argument);
+  EXPECT_THROW(decode_setpoints(corrupt), InputError);
   corrupt.pop_back();
-  EXPECT_THROW(decode_setpoints(corrupt), std::invalid_argument);
+  EXPECT_THROW(decode_setpoints(corrupt), InputError);
 }
 
 TEST(PlanFile, BadPlansGiveClearErrors) {

@@ -11,6 +11,7 @@
 #include "ik/kinematic_gripper_model.hpp"
 #include "ik/tendon_coupling.hpp"
 #include "ik/tendon_ik.hpp"
+#include "io/input_error.hpp"
 #include "optim/gradient_check.hpp"
 
 namespace softdrone::ik {
@@ -72,7 +73,7 @@ TEST(Objective, ClosedFormValues) {
   EXPECT_DOUBLE_EQ(fingertip_objective(IkObjective::approach_c1, y, o), -(1 + 4 + 9 + 2));
   // |(1,0,0) x (0,2,0)|^2 = 4, |(0,0,3) x (1,1,0)|^2 = |(-3, 3, 0)|^2 = 18
   EXPECT_DOUBLE_EQ(fingertip_objective(IkObjective::approach_c2, y, o), -(4.0 + 18.0));
-  EXPECT_THROW(objective_from_string("approach"), std::invalid_argument);
+  EXPECT_THROW(objective_from_string("approach"), InputError);
   for (const auto& name : objective_names())
     EXPECT_EQ(to_string(objective_from_string(name)), name);
 }
@@ -353,7 +354,7 @@ TEST(TendonIk, InvalidOptionsAreRejected) {
   IkOptions o;
   o.trust_radius_m = 0.0;
   EXPECT_THROW(solve_tendon_ik(model, p, o), std::invalid_argument);
-  EXPECT_THROW(ik_strategy_from_string("newton"), std::invalid_argument);
+  EXPECT_THROW(ik_strategy_from_string("newton"), InputError);
   EXPECT_EQ(ik_strategy_from_string(to_string(IkStrategy::direct)), IkStrategy::direct);
 }
 

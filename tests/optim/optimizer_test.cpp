@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "io/input_error.hpp"
 #include "optim/gradient_check.hpp"
 #include "optim/optimizer.hpp"
 
@@ -306,7 +307,13 @@ TEST(Optim, MethodNamesRoundTrip) {
     }
   }
   EXPECT_EQ(method_from_string("thesis"), Method::gradient_descent);
-  EXPECT_THROW(method_from_string("newton"), std::invalid_argument);
+  try {
+    method_from_string("newton", "solver.method");
+    ADD_FAILURE() << "an unknown method must be an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "solver.method");
+    EXPECT_NE(std::string(e.what()).find("allowed: ipopt"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GradientCheck, AcceptsRightAndRejectsWrongGradient) {

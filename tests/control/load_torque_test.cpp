@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -86,8 +87,7 @@ TEST(LoadTorque, TableRejectsBadInput) {
 }
 
 TEST(LoadTorque, TableFileAndSpecs) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_load_torque_test";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("softdrone_load_torque");
   {
     std::ofstream f(dir / "t.json");
     f << R"({"theta": [-1, 0, 1], "torque": [0.2, 0, -0.2], "first_moment": 0.03})";
@@ -107,7 +107,6 @@ TEST(LoadTorque, TableFileAndSpecs) {
   EXPECT_THROW(make_load_torque("soft:-1", 0.05, 9.81, dir), InputError);
   EXPECT_THROW(make_load_torque("soft:abc", 0.05, 9.81, dir), InputError);
   EXPECT_THROW(make_load_torque("rigidd", 0.05, 9.81, dir), InputError);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -7,15 +7,20 @@
 #include <nlohmann/json.hpp>
 
 #include "io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
 
+// This process's folder (ctest runs each test in its own process).
+const std::filesystem::path& scratch() {
+  static const test::TempDir dir("softdrone_simulation");
+  return dir;
+}
+
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_simulation_test";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / name) << text;
-  return dir / name;
+  std::ofstream(scratch() / name) << text;
+  return scratch() / name;
 }
 
 TEST(SimulationSpec, ShippedStudiesLoad) {
@@ -66,13 +71,12 @@ TEST(SimulationSpec, BadSpecsNameTheField) {
 }
 
 TEST(SimulationSpec, CliRunsAndRejectsBadInputWithExitTwo) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_simulation_test";
+  const std::filesystem::path& dir = scratch();
   const auto good = write_file(
       "hover.json",
       R"({"duration": 1.0, "reference": {"type": "setpoint", "position": [0.2, 0, 0]}})");
   const std::string cli = SOFTDRONE_CLI;
   const auto out = dir / "out";
-  std::filesystem::remove_all(out);
   EXPECT_EQ(std::system((cli + " simulate " + good.string() + " --out " + out.string() +
                          " --no-plots --json > /dev/null 2>&1")
                             .c_str()),
@@ -89,7 +93,7 @@ TEST(SimulationSpec, CliRunsAndRejectsBadInputWithExitTwo) {
 }
 
 TEST(SimulationSpec, CliReportsFemLoadSolvesAndFailsOnNonConvergedOnes) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_simulation_test";
+  const std::filesystem::path& dir = scratch();
   const std::string scene_head =
       R"({"mesh": {"box": [0.12, 0.02, 0.02], "cells": [4, 1, 1]},
           "material": {"youngs_modulus": 2e5, "poisson_ratio": 0.25, "density": 250},

@@ -10,6 +10,7 @@
 
 #include "control/theorem2_study.hpp"
 #include "io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -59,20 +60,20 @@ TEST(Theorem2Cli, RigidLoadSitsOnTheLowerBound) {
 }
 
 TEST(Theorem2Cli, BadParametersExitTwo) {
-  for (const char* args :
+  const test::TempDir dir("softdrone_theorem2_cli");
+  const std::string out = "--out " + (dir / "x").string();  // --out without --study
+  for (const std::string args :
        {"--kv 0", "--kr -1", "--kw 0", "--mass -2", "--inertia 0", "--mL -0.1", "--theta-d 1.5708",
         "--theta-d -2", "--theta0 1.6", "--duration 0", "--load soft:-1", "--load bogus",
-        "--load table:no.json", "--config /nonexistent.json", "--out /tmp/x"}) {
-    const CliRun r = run_cli(std::string(args) + " --json");
+        "--load table:no.json", "--config /nonexistent.json", out}) {
+    const CliRun r = run_cli(args + " --json");
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_TRUE(r.out.empty()) << args;  // nothing on stdout when the input is rejected
   }
 }
 
 TEST(Theorem2Study, SmallSweepWritesTablesAndReportsViolations) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_theorem2_study_test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("softdrone_theorem2_study");
   {
     std::ofstream f(dir / "study.json");
     f << R"({"duration": 3, "plots": false, "theta_d": [0.5], "theta0": [0.0],
@@ -100,7 +101,6 @@ TEST(Theorem2Study, SmallSweepWritesTablesAndReportsViolations) {
   }
   EXPECT_THROW(run_theorem2_study(dir / "bad.json", dir / "out2"), InputError);
   EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

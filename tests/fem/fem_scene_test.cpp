@@ -11,6 +11,7 @@
 #include "fem/fem_scene.hpp"
 #include "io/input_error.hpp"
 #include "mesh/cgal_finger_mesher.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -18,7 +19,8 @@ namespace {
 const std::filesystem::path kData = std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "tests/data/fem";
 
 std::filesystem::path write_scene(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::path(testing::TempDir()) / ("fem_scene_" + name + ".json");
+  static const test::TempDir dir("softdrone_fem_scene");  // one per test process
+  const auto path = dir / (name + ".json");
   std::ofstream(path) << text;
   return path;
 }

@@ -15,6 +15,7 @@
 #include "fem/newton_solver.hpp"
 #include "fem/quadratic_body.hpp"
 #include "fem_test_util.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -239,8 +240,8 @@ TEST(LowRankHessian, NewtonWithAndWithoutTheSplitAgreeWithTenNodeTets) {
 
 TEST(LowRankHessian, NewtonWithAndWithoutTheSplitAgreeOnADesign2FingerWithSelfContact) {
   // Finger 0 of geometry/design2_scene.json, linear tets at 4 mm (the cheap resolution).
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "softdrone_low_rank_design2.json";
+  const test::TempDir tmp("softdrone_low_rank");
+  const std::filesystem::path path = tmp / "design2.json";
   {
     std::ofstream out(path);
     out << R"({"mesh": {"design": ")"
@@ -252,7 +253,6 @@ TEST(LowRankHessian, NewtonWithAndWithoutTheSplitAgreeOnADesign2FingerWithSelfCo
                   "rest_lengths": [0.190, 0.190, 0.208, 0.208]}})";
   }
   const FemScene scene = load_fem_scene(path);
-  std::filesystem::remove(path);
   ASSERT_TRUE(scene.self_contact.enabled);
   ASSERT_FALSE(scene.bodies[0].contact_surfaces.empty());
   expect_same_solution(scene.bodies[0], scene, 1e-7);

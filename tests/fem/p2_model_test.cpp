@@ -16,6 +16,7 @@
 #include "fem_test_util.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -123,7 +124,8 @@ TEST(QuadraticBody, ClampedCantileverUnderSmallGravityMatchesBeamTheoryOnACoarse
 }
 
 std::filesystem::path write_scene(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::path(testing::TempDir()) / ("p2_scene_" + name + ".json");
+  static const test::TempDir dir("softdrone_p2_scene");  // one per test process
+  const auto path = dir / (name + ".json");
   std::ofstream(path) << text;
   return path;
 }
@@ -170,8 +172,7 @@ TEST(QuadraticScene, ResultFilesCarryTheTenNodeTets) {
   const FemScene scene = load_fem_scene(beam_scene("out", "2"));
   EquilibriumSolver solver(scene);
   ASSERT_TRUE(solver.solve(scene.rest_lengths).converged());
-  const auto dir = std::filesystem::path(testing::TempDir()) / "p2_output";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("softdrone_p2_output");
   write_equilibrium_hdf5(dir / "beam.h5", solver, scene.rest_lengths);
   Hdf5File file(dir / "beam.h5", Hdf5File::Mode::read);
   const Eigen::MatrixXi corners = file.read_int_matrix("mesh/tets");

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/hdf5_file.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -32,10 +33,8 @@ CliRun run_cli(const std::string& args) {
 }
 
 TEST(SolveCli, WritesTheResultLayoutAndPrintsOneJsonObject) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / "fem_solve_cli";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("softdrone_solve_cli");
   const auto h5 = dir / "beam.h5", vtu = dir / "beam.vtu";
-  std::filesystem::remove(h5);
   const CliRun r = run_cli("solve " + (kData / "beam_tendon.json").string() + " --out " +
                            h5.string() + " --vtu " + vtu.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -61,8 +60,7 @@ TEST(SolveCli, WritesTheResultLayoutAndPrintsOneJsonObject) {
 }
 
 TEST(SolveCli, NotConvergedIsExitOneWithStatusAndBadInputIsExitTwo) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / "fem_solve_cli";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("softdrone_solve_cli");
   std::ifstream in(kData / "beam_tendon.json");
   std::stringstream buffer;
   buffer << in.rdbuf();

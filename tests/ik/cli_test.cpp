@@ -1,59 +1,101 @@
-// softdrone plan-grasp / ik exit codes: bad plans and options exit 2 and write nothing.
+// softdrone plan-grasp / ik exit codes: bad plans and options exit 2 naming the field and the
+// allowed values, and write nothing.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "support/cli.hpp"
+#include "support/temp_dir.hpp"
+
+namespace softdrone {
 namespace {
 
 namespace fs = std::filesystem;
+using test::run_cli;
 
-int run(const std::string& args) {
-  const std::string command = std::string(SOFTDRONE_CLI) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+const std::string kScene = SOFTDRONE_SOURCE_DIR "/geometry/design2_scene.json";
 
-fs::path plan_file(const std::string& name, const std::string& target) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("softdrone_ik_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / name) << R"({"design": ")" SOFTDRONE_SOURCE_DIR R"(/geometry/design2.json",
-    "target_m": )" << target << R"(, "grasp_time_s": 2.0,
-    "trajectory": {"straight_line": {"start_m": [-2, 0, 0.15], "end_m": [0, 0, 0.15]}}})";
+// A straight-line plan towards TARGET with EXTRA keys merged in.
+fs::path plan_file(const fs::path& dir, const std::string& name, const nlohmann::json& target,
+                   const nlohmann::json& extra = nlohmann::json::object()) {
+  nlohmann::json plan = {
+      {"design", SOFTDRONE_SOURCE_DIR "/geometry/design2.json"},
+      {"target_m", target},
+      {"grasp_time_s", 2.0},
+      {"trajectory", {{"straight_line", {{"start_m", {-2, 0, 0.15}}, {"end_m", {0, 0, 0.15}}}}}}};
+  plan.update(extra);
+  std::ofstream(dir / name) << plan.dump(2);
   return dir / name;
 }
 
+// Expects `softdrone ARGS` to exit 2 with every one of WORDS in its message and no stdout.
+void expect_bad_input(const std::string& args, const std::vector<std::string>& words) {
+  const auto r = run_cli(args + " --json");
+  EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+  EXPECT_NE(r.err.find("bad input"), std::string::npos) << args << ": " << r.err;
+  for (const auto& w : words) EXPECT_NE(r.err.find(w), std::string::npos) << args << ": " << r.err;
+  EXPECT_TRUE(r.out.empty()) << args << ": " << r.out;
+}
+
 TEST(IkCli, BadPlansExitTwoAndWriteNothing) {
-  const fs::path out =
-      fs::temp_directory_path() / ("softdrone_ik_cli_out_" + std::to_string(::getpid()));
+  const test::TempDir dir("softdrone_ik_cli");
+  const fs::path out = dir / "out";
   // Unreachable target.
-  EXPECT_EQ(
-      run("plan-grasp " + plan_file("far.json", "[0, 0, -2]").string() + " --out " + out.string()),
-      2);
+  EXPECT_EQ(run_cli("plan-grasp " + plan_file(dir, "far.json", {0, 0, -2}).string() + " --out " +
+                    out.string())
+                .exit_code,
+            2);
   // t_a outside [0, t_g]: the target is behind the start.
-  EXPECT_EQ(run("plan-grasp " + plan_file("behind.json", "[-2.2, 0, 0]").string() + " --out " +
-                out.string()),
+  EXPECT_EQ(run_cli("plan-grasp " + plan_file(dir, "behind.json", {-2.2, 0, 0}).string() +
+                    " --out " + out.string())
+                .exit_code,
             2);
   EXPECT_FALSE(fs::exists(out));
   // A good plan on the kinematic stand-in writes the schedule and the byte stream.
-  EXPECT_EQ(run("plan-grasp " + plan_file("ok.json", "[0, 0, 0]").string() + " --out " +
-                out.string() + " --json"),
+  EXPECT_EQ(run_cli("plan-grasp " + plan_file(dir, "ok.json", {0, 0, 0}).string() + " --out " +
+                    out.string() + " --json")
+                .exit_code,
             0);
   EXPECT_TRUE(fs::exists(out / "setpoints.bin"));
   EXPECT_TRUE(fs::exists(out / "schedule.csv"));
   EXPECT_EQ(fs::file_size(out / "setpoints.bin") % 6, 0u);
-  // Bad options.
-  EXPECT_EQ(run("ik " SOFTDRONE_SOURCE_DIR
-                "/geometry/design2_scene.json --objective open --target 0,0,0"),
-            2);
-  EXPECT_EQ(
-      run("ik " SOFTDRONE_SOURCE_DIR "/geometry/design2_scene.json --objective grasp --target 0,0"),
-      2);
+}
+
+TEST(IkCli, BadPlanFieldsAreNamedWithTheirAllowedValues) {
+  const test::TempDir dir("softdrone_ik_cli");
+  const fs::path out = dir / "out";
+  const auto plan = [&](const std::string& name, const nlohmann::json& extra) {
+    const fs::path file = plan_file(dir, name, {0, 0, 0}, extra);
+    return "plan-grasp " + file.string() + " --out " + out.string();
+  };
+  expect_bad_input(plan("method.json", {{"method", "newton"}}), {"method.json", "method", "ipopt"});
+  expect_bad_input(plan("strategy.json", {{"strategy", "exact"}}),
+                   {"strategy.json", "strategy", "trust-region"});
+  expect_bad_input(plan("objective.json", {{"approach_objective", "grasp"}}),
+                   {"objective.json", "approach_objective", "approach-c1"});
+  // The schedule's times and rates.
+  expect_bad_input(plan("final.json", {{"final_time_s", 1.0}}),
+                   {"final.json", "final_time_s", "[2"});
+  expect_bad_input(plan("rate.json", {{"schedule_rate_hz", 0}}),
+                   {"rate.json", "schedule_rate_hz", "[0.1, 100000]"});
+  expect_bad_input(plan("stream.json", {{"stream_rate_hz", -1}}),
+                   {"stream.json", "stream_rate_hz", "[0.1, 10000]"});
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(IkCli, BadIkOptionsAreNamedWithTheirAllowedValues) {
+  const std::string ik = "ik " + kScene + " --target 0,0,0";
+  expect_bad_input(ik + " --objective open", {"--objective", "allowed: grasp, approach-c1"});
+  expect_bad_input(ik + " --objective grasp --method newton", {"--method", "allowed: ipopt"});
+  expect_bad_input(ik + " --objective grasp --strategy exact",
+                   {"--strategy", "allowed: trust-region, direct"});
+  expect_bad_input("ik " + kScene + " --objective grasp --target 0,0", {"--target", "X,Y,Z"});
+  expect_bad_input(ik + " --objective grasp --max-iterations 0", {"--max-iterations", ">= 1"});
 }
 
 }  // namespace
+}  // namespace softdrone

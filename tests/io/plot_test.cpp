@@ -4,11 +4,12 @@
 
 #include <fstream>
 
+#include "support/temp_dir.hpp"
+
 namespace softdrone {
 namespace {
 TEST(Plot, WritesAPngFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_plot_test";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("softdrone_plot");
   PlotSpec spec;
   spec.title = "test";
   spec.series.push_back({"line", {0, 1, 2}, {0, 1, 4}});
@@ -17,7 +18,6 @@ TEST(Plot, WritesAPngFile) {
   char magic[4] = {};
   in.read(magic, 4);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
-  std::filesystem::remove_all(dir);
 }
 }  // namespace
 }  // namespace softdrone

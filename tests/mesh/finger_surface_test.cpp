@@ -8,6 +8,7 @@
 #include "io/input_error.hpp"
 #include "mesh/stl_io.hpp"
 #include "mesh/surface_topology.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -60,7 +61,8 @@ TEST(FingerSurface, TopologyCatchesAnOpenAndAFlippedSurface) {
 TEST(StlIo, BinaryRoundTripKeepsConnectivityAndOrientation) {
   const FingerDesign d = load_finger_design(kGeometry / "design2.json");
   const TriMesh s = finger_surface(d);
-  const auto path = std::filesystem::temp_directory_path() / "softdrone_stl_test" / "finger.stl";
+  const test::TempDir tmp("softdrone_stl");
+  const auto path = tmp / "finger.stl";
   write_stl(path, s, "design2 finger");
   EXPECT_EQ(std::filesystem::file_size(path), 84u + 50u * static_cast<unsigned>(s.faces.rows()));
   const TriMesh back = read_stl(path);
@@ -69,12 +71,10 @@ TEST(StlIo, BinaryRoundTripKeepsConnectivityAndOrientation) {
   const SurfaceTopology topo = analyze_surface(back);
   EXPECT_TRUE(topo.closed_manifold_oriented());
   EXPECT_NEAR(topo.signed_volume, d.volume(), 1e-6 * d.volume());  // float32 coordinates
-  std::filesystem::remove_all(path.parent_path());
 }
 
 TEST(StlIo, TruncatedFileIsRejectedNamingIt) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_stl_bad";
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir("softdrone_stl");
   const auto path = dir / "short.stl";
   {
     std::ofstream out(path, std::ios::binary);
@@ -88,7 +88,6 @@ TEST(StlIo, TruncatedFileIsRejectedNamingIt) {
     EXPECT_NE(std::string(e.what()).find("short.stl"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("triangles"), std::string::npos);
   }
-  std::filesystem::remove_all(dir);
 }
 }  // namespace
 }  // namespace softdrone

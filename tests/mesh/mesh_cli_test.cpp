@@ -13,14 +13,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_cli;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("softdrone_mesh_cli_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
 TEST(MeshCli, WritesAllOutputsAndReportsQuality) {
-  const fs::path out = fresh_dir("ok");
+  const test::TempDir tmp("softdrone_mesh_cli");
+  const fs::path out = tmp / "ok";
   const auto r = run_cli("mesh '" + (test::kGeometry / "design2.json").string() + "' --out '" +
                          out.string() + "' --edge-length 0.008 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -38,7 +33,7 @@ TEST(MeshCli, WritesAllOutputsAndReportsQuality) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // The written .msh converts back through the CLI (mesh-file mode).
-  const fs::path again = fresh_dir("convert");
+  const fs::path again = tmp / "convert";
   const auto c =
       run_cli("mesh '" + (out / "mesh.msh").string() + "' --out '" + again.string() + "' --json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
@@ -56,11 +51,10 @@ void expect_design_rejected(const std::string& name,
   nlohmann::json design;
   std::ifstream(test::kGeometry / "design2.json") >> design;
   edit(design);
-  const fs::path dir = fs::temp_directory_path() / "softdrone_mesh_cli_designs";
-  fs::create_directories(dir);
+  const test::TempDir dir("softdrone_mesh_cli");
   const fs::path file = dir / (name + ".json");
   std::ofstream(file) << design.dump(2);
-  const fs::path out = fresh_dir("rejected_" + name);
+  const fs::path out = dir / "out";
   const auto r = run_cli("mesh '" + file.string() + "' --out '" + out.string() + "' --json");
   EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
   EXPECT_NE(r.err.find(file.string()), std::string::npos) << name << ": " << r.err;
@@ -108,7 +102,8 @@ TEST(MeshCli, WrongJsonType) {
                          {"finger.width_m"});
 }
 TEST(MeshCli, UnreadableFile) {
-  const fs::path out = fresh_dir("missing");
+  const test::TempDir tmp("softdrone_mesh_cli");
+  const fs::path out = tmp / "missing";
   const std::string missing = "/nonexistent/softdrone/design.json";
   const auto r = run_cli("mesh " + missing + " --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 2);
@@ -116,7 +111,8 @@ TEST(MeshCli, UnreadableFile) {
   EXPECT_FALSE(fs::exists(out));
 }
 TEST(MeshCli, BadEdgeLengthOption) {
-  const fs::path out = fresh_dir("edge");
+  const test::TempDir tmp("softdrone_mesh_cli");
+  const fs::path out = tmp / "edge";
   const auto r = run_cli("mesh '" + (test::kGeometry / "design2.json").string() + "' --out '" +
                          out.string() + "' --edge-length -1");
   EXPECT_EQ(r.exit_code, 2);
@@ -127,7 +123,8 @@ TEST(MeshCli, BadEdgeLengthOption) {
 void expect_mesh_rejected(const std::string& file, const std::string& line,
                           const std::string& words) {
   const fs::path path = test::kMeshData / file;
-  const fs::path out = fresh_dir("bad_mesh_" + file);
+  const test::TempDir tmp("softdrone_mesh_cli");
+  const fs::path out = tmp / "out";
   const auto r = run_cli("mesh '" + path.string() + "' --out '" + out.string() + "' --json");
   EXPECT_EQ(r.exit_code, 2) << file << ": " << r.err;
   EXPECT_NE(r.err.find(path.string() + ": " + line), std::string::npos) << r.err;

@@ -12,13 +12,6 @@ namespace softdrone {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("softdrone_mesh_io_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 // A box mesh with markers shaped like a finger's: pins on x = 0, one tip node, two tendons.
 FingerMesh marked_box() {
   FingerMesh m;
@@ -48,7 +41,8 @@ void expect_same(const FingerMesh& a, const FingerMesh& b) {
 }
 
 TEST(MeshIo, Msh41RoundTripIsExact) {
-  const auto dir = temp_dir("msh41");
+  const test::TempDir tmp("softdrone_mesh_io_msh41");
+  const fs::path& dir = tmp.path();
   const FingerMesh m = marked_box();
   write_msh(dir / "box.msh", m);
   expect_same(m, read_msh(dir / "box.msh"));
@@ -58,7 +52,8 @@ TEST(MeshIo, Msh41RoundTripIsExact) {
 }
 
 TEST(MeshIo, MeditRoundTripIsExact) {
-  const auto dir = temp_dir("medit");
+  const test::TempDir tmp("softdrone_mesh_io_medit");
+  const fs::path& dir = tmp.path();
   write_medit(dir / "box.mesh", marked_box());
   FingerMesh back = read_medit(dir / "box.mesh");
   // MEDIT has no tendon names: side and lateral follow the standard order (k = 0 -> flexor 0,
@@ -71,7 +66,8 @@ TEST(MeshIo, MeditRoundTripIsExact) {
 }
 
 TEST(MeshIo, Hdf5RoundTripIsExact) {
-  const auto dir = temp_dir("h5");
+  const test::TempDir tmp("softdrone_mesh_io_h5");
+  const fs::path& dir = tmp.path();
   write_finger_mesh_h5(dir / "mesh.h5", test::design2_mesh());
   Hdf5File file(dir / "mesh.h5", Hdf5File::Mode::read);
   expect_same(test::design2_mesh(), read_finger_mesh(file));
@@ -80,7 +76,8 @@ TEST(MeshIo, Hdf5RoundTripIsExact) {
 }
 
 TEST(MeshIo, ReadsGmsh22WithMarkersAndReordersInvertedTets) {
-  const auto dir = temp_dir("msh22");
+  const test::TempDir tmp("softdrone_mesh_io_msh22");
+  const fs::path& dir = tmp.path();
   // Two tets sharing a face; the second is listed inverted. Node tags are not contiguous.
   std::ofstream(dir / "two.msh") << R"($MeshFormat
 2.2 0 8
@@ -143,7 +140,8 @@ TEST(MeshIo, MalformedFilesNameTheFileAndLine) {
 }
 
 TEST(MeshIo, DegenerateTetIsRejected) {
-  const auto dir = temp_dir("flat");
+  const test::TempDir tmp("softdrone_mesh_io_flat");
+  const fs::path& dir = tmp.path();
   std::ofstream(dir / "flat.mesh") << "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n"
                                       "0 0 0 0\n1 0 0 0\n0 1 0 0\n1 1 0 0\nTetrahedra\n1\n"
                                       "1 2 3 4 1\nEnd\n";

@@ -9,39 +9,21 @@
 #include <sstream>
 
 #include "io/input_error.hpp"
+#include "support/cli.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
 const std::filesystem::path kSource(SOFTDRONE_SOURCE_DIR);
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("softdrone_reach_test_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 std::filesystem::path write(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path) << text;
   return path;
 }
 
-// Runs the CLI; returns its exit code and (optionally) its stdout.
-int run_cli(const std::string& args, std::string* out = nullptr) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const auto stdout_file = dir / "softdrone_reach_test_stdout.txt";
-  const std::string command = std::string(SOFTDRONE_CLI) + " " + args + " > " +
-                              stdout_file.string() + " 2> " +
-                              (dir / "softdrone_reach_test_stderr.txt").string();
-  const int status = std::system(command.c_str());
-  if (out != nullptr) {
-    std::ifstream in(stdout_file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *out = ss.str();
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+int exit_code(const std::string& args) {
+  return test::run_cli(args).exit_code;
 }
 
 TEST(ReachStudy, TheShippedStudyReproducesFigure34) {
@@ -68,7 +50,7 @@ TEST(ReachStudy, TheShippedStudyReproducesFigure34) {
 }
 
 TEST(ReachStudy, InlineDesignsMatchTheirDesignFiles) {
-  const auto dir = temp_dir("inline");
+  const test::TempDir dir("softdrone_reach_inline");
   const auto file = write(dir / "study.json", R"({
     "designs": [
       {"design": ")" + (kSource / "geometry/design2.json").string() +
@@ -94,7 +76,7 @@ TEST(ReachStudy, InlineDesignsMatchTheirDesignFiles) {
 }
 
 TEST(ReachStudy, BadStudiesNameTheFieldAndTheAllowedRange) {
-  const auto dir = temp_dir("bad");
+  const test::TempDir dir("softdrone_reach_bad");
   auto message = [&](const std::string& text) {
     const auto file = write(dir / "bad.json", text);
     try {
@@ -130,13 +112,13 @@ TEST(ReachStudy, BadStudiesNameTheFieldAndTheAllowedRange) {
 }
 
 TEST(ReachCli, WritesJsonCsvAndPlots) {
-  const auto out = temp_dir("cli");
-  std::string stdout_text;
+  const test::TempDir out("softdrone_reach_cli");
   const std::string args = "reach " + (kSource / "geometry/design2.json").string() + " --vs " +
                            (kSource / "geometry/even60.json").string() + " --samples 41 --out " +
                            out.string() + " --json";
-  ASSERT_EQ(run_cli(args, &stdout_text), 0);
-  const auto json = nlohmann::json::parse(stdout_text);
+  const auto r = test::run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
   EXPECT_EQ(json["status"], "ok");
   ASSERT_EQ(json["designs"].size(), 2u);
   for (const auto& d : json["designs"]) {
@@ -158,7 +140,7 @@ TEST(ReachCli, WritesJsonCsvAndPlots) {
 }
 
 TEST(ReachCli, BadInputExitsWithTwoAndWritesNothing) {
-  const auto dir = temp_dir("cli_bad");
+  const test::TempDir dir("softdrone_reach_cli_bad");
   const auto out = dir / "out";
   // A design file without joints.
   std::ifstream in(kSource / "geometry/design2.json");
@@ -167,21 +149,20 @@ TEST(ReachCli, BadInputExitsWithTwoAndWritesNothing) {
   auto design = nlohmann::json::parse(ss.str());
   design["joints"] = nlohmann::json::array();
   write(dir / "no_joints.json", design.dump());
-  EXPECT_EQ(run_cli("reach " + (dir / "no_joints.json").string() + " --out " + out.string()), 2);
-  std::ifstream err(std::filesystem::temp_directory_path() / "softdrone_reach_test_stderr.txt");
-  std::stringstream err_text;
-  err_text << err.rdbuf();
-  EXPECT_NE(err_text.str().find("no_joints.json"), std::string::npos) << err_text.str();
-  EXPECT_NE(err_text.str().find("joints"), std::string::npos) << err_text.str();
+  const auto r =
+      test::run_cli("reach " + (dir / "no_joints.json").string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no_joints.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("joints"), std::string::npos) << r.err;
   // A zero range of motion.
   design = nlohmann::json::parse(ss.str());
   design["joints"][1]["wedge_angle_deg"] = 0;
   write(dir / "zero_range.json", design.dump());
-  EXPECT_EQ(run_cli("reach " + (dir / "zero_range.json").string() + " --out " + out.string()), 2);
-  EXPECT_EQ(run_cli("reach " + (kSource / "geometry/design2.json").string() +
-                    " --samples 1 --out " + out.string()),
+  EXPECT_EQ(exit_code("reach " + (dir / "zero_range.json").string() + " --out " + out.string()), 2);
+  EXPECT_EQ(exit_code("reach " + (kSource / "geometry/design2.json").string() +
+                      " --samples 1 --out " + out.string()),
             2);
-  EXPECT_EQ(run_cli("reach --out " + out.string()), 2);
+  EXPECT_EQ(exit_code("reach --out " + out.string()), 2);
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

@@ -14,6 +14,8 @@
 #include "mold/mold.hpp"
 #include "mold/solid_ops.hpp"
 #include "mold/solid_primitives.hpp"
+#include "support/cli.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -24,9 +26,7 @@ class Design2Mold : public ::testing::Test {
   static void SetUpTestSuite() {
     s_design = new FingerDesign(load_finger_design(kGeometry / "design2.json"));
     s_mold = new Mold(make_mold(*s_design, MoldOptions{}));
-    s_dir = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                      "softdrone_test_mold_design2");
-    std::filesystem::remove_all(*s_dir);
+    s_dir = new test::TempDir("softdrone_mold_design2");
     s_report = new nlohmann::json(write_mold(*s_mold, *s_dir));
     // The parts as written, mapped back from the print pose (mm) to the finger frame (m).
     s_parts = new std::vector<TriMesh>;
@@ -40,7 +40,6 @@ class Design2Mold : public ::testing::Test {
     }
   }
   static void TearDownTestSuite() {
-    std::filesystem::remove_all(*s_dir);
     delete s_parts;
     delete s_report;
     delete s_dir;
@@ -69,13 +68,13 @@ class Design2Mold : public ::testing::Test {
 
   static FingerDesign* s_design;
   static Mold* s_mold;
-  static std::filesystem::path* s_dir;
+  static test::TempDir* s_dir;
   static nlohmann::json* s_report;
   static std::vector<TriMesh>* s_parts;
 };
 FingerDesign* Design2Mold::s_design = nullptr;
 Mold* Design2Mold::s_mold = nullptr;
-std::filesystem::path* Design2Mold::s_dir = nullptr;
+test::TempDir* Design2Mold::s_dir = nullptr;
 nlohmann::json* Design2Mold::s_report = nullptr;
 std::vector<TriMesh>* Design2Mold::s_parts = nullptr;
 
@@ -297,19 +296,14 @@ TEST_F(Design2Mold, ReportGivesSiliconeAndParts) {
 
 // The command line, for options rejected before any boolean runs.
 int run_cli(const std::string& args, std::string& err) {
-  const auto log = std::filesystem::temp_directory_path() / "softdrone_test_mold_cli.err";
-  const int status = std::system(
-      (std::string(SOFTDRONE_CLI) + " " + args + " > /dev/null 2> " + log.string()).c_str());
-  std::ifstream in(log);
-  std::ostringstream text;
-  text << in.rdbuf();
-  err = text.str();
-  return WEXITSTATUS(status);
+  const test::CliResult r = test::run_cli(args);
+  err = r.err;
+  return r.exit_code;
 }
 
 TEST(ExportMoldCli, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
-  const auto out = std::filesystem::temp_directory_path() / "softdrone_test_mold_rejected";
-  std::filesystem::remove_all(out);
+  const test::TempDir dir("softdrone_mold_cli");
+  const auto out = dir / "out";
   const std::string design = (kGeometry / "design2.json").string();
   std::string err;
   for (const auto& [args, option] :

@@ -10,6 +10,7 @@
 #include "optim/gradient_check.hpp"
 #include "study/design_optimizer.hpp"
 #include "study/design_writer.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -17,10 +18,9 @@ namespace fs = std::filesystem;
 const fs::path kSource = SOFTDRONE_SOURCE_DIR;
 const fs::path kData = kSource / "tests" / "study" / "data";
 
+// A path in this process's folder (ctest runs each test in its own process).
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("softdrone_optimizer_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const test::TempDir dir("softdrone_optimizer");
   return dir / name;
 }
 

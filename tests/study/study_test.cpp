@@ -20,6 +20,7 @@
 #include "study/study_spec.hpp"
 #include "study/study_summary.hpp"
 #include "study/study_table.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -27,10 +28,9 @@ namespace fs = std::filesystem;
 const fs::path kSource = SOFTDRONE_SOURCE_DIR;
 const fs::path kData = kSource / "tests" / "study" / "data";
 
+// A path in this process's folder (ctest runs each test in its own process).
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("softdrone_study_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const test::TempDir dir("softdrone_study");
   const fs::path p = dir / name;
   fs::remove_all(p);
   return p;

@@ -6,13 +6,13 @@
 #include <fstream>
 
 #include "io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
 
 std::filesystem::path write_spec(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_trajectory_test";
-  std::filesystem::create_directories(dir);
+  static const test::TempDir dir("softdrone_trajectory");  // one per test process
   const auto path = dir / name;
   std::ofstream(path) << text;
   return path;
@@ -62,12 +62,12 @@ TEST(TrajectorySpec, BadSpecsNameFileAndField) {
 }
 
 TEST(TrajectorySpec, CliWritesOutputsAndExitsTwoOnBadInput) {
-  const auto dir = std::filesystem::temp_directory_path() / "softdrone_trajectory_test";
+  // Its own folder: this test once relied on another test having created the spec folder.
+  const test::TempDir dir("softdrone_trajectory_cli");
   const std::string cli = SOFTDRONE_CLI;
   const std::string good =
       (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "studies/trajectory_grasp.json").string();
   const auto h5 = dir / "t.h5", csv = dir / "t.csv";
-  std::filesystem::remove(h5);
   const std::string cmd = cli + " trajectory " + good + " --out " + h5.string() + " --csv " +
                           csv.string() + " --json > " + (dir / "out.json").string() +
                           " 2>/dev/null";
@@ -80,7 +80,6 @@ TEST(TrajectorySpec, CliWritesOutputsAndExitsTwoOnBadInput) {
   const auto bad = write_spec("repeated.json",
                               R"({"waypoints": [{"t": 0, "p": [0,0,0]}, {"t": 0, "p": [0,0,0]}]})");
   const auto bad_out = dir / "never.h5";
-  std::filesystem::remove(bad_out);
   const std::string bad_cmd =
       cli + " trajectory " + bad.string() + " --out " + bad_out.string() + " 2>/dev/null";
   const int status = std::system(bad_cmd.c_str());

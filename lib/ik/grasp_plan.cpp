@@ -33,6 +33,11 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   s.design_path = r.path("design");
   s.design = load_finger_design(s.design_path);
   if (r.has("scene")) s.scene_path = r.path("scene");
+  if (s.design.finger_count != 4) {
+    throw InputError(s.design_path, "placement.finger_count",
+                     "the grasp plan needs the four-finger gripper (allowed: 4), got " +
+                         std::to_string(s.design.finger_count));
+  }
   const auto& t = s.design.tendons;
   // The byte stream carries 0-255 mm; a design whose winch travel leaves that range could
   // produce setpoints that would have to be wrapped.

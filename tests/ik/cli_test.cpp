@@ -84,6 +84,13 @@ TEST(IkCli, BadPlanFieldsAreNamedWithTheirAllowedValues) {
                    {"rate.json", "schedule_rate_hz", "[0.1, 100000]"});
   expect_bad_input(plan("stream.json", {{"stream_rate_hz", -1}}),
                    {"stream.json", "stream_rate_hz", "[0.1, 10000]"});
+  // A two-finger design has no four coupled rest lengths.
+  nlohmann::json design;
+  std::ifstream(SOFTDRONE_SOURCE_DIR "/geometry/design2.json") >> design;
+  design["placement"]["finger_count"] = 2;
+  std::ofstream(dir / "two.json") << design.dump();
+  expect_bad_input(plan("two_fingers.json", {{"design", (dir / "two.json").string()}}),
+                   {"two.json", "placement.finger_count", "allowed: 4"});
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -21,3 +21,11 @@ foreach(dir ${module_dirs})
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+# scripts/bench_table.py (BENCHMARKS.md from Google Benchmark JSON) on a committed sample.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME bench_table COMMAND ${Python3_EXECUTABLE}
+                                    ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_table_test.py
+                                    ${PROJECT_SOURCE_DIR})
+endif()

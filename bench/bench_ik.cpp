@@ -66,7 +66,8 @@ Counts approach_and_grasp(ik::FingertipModel& model, optim::Method method,
       ik::solve_tendon_ik(model, problem(design2(), ik::IkObjective::grasp, kGraspTarget), options);
   return {a.iterations + g.iterations, a.solves + g.solves, a.failed_trials + g.failed_trials,
           a.usable() && g.usable(),
-          (a.status == "solvable_edge" ? 1 : 0) + (g.status == "solvable_edge" ? 1 : 0)};
+          (a.status == ik::IkStatus::solvable_edge ? 1 : 0) +
+              (g.status == ik::IkStatus::solvable_edge ? 1 : 0)};
 }
 
 void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {

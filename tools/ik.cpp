@@ -155,7 +155,7 @@ Action setup(CLI::App& app) {
     const ik::IkResult r = ik::solve_tendon_ik(model, problem, options);
     log_info(r.brief_report());
     const nlohmann::json out = {
-        {"status", r.status},
+        {"status", r.status_name()},
         {"objective_name", a->objective},
         {"method", optim::to_string(options.method)},
         {"strategy", ik::to_string(r.strategy)},

@@ -40,7 +40,7 @@ nlohmann::json matrix_rows(const Eigen::MatrixXd& m) {
 
 nlohmann::json ik_json(const ik::IkResult& r) {
   return {
-      {"status", r.status},
+      {"status", r.status_name()},
       {"initial_rest_lengths_m", vector_json(r.initial_rest_lengths)},
       {"rest_lengths_m", vector_json(r.rest_lengths)},
       {"objective", r.objective},
@@ -81,7 +81,7 @@ void write_schedule_hdf5(const fs::path& path, const ik::GraspPlanSpec& spec,
     h5.write("grasp/rest_lengths", Eigen::MatrixXd(plan.grasp.rest_lengths.transpose()));
     h5.write("grasp/fingertips", plan.grasp.fingertips);
     h5.write("target", Eigen::MatrixXd(spec.target.transpose()));
-    h5.write_attribute("/", "status", plan.status);
+    h5.write_attribute("/", "status", std::string(ik::to_string(plan.status)));
     h5.write_attribute("/", "t_a", plan.approach_time.t_a);
     h5.write_attribute("/", "t_g", spec.grasp_time);
     h5.write_attribute("/", "t_f", spec.final_time);
@@ -202,7 +202,7 @@ Action setup(CLI::App& app) {
     log_info("plan-grasp: t_a = " + std::to_string(plan.approach_time.t_a) + " s; approach " +
              plan.approach.brief_report() + "; grasp " + plan.grasp.brief_report());
     nlohmann::json out = {
-        {"status", plan.status},
+        {"status", ik::to_string(plan.status)},
         {"model", model_name},
         {"t_a_s", plan.approach_time.t_a},
         {"t_g_s", spec.grasp_time},
@@ -214,13 +214,13 @@ Action setup(CLI::App& app) {
         {"grasp", ik_json(plan.grasp)},
         {"j_tendon_m_s", plan.j_tendon},
         {"time_s", plan.time_s}};
-    if (plan.status == "solvable_edge") {
+    if (plan.status == ik::GraspPlanStatus::solvable_edge) {
       log_info(
           "plan-grasp: warning: an IK stopped at the edge of what the FEM can solve (a finger "
           "pulled past its range without self-contact): the plan is written, its l* is "
           "as far as the model goes, not a stationary point");
     }
-    if (plan.status != "converged" && plan.status != "solvable_edge") {
+    if (plan.status == ik::GraspPlanStatus::ik_failed) {
       // Nothing is written for a plan whose IK failed: its bytes must never reach a gripper.
       if (*json) print_json(out);
       std::cerr << "softdrone: plan-grasp: the IK did not converge; no files written\n";

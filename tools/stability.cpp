@@ -35,14 +35,14 @@ void print_text(const Theorem2Report& r, const std::string& load) {
             << ", margin " << r.assumptions.margin << " at theta = " << r.assumptions.worst_theta
             << "\n";
   if (r.attitude) {
-    std::cout << "  attitude loop: " << r.attitude->status << ", V_theta "
+    std::cout << "  attitude loop: " << to_string(r.attitude->status) << ", V_theta "
               << (r.attitude->v_monotone ? "non-increasing" : "INCREASES") << " (max rise "
               << r.attitude->v_max_increase << "), theta_final "
               << r.attitude->samples.back().state.theta << "\n";
   }
   if (r.coupled) {
     const auto& f = r.coupled->samples.back();
-    std::cout << "  coupled loop: " << r.coupled->status << ", ||e_v|| final "
+    std::cout << "  coupled loop: " << to_string(r.coupled->status) << ", ||e_v|| final "
               << std::hypot(f.state.evx, f.state.evz) << ", violations "
               << r.coupled->total_violations() << "\n";
     for (const auto& v : r.coupled->violations) {
@@ -138,7 +138,7 @@ Action setup(CLI::App& app) {
     } else {
       print_text(report, model->describe());
     }
-    return report.status == "ok" ? 0 : 1;
+    return report.ok() ? 0 : 1;
   };
 }
 

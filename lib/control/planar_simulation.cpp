@@ -195,6 +195,20 @@ class Checker {
 
 }  // namespace
 
+const char* to_string(PlanarStatus status) {
+  switch (status) {
+    case PlanarStatus::ok:
+      return "ok";
+    case PlanarStatus::left_domain:
+      return "left_domain";
+    case PlanarStatus::step_size_underflow:
+      return "step_size_underflow";
+    case PlanarStatus::max_steps:
+      break;
+  }
+  return "max_steps";
+}
+
 void SimulationOptions::validate() const {
   auto positive = [](double v, const char* field) {
     if (!(v > 0.0) || !std::isfinite(v)) {
@@ -239,12 +253,12 @@ PlanarSimulation simulate_planar(const PlanarClosedLoop& loop, const PlanarState
   double last_record = 0.0;
   while (t < o.duration) {
     if (out.accepted_steps + out.rejected_steps >= o.max_steps) {
-      out.status = "max_steps";
+      out.status = PlanarStatus::max_steps;
       break;
     }
     h = std::min(h, o.duration - t);
     if (h < 1e-14 * std::max(1.0, t)) {
-      out.status = "step_size_underflow";
+      out.status = PlanarStatus::step_size_underflow;
       break;
     }
     const StepResult r = dopri_step(loop, y, k1, h, o);
@@ -253,7 +267,7 @@ PlanarSimulation simulate_planar(const PlanarClosedLoop& loop, const PlanarState
       ++out.rejected_steps;
       h *= 0.25;
       if (h < 1e-12) {
-        out.status = "left_domain";
+        out.status = PlanarStatus::left_domain;
         break;
       }
       continue;

@@ -61,10 +61,12 @@ struct Violation {
   std::string detail;
 };
 
+// left_domain: |theta| or |theta_d| reached pi/2, or theta left a table.
+enum class PlanarStatus { ok, left_domain, step_size_underflow, max_steps };
+const char* to_string(PlanarStatus status);
+
 struct PlanarSimulation {
-  // "ok", "left_domain" (|theta| or |theta_d| reached pi/2, or theta left a table),
-  // "step_size_underflow", "max_steps".
-  std::string status = "ok";
+  PlanarStatus status = PlanarStatus::ok;
   std::vector<PlanarSample> samples;  // every record_interval, plus the first and last
   long accepted_steps = 0;
   long rejected_steps = 0;

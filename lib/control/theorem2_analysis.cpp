@@ -17,16 +17,12 @@ nlohmann::json number(double v) {
 nlohmann::json simulation_json(const PlanarSimulation& s, bool with_violations) {
   nlohmann::json counts = nlohmann::json::object();
   for (const auto& [name, count] : s.violation_counts) counts[name] = count;
-  nlohmann::json out = {{"status", s.status},
-                        {"accepted_steps", s.accepted_steps},
-                        {"rejected_steps", s.rejected_steps},
-                        {"V_monotone", s.v_monotone},
-                        {"V_max_increase", s.v_max_increase},
-                        {"V_tolerance", s.v_tolerance},
-                        {"energy_residual", s.energy_residual},
-                        {"rate_residual_6_34", s.rate_residual_634},
-                        {"violation_counts", counts},
-                        {"violation_total", s.total_violations()}};
+  nlohmann::json out = {
+      {"status", to_string(s.status)},        {"accepted_steps", s.accepted_steps},
+      {"rejected_steps", s.rejected_steps},   {"V_monotone", s.v_monotone},
+      {"V_max_increase", s.v_max_increase},   {"V_tolerance", s.v_tolerance},
+      {"energy_residual", s.energy_residual}, {"rate_residual_6_34", s.rate_residual_634},
+      {"violation_counts", counts},           {"violation_total", s.total_violations()}};
   const PlanarSample& f = s.samples.back();
   out["t_final"] = f.t;
   out["theta_final"] = f.state.theta;
@@ -157,23 +153,31 @@ Theorem2Report analyze_theorem2(const Theorem2Setup& setup, const LoadTorque& lo
       {setup.theta0, setup.omega0, r.initial_velocity_error[0], r.initial_velocity_error[1]},
       setup.simulation);
   const PlanarSample& fa = r.attitude->samples.back();
-  r.attitude_converged = r.attitude->status == "ok" && r.theta_eq.found &&
+  r.attitude_converged = r.attitude->status == PlanarStatus::ok && r.theta_eq.found &&
                          std::abs(fa.state.theta - r.theta_eq.theta) <= setup.theta_tolerance &&
                          std::abs(fa.state.omega) <= setup.theta_tolerance * 10.0;
   const PlanarSample& fc = r.coupled->samples.back();
-  r.velocity_converged = r.coupled->status == "ok" &&
+  r.velocity_converged = r.coupled->status == PlanarStatus::ok &&
                          std::hypot(fc.state.evx, fc.state.evz) <= setup.velocity_tolerance;
-  if (r.attitude->status != "ok") {
-    r.status = "attitude: " + r.attitude->status;
-  } else if (r.coupled->status != "ok") {
-    r.status = "coupled: " + r.coupled->status;
-  }
   return r;
+}
+
+bool Theorem2Report::ok() const {
+  return (!attitude || attitude->status == PlanarStatus::ok) &&
+         (!coupled || coupled->status == PlanarStatus::ok);
+}
+
+std::string Theorem2Report::status() const {
+  if (attitude && attitude->status != PlanarStatus::ok)
+    return std::string("attitude: ") + to_string(attitude->status);
+  if (coupled && coupled->status != PlanarStatus::ok)
+    return std::string("coupled: ") + to_string(coupled->status);
+  return to_string(PlanarStatus::ok);
 }
 
 nlohmann::json Theorem2Report::to_json(bool with_violations) const {
   nlohmann::json out = {
-      {"status", status},
+      {"status", status()},
       {"eta", eta},
       {"load_ratio", load_ratio},
       {"theta_eq", theta_eq.found ? nlohmann::json(theta_eq.theta) : nlohmann::json(nullptr)},

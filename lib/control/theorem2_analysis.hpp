@@ -29,7 +29,6 @@ struct Theorem2Setup {
 };
 
 struct Theorem2Report {
-  std::string status = "ok";  // "ok" or the first failing simulation's status
   double eta = 0.0;
   double load_ratio = 0.0;
   ThetaEqResult theta_eq;
@@ -48,6 +47,10 @@ struct Theorem2Report {
   std::optional<PlanarSimulation> coupled;
   bool attitude_converged = false;
   bool velocity_converged = false;
+  // Both simulations (those run) ended ok.
+  bool ok() const;
+  // "ok", or the first simulation that did not end ok: "attitude: left_domain", "coupled: ...".
+  std::string status() const;
   // One JSON object with the keys of issue 7 (eta, theta_eq, ..., theta_final) and details.
   nlohmann::json to_json(bool with_violations = true) const;
 };

@@ -227,7 +227,7 @@ nlohmann::json run_theorem2_study(const std::filesystem::path& study,
   for (const Run& run : runs) {
     const Theorem2Report& r = run.report;
     const auto& p = run.setup.params;
-    if (r.status != "ok") ++runs_not_ok;  // a finding (e.g. theta ran away), not a tool failure
+    if (!r.ok()) ++runs_not_ok;  // a finding (e.g. theta ran away), not a tool failure
     const auto& fa = r.attitude->samples.back();
     const auto& fc = r.coupled->samples.back();
     const double ev_final = std::hypot(fc.state.evx, fc.state.evz);
@@ -271,7 +271,7 @@ nlohmann::json run_theorem2_study(const std::filesystem::path& study,
        << " / " << fixed(r.er_eq_bound) << " | " << (r.assumptions.holds ? "" : "**")
        << fixed(r.assumptions.margin) << (r.assumptions.holds ? "" : "**") << " | "
        << (r.attitude->v_monotone ? "yes" : "**no**") << " | " << fixed(fa.state.theta) << " | "
-       << fixed(ev_final, 2) << " | " << r.status << " | " << violation_summary(r) << " |\n";
+       << fixed(ev_final, 2) << " | " << r.status() << " | " << violation_summary(r) << " |\n";
   }
   if (plots) {
     // One set of plots per gain set and k_r scale, at the first theta_d and theta0.

@@ -26,6 +26,18 @@ std::string metres(double value) {
 
 }  // namespace
 
+const char* to_string(GraspPlanStatus status) {
+  switch (status) {
+    case GraspPlanStatus::converged:
+      return "converged";
+    case GraspPlanStatus::solvable_edge:
+      return "solvable_edge";
+    case GraspPlanStatus::ik_failed:
+      break;
+  }
+  return "ik_failed";
+}
+
 GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   JsonReader r = JsonReader::from_file(path);
   GraspPlanSpec s;
@@ -217,9 +229,9 @@ GraspPlan plan_grasp(const GraspPlanSpec& spec, FingertipModel& model) {
   p.initial_rest_lengths = spec.initial_rest_lengths;
   plan.grasp = solve_tendon_ik(model, p, options);
 
-  plan.status = plan.approach.converged() && plan.grasp.converged() ? "converged"
-                : plan.approach.usable() && plan.grasp.usable()     ? "solvable_edge"
-                                                                    : "ik_failed";
+  plan.status = plan.approach.converged() && plan.grasp.converged() ? GraspPlanStatus::converged
+                : plan.approach.usable() && plan.grasp.usable()     ? GraspPlanStatus::solvable_edge
+                                                                    : GraspPlanStatus::ik_failed;
   plan.schedule.emplace(spec.initial_rest_lengths, plan.approach.rest_lengths,
                         plan.grasp.rest_lengths, plan.approach_time.t_a, spec.grasp_time,
                         spec.final_time);

@@ -69,10 +69,13 @@ ApproachTime find_approach_time(const DroneTrajectory& trajectory, const Eigen::
 // the trajectory's acceleration as the base acceleration when INERTIAL_LOAD.
 BaseState base_state_at(const DroneTrajectory& trajectory, double t, bool inertial_load);
 
+// converged; solvable_edge when an IK stopped at the edge of what the forward model can solve
+// (IkResult::usable(), the plan is still valid); or ik_failed (see the two results).
+enum class GraspPlanStatus { converged, solvable_edge, ik_failed };
+const char* to_string(GraspPlanStatus status);
+
 struct GraspPlan {
-  // "converged"; "solvable_edge" when an IK stopped at the edge of what the forward model can
-  // solve (IkResult::usable(), the plan is still valid); or "ik_failed" (see the two results).
-  std::string status;
+  GraspPlanStatus status = GraspPlanStatus::ik_failed;
   ApproachTime approach_time;
   BaseState approach_base, grasp_base;
   IkResult approach;  // l*(t_a)

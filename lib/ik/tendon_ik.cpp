@@ -62,7 +62,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
   };
   s.function_evaluations = 1;
   if (!model.solve(x, problem.base)) {
-    r.status = "equilibrium_failed";
+    r.status = IkStatus::equilibrium_failed;
     s.status = optim::Status::failed;
     s.x = x;
     s.message = "no equilibrium at the initial rest lengths: " + model.last_error();
@@ -148,7 +148,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
     } else {
       ++r.failed_trials;  // no equilibrium there: a rejected step
       if (length <= options.edge_tolerance_m) {
-        r.status = "solvable_edge";
+        r.status = IkStatus::solvable_edge;
         s.status = optim::Status::parameter_tolerance;
         s.message = "no equilibrium " + scientific(length) + " m from l* in the descent direction";
         break;
@@ -176,7 +176,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
         const double gap = (unsolved - x).lpNorm<Eigen::Infinity>();
         radius = std::min(radius, 0.5 * gap);
         if (gap <= options.edge_tolerance_m && projected_gradient(x, g, lower, upper) > tolerance) {
-          r.status = "solvable_edge";
+          r.status = IkStatus::solvable_edge;
           s.status = optim::Status::parameter_tolerance;
           s.message = "no equilibrium " + scientific(gap) + " m from l* in the descent direction";
           break;
@@ -191,7 +191,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
   }
   // Leave the model at l* (a remembered point: no solve).
   if (!model.solve(x, problem.base)) {
-    r.status = "equilibrium_failed";
+    r.status = IkStatus::equilibrium_failed;
     s.status = optim::Status::failed;
   }
   s.x = x;
@@ -337,9 +337,21 @@ double ik_objective(FingertipModel& model, const IkProblem& problem, const Eigen
   return c;
 }
 
+std::string IkResult::status_name() const {
+  switch (status) {
+    case IkStatus::equilibrium_failed:
+      return "equilibrium_failed";
+    case IkStatus::solvable_edge:
+      return "solvable_edge";
+    case IkStatus::optimizer:
+      break;
+  }
+  return optim::to_string(summary.status);
+}
+
 std::string IkResult::brief_report() const {
-  return "IK " + status + " (" + to_string(strategy) + "): " + summary.brief_report() + ", " +
-         std::to_string(solves) + " equilibrium solves";
+  return "IK " + status_name() + " (" + to_string(strategy) + "): " + summary.brief_report() +
+         ", " + std::to_string(solves) + " equilibrium solves";
 }
 
 IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
@@ -408,18 +420,17 @@ IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
     result.summary.status = optim::Status::failed;
     result.summary.x = p.x0;
     result.summary.message = "no equilibrium at the initial rest lengths: " + model.last_error();
-    result.status = "equilibrium_failed";
+    result.status = IkStatus::equilibrium_failed;
   } else if (options.strategy == IkStrategy::trust_region) {
     result = solve_trust_region(model, problem, options, setup);
-    result.status = result.status.empty() ? optim::to_string(result.summary.status) : result.status;
   } else {
     result = solve_direct(options, setup);
     result.failed_trials = failed_evaluations;
-    result.status = optim::to_string(result.summary.status);
+    result.status = IkStatus::optimizer;
     if (result.summary.x.size() == n) {
       // Report the fingertips of l* itself (the model may have last solved a rejected trial).
       if (!model.solve(result.summary.x, problem.base)) {
-        result.status = "equilibrium_failed";
+        result.status = IkStatus::equilibrium_failed;
         result.summary.message += (result.summary.message.empty() ? "" : "; ") + model.last_error();
       }
     }
@@ -437,7 +448,7 @@ IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
   result.initial_objective = result.summary.initial_objective;
   result.kkt_error = result.summary.kkt_error;
   result.iterations = result.summary.iterations;
-  if (result.status != "equilibrium_failed") result.fingertips = model.fingertips();
+  if (result.status != IkStatus::equilibrium_failed) result.fingertips = model.fingertips();
   result.solves = model.equilibrium_solves() - solves_before;
   result.time_s = seconds_since(start);
   result.summary.time_s = result.time_s;

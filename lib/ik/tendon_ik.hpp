@@ -75,13 +75,20 @@ struct IkOptions {
   bool is_valid(std::string* error) const;
 };
 
+// How an IK ended: as its optimizer says (summary.status), or at a limit of the forward model.
+enum class IkStatus {
+  optimizer,
+  // The forward model has no equilibrium at the starting lengths (or, after a direct solve, at
+  // the final ones).
+  equilibrium_failed,
+  // Trust region: the objective still decreases towards lengths within edge_tolerance_m of l*
+  // where the model has no equilibrium: a usable l*, not a stationary one.
+  solvable_edge,
+};
+
 struct IkResult {
   optim::Summary summary;
-  // "converged", ... (optim::Status names); "equilibrium_failed" when the forward model has no
-  // equilibrium at the starting lengths (or, after a direct solve, at the final ones);
-  // "solvable_edge" (trust_region) when the objective still decreases towards lengths within
-  // edge_tolerance_m of l* where the model has no equilibrium: a usable l*, not a stationary one.
-  std::string status;
+  IkStatus status = IkStatus::optimizer;
   IkStrategy strategy = IkStrategy::trust_region;
   Eigen::VectorXd initial_rest_lengths;  // l0 as used (clamped into the travel)
   Eigen::VectorXd rest_lengths;          // l* (m), inside [lower, upper]
@@ -95,11 +102,12 @@ struct IkResult {
   int failed_trials = 0;  // trial points where the forward model found no equilibrium
   double time_s = 0.0;
 
-  bool converged() const {
-    return summary.converged() && status != "equilibrium_failed" && status != "solvable_edge";
-  }
+  bool converged() const { return summary.converged() && status == IkStatus::optimizer; }
   // Converged, or stopped at the edge of what the forward model can solve.
-  bool usable() const { return converged() || status == "solvable_edge"; }
+  bool usable() const { return converged() || status == IkStatus::solvable_edge; }
+  // The status of the output files: "equilibrium_failed", "solvable_edge", or the optimizer's
+  // (optim::Status names: "converged", "max_iterations", ...).
+  std::string status_name() const;
   std::string brief_report() const;
 };
 

@@ -44,7 +44,7 @@ TEST(PlanarSimulation, AttitudeLyapunovDecreasesAndConvergesToThetaEq) {
       const double theta_d = 0.4;
       const PlanarClosedLoop loop(p, load, PlanarLoop::attitude, theta_d);
       const PlanarSimulation sim = simulate_planar(loop, {-0.3, 0.5, 0.0, 0.0}, short_run(12.0));
-      ASSERT_EQ(sim.status, "ok");
+      ASSERT_EQ(sim.status, PlanarStatus::ok);
       EXPECT_TRUE(sim.v_monotone) << "k_r " << p.k_r << " s " << s;
       EXPECT_EQ(sim.total_violations(), 0);
       EXPECT_LE(sim.v_max_increase, sim.v_tolerance);
@@ -69,7 +69,7 @@ TEST(PlanarSimulation, RateMatchesMinusKOmegaEOmegaSquared) {
   SimulationOptions o = short_run(2.0);
   o.max_step = 1e-3;
   const PlanarSimulation sim = simulate_planar(loop, {-0.2, 0.0, 0.0, 0.0}, o);
-  ASSERT_EQ(sim.status, "ok");
+  ASSERT_EQ(sim.status, PlanarStatus::ok);
   double worst = 0.0;
   for (std::size_t i = 1; i + 1 < sim.samples.size(); ++i) {
     const auto& a = sim.samples[i - 1];
@@ -108,7 +108,7 @@ TEST(PlanarSimulation, CoupledLoopConvergesAndThresholdsHold) {
     const PlanarEvaluation e0 = loop.evaluate({0.0, 0.0, evx0, 0.0});
     EXPECT_NEAR(e0.theta_d, 0.4, 1e-14);  // (6.47) inverted
     const PlanarSimulation sim = simulate_planar(loop, {0.1, 0.0, evx0, -0.5}, short_run(15.0));
-    ASSERT_EQ(sim.status, "ok");
+    ASSERT_EQ(sim.status, PlanarStatus::ok);
     EXPECT_LT(sim.energy_residual, 1e-7);
     const PlanarSample& f = sim.samples.back();
     EXPECT_LT(std::hypot(f.state.evx, f.state.evz), 1e-4);
@@ -156,7 +156,7 @@ TEST(PlanarSimulation, LeavingTheModelIsReported) {
   const TableLoad table(angles, torques, p.m_L, p.gravity);
   const PlanarClosedLoop loop(p, table, PlanarLoop::attitude, 0.2);
   const PlanarSimulation sim = simulate_planar(loop, {0.0, 0.0, 0.0, 0.0}, short_run(10.0));
-  EXPECT_EQ(sim.status, "left_domain");
+  EXPECT_EQ(sim.status, PlanarStatus::left_domain);
   EXPECT_FALSE(check_assumptions(table).holds_6_27);
 }
 

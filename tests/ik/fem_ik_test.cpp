@@ -260,8 +260,8 @@ TEST(FemIk, GraspPlanClosesTheFingers) {
   spec.initial_rest_lengths = Eigen::Vector4d(0.19, 0.19, 0.208, 0.208);
   spec.leading_offset = 0.5 * d.palm_width;
   const GraspPlan plan = plan_grasp(spec, model);
-  ASSERT_EQ(plan.status, "converged") << plan.approach.brief_report() << "\n"
-                                      << plan.grasp.brief_report();
+  ASSERT_EQ(plan.status, GraspPlanStatus::converged) << plan.approach.brief_report() << "\n"
+                                                     << plan.grasp.brief_report();
   EXPECT_EQ(plan.grasp.initial_rest_lengths, spec.initial_rest_lengths);
   EXPECT_LT(plan.grasp.objective, 0.9 * plan.grasp.initial_objective);
   double approach = 0.0;

@@ -194,8 +194,8 @@ TEST(GraspPlan, KinematicModelEndToEnd) {
   const GraspPlanSpec spec = load_grasp_plan(write_plan(base_plan(), "plan.json"));
   KinematicGripperModel model(spec.design, TendonCoupling::thesis_default(4));
   const GraspPlan plan = plan_grasp(spec, model);
-  ASSERT_EQ(plan.status, "converged") << plan.approach.brief_report() << "\n"
-                                      << plan.grasp.brief_report();
+  ASSERT_EQ(plan.status, GraspPlanStatus::converged) << plan.approach.brief_report() << "\n"
+                                                     << plan.grasp.brief_report();
   // 1 m/s towards +x from x = -2; leading base 0.07 m ahead; target at x = 0.
   EXPECT_NEAR(plan.approach_time.t_a, 2.0 - 0.07, 1e-9);
   ASSERT_TRUE(plan.schedule.has_value());
@@ -221,7 +221,7 @@ TEST(GraspPlan, BothIksStartFromTheInitialLengths) {
   const GraspPlanSpec spec = load_grasp_plan(write_plan(json, "plan_start.json"));
   KinematicGripperModel model(spec.design, TendonCoupling::thesis_default(4));
   const GraspPlan plan = plan_grasp(spec, model);
-  ASSERT_EQ(plan.status, "converged") << plan.grasp.brief_report();
+  ASSERT_EQ(plan.status, GraspPlanStatus::converged) << plan.grasp.brief_report();
   const Eigen::VectorXd l0 = spec.initial_rest_lengths;
   EXPECT_EQ(plan.approach.initial_rest_lengths, l0);
   EXPECT_EQ(plan.grasp.initial_rest_lengths, l0);

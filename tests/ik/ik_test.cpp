@@ -310,14 +310,14 @@ TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
       o.strategy = strategy;
       const IkResult r = solve_tendon_ik(model, p, o);
       SCOPED_TRACE(r.brief_report());
-      EXPECT_NE(r.status, "equilibrium_failed");  // l* itself has an equilibrium
+      EXPECT_NE(r.status, IkStatus::equilibrium_failed);  // l* itself has an equilibrium
       EXPECT_GE(r.rest_lengths[0], 0.187);
       EXPECT_LT(r.objective, r.initial_objective);
       EXPECT_GT(model.failed(), 0);
       ASSERT_EQ(r.fingertips.rows(), 4);
       // The trust region names the edge; it is then usable, not converged.
       if (strategy == IkStrategy::trust_region) {
-        EXPECT_EQ(r.status, "solvable_edge");
+        EXPECT_EQ(r.status, IkStatus::solvable_edge);
         EXPECT_FALSE(r.converged());
         EXPECT_TRUE(r.usable());
         EXPECT_LT(r.rest_lengths[0], 0.187 + 2 * o.edge_tolerance_m);
@@ -337,7 +337,7 @@ TEST(TendonIk, NoEquilibriumAtTheStartIsReported) {
       o.method = m;
       o.strategy = strategy;
       const IkResult r = solve_tendon_ik(model, p, o);
-      EXPECT_EQ(r.status, "equilibrium_failed") << r.brief_report();
+      EXPECT_EQ(r.status, IkStatus::equilibrium_failed) << r.brief_report();
       EXPECT_FALSE(r.converged());
       EXPECT_FALSE(r.usable());
       EXPECT_NE(r.summary.message.find("initial rest lengths"), std::string::npos)
@@ -369,7 +369,7 @@ TEST(TendonIk, MaxIterationsIsReportedNotHidden) {
     o.max_iterations = 1;
     o.gradient_tolerance = 1e-12;
     const IkResult r = solve_tendon_ik(model, p, o);
-    EXPECT_EQ(r.status, "max_iterations") << r.brief_report();
+    EXPECT_EQ(r.status_name(), "max_iterations") << r.brief_report();
     EXPECT_FALSE(r.converged());
   }
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "control/theorem2_study.hpp"
 #include "io/input_error.hpp"
@@ -62,10 +63,10 @@ TEST(Theorem2Cli, RigidLoadSitsOnTheLowerBound) {
 TEST(Theorem2Cli, BadParametersExitTwo) {
   const test::TempDir dir("softdrone_theorem2_cli");
   const std::string out = "--out " + (dir / "x").string();  // --out without --study
-  for (const std::string args :
-       {"--kv 0", "--kr -1", "--kw 0", "--mass -2", "--inertia 0", "--mL -0.1", "--theta-d 1.5708",
-        "--theta-d -2", "--theta0 1.6", "--duration 0", "--load soft:-1", "--load bogus",
-        "--load table:no.json", "--config /nonexistent.json", out}) {
+  for (const std::string& args : std::vector<std::string>{
+           "--kv 0", "--kr -1", "--kw 0", "--mass -2", "--inertia 0", "--mL -0.1",
+           "--theta-d 1.5708", "--theta-d -2", "--theta0 1.6", "--duration 0", "--load soft:-1",
+           "--load bogus", "--load table:no.json", "--config /nonexistent.json", out}) {
     const CliRun r = run_cli(args + " --json");
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_TRUE(r.out.empty()) << args;  // nothing on stdout when the input is rejected

@@ -20,7 +20,7 @@ const std::filesystem::path kData = std::filesystem::path(SOFTDRONE_SOURCE_DIR) 
 
 std::filesystem::path write_scene(const std::string& name, const std::string& text) {
   static const test::TempDir dir("softdrone_fem_scene");  // one per test process
-  const auto path = dir / (name + ".json");
+  const auto path = dir / ("fem_scene_" + name + ".json");
   std::ofstream(path) << text;
   return path;
 }

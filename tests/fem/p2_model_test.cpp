@@ -125,7 +125,7 @@ TEST(QuadraticBody, ClampedCantileverUnderSmallGravityMatchesBeamTheoryOnACoarse
 
 std::filesystem::path write_scene(const std::string& name, const std::string& text) {
   static const test::TempDir dir("softdrone_p2_scene");  // one per test process
-  const auto path = dir / (name + ".json");
+  const auto path = dir / ("p2_scene_" + name + ".json");
   std::ofstream(path) << text;
   return path;
 }

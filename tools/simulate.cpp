@@ -136,7 +136,7 @@ Action setup(CLI::App& app) {
           h5.write(g + "load_residual", r.load_residual);
           h5.write(g + "load_seconds", r.load_seconds);
         }
-        h5.write_attribute(g + "time", "status", r.status);
+        h5.write_attribute(g + "time", "status", std::string(to_string(r.status)));
       }
       h5.write_attribute("/", "runs", static_cast<long long>(runs.size()));
     });
@@ -172,7 +172,7 @@ Action setup(CLI::App& app) {
     nlohmann::json per_run = nlohmann::json::array();
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const SimulationResult& r = runs[k];
-      if (r.status != "ok") ++diverged;
+      if (r.status != SimulationStatus::ok) ++diverged;
       saturated += r.saturated_steps;
       final_sum += r.final_position_error;
       final_max = std::max(final_max, r.final_position_error);
@@ -190,7 +190,7 @@ Action setup(CLI::App& app) {
       }
       for (double sec : r.load_seconds) load_seconds += sec;
       step_seconds.insert(step_seconds.end(), r.load_seconds.begin(), r.load_seconds.end());
-      nlohmann::json one = {{"status", r.status},
+      nlohmann::json one = {{"status", to_string(r.status)},
                             {"final_position_error_m", r.final_position_error},
                             {"decay_95_s", number_or_null(r.decay_95_time)},
                             {"saturated_steps", r.saturated_steps}};

@@ -10,6 +10,10 @@
 
 namespace softdrone {
 
+const char* to_string(SimulationStatus status) {
+  return status == SimulationStatus::diverged ? "diverged" : "ok";
+}
+
 LoadModel point_mass_load(double mass, const Eigen::Vector3d& c) {
   LoadModel load;
   load.name = "point_mass";
@@ -171,7 +175,7 @@ SimulationResult simulate(const SimulationConfig& cfg) {
     if (cmd.saturated > 0) ++res.saturated_steps;
     ++rows;
     if (!std::isfinite(out.e_p.norm()) || out.e_p.norm() > cfg.divergence_limit) {
-      res.status = "diverged";
+      res.status = SimulationStatus::diverged;
       break;
     }
     if (k == ticks) break;

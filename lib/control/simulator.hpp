@@ -77,9 +77,13 @@ struct SimulationConfig {
   double divergence_limit = 1e3;  // m: |e_p| beyond this stops the run as diverged
 };
 
+// diverged: |e_p| left cfg.divergence_limit (or stopped being finite).
+enum class SimulationStatus { ok, diverged };
+const char* to_string(SimulationStatus status);
+
 struct SimulationResult {
-  std::string status = "ok";  // "ok" or "diverged"
-  std::vector<double> time;   // s, one row per recorded control step
+  SimulationStatus status = SimulationStatus::ok;
+  std::vector<double> time;  // s, one row per recorded control step
   Eigen::MatrixXd position, velocity, rotation, angular_velocity;    // N x 3 (rotation N x 9)
   Eigen::MatrixXd desired_position, desired_velocity, rotor_forces;  // N x 3, N x 3, N x 4
   Eigen::MatrixXd force_estimate, torque_estimate;                   // adaptive; else zeros

@@ -21,8 +21,8 @@ SimulationConfig disturbed(ControllerType type) {
 TEST(AdaptiveController, CancelsConstantDisturbancesTheGeometricControllerCannot) {
   const SimulationResult g = simulate(disturbed(ControllerType::geometric));
   const SimulationResult a = simulate(disturbed(ControllerType::adaptive));
-  ASSERT_EQ(g.status, "ok");
-  ASSERT_EQ(a.status, "ok");
+  ASSERT_EQ(g.status, SimulationStatus::ok);
+  ASSERT_EQ(a.status, SimulationStatus::ok);
   // Without adaptation the steady-state error is |Delta_f| / k_p.
   EXPECT_NEAR(g.final_position_error, Eigen::Vector3d(0.8, -0.5, 1.0).norm() / 16.0, 5e-3);
   EXPECT_LT(a.final_position_error, 1e-3);

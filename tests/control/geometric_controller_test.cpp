@@ -61,7 +61,7 @@ TEST(GeometricController, FeedForwardAloneFliesTheNominalTrajectory) {
   cfg.reference = trajectory_reference(grasp_flight());
   cfg.initial = nominal_state(cfg.reference(0.0), cfg.body);
   const SimulationResult r = simulate(cfg);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, SimulationStatus::ok);
   EXPECT_LT(r.max_position_error, 1e-6);
   double max_rot = 0.0;
   for (double e : r.error_rotation) max_rot = std::max(max_rot, e);
@@ -118,7 +118,7 @@ TEST(GeometricController, ConvergesInLeeCase1) {
   cfg.reference = lee2010_case1_reference();
   cfg.duration = 6.0;
   const SimulationResult r = simulate(cfg);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, SimulationStatus::ok);
   EXPECT_NEAR(r.error_position.front(), 0.6, 1e-12);
   EXPECT_LT(r.final_position_error, 1e-2);
   EXPECT_LT(r.error_rotation.back(), 1e-2);
@@ -132,7 +132,7 @@ TEST(GeometricController, RecoversFromNearlyUpsideDownInLeeCase2) {
   cfg.initial.rotation = orthonormalize(cfg.initial.rotation);
   cfg.duration = 8.0;
   const SimulationResult r = simulate(cfg);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, SimulationStatus::ok);
   EXPECT_GT(r.error_rotation.front(), 0.0);
   EXPECT_LT(r.final_position_error, 1e-2);
   EXPECT_LT(r.error_rotation.back(), 1e-3);

@@ -69,7 +69,7 @@ TEST(SimulatorFemLoad, DroneWithTheFemGripperStillConverges) {
   cfg.load =
       fem_gripper_load(box_gripper(2e5, 250.0, 1e-7), Eigen::Isometry3d::Identity(), {}, stats);
   const SimulationResult r = simulate(cfg);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, SimulationStatus::ok);
   EXPECT_EQ(stats->solves, 250);
   EXPECT_EQ(r.load_solves, 250);
   // Every warm-started solve converges, in a few Newton iterations.
@@ -140,7 +140,7 @@ TEST(SimulatorFemLoad, HeavierFemGripperConvergesMoreSlowly) {
   const SimulationResult medium = fly_to_unit_target(1e3, weight, 4.0);
   const SimulationResult heavy = fly_to_unit_target(1e5, weight, 4.0);
   for (const SimulationResult* r : {&light, &medium, &heavy}) {
-    ASSERT_EQ(r->status, "ok");
+    ASSERT_EQ(r->status, SimulationStatus::ok);
     EXPECT_EQ(r->load_solves, 400);
     EXPECT_EQ(r->load_failed_solves, 0);
     EXPECT_LT(r->decay_95_time, 3.0);

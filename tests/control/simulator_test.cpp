@@ -23,7 +23,7 @@ TEST(Simulator, StepToTheUnitCircleConvergesAtTheThesisRate) {
   cfg.duration = 5.0;
   cfg.rotors.enforce_limits = false;  // forces and torques applied directly, as in SOFA
   const SimulationResult r = simulate(cfg);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, SimulationStatus::ok);
   EXPECT_LT(r.final_position_error, 1e-3);
   EXPECT_GT(r.decay_95_time, 0.5);
   EXPECT_LT(r.decay_95_time, 2.0);  // thesis: 95% within 1.3 s
@@ -56,8 +56,8 @@ TEST(Simulator, PointMassLoadStillConvergesAndHeavierIsSlower) {
     return simulate(cfg);
   };
   const SimulationResult light = run(0.45), heavy = run(45.0);
-  ASSERT_EQ(light.status, "ok");
-  ASSERT_EQ(heavy.status, "ok");
+  ASSERT_EQ(light.status, SimulationStatus::ok);
+  ASSERT_EQ(heavy.status, SimulationStatus::ok);
   EXPECT_LT(light.final_position_error, 1e-2);
   EXPECT_LT(heavy.final_position_error, 5e-2);
   EXPECT_GT(heavy.decay_95_time, light.decay_95_time);
@@ -80,7 +80,7 @@ TEST(Simulator, EnforcedRotorLimitsStillConvergeOnASmallStep) {
   cfg.duration = 6.0;
   cfg.rotors.max_force = 6.0;
   const SimulationResult r = simulate(cfg);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, SimulationStatus::ok);
   EXPECT_LT(r.final_position_error, 1e-3);
   for (Eigen::Index i = 0; i < r.rotor_forces.rows(); ++i) {
     EXPECT_GE(r.rotor_forces.row(i).minCoeff(), 0.0);

@@ -26,6 +26,18 @@ std::string metres(double value) {
 
 }  // namespace
 
+const char* to_string(GraspPlanStatus status) {
+  switch (status) {
+    case GraspPlanStatus::converged:
+      return "converged";
+    case GraspPlanStatus::solvable_edge:
+      return "solvable_edge";
+    case GraspPlanStatus::ik_failed:
+      break;
+  }
+  return "ik_failed";
+}
+
 GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   JsonReader r = JsonReader::from_file(path);
   GraspPlanSpec s;
@@ -33,6 +45,11 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   s.design_path = r.path("design");
   s.design = load_finger_design(s.design_path);
   if (r.has("scene")) s.scene_path = r.path("scene");
+  if (s.design.finger_count != 4) {
+    throw InputError(s.design_path, "placement.finger_count",
+                     "the grasp plan needs the four-finger gripper (allowed: 4), got " +
+                         std::to_string(s.design.finger_count));
+  }
   const auto& t = s.design.tendons;
   // The byte stream carries 0-255 mm; a design whose winch travel leaves that range could
   // produce setpoints that would have to be wrapped.
@@ -212,9 +229,9 @@ GraspPlan plan_grasp(const GraspPlanSpec& spec, FingertipModel& model) {
   p.initial_rest_lengths = spec.initial_rest_lengths;
   plan.grasp = solve_tendon_ik(model, p, options);
 
-  plan.status = plan.approach.converged() && plan.grasp.converged() ? "converged"
-                : plan.approach.usable() && plan.grasp.usable()     ? "solvable_edge"
-                                                                    : "ik_failed";
+  plan.status = plan.approach.converged() && plan.grasp.converged() ? GraspPlanStatus::converged
+                : plan.approach.usable() && plan.grasp.usable()     ? GraspPlanStatus::solvable_edge
+                                                                    : GraspPlanStatus::ik_failed;
   plan.schedule.emplace(spec.initial_rest_lengths, plan.approach.rest_lengths,
                         plan.grasp.rest_lengths, plan.approach_time.t_a, spec.grasp_time,
                         spec.final_time);

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "io/input_error.hpp"
+
 namespace softdrone::ik {
 namespace {
 
@@ -60,7 +62,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
   };
   s.function_evaluations = 1;
   if (!model.solve(x, problem.base)) {
-    r.status = "equilibrium_failed";
+    r.status = IkStatus::equilibrium_failed;
     s.status = optim::Status::failed;
     s.x = x;
     s.message = "no equilibrium at the initial rest lengths: " + model.last_error();
@@ -146,7 +148,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
     } else {
       ++r.failed_trials;  // no equilibrium there: a rejected step
       if (length <= options.edge_tolerance_m) {
-        r.status = "solvable_edge";
+        r.status = IkStatus::solvable_edge;
         s.status = optim::Status::parameter_tolerance;
         s.message = "no equilibrium " + scientific(length) + " m from l* in the descent direction";
         break;
@@ -174,7 +176,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
         const double gap = (unsolved - x).lpNorm<Eigen::Infinity>();
         radius = std::min(radius, 0.5 * gap);
         if (gap <= options.edge_tolerance_m && projected_gradient(x, g, lower, upper) > tolerance) {
-          r.status = "solvable_edge";
+          r.status = IkStatus::solvable_edge;
           s.status = optim::Status::parameter_tolerance;
           s.message = "no equilibrium " + scientific(gap) + " m from l* in the descent direction";
           break;
@@ -189,7 +191,7 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
   }
   // Leave the model at l* (a remembered point: no solve).
   if (!model.solve(x, problem.base)) {
-    r.status = "equilibrium_failed";
+    r.status = IkStatus::equilibrium_failed;
     s.status = optim::Status::failed;
   }
   s.x = x;
@@ -287,10 +289,10 @@ std::string to_string(IkStrategy strategy) {
   return strategy == IkStrategy::direct ? "direct" : "trust-region";
 }
 
-IkStrategy ik_strategy_from_string(const std::string& name) {
+IkStrategy ik_strategy_from_string(const std::string& name, const std::string& field) {
   if (name == "trust-region") return IkStrategy::trust_region;
   if (name == "direct") return IkStrategy::direct;
-  throw std::invalid_argument("unknown IK strategy '" + name + "' (allowed: trust-region, direct)");
+  throw unknown_name_error(field, "IK strategy", name, {"trust-region", "direct"});
 }
 
 bool IkOptions::is_valid(std::string* error) const {
@@ -317,14 +319,12 @@ std::vector<std::string> ik_method_names() {
           "nlopt-slsqp", "thesis", "gradient-descent"};
 }
 
-optim::Method ik_method_from_string(const std::string& name) {
+optim::Method ik_method_from_string(const std::string& name, const std::string& field) {
   if (name == "nlopt") return optim::Method::nlopt_lbfgs;
   for (const auto& allowed : ik_method_names()) {
     if (name == allowed) return optim::method_from_string(name);
   }
-  std::string list;
-  for (const auto& n : ik_method_names()) list += (list.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown IK method '" + name + "' (allowed: " + list + ")");
+  throw unknown_name_error(field, "IK method", name, ik_method_names());
 }
 
 double ik_objective(FingertipModel& model, const IkProblem& problem, const Eigen::VectorXd& l,
@@ -337,9 +337,21 @@ double ik_objective(FingertipModel& model, const IkProblem& problem, const Eigen
   return c;
 }
 
+std::string IkResult::status_name() const {
+  switch (status) {
+    case IkStatus::equilibrium_failed:
+      return "equilibrium_failed";
+    case IkStatus::solvable_edge:
+      return "solvable_edge";
+    case IkStatus::optimizer:
+      break;
+  }
+  return optim::to_string(summary.status);
+}
+
 std::string IkResult::brief_report() const {
-  return "IK " + status + " (" + to_string(strategy) + "): " + summary.brief_report() + ", " +
-         std::to_string(solves) + " equilibrium solves";
+  return "IK " + status_name() + " (" + to_string(strategy) + "): " + summary.brief_report() +
+         ", " + std::to_string(solves) + " equilibrium solves";
 }
 
 IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
@@ -408,18 +420,17 @@ IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
     result.summary.status = optim::Status::failed;
     result.summary.x = p.x0;
     result.summary.message = "no equilibrium at the initial rest lengths: " + model.last_error();
-    result.status = "equilibrium_failed";
+    result.status = IkStatus::equilibrium_failed;
   } else if (options.strategy == IkStrategy::trust_region) {
     result = solve_trust_region(model, problem, options, setup);
-    result.status = result.status.empty() ? optim::to_string(result.summary.status) : result.status;
   } else {
     result = solve_direct(options, setup);
     result.failed_trials = failed_evaluations;
-    result.status = optim::to_string(result.summary.status);
+    result.status = IkStatus::optimizer;
     if (result.summary.x.size() == n) {
       // Report the fingertips of l* itself (the model may have last solved a rejected trial).
       if (!model.solve(result.summary.x, problem.base)) {
-        result.status = "equilibrium_failed";
+        result.status = IkStatus::equilibrium_failed;
         result.summary.message += (result.summary.message.empty() ? "" : "; ") + model.last_error();
       }
     }
@@ -437,7 +448,7 @@ IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
   result.initial_objective = result.summary.initial_objective;
   result.kkt_error = result.summary.kkt_error;
   result.iterations = result.summary.iterations;
-  if (result.status != "equilibrium_failed") result.fingertips = model.fingertips();
+  if (result.status != IkStatus::equilibrium_failed) result.fingertips = model.fingertips();
   result.solves = model.equilibrium_solves() - solves_before;
   result.time_s = seconds_since(start);
   result.summary.time_s = result.time_s;

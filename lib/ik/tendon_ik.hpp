@@ -38,8 +38,8 @@ enum class IkStrategy {
   direct,
 };
 std::string to_string(IkStrategy strategy);
-// "trust-region" or "direct"; throws std::invalid_argument otherwise.
-IkStrategy ik_strategy_from_string(const std::string& name);
+// "trust-region" or "direct"; throws InputError naming FIELD otherwise.
+IkStrategy ik_strategy_from_string(const std::string& name, const std::string& field = "strategy");
 
 struct IkOptions {
   optim::Method method = optim::Method::ipopt;
@@ -75,13 +75,20 @@ struct IkOptions {
   bool is_valid(std::string* error) const;
 };
 
+// How an IK ended: as its optimizer says (summary.status), or at a limit of the forward model.
+enum class IkStatus {
+  optimizer,
+  // The forward model has no equilibrium at the starting lengths (or, after a direct solve, at
+  // the final ones).
+  equilibrium_failed,
+  // Trust region: the objective still decreases towards lengths within edge_tolerance_m of l*
+  // where the model has no equilibrium: a usable l*, not a stationary one.
+  solvable_edge,
+};
+
 struct IkResult {
   optim::Summary summary;
-  // "converged", ... (optim::Status names); "equilibrium_failed" when the forward model has no
-  // equilibrium at the starting lengths (or, after a direct solve, at the final ones);
-  // "solvable_edge" (trust_region) when the objective still decreases towards lengths within
-  // edge_tolerance_m of l* where the model has no equilibrium: a usable l*, not a stationary one.
-  std::string status;
+  IkStatus status = IkStatus::optimizer;
   IkStrategy strategy = IkStrategy::trust_region;
   Eigen::VectorXd initial_rest_lengths;  // l0 as used (clamped into the travel)
   Eigen::VectorXd rest_lengths;          // l* (m), inside [lower, upper]
@@ -95,19 +102,20 @@ struct IkResult {
   int failed_trials = 0;  // trial points where the forward model found no equilibrium
   double time_s = 0.0;
 
-  bool converged() const {
-    return summary.converged() && status != "equilibrium_failed" && status != "solvable_edge";
-  }
+  bool converged() const { return summary.converged() && status == IkStatus::optimizer; }
   // Converged, or stopped at the edge of what the forward model can solve.
-  bool usable() const { return converged() || status == "solvable_edge"; }
+  bool usable() const { return converged() || status == IkStatus::solvable_edge; }
+  // The status of the output files: "equilibrium_failed", "solvable_edge", or the optimizer's
+  // (optim::Status names: "converged", "max_iterations", ...).
+  std::string status_name() const;
   std::string brief_report() const;
 };
 
 // The IK's method names: "ipopt" (default), "nlopt" (= "nlopt-lbfgs"), "nlopt-mma",
 // "nlopt-slsqp", "thesis" (= "gradient-descent"): the gradient-based methods of lib/optim.
 std::vector<std::string> ik_method_names();
-// Throws std::invalid_argument listing ik_method_names() for anything else.
-optim::Method ik_method_from_string(const std::string& name);
+// Throws InputError naming FIELD and listing ik_method_names() for anything else.
+optim::Method ik_method_from_string(const std::string& name, const std::string& field = "method");
 
 // Throws std::invalid_argument if the sizes in PROBLEM disagree with MODEL or lower > upper.
 IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,

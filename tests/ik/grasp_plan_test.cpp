@@ -11,16 +11,16 @@
 #include "ik/kinematic_gripper_model.hpp"
 #include "ik/tendon_schedule.hpp"
 #include "io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone::ik {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch_dir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("softdrone_ik_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+// This process's folder (ctest runs each test in its own process).
+const fs::path& scratch_dir() {
+  static const test::TempDir dir("softdrone_ik");
   return dir;
 }
 
@@ -149,9 +149,9 @@ TEST(ByteStream, RoundTripAndNoWrapping) {
   EXPECT_NO_THROW(encode_setpoints(Eigen::Vector4d(0.0, 0.2554, 0.2, 0.2)));
   auto corrupt = bytes;
   corrupt[6] = 0x00;
-  EXPECT_THROW(decode_setpoints(corrupt), std::invalid_argument);
+  EXPECT_THROW(decode_setpoints(corrupt), InputError);
   corrupt.pop_back();
-  EXPECT_THROW(decode_setpoints(corrupt), std::invalid_argument);
+  EXPECT_THROW(decode_setpoints(corrupt), InputError);
 }
 
 TEST(PlanFile, BadPlansGiveClearErrors) {
@@ -194,8 +194,8 @@ TEST(GraspPlan, KinematicModelEndToEnd) {
   const GraspPlanSpec spec = load_grasp_plan(write_plan(base_plan(), "plan.json"));
   KinematicGripperModel model(spec.design, TendonCoupling::thesis_default(4));
   const GraspPlan plan = plan_grasp(spec, model);
-  ASSERT_EQ(plan.status, "converged") << plan.approach.brief_report() << "\n"
-                                      << plan.grasp.brief_report();
+  ASSERT_EQ(plan.status, GraspPlanStatus::converged) << plan.approach.brief_report() << "\n"
+                                                     << plan.grasp.brief_report();
   // 1 m/s towards +x from x = -2; leading base 0.07 m ahead; target at x = 0.
   EXPECT_NEAR(plan.approach_time.t_a, 2.0 - 0.07, 1e-9);
   ASSERT_TRUE(plan.schedule.has_value());
@@ -221,7 +221,7 @@ TEST(GraspPlan, BothIksStartFromTheInitialLengths) {
   const GraspPlanSpec spec = load_grasp_plan(write_plan(json, "plan_start.json"));
   KinematicGripperModel model(spec.design, TendonCoupling::thesis_default(4));
   const GraspPlan plan = plan_grasp(spec, model);
-  ASSERT_EQ(plan.status, "converged") << plan.grasp.brief_report();
+  ASSERT_EQ(plan.status, GraspPlanStatus::converged) << plan.grasp.brief_report();
   const Eigen::VectorXd l0 = spec.initial_rest_lengths;
   EXPECT_EQ(plan.approach.initial_rest_lengths, l0);
   EXPECT_EQ(plan.grasp.initial_rest_lengths, l0);

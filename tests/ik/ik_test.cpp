@@ -11,6 +11,7 @@
 #include "ik/kinematic_gripper_model.hpp"
 #include "ik/tendon_coupling.hpp"
 #include "ik/tendon_ik.hpp"
+#include "io/input_error.hpp"
 #include "optim/gradient_check.hpp"
 
 namespace softdrone::ik {
@@ -72,7 +73,7 @@ TEST(Objective, ClosedFormValues) {
   EXPECT_DOUBLE_EQ(fingertip_objective(IkObjective::approach_c1, y, o), -(1 + 4 + 9 + 2));
   // |(1,0,0) x (0,2,0)|^2 = 4, |(0,0,3) x (1,1,0)|^2 = |(-3, 3, 0)|^2 = 18
   EXPECT_DOUBLE_EQ(fingertip_objective(IkObjective::approach_c2, y, o), -(4.0 + 18.0));
-  EXPECT_THROW(objective_from_string("approach"), std::invalid_argument);
+  EXPECT_THROW(objective_from_string("approach"), InputError);
   for (const auto& name : objective_names())
     EXPECT_EQ(to_string(objective_from_string(name)), name);
 }
@@ -309,14 +310,14 @@ TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
       o.strategy = strategy;
       const IkResult r = solve_tendon_ik(model, p, o);
       SCOPED_TRACE(r.brief_report());
-      EXPECT_NE(r.status, "equilibrium_failed");  // l* itself has an equilibrium
+      EXPECT_NE(r.status, IkStatus::equilibrium_failed);  // l* itself has an equilibrium
       EXPECT_GE(r.rest_lengths[0], 0.187);
       EXPECT_LT(r.objective, r.initial_objective);
       EXPECT_GT(model.failed(), 0);
       ASSERT_EQ(r.fingertips.rows(), 4);
       // The trust region names the edge; it is then usable, not converged.
       if (strategy == IkStrategy::trust_region) {
-        EXPECT_EQ(r.status, "solvable_edge");
+        EXPECT_EQ(r.status, IkStatus::solvable_edge);
         EXPECT_FALSE(r.converged());
         EXPECT_TRUE(r.usable());
         EXPECT_LT(r.rest_lengths[0], 0.187 + 2 * o.edge_tolerance_m);
@@ -336,7 +337,7 @@ TEST(TendonIk, NoEquilibriumAtTheStartIsReported) {
       o.method = m;
       o.strategy = strategy;
       const IkResult r = solve_tendon_ik(model, p, o);
-      EXPECT_EQ(r.status, "equilibrium_failed") << r.brief_report();
+      EXPECT_EQ(r.status, IkStatus::equilibrium_failed) << r.brief_report();
       EXPECT_FALSE(r.converged());
       EXPECT_FALSE(r.usable());
       EXPECT_NE(r.summary.message.find("initial rest lengths"), std::string::npos)
@@ -353,7 +354,7 @@ TEST(TendonIk, InvalidOptionsAreRejected) {
   IkOptions o;
   o.trust_radius_m = 0.0;
   EXPECT_THROW(solve_tendon_ik(model, p, o), std::invalid_argument);
-  EXPECT_THROW(ik_strategy_from_string("newton"), std::invalid_argument);
+  EXPECT_THROW(ik_strategy_from_string("newton"), InputError);
   EXPECT_EQ(ik_strategy_from_string(to_string(IkStrategy::direct)), IkStrategy::direct);
 }
 
@@ -368,7 +369,7 @@ TEST(TendonIk, MaxIterationsIsReportedNotHidden) {
     o.max_iterations = 1;
     o.gradient_tolerance = 1e-12;
     const IkResult r = solve_tendon_ik(model, p, o);
-    EXPECT_EQ(r.status, "max_iterations") << r.brief_report();
+    EXPECT_EQ(r.status_name(), "max_iterations") << r.brief_report();
     EXPECT_FALSE(r.converged());
   }
 }

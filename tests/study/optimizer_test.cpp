@@ -11,6 +11,7 @@
 #include "study/design_optimizer.hpp"
 #include "study/design_writer.hpp"
 #include "study/fem_study_model.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -18,10 +19,9 @@ namespace fs = std::filesystem;
 const fs::path kSource = SOFTDRONE_SOURCE_DIR;
 const fs::path kData = kSource / "tests" / "study" / "data";
 
+// A path in this process's folder (ctest runs each test in its own process).
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("softdrone_optimizer_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const test::TempDir dir("softdrone_optimizer");
   return dir / name;
 }
 

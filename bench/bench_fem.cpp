@@ -2,11 +2,9 @@
 //   BM_BoxUnderGravity/1: 0.2 x 0.02 x 0.025 m box, 40 x 4 x 5 cells, 6 tets per cell (1230
 //     nodes), Dragon Skin 30, clamped at x = 0 by pins, gravity; target <= 40 ms.
 //   BM_BoxUnderGravity/2: the same at 80 x 8 x 10 cells (8019 nodes); target <= 600 ms.
-//     Third argument 1: NewtonOptions::threaded_factorization (OpenBLAS on every thread for
-//     factors of >= 1e9 flops, i.e. the 8019-node box only; not bitwise thread-independent),
-//     with the split off. Fourth: 1 = factors of >= 5e8 flops split in two halves and a
-//     separator, factorised on two threads (SchurCholesky; the default, the 8019-node box
-//     only), 0 = one CHOLMOD factor.
+//     Third argument: 1 = factors of >= 5e8 flops split in two halves and a separator,
+//     factorised on two threads (SchurSplitSolver; the default, the 8019-node box only), 0 = one
+//     CHOLMOD factor.
 //   BM_BoxSetup/N: building the model (sparsity pattern, CHOLMOD symbolic analysis), once per mesh.
 //   BM_Design2Scene/F/R/L: geometry/design2_scene.json with F fingers (1, or 4 in parallel);
 //     L = 1: the factor of K without the tendons' rank-one terms and Woodbury (default), L = 0:
@@ -58,24 +56,21 @@ void time_solves_from_rest(benchmark::State& state, const FemScene& scene) {
 }
 
 // Second argument: 1 = inexact Newton with the lagged factor (the default), 0 = plain Newton;
-// third: 1 = threaded factorisation of a large factor (off by default); fourth: the split of
-// large factors (1, the default) or one factor (0).
+// third: the split of large factors (1, the default) or one factor (0).
 void BM_BoxUnderGravity(benchmark::State& state) {
   FemScene scene = box_scene(static_cast<int>(state.range(0)));
   scene.solver.reuse_factorization = state.range(1) != 0;
-  scene.solver.threaded_factorization = state.range(2) != 0;
-  if (state.range(3) == 0)
+  if (state.range(2) == 0)
     scene.solver.split_factorization_min_flops = std::numeric_limits<double>::infinity();
   time_solves_from_rest(state, scene);
 }
 BENCHMARK(BM_BoxUnderGravity)
-    ->Args({1, 1, 0, 1})
-    ->Args({1, 0, 0, 1})
-    ->Args({2, 1, 0, 1})
-    ->Args({2, 0, 0, 1})
-    ->Args({2, 1, 0, 0})
-    ->Args({2, 0, 0, 0})
-    ->Args({2, 1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({1, 0, 1})
+    ->Args({2, 1, 1})
+    ->Args({2, 0, 1})
+    ->Args({2, 1, 0})
+    ->Args({2, 0, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

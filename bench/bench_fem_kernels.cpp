@@ -62,15 +62,13 @@ BENCHMARK(BM_Hessian)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // Numeric factorisation of the fixture's Hessian. Second argument: 1 = inside a
 // SerialOpenMpScope as the Newton solver runs it (lib/fem), 0 = without, so that CHOLMOD 3 opens
-// its 4-thread OpenMP teams in every supernode, 2 = inside a threaded scope (CHOLMOD's regions
-// serial, OpenBLAS on omp_get_max_threads() threads: NewtonOptions::threaded_factorization).
+// its 4-thread OpenMP teams in every supernode. (SOFTDRONE_PLAIN_RUNTIME=1 times the serial
+// scope's inactive regions through libgomp instead of on the calling thread, tools/runtime.)
 template <typename Solver>
 void BM_Factorize(benchmark::State& state) {
   BoxFixture f(static_cast<int>(state.range(0)));
   std::optional<SerialOpenMpScope> serial;
-  if (state.range(1) != 0)
-    serial.emplace(state.range(1) == 2 ? SerialOpenMpScope::Blas::threaded
-                                       : SerialOpenMpScope::Blas::serial);
+  if (state.range(1) != 0) serial.emplace();
   Solver solver;
   solver.analyzePattern(f.h);
   for (auto _ : state) {
@@ -84,8 +82,6 @@ BENCHMARK(BM_Factorize<Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower>>)
     ->Args({2, 1})
     ->Args({1, 0})
     ->Args({2, 0})
-    ->Args({1, 2})
-    ->Args({2, 2})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Factorize<Eigen::CholmodSimplicialLLT<Lower, Eigen::Lower>>)
     ->Args({1, 1})

@@ -5,7 +5,8 @@ if(SOFTDRONE_WITH_MPI AND MPI_CXX_FOUND)
   add_executable(softdrone_mpi_study ${PROJECT_SOURCE_DIR}/lib/study/mpi/mpi_study_main.cpp)
   # MPI first: Ipopt's sequential MUMPS pulls in libmpiseq, whose stub MPI_Init would otherwise
   # win the dynamic symbol lookup and leave the real MPI uninitialised.
-  target_link_libraries(softdrone_mpi_study PRIVATE MPI::MPI_CXX softdrone_study softdrone_warnings)
+  target_link_libraries(softdrone_mpi_study PRIVATE MPI::MPI_CXX softdrone_study softdrone_runtime
+                                                    softdrone_warnings)
   set_target_properties(softdrone_mpi_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   if(SOFTDRONE_BUILD_TESTS)
     add_test(NAME study.MpiRanksMergedEqualOneRun

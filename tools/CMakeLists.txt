@@ -5,3 +5,13 @@ set_target_properties(softdrone_cli PROPERTIES OUTPUT_NAME softdrone
                                                RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(softdrone_cli PRIVATE softdrone::softdrone CLI11::CLI11 softdrone_warnings
                                             softdrone_sanitize)
+
+# The executables' opt-in runtime tuning (runtime/README.md): OpenMP's inactive regions on the
+# calling thread and SuiteSparse's large blocks on huge pages. Process-wide, so never part of
+# the library: each program of this repository links it itself.
+add_library(softdrone_runtime OBJECT runtime/openmp_inactive_regions.cpp
+                                     runtime/cholmod_huge_pages.cpp runtime/runtime_switch.cpp)
+target_link_libraries(softdrone_runtime PRIVATE SuiteSparse::CHOLMOD OpenMP::OpenMP_CXX
+                                                ${CMAKE_DL_LIBS} softdrone_warnings softdrone_sanitize)
+add_library(softdrone::runtime ALIAS softdrone_runtime)
+target_link_libraries(softdrone_cli PRIVATE softdrone_runtime)

@@ -2,8 +2,6 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include "fem/schur_cholesky.hpp"
 
-#include <omp.h>
-
 #include <exception>
 #include <string>
 #include <thread>
@@ -40,7 +38,7 @@ Eigen::MatrixXd trailing_block(const cholmod_factor& f, int first) {
 }  // namespace
 
 bool SchurCholesky::runs_parallel() {
-  return !SerialOpenMpScope::active() && omp_get_level() == 0 && omp_get_max_threads() > 1;
+  return SerialOpenMpScope::may_use_threads();
 }
 
 template <typename Task>

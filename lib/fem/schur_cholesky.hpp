@@ -49,8 +49,8 @@ class SchurCholesky {
   }
   double flops() const;     // of one factorisation: both halves (CHOLMOD's analyses) and T
   double nonzeros() const;  // nnz of both halves' factors and of T's
-  // Whether factorize() and solve() run the halves on two threads: at the top level (no
-  // enclosing parallel region nor SerialOpenMpScope) with omp_get_max_threads() > 1.
+  // Whether factorize() and solve() run the halves on two threads: where the calling thread
+  // may use threads (SerialOpenMpScope::may_use_threads).
   static bool runs_parallel();
 
  private:

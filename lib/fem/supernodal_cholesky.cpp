@@ -4,14 +4,12 @@
 
 #include <cstring>
 
-#include "fem/cholmod_huge_pages.hpp"
 #include "fem/serial_openmp_scope.hpp"
 #include "io/input_error.hpp"
 
 namespace softdrone {
 
 void SupernodalCholesky::analyze_ordered(const Eigen::SparseMatrix<double>& lower, bool allocate) {
-  use_huge_pages_for_cholmod();
   const SerialOpenMpScope serial;
   cholmod_common& c = cholmod();
   c.nmethods = 1;

@@ -16,7 +16,8 @@ class SupernodalCholesky
   // without transposing it twice per factorisation), then (ALLOCATE) allocate_values().
   // Single-threaded.
   void analyze_ordered(const Eigen::SparseMatrix<double>& lower, bool allocate = true);
-  // The factor's values allocated (on huge pages, use_huge_pages_for_cholmod) and touched, so
+  // The factor's values allocated and touched (on huge pages where the program asks SuiteSparse
+  // for them, tools/runtime), so
   // that no factorisation page-faults its 8 nnz(L) bytes in: setup, once per pattern, like the
   // analysis (@pre analyze_ordered).
   void allocate_values();

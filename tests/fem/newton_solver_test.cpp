@@ -245,40 +245,5 @@ TEST(Newton, ASingleBodyGivesTheSameBitsForAnyThreadCount) {
   EXPECT_GT(one.h_inverse_rhs.norm(), 0.0);
 }
 
-TEST(Newton, ThreadedFactorisationAgreesAndStaysSerialOnBodyWorkerThreads) {
-  NewtonOptions threaded;
-  threaded.threaded_factorization = true;
-  threaded.threaded_factorization_min_flops = 0.0;  // this small block too
-  // Alone: OpenBLAS may split the factorisation, the answer agrees to round-off.
-  const SingleBodyRun serial = solve_block(2, NewtonOptions{});
-  const SingleBodyRun parallel = solve_block(2, threaded);
-  ASSERT_TRUE(parallel.summary.converged()) << parallel.summary.report();
-  const double sag =
-      (serial.y - test::box_scene({0.04, 0.03, 0.03}, {8, 6, 6}).bodies[0].mesh.nodes)
-          .cwiseAbs()
-          .maxCoeff();
-  EXPECT_GT(sag, 1e-5);
-  EXPECT_LT((serial.y - parallel.y).cwiseAbs().maxCoeff(), 1e-9 * sag);
-  // Several bodies run on worker threads, whose CHOLMOD calls stay single-threaded: the same
-  // bits as without the option.
-  FemScene scene = test::box_scene({0.04, 0.03, 0.03}, {8, 6, 6});
-  scene.bodies.push_back(scene.bodies[0]);
-  auto run = [&](const NewtonOptions& options) {
-    scene.solver = options;
-    EquilibriumSolver solver(scene);
-    EXPECT_TRUE(solver.solve(Eigen::VectorXd()).converged());
-    return Eigen::MatrixXd(solver.positions());
-  };
-  EXPECT_EQ((run(NewtonOptions{}) - run(threaded)).cwiseAbs().maxCoeff(), 0.0);
-}
-
-TEST(Newton, ThreadedFactorisationThresholdMustNotBeNegative) {
-  NewtonOptions options;
-  options.threaded_factorization_min_flops = -1.0;
-  std::string error;
-  EXPECT_FALSE(options.is_valid(&error));
-  EXPECT_NE(error.find("threaded_factorization_min_flops"), std::string::npos);
-}
-
 }  // namespace
 }  // namespace softdrone

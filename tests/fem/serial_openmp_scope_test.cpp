@@ -1,11 +1,20 @@
-// SerialOpenMpScope: regions opened inside a scope run on the calling thread, completely;
-// outside a scope, or nested in an enclosing region, OpenMP behaves as usual; a threaded scope
-// serialises only CHOLMOD's regions.
+// SerialOpenMpScope: regions opened inside a scope are teams of one that cover their whole loop,
+// by the standard per-thread controls only; outside a scope, on other threads and after it,
+// OpenMP behaves as usual. And the library leaves the process as it found it: libgomp's own
+// GOMP_parallel, SuiteSparse's own allocator, every thread's OpenMP controls restored.
 #include "fem/serial_openmp_scope.hpp"
 
+#include <SuiteSparse_config.h>
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <omp.h>
+
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include "fem/equilibrium_solver.hpp"
+#include "fem_test_util.hpp"
 
 namespace softdrone {
 namespace {
@@ -30,13 +39,13 @@ RegionReport run_region() {
   return r;
 }
 
-TEST(SerialOpenMpScope, RunsRegionsOnTheCallingThreadAndRestoresTheThreadCount) {
-  const int threads = omp_get_max_threads();
+TEST(SerialOpenMpScope, MakesRegionsTeamsOfOneAndRestoresTheControls) {
+  const int threads = omp_get_max_threads(), levels = omp_get_max_active_levels();
   EXPECT_EQ(run_region().team_size, 2);
-  EXPECT_FALSE(SerialOpenMpScope::active());
+  EXPECT_EQ(SerialOpenMpScope::may_use_threads(), threads > 1);
   {
     const SerialOpenMpScope serial;
-    EXPECT_TRUE(SerialOpenMpScope::active());
+    EXPECT_FALSE(SerialOpenMpScope::may_use_threads());
     EXPECT_EQ(omp_get_max_threads(), 1);
     const RegionReport r = run_region();
     EXPECT_EQ(r.team_size, 1);
@@ -45,11 +54,19 @@ TEST(SerialOpenMpScope, RunsRegionsOnTheCallingThreadAndRestoresTheThreadCount) 
       const SerialOpenMpScope nested;  // nesting is harmless
       EXPECT_EQ(run_region().loop_sum, 499500);
     }
-    EXPECT_TRUE(SerialOpenMpScope::active());
+    EXPECT_EQ(omp_get_max_threads(), 1);
   }
-  EXPECT_FALSE(SerialOpenMpScope::active());
   EXPECT_EQ(omp_get_max_threads(), threads);
+  EXPECT_EQ(omp_get_max_active_levels(), levels);
   EXPECT_EQ(run_region().team_size, 2);
+}
+
+TEST(SerialOpenMpScope, LeavesOtherThreadsAlone) {
+  const SerialOpenMpScope serial;
+  int other_team = 0;
+  std::thread([&] { other_team = run_region().team_size; }).join();
+  EXPECT_EQ(other_team, 2);
+  EXPECT_EQ(run_region().team_size, 1);
 }
 
 TEST(SerialOpenMpScope, InsideAnEnclosingRegionEveryThreadStillCoversItsWholeLoop) {
@@ -63,50 +80,35 @@ TEST(SerialOpenMpScope, InsideAnEnclosingRegionEveryThreadStillCoversItsWholeLoo
   EXPECT_EQ(sums[1], 499500);
 }
 
-TEST(SerialOpenMpScope, InsideATeamOfOneRegionsRunOnTheCallingThread) {
-  RegionReport r;
-#pragma omp parallel num_threads(1)
-  {
-    const SerialOpenMpScope serial;
-    r = run_region();
-  }
-  EXPECT_EQ(r.team_size, 1);
-  EXPECT_EQ(r.loop_sum, 499500);
+// The loaded object that defines SYMBOL's address, as the dynamic linker resolves it here.
+std::string object_defining(const char* symbol) {
+  Dl_info info{};
+  void* address = dlsym(RTLD_DEFAULT, symbol);
+  if (!address || !dladdr(address, &info) || !info.dli_fname) return {};
+  return info.dli_fname;
 }
 
-TEST(SerialOpenMpScope, AThreadedScopeSerialisesOnlyCholmodsRegions) {
-  const int threads = omp_get_max_threads();
-  {
-    const SerialOpenMpScope threaded(SerialOpenMpScope::Blas::threaded);
-    EXPECT_TRUE(SerialOpenMpScope::active());
-    EXPECT_TRUE(SerialOpenMpScope::blas_threaded());
-    EXPECT_EQ(omp_get_max_threads(), threads);  // OpenBLAS plans for every thread
-    EXPECT_EQ(run_region().team_size, 2);       // not opened from CHOLMOD: a real team
-    {
-      const SerialOpenMpScope serial;  // a serial scope inside is serial
-      EXPECT_FALSE(SerialOpenMpScope::blas_threaded());
-      EXPECT_EQ(omp_get_max_threads(), 1);
-      EXPECT_EQ(run_region().team_size, 1);
-    }
-    EXPECT_TRUE(SerialOpenMpScope::blas_threaded());
-    EXPECT_EQ(omp_get_max_threads(), threads);
-  }
-  EXPECT_FALSE(SerialOpenMpScope::active());
-  {
-    const SerialOpenMpScope serial;
-    const SerialOpenMpScope threaded(SerialOpenMpScope::Blas::threaded);  // stays serial
-    EXPECT_FALSE(SerialOpenMpScope::blas_threaded());
-    EXPECT_EQ(omp_get_max_threads(), 1);
-    EXPECT_EQ(run_region().team_size, 1);
-  }
+TEST(LibraryProcessState, AProgramLinkingTheLibrarySeesOpenMpAndSuiteSparseAsUsual) {
+  const int threads = omp_get_max_threads(), levels = omp_get_max_active_levels();
+  // Solves on worker threads (two bodies), and a single body whose factor is split.
+  FemScene scene = test::box_scene({0.04, 0.03, 0.03}, {8, 6, 6});
+  scene.bodies.push_back(scene.bodies[0]);
+  EquilibriumSolver two(scene);
+  ASSERT_TRUE(two.solve(Eigen::VectorXd()).converged());
+  scene.bodies.resize(1);
+  scene.solver.split_factorization_min_flops = 0.0;
+  EquilibriumSolver split(scene);
+  ASSERT_TRUE(split.solve(Eigen::VectorXd()).converged());
+  // libgomp's own entry point, SuiteSparse's own allocator, this thread's controls unchanged.
+  EXPECT_NE(object_defining("GOMP_parallel").find("libgomp"), std::string::npos)
+      << object_defining("GOMP_parallel");
+  EXPECT_TRUE(SuiteSparse_config.malloc_func == &std::malloc);
+  EXPECT_TRUE(SuiteSparse_config.free_func == &std::free);
   EXPECT_EQ(omp_get_max_threads(), threads);
-}
-
-TEST(SerialOpenMpScope, TellsCholmodsCodeFromOpenBlasAndOurs) {
-  EXPECT_TRUE(SerialOpenMpScope::is_cholmod_code(dlsym(RTLD_DEFAULT, "cholmod_factorize")));
-  EXPECT_TRUE(SerialOpenMpScope::is_cholmod_code(dlsym(RTLD_DEFAULT, "cholmod_super_numeric")));
-  EXPECT_FALSE(SerialOpenMpScope::is_cholmod_code(dlsym(RTLD_DEFAULT, "dgemm_")));
-  EXPECT_FALSE(SerialOpenMpScope::is_cholmod_code(reinterpret_cast<const void*>(&run_region)));
+  EXPECT_EQ(omp_get_max_active_levels(), levels);
+  const RegionReport r = run_region();
+  EXPECT_EQ(r.team_size, 2);
+  EXPECT_EQ(r.loop_sum, 499500);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include <limits>
 
 #include "fem/equilibrium_solver.hpp"
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "mesh/structured_box_mesh.hpp"
 
 namespace softdrone {

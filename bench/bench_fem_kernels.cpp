@@ -14,7 +14,7 @@
 #include <utility>
 
 #include "fem/fem_model.hpp"
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "fem/serial_openmp_scope.hpp"
 #include "mesh/structured_box_mesh.hpp"
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "fem/equilibrium_solver.hpp"
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

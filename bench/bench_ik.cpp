@@ -13,7 +13,7 @@
 
 #include <memory>
 
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "geometry/finger_design.hpp"
 #include "ik/fem_fingertip_model.hpp"
 #include "ik/kinematic_gripper_model.hpp"

@@ -7,7 +7,7 @@
 #include "control/load_torque_fem.hpp"
 #include "control/planar_simulation.hpp"
 #include "control/theorem2_analysis.hpp"
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

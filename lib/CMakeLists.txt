@@ -1,8 +1,9 @@
 # One static library per module (lib/<module>/*.cpp), bundled into softdrone::softdrone.
-# A module links only the modules to its left in DESIGN.md's data flow, so a test of one
+# A module links only the modules below it in the data flow (docs/architecture.md), so a test of one
 # module builds only what it needs (CGAL stays inside mesh and mold).
 # Files named cgal_*.cpp in lib/mesh and lib/mold form their own targets (mesher, moldmaker) so
-# that modules which only need the plain TetMesh/TriMesh structs never compile CGAL.
+# that modules which only need the plain TetMesh/TriMesh structs (lib/mesh_data) never compile CGAL;
+# the scene layer (lib/scene) meshes designs for the FEM, which itself links no mesher.
 function(softdrone_module name)
   cmake_parse_arguments(ARG "" "DIR;GLOB" "DEPS;LIBS;EXCLUDE" ${ARGN})
   if(NOT ARG_DIR)
@@ -34,15 +35,17 @@ endfunction()
 
 softdrone_module(io LIBS Eigen3::Eigen nlohmann_json::nlohmann_json hdf5::hdf5 OpenMP::OpenMP_CXX
                           GnuplotIostream::GnuplotIostream)
-softdrone_module(geometry DEPS softdrone_io)
-softdrone_module(mesh DEPS softdrone_geometry EXCLUDE "/cgal_[^/]*$")
+softdrone_module(mesh_data DEPS softdrone_io)
+softdrone_module(geometry DEPS softdrone_io softdrone_mesh_data)
+softdrone_module(mesh DEPS softdrone_geometry softdrone_mesh_data EXCLUDE "/cgal_[^/]*$")
 softdrone_module(mesher DIR mesh GLOB "cgal_*.cpp" DEPS softdrone_mesh LIBS CGAL::CGAL)
-softdrone_module(fem DEPS softdrone_mesh softdrone_mesher LIBS SuiteSparse::CHOLMOD)
+softdrone_module(fem DEPS softdrone_mesh LIBS SuiteSparse::CHOLMOD)
+softdrone_module(scene DEPS softdrone_fem softdrone_mesher)
 softdrone_module(optim DEPS softdrone_io LIBS PkgConfig::IPOPT NLopt::nlopt)
-softdrone_module(metrics DEPS softdrone_geometry softdrone_fem softdrone_mesher)
+softdrone_module(metrics DEPS softdrone_geometry softdrone_scene softdrone_mesher)
 softdrone_module(ik DEPS softdrone_fem softdrone_optim)
 softdrone_module(trajectory DEPS softdrone_io)
-softdrone_module(control DEPS softdrone_trajectory softdrone_fem)
+softdrone_module(control DEPS softdrone_trajectory softdrone_scene)
 softdrone_module(mold DEPS softdrone_mesh EXCLUDE "/cgal_[^/]*$")
 softdrone_module(moldmaker DIR mold GLOB "cgal_*.cpp" DEPS softdrone_mold LIBS CGAL::CGAL)
 # GCC 12 reports -Wnull-dereference false positives deep inside CGAL's corefinement, without a

@@ -5,6 +5,7 @@ set(SOFTDRONE_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 # Test folders whose code needs more than the module of the same name.
 set(test_link_mesh softdrone_mesher)
 set(test_link_mold softdrone_moldmaker)
+set(test_link_fem softdrone_scene)  # the Design 2 scene files of the P2 and low-rank tests
 file(GLOB module_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${module_dirs})
   get_filename_component(module ${dir} NAME)

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "geometry/finger_design.hpp"
 #include "ik/fem_fingertip_model.hpp"
 #include "ik/tendon_ik.hpp"

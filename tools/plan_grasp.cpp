@@ -9,7 +9,7 @@
 #include <memory>
 #include <sstream>
 
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "ik/fem_fingertip_model.hpp"
 #include "ik/grasp_plan.hpp"
 #include "ik/kinematic_gripper_model.hpp"

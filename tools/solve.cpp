@@ -4,7 +4,7 @@
 
 #include "fem/equilibrium_output.hpp"
 #include "fem/equilibrium_solver.hpp"
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "io/log.hpp"
 #include "io/vtu_writer.hpp"
 #include "subcommand.hpp"

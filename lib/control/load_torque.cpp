@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "control/load_torque_fem.hpp"
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "io/input_error.hpp"
 #include "io/json_reader.hpp"
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+
 #include "io/input_error.hpp"
 
 namespace softdrone {
@@ -30,20 +32,6 @@ bool rhs(const PlanarClosedLoop& loop, const Vec& y, Vec& dy, PlanarEvaluation* 
   return true;
 }
 
-// Dormand-Prince 5(4) tableau.
-constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
-constexpr double a21 = 1.0 / 5;
-constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
-constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
-constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
-                 a54 = -212.0 / 729;
-constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
-                 a65 = -5103.0 / 18656;
-constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
-                 b6 = 11.0 / 84;
-constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
-                 e6 = 22.0 / 525, e7 = -1.0 / 40;
-
 struct StepResult {
   bool valid = false;
   Vec y{};
@@ -51,37 +39,29 @@ struct StepResult {
   double error = 0.0;
 };
 
+// A stage outside the model (rhs false): the step is rejected.
+struct LeftModel {};
+
+// One Dormand-Prince 5(4) step of length H from Y with derivative K1 (Boost.Odeint's
+// runge_kutta_dopri5, first-same-as-last), and its error in the RMS norm of ATOL + RTOL |y|.
 StepResult dopri_step(const PlanarClosedLoop& loop, const Vec& y, const Vec& k1, double h,
                       const SimulationOptions& o) {
+  namespace odeint = boost::numeric::odeint;
   StepResult r;
-  Vec k2{}, k3{}, k4{}, k5{}, k6{}, t{};
-  auto stage = [&](auto&& combine, Vec& k) {
-    for (std::size_t i = 0; i < 6; ++i) t[i] = y[i] + h * combine(i);
-    return rhs(loop, t, k);
+  odeint::runge_kutta_dopri5<Vec> stepper;
+  Vec err{};
+  auto system = [&](const Vec& x, Vec& dx, double) {
+    if (!rhs(loop, x, dx)) throw LeftModel{};
   };
-  (void)c2, (void)c3, (void)c4, (void)c5;  // autonomous system: stage times are not needed
-  if (!stage([&](std::size_t i) { return a21 * k1[i]; }, k2)) return r;
-  if (!stage([&](std::size_t i) { return a31 * k1[i] + a32 * k2[i]; }, k3)) return r;
-  if (!stage([&](std::size_t i) { return a41 * k1[i] + a42 * k2[i] + a43 * k3[i]; }, k4)) return r;
-  if (!stage([&](std::size_t i) { return a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]; },
-             k5))
+  try {
+    stepper.do_step(system, y, k1, 0.0, r.y, r.k7, h, err);  // autonomous: t is not used
+  } catch (const LeftModel&) {
     return r;
-  if (!stage(
-          [&](std::size_t i) {
-            return a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i];
-          },
-          k6))
-    return r;
-  for (std::size_t i = 0; i < 6; ++i) {
-    r.y[i] = y[i] + h * (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i] + b6 * k6[i]);
   }
-  if (!rhs(loop, r.y, r.k7)) return r;
   double sum = 0.0;
   for (std::size_t i = 0; i < 6; ++i) {
-    const double err =
-        h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * r.k7[i]);
     const double scale = o.atol + o.rtol * std::max(std::abs(y[i]), std::abs(r.y[i]));
-    sum += (err / scale) * (err / scale);
+    sum += (err[i] / scale) * (err[i] / scale);
   }
   r.error = std::sqrt(sum / 6.0);
   r.valid = std::isfinite(r.error);

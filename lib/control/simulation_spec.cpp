@@ -6,6 +6,7 @@
 #include "control/simulator_fem_load.hpp"
 #include "control/so3.hpp"
 #include "io/json_reader.hpp"
+#include "scene/scene_file.hpp"
 #include "trajectory/trajectory_spec.hpp"
 
 namespace softdrone {

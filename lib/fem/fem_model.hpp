@@ -19,7 +19,7 @@
 #include "fem/sparse_assembler.hpp"
 #include "fem/tendon_energy.hpp"
 #include "mesh/cutout_faces.hpp"
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

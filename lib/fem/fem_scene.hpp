@@ -1,9 +1,9 @@
 #pragma once
 // A scene: the bodies (one per finger, or one pinned mesh), the material, the loads and the
-// solver options; what a scene file (DESIGN.md "Scene file", docs/fem.md) describes.
+// solver options, as plain data; scene/scene_file.hpp reads one from a scene file
+// (docs/fem.md, "Scene file").
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <filesystem>
 #include <vector>
 
 #include "fem/fem_model.hpp"
@@ -25,9 +25,5 @@ struct FemScene {
   // Self-contact of the bodies' contact_surfaces (a design scene's cutout faces; on by default).
   SelfContactOptions self_contact;
 };
-
-// Reads a scene file (strict: unknown keys, bad ranges and bad node indices are InputErrors
-// naming the file and the field). Paths inside are relative to the file's folder.
-FemScene load_fem_scene(const std::filesystem::path& path);
 
 }  // namespace softdrone

@@ -8,7 +8,7 @@
 
 #include "fem/element_energy.hpp"
 #include "fem/material.hpp"
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

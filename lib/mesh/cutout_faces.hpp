@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "geometry/finger_design.hpp"
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

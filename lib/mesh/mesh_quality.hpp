@@ -1,6 +1,6 @@
 #pragma once
 // Element quality of a tetrahedral mesh: the numbers `softdrone mesh` reports.
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

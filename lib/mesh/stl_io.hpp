@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

@@ -2,7 +2,7 @@
 // A structured tetrahedral mesh of an axis-aligned box, for tests and benchmarks.
 #include <Eigen/Core>
 
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Topological checks of triangle surfaces and the boundary surface of a tet mesh.
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "fem/equilibrium_solver.hpp"
@@ -168,58 +169,55 @@ FemReachResult fem_reach(const FingerDesign& design, const FemReachOptions& opti
   return fem_reach(design, mesh_finger(design, options.meshing), options);
 }
 
-FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
-                         const FemReachOptions& options) {
-  std::string error;
-  if (!options.is_valid(&error)) throw InputError("", "fem reach options", error);
-  const auto start = std::chrono::steady_clock::now();
-  const Eigen::Isometry3d placement = design.finger_placements().front();
-  const Eigen::MatrixXd& rest_finger = finger.mesh.nodes;
+namespace {
 
+// The finger of a sweep: one body placed on the palm, its tendons in two groups (flexors 0,
+// extensors 1) and the rest lengths at which each group is just slack.
+struct SweepBody {
   FemBody body;
+  std::vector<int> flexors;     // indices into body.tendons
+  double flexor_slack = 0.0;    // m: the longest flexor's routed length, + 1 nm
+  double extensor_slack = 0.0;  // m
+};
+
+SweepBody make_sweep_body(const FingerDesign& design, const FingerMesh& finger,
+                          const FemReachOptions& options, const Eigen::Isometry3d& placement) {
+  SweepBody out;
+  FemBody& body = out.body;
   body.mesh = finger.mesh;
-  for (Eigen::Index n = 0; n < rest_finger.rows(); ++n) {
+  for (Eigen::Index n = 0; n < finger.mesh.nodes.rows(); ++n)
     body.mesh.nodes.row(n) =
-        (placement * Eigen::Vector3d(rest_finger.row(n).transpose())).transpose();
-  }
+        (placement * Eigen::Vector3d(finger.mesh.nodes.row(n).transpose())).transpose();
   body.pins = finger.pins;
   body.fingertips = finger.fingertips;
   if (options.self_contact.enabled) body.contact_surfaces = find_cutout_faces(design, finger.mesh);
-  const auto vertices = rest_finger.rows();  // 10-node tets append edge nodes after these
-  double flexor_slack = 0.0, extensor_slack = 0.0;
-  std::vector<int> flexor_index;
   for (const auto& t : finger.tendons) {
     Tendon tendon;
     tendon.nodes = t.nodes;
     tendon.stiffness = options.tendon_stiffness;
     tendon.smoothing = options.tendon_smoothing;
     tendon.group = t.side == TendonSide::flexor ? 0 : 1;
-    const double length = routed_length(rest_finger, t.nodes);
+    const double length = routed_length(finger.mesh.nodes, t.nodes);
     if (t.side == TendonSide::flexor) {
-      flexor_slack = std::max(flexor_slack, length);
-      flexor_index.push_back(static_cast<int>(body.tendons.size()));
+      out.flexor_slack = std::max(out.flexor_slack, length);
+      out.flexors.push_back(static_cast<int>(body.tendons.size()));
     } else {
-      extensor_slack = std::max(extensor_slack, length);
+      out.extensor_slack = std::max(out.extensor_slack, length);
     }
     body.tendons.push_back(tendon);
   }
-  if (flexor_index.empty())
+  if (out.flexors.empty())
     throw InputError(design.source, "tendons", "the mesh has no flexor tendon");
   // Strictly slack by 1 nm: at exactly its routed length round-off (the path is re-measured in
   // the placed frame) decides whether a flexor is taut, and a taut one adds its stiffness to the
   // straight finger's Hessian (Design 2's fingertip stiffness was 12.7 instead of 5.5 N/m).
-  flexor_slack += 1e-9;
+  out.flexor_slack += 1e-9;
   if (body.fingertips.empty())
     throw InputError(design.source, "", "the mesh has no fingertip node");
-  const double l_end = options.flexor_rest_length_end > 0.0 ? options.flexor_rest_length_end
-                                                            : design.tendons.rest_length_min;
-  if (!(l_end < flexor_slack)) {
-    std::ostringstream msg;
-    msg << "the end flexor rest length " << l_end << " m must be shorter than the slack length "
-        << flexor_slack << " m (the routed length of the straight finger)";
-    throw InputError(design.source, "tendons.rest_length_min_m", msg.str());
-  }
+  return out;
+}
 
+FemScene make_sweep_scene(FemBody body, const FemReachOptions& options) {
   FemScene scene;
   scene.bodies.push_back(options.element_order == 2 ? quadratic_body(body) : std::move(body));
   scene.material = options.material;
@@ -228,215 +226,272 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   scene.num_groups = 2;
   scene.solver = options.solver;
   scene.self_contact = options.self_contact;
-  EquilibriumSolver solver(scene);
+  return scene;
+}
 
-  FemReachResult out;
-  out.nodes = solver.model(0).num_nodes();
-  out.tets = static_cast<int>(finger.mesh.tets.rows());
-  if (const SelfContactEnergy* contact = solver.model(0).self_contact())
-    out.contact_candidates = contact->num_elements();
-  out.base = placement * Eigen::Vector3d(0.0, 0.0, 0.5 * design.thickness);
-  // The extensors stay slack (1 m of extra rest length): only the flexors close
-  // the finger.
-  Eigen::VectorXd rest_lengths(2);
-  rest_lengths << flexor_slack, extensor_slack + 1.0;
-  const Eigen::Isometry3d inverse = placement.inverse();
+// The sweep: the straight finger, then the flexor rest length shortened in equal steps to
+// L_END by continuation (predictor, halved sub-steps on failure), each equilibrium recorded.
+class FemReachSweep {
+ public:
+  FemReachSweep(const FingerDesign& design, const FingerMesh& finger,
+                const FemReachOptions& options, const Eigen::Isometry3d& placement, SweepBody body,
+                double l_end)
+      : m_design(design),
+        m_finger(finger),
+        m_options(options),
+        m_placement(placement),
+        m_inverse(placement.inverse()),
+        m_flexors(std::move(body.flexors)),
+        m_flexor_slack(body.flexor_slack),
+        m_l_end(l_end),
+        m_solver(make_sweep_scene(std::move(body.body), options)) {
+    m_out.nodes = m_solver.model(0).num_nodes();
+    m_out.tets = static_cast<int>(finger.mesh.tets.rows());
+    if (const SelfContactEnergy* contact = m_solver.model(0).self_contact())
+      m_out.contact_candidates = contact->num_elements();
+    m_out.base = placement * Eigen::Vector3d(0.0, 0.0, 0.5 * design.thickness);
+    // The extensors stay slack (1 m of extra rest length): only the flexors close the finger.
+    m_rest_lengths.resize(2);
+    m_rest_lengths << m_flexor_slack, body.extensor_slack + 1.0;
+  }
 
-  auto record = [&](double flexor_length) {
+  // Whether the straight finger was solved (else the result holds no step).
+  bool started() const { return m_started; }
+
+  FemReachResult run() {
+    if (!solve_straight_finger()) return std::move(m_out);
+    m_started = true;
+    m_out.stop_reason = "rest_length_limit";
+    for (int i = 1; i <= m_options.steps; ++i) {
+      const double target = m_flexor_slack + (m_l_end - m_flexor_slack) * i / m_options.steps;
+      const int iterations_before = m_out.newton_iterations;
+      set_tolerance(i == m_options.steps);
+      if (!continue_to(target)) {
+        if (m_cancelled) {
+          cancel();
+        } else {
+          m_out.status = "newton_failed";
+          m_out.stop_reason = "newton_failed";
+          log_info("fem reach: step " + std::to_string(i) +
+                   " did not converge: " + m_summary.report());
+        }
+        break;
+      }
+      m_current = target;
+      record(target, iterations_before);
+      if (m_options.verbose) report_step(i);
+      if (stopped(target, iterations_before)) break;
+      if (i < m_options.steps) update_tangent();
+    }
+    return std::move(m_out);
+  }
+
+ private:
+  // Every equilibrium solve of the sweep goes through here (counts, cancellation); false if
+  // the sweep was cancelled.
+  bool solve(const Eigen::MatrixXd* guess) {
+    if (m_options.cancelled && m_options.cancelled()) {
+      m_cancelled = true;
+      return false;
+    }
+    m_summary = m_solver.solve(m_rest_lengths, Eigen::Isometry3d::Identity(), guess);
+    ++m_out.solves;
+    m_out.newton_iterations += m_summary.iterations;
+    return true;
+  }
+
+  void cancel() {
+    m_out.status = "cancelled";
+    m_out.stop_reason = "cancelled";
+  }
+
+  // Intermediate equilibria to options.intermediate_tolerance, the last one (and the straight
+  // finger) to options.solver.tolerance.
+  void set_tolerance(bool final_point) {
+    NewtonOptions o = m_options.solver;
+    if (!final_point && m_options.intermediate_tolerance > 0.0)
+      o.tolerance = std::max(m_options.intermediate_tolerance, m_options.solver.tolerance);
+    if (o.tolerance != m_solver.options().tolerance) m_solver.set_options(o);
+  }
+
+  bool solve_straight_finger() {
+    if (!solve(nullptr)) {
+      cancel();
+      return false;
+    }
+    if (!m_summary.converged()) {
+      m_out.status = "newton_failed";
+      m_out.stop_reason = "newton_failed";
+      log_info("fem reach: the straight finger did not converge: " + m_summary.report());
+      return false;
+    }
+    record(m_flexor_slack, m_out.newton_iterations - m_summary.iterations);
+    if (m_options.fingertip_stiffness) m_out.fingertip_stiffness = tip_face_stiffness();
+    m_warm = m_solver.positions();
+    m_current = m_flexor_slack;
+    return true;
+  }
+
+  // The force acts on the whole tip face (x = length in the finger frame), not on the single
+  // fingertip node the mesher marks: a point load on one node of a linear tet mesh has no
+  // mesh-independent stiffness (the local indentation grows as the mesh is refined). With
+  // 10-node tets the face's edge nodes share the force too.
+  double tip_face_stiffness() {
+    const Eigen::MatrixXd rest = m_solver.rest_positions();
+    std::vector<int> face;
+    for (Eigen::Index n = 0; n < rest.rows(); ++n)
+      if ((m_inverse * Eigen::Vector3d(rest.row(n).transpose())).x() >= m_design.length - 1e-6)
+        face.push_back(static_cast<int>(n));
+    if (face.empty()) face = m_finger.fingertips;
+    return fingertip_stiffness(m_solver, m_placement, face);
+  }
+
+  // From the equilibrium m_warm at m_current to TARGET: each sub-step starts from the
+  // predictor Y + dY/dl dl (or the last equilibrium); a failed step is split in halves.
+  bool continue_to(double target) {
+    for (int halvings = 0; halvings <= m_options.max_step_halvings; ++halvings) {
+      const int parts = 1 << halvings;
+      Eigen::MatrixXd guess = m_warm;
+      double from = m_current;
+      bool ok = true;
+      for (int p = 1; p <= parts && ok; ++p) {
+        m_rest_lengths[0] = m_current + (target - m_current) * p / parts;
+        if (!solve_from(guess, from)) return false;  // cancelled
+        ok = m_summary.converged();
+        if (ok) {
+          guess = m_solver.positions();
+          from = m_rest_lengths[0];
+        }
+      }
+      if (ok) {
+        m_previous = m_warm;
+        m_previous_length = m_current;
+        m_warm = guess;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // One sub-step from GUESS (at flexor length FROM): the prediction along the tangent first, an
+  // inverted prediction (a long step near a closing cutout) retried from GUESS itself.
+  bool solve_from(const Eigen::MatrixXd& guess, double from) {
+    if (m_tangent.size() > 0) {
+      const Eigen::MatrixXd predicted = guess + m_tangent * (m_rest_lengths[0] - from);
+      if (!solve(&predicted)) return false;
+      if (m_summary.status != SolveStatus::inverted_input) return true;
+    }
+    return solve(&guess);
+  }
+
+  // dY/dl of the flexor group at m_warm (N x 3); empty when unavailable (a slack flexor has
+  // zero sensitivity, thesis (6.20) with dsigma/dgamma = 0, so the first step from slack has
+  // none).
+  void update_tangent() {
+    m_tangent.resize(0, 0);
+    if (!m_options.tangent_predictor) return;
+    if (m_options.secant_predictor && m_previous.size() > 0) {
+      m_tangent = (m_warm - m_previous) / (m_current - m_previous_length);
+      ++m_out.secant_predictions;
+      return;
+    }
+    try {
+      const Eigen::VectorXd j = m_solver.actuator_jacobian().col(0);
+      ++m_out.predictor_solves;
+      if (j.lpNorm<Eigen::Infinity>() > 0.0)
+        m_tangent = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+            j.data(), j.size() / 3, 3);
+    } catch (const ComputationError&) {
+      // Not a strict minimum: fall back to the plain warm start.
+    }
+  }
+
+  // Stops at fingertip contact, or (without self-contact) where a cutout's faces meet; the
+  // last equilibrium of the sweep is then re-solved to the full tolerance.
+  bool stopped(double target, int iterations_before) {
+    const FemReachStep& last = m_out.steps.back();
+    std::string stop;
+    if (m_options.stop_at_contact && last.tip.x() <= m_options.contact_clearance) stop = "contact";
+    // Without self-contact, once a cutout's faces meet (equivalent angle = wedge angle) the
+    // model is no longer the finger (and the tendon span across the closed gap degenerates).
+    if (stop.empty() && m_solver.model(0).self_contact() == nullptr)
+      for (std::size_t j = 0; j < 3; ++j)
+        if (last.joint_angles[static_cast<Eigen::Index>(j)] >= m_design.joints[j].wedge_angle)
+          stop = "joint_limit";
+    if (stop.empty()) return false;
+    m_out.stop_reason = stop;
+    if (m_solver.options().tolerance != m_options.solver.tolerance) {
+      set_tolerance(true);
+      if (solve(&m_warm) && m_summary.converged()) {
+        m_out.steps.pop_back();
+        record(target, iterations_before);
+      }
+    }
+    return true;
+  }
+
+  // The equilibrium just solved, at flexor rest length FLEXOR_LENGTH, as a step of the sweep
+  // (its Newton iterations: those since ITERATIONS_BEFORE).
+  void record(double flexor_length, int iterations_before) {
     FemReachStep step;
     step.flexor_rest_length = flexor_length;
-    step.summary = solver.summary();
-    const Eigen::MatrixXd tips = solver.fingertip_positions();
-    step.tip = tips.colwise().mean().transpose();
-    step.reach = (step.tip - out.base).norm();
-    const Eigen::MatrixXd y = solver.positions();
+    step.summary = m_solver.summary();
+    step.newton_iterations = m_out.newton_iterations - iterations_before;
+    step.tip = m_solver.fingertip_positions().colwise().mean().transpose();
+    step.reach = (step.tip - m_out.base).norm();
+    const Eigen::MatrixXd y = m_solver.positions();
     const Eigen::VectorXd yv = flatten(y);
-    step.min_volume_ratio = solver.model(0).min_volume_ratio(yv);
-    if (const SelfContactEnergy* contact = solver.model(0).self_contact()) {
+    step.min_volume_ratio = m_solver.model(0).min_volume_ratio(yv);
+    if (const SelfContactEnergy* contact = m_solver.model(0).self_contact()) {
       const SelfContactState state = contact->state(yv);
       step.contact_pairs = state.active_pairs;
       step.contact_min_distance = state.min_distance;
     }
+    const Eigen::Index vertices = m_finger.mesh.nodes.rows();  // 10-node tets append edge nodes
     Eigen::MatrixXd deformed(vertices, 3);
-    for (Eigen::Index n = 0; n < vertices; ++n) {
-      deformed.row(n) = (inverse * Eigen::Vector3d(y.row(n).transpose())).transpose();
-    }
-    step.joint_angles = equivalent_joint_angles(design, rest_finger, deformed);
-    const Eigen::VectorXd tension = solver.tendon_tensions();
-    for (int i : flexor_index)
-      step.flexor_tension += tension[i] / static_cast<double>(flexor_index.size());
-    out.steps.push_back(step);
-  };
+    for (Eigen::Index n = 0; n < vertices; ++n)
+      deformed.row(n) = (m_inverse * Eigen::Vector3d(y.row(n).transpose())).transpose();
+    step.joint_angles = equivalent_joint_angles(m_design, m_finger.mesh.nodes, deformed);
+    const Eigen::VectorXd tension = m_solver.tendon_tensions();
+    for (int i : m_flexors)
+      step.flexor_tension += tension[i] / static_cast<double>(m_flexors.size());
+    m_out.steps.push_back(step);
+  }
 
-  // Intermediate equilibria to options.intermediate_tolerance, the last one (and the straight
-  // finger) to options.solver.tolerance.
-  auto set_tolerance = [&](bool final_point) {
-    NewtonOptions o = options.solver;
-    if (!final_point && options.intermediate_tolerance > 0.0)
-      o.tolerance = std::max(options.intermediate_tolerance, options.solver.tolerance);
-    if (o.tolerance != solver.options().tolerance) solver.set_options(o);
-  };
-  // Every equilibrium solve of the sweep goes through here (counts, cancellation).
-  SolveSummary summary;
-  auto solve = [&](const Eigen::MatrixXd* guess) {
-    if (options.cancelled && options.cancelled()) return false;
-    summary = solver.solve(rest_lengths, Eigen::Isometry3d::Identity(), guess);
-    ++out.solves;
-    out.newton_iterations += summary.iterations;
-    return true;
-  };
-  auto cancel = [&] {
-    out.status = "cancelled";
-    out.stop_reason = "cancelled";
-  };
-  if (!solve(nullptr)) {
-    cancel();
-    return out;
+  void report_step(int i) const {
+    const FemReachStep& last = m_out.steps.back();
+    std::ostringstream msg;
+    msg << "fem reach: step " << i << "/" << m_options.steps << " flexor "
+        << last.flexor_rest_length << " m, joint 1 "
+        << last.joint_angles[0] * 180.0 / std::numbers::pi << " deg, " << last.newton_iterations
+        << " Newton iterations, " << last.contact_pairs << " contact pairs (closest "
+        << last.contact_min_distance * 1e3 << " mm), min det F " << last.min_volume_ratio << ", "
+        << m_summary.report();
+    log_info(msg.str());
   }
-  if (!summary.converged()) {
-    out.status = "newton_failed";
-    out.stop_reason = "newton_failed";
-    log_info("fem reach: the straight finger did not converge: " + summary.report());
-    return out;
-  }
-  record(flexor_slack);
-  out.steps.back().newton_iterations = summary.iterations;
-  if (options.fingertip_stiffness) {
-    // The force acts on the whole tip face (x = length in the finger frame), not on the single
-    // fingertip node the mesher marks: a point load on one node of a linear tet mesh has no
-    // mesh-independent stiffness (the local indentation grows as the mesh is refined).
-    // With 10-node tets the face's edge nodes share the force too.
-    const Eigen::MatrixXd rest = solver.rest_positions();
-    std::vector<int> face;
-    for (Eigen::Index n = 0; n < rest.rows(); ++n)
-      if ((inverse * Eigen::Vector3d(rest.row(n).transpose())).x() >= design.length - 1e-6)
-        face.push_back(static_cast<int>(n));
-    if (face.empty()) face = finger.fingertips;
-    out.fingertip_stiffness = fingertip_stiffness(solver, placement, face);
-  }
-  out.stop_reason = "rest_length_limit";
-  Eigen::MatrixXd warm = solver.positions();
-  // dY/dl of the flexor group at WARM (N x 3); empty when unavailable (a slack flexor has zero
-  // sensitivity, thesis (6.20) with dsigma/dgamma = 0, so the first step from slack has none).
-  Eigen::MatrixXd tangent;
-  double current = flexor_slack;  // flexor rest length of WARM
-  Eigen::MatrixXd previous;       // the equilibrium before WARM, at flexor length PREVIOUS_LENGTH
-  double previous_length = 0.0;
-  auto update_tangent = [&] {
-    tangent.resize(0, 0);
-    if (!options.tangent_predictor) return;
-    if (options.secant_predictor && previous.size() > 0) {
-      tangent = (warm - previous) / (current - previous_length);
-      ++out.secant_predictions;
-      return;
-    }
-    try {
-      const Eigen::VectorXd j = solver.actuator_jacobian().col(0);
-      ++out.predictor_solves;
-      if (j.lpNorm<Eigen::Infinity>() > 0.0) {
-        tangent = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-            j.data(), j.size() / 3, 3);
-      }
-    } catch (const ComputationError&) {
-      // Not a strict minimum: fall back to the plain warm start.
-    }
-  };
-  bool cancelled = false;
-  for (int i = 1; i <= options.steps && !cancelled; ++i) {
-    const double target = flexor_slack + (l_end - flexor_slack) * i / options.steps;
-    set_tolerance(i == options.steps);
-    bool ok = false;
-    const int iterations_before = out.newton_iterations;
-    // Continuation: each sub-step starts from the predictor Y + dY/dl dl (or the last
-    // equilibrium); a failed step is split in halves.
-    for (int halvings = 0; halvings <= options.max_step_halvings && !ok && !cancelled; ++halvings) {
-      const int parts = 1 << halvings;
-      Eigen::MatrixXd guess = warm;
-      const Eigen::MatrixXd step_tangent = tangent;
-      double from = current;
-      ok = true;
-      for (int p = 1; p <= parts; ++p) {
-        rest_lengths[0] = current + (target - current) * p / parts;
-        bool solved = false;
-        if (step_tangent.size() > 0) {
-          const Eigen::MatrixXd predicted = guess + step_tangent * (rest_lengths[0] - from);
-          if (!solve(&predicted)) {
-            cancelled = true;
-            break;
-          }
-          // An inverted prediction (a long step near a closing cutout) is retried from GUESS.
-          solved = summary.status != SolveStatus::inverted_input;
-        }
-        if (!solved && !solve(&guess)) {
-          cancelled = true;
-          break;
-        }
-        if (!summary.converged()) {
-          ok = false;
-          break;
-        }
-        guess = solver.positions();
-        from = rest_lengths[0];
-      }
-      ok = ok && !cancelled;
-      if (ok) {
-        previous = warm;
-        previous_length = current;
-        warm = guess;
-      }
-    }
-    if (cancelled) {
-      cancel();
-      break;
-    }
-    if (!ok) {
-      out.status = "newton_failed";
-      out.stop_reason = "newton_failed";
-      log_info("fem reach: step " + std::to_string(i) + " did not converge: " + summary.report());
-      break;
-    }
-    current = target;
-    record(target);
-    out.steps.back().newton_iterations = out.newton_iterations - iterations_before;
-    if (options.verbose) {
-      std::ostringstream msg;
-      msg << "fem reach: step " << i << "/" << options.steps << " flexor " << target
-          << " m, joint 1 " << out.steps.back().joint_angles[0] * 180.0 / 3.141592653589793
-          << " deg, " << out.steps.back().newton_iterations << " Newton iterations, "
-          << out.steps.back().contact_pairs << " contact pairs (closest "
-          << out.steps.back().contact_min_distance * 1e3 << " mm), min det F "
-          << out.steps.back().min_volume_ratio << ", " << summary.report();
-      log_info(msg.str());
-    }
-    std::string stop;
-    if (options.stop_at_contact && out.steps.back().tip.x() <= options.contact_clearance)
-      stop = "contact";
-    // Without self-contact, once a cutout's faces meet (equivalent angle = wedge angle) the model
-    // is no longer the finger (and the tendon span across the closed gap degenerates).
-    if (stop.empty() && solver.model(0).self_contact() == nullptr)
-      for (std::size_t j = 0; j < 3; ++j)
-        if (out.steps.back().joint_angles[static_cast<Eigen::Index>(j)] >=
-            design.joints[j].wedge_angle)
-          stop = "joint_limit";
-    if (!stop.empty()) {
-      out.stop_reason = stop;
-      // The last equilibrium of the sweep is always solved to the full tolerance.
-      if (solver.options().tolerance != options.solver.tolerance) {
-        set_tolerance(true);
-        if (solve(&warm) && summary.converged()) {
-          out.steps.pop_back();
-          record(target);
-          out.steps.back().newton_iterations = out.newton_iterations - iterations_before;
-        }
-      }
-      break;
-    }
-    if (i < options.steps) update_tangent();
-  }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Against the 1-DOF model over its whole range (no stop, so the paths can be
-  // compared).
+  const FingerDesign& m_design;
+  const FingerMesh& m_finger;
+  const FemReachOptions& m_options;
+  const Eigen::Isometry3d m_placement, m_inverse;
+  const std::vector<int> m_flexors;
+  const double m_flexor_slack, m_l_end;
+  EquilibriumSolver m_solver;
+  Eigen::VectorXd m_rest_lengths;
+  SolveSummary m_summary;
+  bool m_cancelled = false;
+  bool m_started = false;
+  FemReachResult m_out;
+  Eigen::MatrixXd m_warm;  // the last equilibrium, at flexor rest length m_current
+  double m_current = 0.0;
+  Eigen::MatrixXd m_previous;  // the one before, at m_previous_length
+  double m_previous_length = 0.0;
+  Eigen::MatrixXd m_tangent;  // the predictor's dY/dl at m_warm, or empty
+};
+
+// The sweep against the 1-DOF model over its whole range (no stop, so the paths can be
+// compared): the enclosed workspace, path distances, reach differences.
+void compare_with_kinematic_model(const FingerDesign& design, FemReachResult& out) {
   const KinematicFinger kin = kinematic_finger(design);
   KinematicReachOptions ko;
   ko.samples = 2001;
@@ -463,6 +518,30 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   out.rms_path_distance =
       out.steps.empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(out.steps.size()));
   out.final_joint1 = out.steps.empty() ? 0.0 : out.steps.back().joint_angles[0];
+}
+
+}  // namespace
+
+FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
+                         const FemReachOptions& options) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("", "fem reach options", error);
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::Isometry3d placement = design.finger_placements().front();
+  SweepBody body = make_sweep_body(design, finger, options, placement);
+  const double l_end = options.flexor_rest_length_end > 0.0 ? options.flexor_rest_length_end
+                                                            : design.tendons.rest_length_min;
+  if (!(l_end < body.flexor_slack)) {
+    std::ostringstream msg;
+    msg << "the end flexor rest length " << l_end << " m must be shorter than the slack length "
+        << body.flexor_slack << " m (the routed length of the straight finger)";
+    throw InputError(design.source, "tendons.rest_length_min_m", msg.str());
+  }
+  FemReachSweep sweep(design, finger, options, placement, std::move(body), l_end);
+  FemReachResult out = sweep.run();
+  if (!sweep.started()) return out;  // the straight finger was cancelled or did not converge
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  compare_with_kinematic_model(design, out);
   return out;
 }
 

@@ -2,7 +2,7 @@
 // Placing a part on the print bed: its largest flat outer face down (plain C++, no CGAL).
 #include <Eigen/Geometry>
 
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

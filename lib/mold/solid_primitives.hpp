@@ -3,7 +3,7 @@
 // for building molds (plain C++, no CGAL).
 #include <Eigen/Geometry>
 
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 namespace softdrone {
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "mesh/structured_box_mesh.hpp"
 
 namespace softdrone {

@@ -15,6 +15,7 @@
 #include "fem/newton_solver.hpp"
 #include "fem/quadratic_body.hpp"
 #include "fem_test_util.hpp"
+#include "scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

@@ -14,6 +14,7 @@
 #include "fem/equilibrium_solver.hpp"
 #include "fem/quadratic_body.hpp"
 #include "fem_test_util.hpp"
+#include "scene/scene_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/input_error.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fem/equilibrium_solver.hpp"
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 #include "io/input_error.hpp"
 #include "mesh/cgal_finger_mesher.hpp"
 

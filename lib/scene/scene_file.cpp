@@ -1,4 +1,4 @@
-#include "fem/fem_scene.hpp"
+#include "scene/scene_file.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -209,108 +209,107 @@ void read_self_contact(JsonReader& scene, bool from_design, SelfContactOptions& 
                "use false or leave the key out");
 }
 
-}  // namespace
-
-FemScene load_fem_scene(const std::filesystem::path& path) {
-  JsonReader scene = JsonReader::from_file(path);
-  FemScene out;
+// The scene's bodies as read, their meshing flavour and the palm's finger count.
+struct SceneMeshes {
+  std::vector<SceneBody> bodies;
   bool from_design = false;
   int finger_count = 1;
-  std::vector<SceneBody> bodies = read_mesh(scene, from_design, finger_count);
-  const bool multi_body = bodies.size() > 1 || from_design;
+  bool multi_body() const { return bodies.size() > 1 || from_design; }
+};
 
-  if (auto m = scene.optional_object("material")) {
-    out.material.youngs_modulus =
-        m->number_or("youngs_modulus", out.material.youngs_modulus, Range::positive());
-    out.material.poisson_ratio =
-        m->number_or("poisson_ratio", out.material.poisson_ratio, Range::open(-1.0, 0.5));
-    out.material.density = m->number_or("density", out.material.density, Range::non_negative());
-    m->finish();
-  }
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const SceneBody& b = bodies[k];
-    FemBody body;
-    body.mesh = b.mesh.mesh;
-    body.pins = read_pins(scene, b, from_design, k, bodies.size());
-    body.contact_surfaces = b.contact_surfaces;
-    out.bodies.push_back(std::move(body));
-  }
-  read_self_contact(scene, from_design, out.self_contact);
-  out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());
+void read_material(JsonReader& scene, Material& material) {
+  auto m = scene.optional_object("material");
+  if (!m) return;
+  material.youngs_modulus =
+      m->number_or("youngs_modulus", material.youngs_modulus, Range::positive());
+  material.poisson_ratio =
+      m->number_or("poisson_ratio", material.poisson_ratio, Range::open(-1.0, 0.5));
+  material.density = m->number_or("density", material.density, Range::non_negative());
+  m->finish();
+}
 
-  // Tendons: a list of {nodes, rest_length, stiffness, group, smoothing} (one-body scenes), or
-  // {"routing": "design", stiffness, smoothing, rest_lengths: one per group, groups} using the
-  // tendon nodes marked by the mesher / the mesh file. Tendons sharing a group share one
-  // actuator and so one rest length.
-  std::map<int, double> group_length;
-  if (scene.has("tendons") && scene.raw("tendons").is_object()) {
-    JsonReader t = scene.object("tendons");
-    t.one_of("routing", {"design"});
-    const double stiffness = t.number("stiffness", Range::non_negative());
-    const double smoothing = t.number_or("smoothing", 0.0, Range::non_negative());
-    const std::vector<double> lengths = t.numbers("rest_lengths", Range::positive());
-    // Default coupling (thesis Sec. 3.1): flexors of each pair of fingers facing the same way
-    // share a group, and so do their extensors: for 4 fingers, 0: flexors of fingers 0, 1;
-    // 1: flexors of 2, 3; 2: extensors of 0, 1; 3: extensors of 2, 3. One body: flexors 0,
-    // extensors 1. The same numbering as lib/ik/tendon_coupling.hpp.
-    const int pairs = std::max(1, finger_count / 2);
-    std::vector<int> groups;
-    const bool explicit_groups = t.has("groups");
-    int marked = 0;
-    for (const SceneBody& b : bodies) marked += static_cast<int>(b.mesh.tendons.size());
-    if (explicit_groups) {
-      groups = t.indices("groups", 0, static_cast<int>(lengths.size()) - 1);
-      if (static_cast<int>(groups.size()) != marked)
-        t.fail("groups", "expected one group per tendon (" + std::to_string(marked) + ")");
-    }
-    t.finish();
-    if (marked == 0)
-      scene.fail("tendons", "the mesh has no marked tendons for \"routing\": \"design\"");
-    int k = 0;
-    for (std::size_t b = 0; b < bodies.size(); ++b)
-      for (const MeshedTendon& mt : bodies[b].mesh.tendons) {
-        Tendon tendon;
-        tendon.nodes = mt.nodes;
-        tendon.stiffness = stiffness;
-        tendon.smoothing = smoothing;
-        const int side = mt.side == TendonSide::flexor ? 0 : 1;
-        tendon.group = explicit_groups ? groups[static_cast<std::size_t>(k)]
-                                       : side * pairs + bodies[b].finger / 2;
-        ++k;
-        if (tendon.group >= static_cast<int>(lengths.size()))
-          t.fail("rest_lengths", "expected a rest length for group " +
-                                     std::to_string(tendon.group) + " (" +
-                                     std::to_string(lengths.size()) + " given)");
-        out.bodies[b].tendons.push_back(tendon);
-      }
-    for (std::size_t g = 0; g < lengths.size(); ++g) group_length[static_cast<int>(g)] = lengths[g];
-  } else if (scene.has("tendons")) {
-    if (multi_body)
-      scene.fail("tendons", from_design ? "a design scene takes {\"routing\": \"design\", ...}"
-                                        : "tendon node lists need a scene of one body");
-    const int last = static_cast<int>(out.bodies[0].mesh.nodes.rows()) - 1;
-    std::vector<JsonReader> tendons = scene.objects("tendons");
-    for (std::size_t i = 0; i < tendons.size(); ++i) {
-      JsonReader& t = tendons[i];
+// {"routing": "design", stiffness, smoothing, rest_lengths: one per group, groups}: the tendon
+// nodes marked by the mesher or the mesh file. Default coupling (thesis Sec. 3.1): flexors of
+// each pair of fingers facing the same way share a group, and so do their extensors: for 4
+// fingers, 0: flexors of fingers 0, 1; 1: flexors of 2, 3; 2: extensors of 0, 1; 3: extensors of
+// 2, 3. One body: flexors 0, extensors 1. The same numbering as lib/ik/tendon_coupling.hpp.
+void read_design_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene& out,
+                         std::map<int, double>& group_length) {
+  JsonReader t = scene.object("tendons");
+  t.one_of("routing", {"design"});
+  const double stiffness = t.number("stiffness", Range::non_negative());
+  const double smoothing = t.number_or("smoothing", 0.0, Range::non_negative());
+  const std::vector<double> lengths = t.numbers("rest_lengths", Range::positive());
+  const int pairs = std::max(1, meshes.finger_count / 2);
+  std::vector<int> groups;
+  const bool explicit_groups = t.has("groups");
+  int marked = 0;
+  for (const SceneBody& b : meshes.bodies) marked += static_cast<int>(b.mesh.tendons.size());
+  if (explicit_groups) {
+    groups = t.indices("groups", 0, static_cast<int>(lengths.size()) - 1);
+    if (static_cast<int>(groups.size()) != marked)
+      t.fail("groups", "expected one group per tendon (" + std::to_string(marked) + ")");
+  }
+  t.finish();
+  if (marked == 0)
+    scene.fail("tendons", "the mesh has no marked tendons for \"routing\": \"design\"");
+  int k = 0;
+  for (std::size_t b = 0; b < meshes.bodies.size(); ++b)
+    for (const MeshedTendon& mt : meshes.bodies[b].mesh.tendons) {
       Tendon tendon;
-      tendon.nodes = t.indices("nodes", 0, last);
-      if (tendon.nodes.size() < 2) t.fail("nodes", "a tendon needs at least 2 via-point nodes");
-      for (std::size_t k = 1; k < tendon.nodes.size(); ++k)
-        if (tendon.nodes[k] == tendon.nodes[k - 1])
-          t.fail("nodes", "consecutive via points must be different nodes");
-      tendon.stiffness = t.number("stiffness", Range::non_negative());
-      tendon.smoothing = t.number_or("smoothing", 0.0, Range::non_negative());
-      tendon.group = t.integer_or("group", static_cast<int>(i), 0, 1000);
-      const double rest = t.number("rest_length", Range::positive());
-      const auto [it, inserted] = group_length.emplace(tendon.group, rest);
-      if (!inserted && it->second != rest)
-        t.fail("rest_length", "differs from another tendon of group " +
-                                  std::to_string(tendon.group) + " (" + std::to_string(it->second) +
-                                  " m); coupled tendons share one rest length");
-      t.finish();
-      out.bodies[0].tendons.push_back(tendon);
+      tendon.nodes = mt.nodes;
+      tendon.stiffness = stiffness;
+      tendon.smoothing = smoothing;
+      const int side = mt.side == TendonSide::flexor ? 0 : 1;
+      tendon.group = explicit_groups ? groups[static_cast<std::size_t>(k)]
+                                     : side * pairs + meshes.bodies[b].finger / 2;
+      ++k;
+      if (tendon.group >= static_cast<int>(lengths.size()))
+        t.fail("rest_lengths", "expected a rest length for group " + std::to_string(tendon.group) +
+                                   " (" + std::to_string(lengths.size()) + " given)");
+      out.bodies[b].tendons.push_back(tendon);
     }
+  for (std::size_t g = 0; g < lengths.size(); ++g) group_length[static_cast<int>(g)] = lengths[g];
+}
+
+// A list of {nodes, rest_length, stiffness, group, smoothing} (scenes of one body). Tendons
+// sharing a group share one actuator and so one rest length.
+void read_listed_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene& out,
+                         std::map<int, double>& group_length) {
+  if (meshes.multi_body())
+    scene.fail("tendons", meshes.from_design ? "a design scene takes {\"routing\": \"design\", ...}"
+                                             : "tendon node lists need a scene of one body");
+  const int last = static_cast<int>(out.bodies[0].mesh.nodes.rows()) - 1;
+  std::vector<JsonReader> tendons = scene.objects("tendons");
+  for (std::size_t i = 0; i < tendons.size(); ++i) {
+    JsonReader& t = tendons[i];
+    Tendon tendon;
+    tendon.nodes = t.indices("nodes", 0, last);
+    if (tendon.nodes.size() < 2) t.fail("nodes", "a tendon needs at least 2 via-point nodes");
+    for (std::size_t k = 1; k < tendon.nodes.size(); ++k)
+      if (tendon.nodes[k] == tendon.nodes[k - 1])
+        t.fail("nodes", "consecutive via points must be different nodes");
+    tendon.stiffness = t.number("stiffness", Range::non_negative());
+    tendon.smoothing = t.number_or("smoothing", 0.0, Range::non_negative());
+    tendon.group = t.integer_or("group", static_cast<int>(i), 0, 1000);
+    const double rest = t.number("rest_length", Range::positive());
+    const auto [it, inserted] = group_length.emplace(tendon.group, rest);
+    if (!inserted && it->second != rest)
+      t.fail("rest_length", "differs from another tendon of group " + std::to_string(tendon.group) +
+                                " (" + std::to_string(it->second) +
+                                " m); coupled tendons share one rest length");
+    t.finish();
+    out.bodies[0].tendons.push_back(tendon);
   }
+}
+
+// The tendons and the rest length of each group (numbered 0, 1, ... without gaps).
+void read_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene& out) {
+  std::map<int, double> group_length;
+  if (scene.has("tendons") && scene.raw("tendons").is_object())
+    read_design_tendons(scene, meshes, out, group_length);
+  else if (scene.has("tendons"))
+    read_listed_tendons(scene, meshes, out, group_length);
   out.num_groups = group_length.empty() ? 0 : group_length.rbegin()->first + 1;
   out.rest_lengths = Eigen::VectorXd::Zero(out.num_groups);
   for (int g = 0; g < out.num_groups; ++g) {
@@ -320,38 +319,67 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
                                 std::to_string(g) + " has no tendon");
     out.rest_lengths[g] = it->second;
   }
+}
+
+// Node lists for a one-body scene; otherwise the mesher's or the mesh file's fingertips, or the
+// node farthest from the pins.
+void read_fingertips(JsonReader& scene, const SceneMeshes& meshes, FemScene& out) {
   if (scene.has("fingertips")) {
-    if (multi_body)
-      scene.fail("fingertips", from_design ? "a design scene takes the mesher's fingertips"
-                                           : "fingertip node lists need a scene of one body");
+    if (meshes.multi_body())
+      scene.fail("fingertips", meshes.from_design
+                                   ? "a design scene takes the mesher's fingertips"
+                                   : "fingertip node lists need a scene of one body");
     out.bodies[0].fingertips =
         scene.indices("fingertips", 0, static_cast<int>(out.bodies[0].mesh.nodes.rows()) - 1);
-  } else {
-    for (std::size_t b = 0; b < bodies.size(); ++b)
-      out.bodies[b].fingertips =
-          bodies[b].mesh.fingertips.empty()
-              ? std::vector<int>{farthest_from_pins(out.bodies[b].mesh, out.bodies[b].pins)}
-              : bodies[b].mesh.fingertips;
+    return;
   }
+  for (std::size_t b = 0; b < meshes.bodies.size(); ++b)
+    out.bodies[b].fingertips =
+        meshes.bodies[b].mesh.fingertips.empty()
+            ? std::vector<int>{farthest_from_pins(out.bodies[b].mesh, out.bodies[b].pins)}
+            : meshes.bodies[b].mesh.fingertips;
+}
+
+void read_solver(JsonReader& scene, NewtonOptions& solver) {
+  auto s = scene.optional_object("solver");
+  if (!s) return;
+  solver.tolerance = s->number_or("tolerance", solver.tolerance, Range::positive());
+  solver.max_iterations = s->integer_or("max_iterations", solver.max_iterations, 0, 100000);
+  solver.max_line_search_steps =
+      s->integer_or("max_line_search_steps", solver.max_line_search_steps, 1, 200);
+  solver.reuse_factorization = s->boolean_or("reuse_factorization", solver.reuse_factorization);
+  solver.force_floor = s->number_or("force_floor_N", solver.force_floor, Range::non_negative());
+  s->finish();
+}
+
+}  // namespace
+
+FemScene load_fem_scene(const std::filesystem::path& path) {
+  JsonReader scene = JsonReader::from_file(path);
+  FemScene out;
+  SceneMeshes meshes;
+  meshes.bodies = read_mesh(scene, meshes.from_design, meshes.finger_count);
+  read_material(scene, out.material);
+  for (std::size_t k = 0; k < meshes.bodies.size(); ++k) {
+    const SceneBody& b = meshes.bodies[k];
+    FemBody body;
+    body.mesh = b.mesh.mesh;
+    body.pins = read_pins(scene, b, meshes.from_design, k, meshes.bodies.size());
+    body.contact_surfaces = b.contact_surfaces;
+    out.bodies.push_back(std::move(body));
+  }
+  read_self_contact(scene, meshes.from_design, out.self_contact);
+  out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());
+  read_tendons(scene, meshes, out);
+  read_fingertips(scene, meshes, out);
   out.gravity = scene.vector3_or("gravity", out.gravity);
   out.body_acceleration = scene.vector3_or("body_acceleration", out.body_acceleration);
-  if (auto s = scene.optional_object("solver")) {
-    out.solver.tolerance = s->number_or("tolerance", out.solver.tolerance, Range::positive());
-    out.solver.max_iterations =
-        s->integer_or("max_iterations", out.solver.max_iterations, 0, 100000);
-    out.solver.max_line_search_steps =
-        s->integer_or("max_line_search_steps", out.solver.max_line_search_steps, 1, 200);
-    out.solver.reuse_factorization =
-        s->boolean_or("reuse_factorization", out.solver.reuse_factorization);
-    out.solver.force_floor =
-        s->number_or("force_floor_N", out.solver.force_floor, Range::non_negative());
-    s->finish();
-  }
+  read_solver(scene, out.solver);
   // "element_order": 1 linear tets, 2 10-node tets; node indices above (pins, tendons,
   // fingertips) are the mesh's vertices, which keep their numbers. Default: the FEM default
   // resolution (kDefaultElementOrder, with kDefaultEdgeLength) for a designed finger; linear for
   // box and file meshes, whose resolution the scene gives itself.
-  const int default_order = from_design ? kDefaultElementOrder : 1;
+  const int default_order = meshes.from_design ? kDefaultElementOrder : 1;
   if (scene.integer_or("element_order", default_order, 1, 2) == 2)
     for (FemBody& body : out.bodies) body = quadratic_body(body);
   scene.finish();

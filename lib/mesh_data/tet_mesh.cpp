@@ -1,4 +1,4 @@
-#include "mesh/tet_mesh.hpp"
+#include "mesh_data/tet_mesh.hpp"
 
 #include <Eigen/Dense>
 

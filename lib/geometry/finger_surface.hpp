@@ -3,7 +3,7 @@
 // triangle mesh: the x-z profile (a thickness-by-length rectangle with the three V-shaped joint
 // cutouts on the palm-side face z = 0) extruded over y in [-width/2, width/2].
 //
-// Only the plain TriMesh struct of mesh/tet_mesh.hpp is used (header-only, no CGAL), so molds,
+// Only the plain TriMesh struct of mesh_data/tet_mesh.hpp is used (header-only, no CGAL), so molds,
 // STL export and the mesher all start from the same surface.
 #include <Eigen/Core>
 #include <array>

@@ -4,10 +4,10 @@
 
 #include <Eigen/Core>
 
-#include "control/adaptive_controller.hpp"
-#include "control/rotor_allocation.hpp"
-#include "control/simulator.hpp"
-#include "control/so3.hpp"
+#include "softdrone/control/adaptive_controller.hpp"
+#include "softdrone/control/rotor_allocation.hpp"
+#include "softdrone/control/simulator.hpp"
+#include "softdrone/control/so3.hpp"
 
 namespace {
 

@@ -16,9 +16,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "fem/equilibrium_solver.hpp"
-#include "scene/scene_file.hpp"
-#include "mesh/structured_box_mesh.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
 namespace {

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "fem/equilibrium_solver.hpp"
-#include "scene/scene_file.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "geometry/finger_design.hpp"
-#include "mesh/cgal_finger_mesher.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/mesh/cgal_finger_mesher.hpp"
 
 namespace {
 

@@ -2,8 +2,8 @@
 // Target (issue 9): Design 2 in at most 10 s on the 2-core CI machine.
 #include <benchmark/benchmark.h>
 
-#include "geometry/finger_design.hpp"
-#include "mold/mold.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/mold/mold.hpp"
 
 namespace {
 

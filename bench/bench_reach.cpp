@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "geometry/finger_design.hpp"
-#include "metrics/fem_reach.hpp"
-#include "metrics/kinematic_reach.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/metrics/fem_reach.hpp"
+#include "softdrone/metrics/kinematic_reach.hpp"
 
 namespace softdrone {
 namespace {
@@ -106,7 +106,7 @@ void BM_FemReachSweep(benchmark::State& state) {
   state.counters["contact_pairs"] = r.contact_candidates;
   state.counters["path_mm"] = r.max_path_distance * 1e3;
   state.counters["end_mm"] = r.steps.empty() ? 0.0 : r.steps.back().flexor_rest_length * 1e3;
-  state.SetLabel(r.status + "/" + r.stop_reason);
+  state.SetLabel(std::string(to_string(r.status)) + "/" + to_string(r.stop_reason));
 }
 BENCHMARK(BM_FemReachSweep)
     ->ArgNames({"steps", "predictor", "tol", "end_0.1mm", "contact", "mid_tol", "low_rank"})

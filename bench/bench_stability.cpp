@@ -4,10 +4,10 @@
 // resolution).
 #include <benchmark/benchmark.h>
 
-#include "control/load_torque_fem.hpp"
-#include "control/planar_simulation.hpp"
-#include "control/theorem2_analysis.hpp"
-#include "scene/scene_file.hpp"
+#include "softdrone/control/load_torque_fem.hpp"
+#include "softdrone/control/planar_simulation.hpp"
+#include "softdrone/control/theorem2_analysis.hpp"
+#include "softdrone/scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

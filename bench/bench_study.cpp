@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "study/study_evaluator.hpp"
-#include "study/study_runner.hpp"
-#include "study/study_spec.hpp"
+#include "softdrone/study/study_evaluator.hpp"
+#include "softdrone/study/study_runner.hpp"
+#include "softdrone/study/study_spec.hpp"
 
 namespace {
 namespace fs = std::filesystem;

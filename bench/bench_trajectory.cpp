@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "trajectory/min_snap.hpp"
+#include "softdrone/trajectory/min_snap.hpp"
 
 namespace {
 

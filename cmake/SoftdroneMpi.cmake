@@ -2,7 +2,7 @@
 # libraries of the normal build (never a second build of the library), and a ctest that runs a
 # study on two ranks and checks the merged table equals a single run's.
 if(SOFTDRONE_WITH_MPI AND MPI_CXX_FOUND)
-  add_executable(softdrone_mpi_study ${PROJECT_SOURCE_DIR}/lib/study/mpi/mpi_study_main.cpp)
+  add_executable(softdrone_mpi_study ${PROJECT_SOURCE_DIR}/lib/softdrone/study/mpi/mpi_study_main.cpp)
   # MPI first: Ipopt's sequential MUMPS pulls in libmpiseq, whose stub MPI_Init would otherwise
   # win the dynamic symbol lookup and leave the real MPI uninitialised.
   target_link_libraries(softdrone_mpi_study PRIVATE MPI::MPI_CXX softdrone_study softdrone_runtime

@@ -1,9 +1,10 @@
-# One static library per module (lib/<module>/*.cpp), bundled into softdrone::softdrone.
+# One static library per module (lib/softdrone/<module>/*.cpp), bundled into softdrone::softdrone.
+# Headers are included as "softdrone/<module>/<file>.hpp" in the source tree and installed alike.
 # A module links only the modules below it in the data flow (docs/architecture.md), so a test
 # of one module builds only what it needs (CGAL stays inside mesh and mold).
-# Files named cgal_*.cpp in lib/mesh and lib/mold form their own targets (mesher, moldmaker) so
-# that modules which only need the plain TetMesh/TriMesh structs (lib/mesh_data) never compile CGAL;
-# the scene layer (lib/scene) meshes designs for the FEM, which itself links no mesher.
+# Files named cgal_*.cpp in mesh/ and mold/ form their own targets (mesher, moldmaker) so that
+# modules which only need the plain TetMesh/TriMesh structs (mesh_data/) never compile CGAL; the
+# scene layer (scene/) meshes designs for the FEM, which itself links no mesher.
 function(softdrone_module name)
   cmake_parse_arguments(ARG "" "DIR;GLOB" "DEPS;LIBS;EXCLUDE" ${ARGN})
   if(NOT ARG_DIR)
@@ -12,7 +13,7 @@ function(softdrone_module name)
   if(NOT ARG_GLOB)
     set(ARG_GLOB "*.cpp")
   endif()
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}/${ARG_GLOB})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/softdrone/${ARG_DIR}/${ARG_GLOB})
   foreach(pattern ${ARG_EXCLUDE})
     list(FILTER sources EXCLUDE REGEX "${pattern}")
   endforeach()
@@ -23,12 +24,15 @@ function(softdrone_module name)
     add_library(softdrone_${name} INTERFACE)
     set(scope INTERFACE)
   endif()
-  target_include_directories(softdrone_${name} ${scope} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(softdrone_${name} ${scope} $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                        $<INSTALL_INTERFACE:include>)
   target_link_libraries(softdrone_${name} ${scope} ${ARG_DEPS} ${ARG_LIBS})
   if(sources)
-    target_link_libraries(softdrone_${name} PRIVATE softdrone_warnings softdrone_sanitize)
+    target_link_libraries(softdrone_${name} PRIVATE $<BUILD_INTERFACE:softdrone_warnings>
+                                                    $<BUILD_INTERFACE:softdrone_sanitize>)
     target_compile_definitions(softdrone_${name} PUBLIC SOFTDRONE_VERSION="${PROJECT_VERSION}")
   endif()
+  set_target_properties(softdrone_${name} PROPERTIES EXPORT_NAME ${name})
   add_library(softdrone::${name} ALIAS softdrone_${name})
   set_property(GLOBAL APPEND PROPERTY SOFTDRONE_MODULES softdrone_${name})
 endfunction()
@@ -50,7 +54,7 @@ softdrone_module(mold DEPS softdrone_mesh EXCLUDE "/cgal_[^/]*$")
 softdrone_module(moldmaker DIR mold GLOB "cgal_*.cpp" DEPS softdrone_mold LIBS CGAL::CGAL)
 # GCC 12 reports -Wnull-dereference false positives deep inside CGAL's corefinement, without a
 # source location (so no pragma can silence them); source options come after the target's.
-file(GLOB mold_cgal_sources ${CMAKE_CURRENT_SOURCE_DIR}/mold/cgal_*.cpp)
+file(GLOB mold_cgal_sources ${CMAKE_CURRENT_SOURCE_DIR}/softdrone/mold/cgal_*.cpp)
 if(mold_cgal_sources AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(${mold_cgal_sources} PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 endif()
@@ -60,4 +64,5 @@ softdrone_module(study DEPS softdrone_metrics softdrone_optim softdrone_ik softd
 get_property(modules GLOBAL PROPERTY SOFTDRONE_MODULES)
 add_library(softdrone INTERFACE)
 target_link_libraries(softdrone INTERFACE ${modules})
+set_target_properties(softdrone PROPERTIES EXPORT_NAME softdrone)
 add_library(softdrone::softdrone ALIAS softdrone)

@@ -5,7 +5,8 @@ set(SOFTDRONE_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 # Test folders whose code needs more than the module of the same name.
 set(test_link_mesh softdrone_mesher)
 set(test_link_mold softdrone_moldmaker)
-set(test_link_fem softdrone_scene)  # the Design 2 scene files of the P2 and low-rank tests
+set(test_link_fem softdrone_scene)
+set(test_link_runtime softdrone_fem)  # tools/runtime's test uses the FEM's serial scope  # the Design 2 scene files of the P2 and low-rank tests
 file(GLOB module_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${module_dirs})
   get_filename_component(module ${dir} NAME)
@@ -23,10 +24,25 @@ foreach(dir ${module_dirs})
   endif()
 endforeach()
 
+# The runtime switched off: the same tests, with the library's plain behaviour expected.
+if(TARGET test_runtime)
+  gtest_discover_tests(test_runtime TEST_PREFIX plain. DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT SOFTDRONE_PLAIN_RUNTIME=1 TIMEOUT 60)
+endif()
+
 # scripts/bench_table.py (BENCHMARKS.md from Google Benchmark JSON) on a committed sample.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME bench_table COMMAND ${Python3_EXECUTABLE}
                                     ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_table_test.py
                                     ${PROJECT_SOURCE_DIR})
+endif()
+
+# An installed tree used by a project of its own (find_package(softdrone), softdrone::softdrone).
+# Not with the sanitizers: their instrumented archives need the sanitizer runtime at link time.
+if(NOT SOFTDRONE_SANITIZE)
+  add_test(NAME consumer.FindPackageBuildAndRun
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(consumer.FindPackageBuildAndRun PROPERTIES TIMEOUT 600)
 endif()

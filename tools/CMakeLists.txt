@@ -12,6 +12,8 @@ target_link_libraries(softdrone_cli PRIVATE softdrone::softdrone CLI11::CLI11 so
 add_library(softdrone_runtime OBJECT runtime/openmp_inactive_regions.cpp
                                      runtime/cholmod_huge_pages.cpp runtime/runtime_switch.cpp)
 target_link_libraries(softdrone_runtime PRIVATE SuiteSparse::CHOLMOD OpenMP::OpenMP_CXX
-                                                ${CMAKE_DL_LIBS} softdrone_warnings softdrone_sanitize)
+                                                ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:softdrone_warnings>
+                                                $<BUILD_INTERFACE:softdrone_sanitize>)
+set_target_properties(softdrone_runtime PROPERTIES EXPORT_NAME runtime)
 add_library(softdrone::runtime ALIAS softdrone_runtime)
 target_link_libraries(softdrone_cli PRIVATE softdrone_runtime)

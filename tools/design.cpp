@@ -3,7 +3,7 @@
 #include <iostream>
 #include <numbers>
 
-#include "geometry/finger_design.hpp"
+#include "softdrone/geometry/finger_design.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

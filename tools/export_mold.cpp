@@ -1,10 +1,10 @@
 // softdrone export-mold DESIGN.json --out DIR [--wall M] [--clearance M] [--json]: the two-part
-// casting mold of a finger (lib/mold), written as laid-flat STL parts, a VTU preview and JSON.
+// casting mold of a finger (lib/softdrone/mold), written as laid-flat STL parts, a VTU preview and JSON.
 #include <iostream>
 
-#include "geometry/finger_design.hpp"
-#include "io/log.hpp"
-#include "mold/mold.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/mold/mold.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

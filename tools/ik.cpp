@@ -9,13 +9,13 @@
 #include <numbers>
 #include <sstream>
 
-#include "scene/scene_file.hpp"
-#include "geometry/finger_design.hpp"
-#include "ik/fem_fingertip_model.hpp"
-#include "ik/tendon_ik.hpp"
-#include "io/input_error.hpp"
-#include "io/json_reader.hpp"
-#include "io/log.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/ik/fem_fingertip_model.hpp"
+#include "softdrone/ik/tendon_ik.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/json_reader.hpp"
+#include "softdrone/io/log.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

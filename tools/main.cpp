@@ -5,7 +5,7 @@
 #include <iostream>
 #include <map>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

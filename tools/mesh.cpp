@@ -7,17 +7,17 @@
 #include <filesystem>
 #include <iostream>
 
-#include "geometry/finger_design.hpp"
-#include "geometry/finger_surface.hpp"
-#include "io/input_error.hpp"
-#include "io/log.hpp"
-#include "io/vtu_writer.hpp"
-#include "mesh/cgal_finger_mesher.hpp"
-#include "mesh/finger_assembly.hpp"
-#include "mesh/mesh_io.hpp"
-#include "mesh/mesh_quality.hpp"
-#include "mesh/stl_io.hpp"
-#include "mesh/surface_topology.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/geometry/finger_surface.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/io/vtu_writer.hpp"
+#include "softdrone/mesh/cgal_finger_mesher.hpp"
+#include "softdrone/mesh/finger_assembly.hpp"
+#include "softdrone/mesh/mesh_io.hpp"
+#include "softdrone/mesh/mesh_quality.hpp"
+#include "softdrone/mesh/stl_io.hpp"
+#include "softdrone/mesh/surface_topology.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

@@ -1,9 +1,9 @@
 // softdrone optimize OPT.json --out DIR [--json]: kinematic design optimization through
-// lib/optim (multi-start Ipopt), then the FEM refinement when requested and available.
+// lib/softdrone/optim (multi-start Ipopt), then the FEM refinement when requested and available.
 #include <iostream>
 #include <memory>
 
-#include "study/design_optimizer.hpp"
+#include "softdrone/study/design_optimizer.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {
@@ -35,7 +35,7 @@ Action setup(CLI::App& app) {
     if (*json) {
       print_json(report);
     } else {
-      std::cout << spec.name << ": " << r.status << ", "
+      std::cout << spec.name << ": " << optim::to_string(r.status) << ", "
                 << (spec.objective == DesignObjective::workspace ? "workspace " : "reach ")
                 << r.objective << " (base design " << r.initial_objective << "), "
                 << r.starts.size() << " starts, " << r.iterations << " iterations, "
@@ -48,10 +48,7 @@ Action setup(CLI::App& app) {
       }
       if (!r.fem.is_null()) std::cout << "  FEM refinement: " << r.fem.dump() << "\n";
     }
-    return r.feasible && (r.status == "converged" || r.status == "function_tolerance" ||
-                          r.status == "parameter_tolerance")
-               ? 0
-               : 1;
+    return r.feasible && r.converged() ? 0 : 1;
   };
 }
 

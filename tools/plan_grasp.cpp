@@ -9,16 +9,16 @@
 #include <memory>
 #include <sstream>
 
-#include "scene/scene_file.hpp"
-#include "ik/fem_fingertip_model.hpp"
-#include "ik/grasp_plan.hpp"
-#include "ik/kinematic_gripper_model.hpp"
-#include "io/atomic_file.hpp"
-#include "io/hdf5_file.hpp"
-#include "io/input_error.hpp"
-#include "io/log.hpp"
-#include "io/plot.hpp"
-#include "io/vtu_writer.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "softdrone/ik/fem_fingertip_model.hpp"
+#include "softdrone/ik/grasp_plan.hpp"
+#include "softdrone/ik/kinematic_gripper_model.hpp"
+#include "softdrone/io/atomic_file.hpp"
+#include "softdrone/io/hdf5_file.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/io/plot.hpp"
+#include "softdrone/io/vtu_writer.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

@@ -7,16 +7,16 @@
 #include <iostream>
 #include <numbers>
 
-#include "io/atomic_file.hpp"
-#include "io/input_error.hpp"
-#include "io/log.hpp"
-#include "mesh/cgal_finger_mesher.hpp"
-#include "metrics/reach_study.hpp"
+#include "softdrone/io/atomic_file.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/io/units.hpp"
+#include "softdrone/mesh/cgal_finger_mesher.hpp"
+#include "softdrone/metrics/reach_study.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Options {
   std::string design;
@@ -110,7 +110,8 @@ Action setup(CLI::App& app) {
     const ReachStudy study = build_study(*o);  // all input checked before anything is written
     const auto evaluations = evaluate_reach_study(study);
     bool fem_ok = true;
-    for (const auto& e : evaluations) fem_ok = fem_ok && (!e.fem || e.fem->status == "ok");
+    for (const auto& e : evaluations)
+      fem_ok = fem_ok && (!e.fem || e.fem->status == FemReachStatus::ok);
     nlohmann::json out = {{"status", fem_ok ? "ok" : "fem_failed"},
                           {"model", study.model},
                           {"study", study.source.string()},
@@ -140,9 +141,10 @@ Action setup(CLI::App& app) {
                   << r.longest_rigid_segment * 1e3 << " mm\n"
                   << std::setprecision(4);
         if (e.fem) {
-          std::cout << "  fem: " << e.fem->status << ", " << e.fem->steps.size() << " equilibria ("
-                    << e.fem->stop_reason << " at joint 1 " << std::setprecision(1)
-                    << e.fem->final_joint1 / kDeg << " deg), reach " << std::setprecision(4)
+          std::cout << "  fem: " << to_string(e.fem->status) << ", " << e.fem->steps.size()
+                    << " equilibria (" << to_string(e.fem->stop_reason) << " at joint 1 "
+                    << std::setprecision(1) << e.fem->final_joint1 / kDeg << " deg), reach "
+                    << std::setprecision(4)
                     << (e.fem->steps.empty() ? 0.0 : e.fem->steps.back().reach) << " m; tip within "
                     << e.fem->max_path_distance * 1e3 << " mm of the 1-DOF path (rms "
                     << e.fem->rms_path_distance * 1e3 << " mm)\n";

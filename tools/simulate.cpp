@@ -8,12 +8,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "control/simulation_spec.hpp"
-#include "io/atomic_file.hpp"
-#include "io/hdf5_file.hpp"
-#include "io/log.hpp"
-#include "io/plot.hpp"
-#include "io/vtu_writer.hpp"
+#include "softdrone/control/simulation_spec.hpp"
+#include "softdrone/io/atomic_file.hpp"
+#include "softdrone/io/hdf5_file.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/io/plot.hpp"
+#include "softdrone/io/vtu_writer.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

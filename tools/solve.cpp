@@ -2,11 +2,11 @@
 // equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method; exit 1 if it did not converge.
 #include <iostream>
 
-#include "fem/equilibrium_output.hpp"
-#include "fem/equilibrium_solver.hpp"
-#include "scene/scene_file.hpp"
-#include "io/log.hpp"
-#include "io/vtu_writer.hpp"
+#include "softdrone/fem/equilibrium_output.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/io/vtu_writer.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

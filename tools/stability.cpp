@@ -7,11 +7,11 @@
 #include <memory>
 #include <optional>
 
-#include "control/load_torque.hpp"
-#include "control/theorem2_analysis.hpp"
-#include "control/theorem2_study.hpp"
-#include "io/input_error.hpp"
-#include "io/json_reader.hpp"
+#include "softdrone/control/load_torque.hpp"
+#include "softdrone/control/theorem2_analysis.hpp"
+#include "softdrone/control/theorem2_study.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/json_reader.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

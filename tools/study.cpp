@@ -1,4 +1,4 @@
-// softdrone study run|merge|summary: design studies (lib/study).
+// softdrone study run|merge|summary: design studies (lib/softdrone/study).
 //   study run STUDY.json --out FILE.h5 [--shard K/N] [--threads T] [--json]
 //   study merge A.h5 B.h5 ... --out FILE.h5 [--json]
 //   study summary FILE.h5 --out DIR [--json]
@@ -6,11 +6,11 @@
 #include <iostream>
 #include <memory>
 
-#include "io/input_error.hpp"
-#include "study/study_runner.hpp"
-#include "study/study_spec.hpp"
-#include "study/study_summary.hpp"
-#include "study/study_table.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/study/study_runner.hpp"
+#include "softdrone/study/study_spec.hpp"
+#include "softdrone/study/study_summary.hpp"
+#include "softdrone/study/study_table.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

@@ -5,12 +5,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "io/atomic_file.hpp"
-#include "io/hdf5_file.hpp"
-#include "io/input_error.hpp"
-#include "io/log.hpp"
+#include "softdrone/io/atomic_file.hpp"
+#include "softdrone/io/hdf5_file.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
 #include "subcommand.hpp"
-#include "trajectory/trajectory_spec.hpp"
+#include "softdrone/trajectory/trajectory_spec.hpp"
 
 namespace softdrone::cli {
 namespace {

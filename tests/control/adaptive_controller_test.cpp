@@ -1,8 +1,8 @@
-#include "control/adaptive_controller.hpp"
+#include "softdrone/control/adaptive_controller.hpp"
 
 #include <gtest/gtest.h>
 
-#include "control/simulator.hpp"
+#include "softdrone/control/simulator.hpp"
 
 namespace softdrone {
 namespace {

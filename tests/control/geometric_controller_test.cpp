@@ -1,12 +1,12 @@
-#include "control/geometric_controller.hpp"
+#include "softdrone/control/geometric_controller.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
-#include "control/simulator.hpp"
-#include "control/so3.hpp"
-#include "trajectory/min_snap.hpp"
+#include "softdrone/control/simulator.hpp"
+#include "softdrone/control/so3.hpp"
+#include "softdrone/trajectory/min_snap.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,14 +1,14 @@
 // The FEM gripper as a Theorem 2 load: a mirror-symmetric two-finger gripper must give
 // tau(0) = 0 and an odd tau(theta), the pin reactions must balance gravity, and the soft load
 // must satisfy (6.26)-(6.27).
-#include "control/load_torque_fem.hpp"
+#include "softdrone/control/load_torque_fem.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "control/theorem2_bounds.hpp"
-#include "mesh/structured_box_mesh.hpp"
+#include "softdrone/control/theorem2_bounds.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,4 +1,4 @@
-#include "control/load_torque.hpp"
+#include "softdrone/control/load_torque.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

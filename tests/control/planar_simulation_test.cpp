@@ -1,10 +1,10 @@
-#include "control/planar_simulation.hpp"
+#include "softdrone/control/planar_simulation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "control/planar_quadrotor.hpp"
+#include "softdrone/control/planar_quadrotor.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,10 +1,10 @@
-#include "control/quadrotor_dynamics.hpp"
+#include "softdrone/control/quadrotor_dynamics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
-#include "control/so3.hpp"
+#include "softdrone/control/so3.hpp"
 
 namespace softdrone {
 namespace {

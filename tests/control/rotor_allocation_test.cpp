@@ -1,4 +1,4 @@
-#include "control/rotor_allocation.hpp"
+#include "softdrone/control/rotor_allocation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "control/simulation_spec.hpp"
+#include "softdrone/control/simulation_spec.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

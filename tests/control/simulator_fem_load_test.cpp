@@ -1,11 +1,11 @@
-#include "control/simulator_fem_load.hpp"
+#include "softdrone/control/simulator_fem_load.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "scene/scene_file.hpp"
-#include "mesh/structured_box_mesh.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,10 +1,10 @@
-#include "control/simulator.hpp"
+#include "softdrone/control/simulator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,4 +1,4 @@
-#include "control/so3.hpp"
+#include "softdrone/control/so3.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
-#include "control/theorem2_bounds.hpp"
+#include "softdrone/control/theorem2_bounds.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "control/theorem2_study.hpp"
-#include "io/input_error.hpp"
+#include "softdrone/control/theorem2_study.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

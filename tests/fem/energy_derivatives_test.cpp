@@ -5,13 +5,13 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "fem/derivative_checker.hpp"
-#include "fem/fem_model.hpp"
-#include "fem/gravity_energy.hpp"
-#include "fem/neo_hookean_energy.hpp"
-#include "fem/pin_energy.hpp"
-#include "fem/tendon_energy.hpp"
 #include "fem_test_util.hpp"
+#include "softdrone/fem/derivative_checker.hpp"
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/gravity_energy.hpp"
+#include "softdrone/fem/neo_hookean_energy.hpp"
+#include "softdrone/fem/pin_energy.hpp"
+#include "softdrone/fem/tendon_energy.hpp"
 
 namespace softdrone {
 namespace {

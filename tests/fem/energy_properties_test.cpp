@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstring>
 
-#include "fem/fem_model.hpp"
-#include "fem/neo_hookean_energy.hpp"
-#include "fem/sparse_assembler.hpp"
 #include "fem_test_util.hpp"
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/neo_hookean_energy.hpp"
+#include "softdrone/fem/sparse_assembler.hpp"
 
 namespace softdrone {
 namespace {

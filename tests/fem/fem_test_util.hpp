@@ -6,10 +6,10 @@
 #include <random>
 #include <vector>
 
-#include "fem/derivative_checker.hpp"
-#include "fem/fem_model.hpp"
-#include "fem/fem_scene.hpp"
-#include "mesh/structured_box_mesh.hpp"
+#include "softdrone/fem/derivative_checker.hpp"
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
 
 namespace softdrone::test {
 
@@ -68,6 +68,22 @@ inline Eigen::Matrix3d random_rotation(unsigned seed) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
   return q.normalized().toRotationMatrix();
+}
+
+// The lower triangle of a box Hessian (20 x 2 x 3 cells, 1 % stretched: positive definite).
+inline Eigen::SparseMatrix<double> stretched_box_hessian() {
+  const FemScene scene = box_scene({0.2, 0.02, 0.025}, {20, 2, 3});
+  const FemModel model(scene.bodies[0], scene.material, scene.pin_stiffness, 0);
+  Eigen::VectorXd y = model.rest_positions();
+  for (int i = 0; i < model.num_nodes(); ++i) y[3 * i] *= 1.01;
+  Eigen::SparseMatrix<double> h;
+  model.hessian(y, false, h);
+  return h;
+}
+
+// The symmetric matrix whose lower triangle is LOWER, dense.
+inline Eigen::MatrixXd dense_symmetric(const Eigen::SparseMatrix<double>& lower) {
+  return Eigen::MatrixXd(lower).selfadjointView<Eigen::Lower>();
 }
 
 }  // namespace softdrone::test

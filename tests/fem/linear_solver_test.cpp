@@ -13,30 +13,15 @@
 #include <string>
 #include <vector>
 
-#include "fem/dense_cholesky_solver.hpp"
-#include "fem/low_rank_update_solver.hpp"
-#include "fem/newton_loop.hpp"
-#include "fem/newton_solver.hpp"
-#include "fem/sparse_cholesky_solver.hpp"
 #include "fem_test_util.hpp"
+#include "softdrone/fem/dense_cholesky_solver.hpp"
+#include "softdrone/fem/low_rank_update_solver.hpp"
+#include "softdrone/fem/newton_loop.hpp"
+#include "softdrone/fem/newton_solver.hpp"
+#include "softdrone/fem/sparse_cholesky_solver.hpp"
 
 namespace softdrone {
 namespace {
-
-// The lower triangle of a box Hessian (20 x 2 x 3 cells, 1 % stretched: positive definite).
-Eigen::SparseMatrix<double> box_hessian() {
-  const FemScene scene = test::box_scene({0.2, 0.02, 0.025}, {20, 2, 3});
-  const FemModel model(scene.bodies[0], scene.material, scene.pin_stiffness, 0);
-  Eigen::VectorXd y = model.rest_positions();
-  for (int i = 0; i < model.num_nodes(); ++i) y[3 * i] *= 1.01;
-  Eigen::SparseMatrix<double> h;
-  model.hessian(y, false, h);
-  return h;
-}
-
-Eigen::MatrixXd dense(const Eigen::SparseMatrix<double>& lower) {
-  return Eigen::MatrixXd(lower).selfadjointView<Eigen::Lower>();
-}
 
 // The normwise backward error |H x - B| / (|H| |x|) of a solve: ~1e-16 for a stable one,
 // whatever H's condition number.
@@ -56,8 +41,8 @@ std::vector<std::function<std::unique_ptr<LinearSolver>()>> every_solver() {
 }
 
 TEST(LinearSolver, EveryImplementationSolvesLikeTheDenseReference) {
-  const Eigen::SparseMatrix<double> h = box_hessian();
-  const Eigen::MatrixXd full = dense(h);
+  const Eigen::SparseMatrix<double> h = test::stretched_box_hessian();
+  const Eigen::MatrixXd full = test::dense_symmetric(h);
   const Eigen::MatrixXd b = Eigen::MatrixXd::Random(h.rows(), 3);
   const Eigen::MatrixXd reference = full.llt().solve(b);
   for (const auto& make : every_solver()) {
@@ -77,11 +62,11 @@ TEST(LinearSolver, EveryImplementationSolvesLikeTheDenseReference) {
 }
 
 TEST(LinearSolver, EveryImplementationRefusesAMatrixThatIsNotPositiveDefinite) {
-  const Eigen::SparseMatrix<double> h = box_hessian();
-  const double lambda_min =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dense(h), Eigen::EigenvaluesOnly)
-          .eigenvalues()
-          .minCoeff();
+  const Eigen::SparseMatrix<double> h = test::stretched_box_hessian();
+  const double lambda_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(test::dense_symmetric(h),
+                                                                           Eigen::EigenvaluesOnly)
+                                .eigenvalues()
+                                .minCoeff();
   ASSERT_GT(lambda_min, 0.0);
   // H - 1.01 lambda_min I has one negative eigenvalue; H - 0.99 lambda_min I none.
   auto shifted = [&](double s) {
@@ -98,7 +83,7 @@ TEST(LinearSolver, EveryImplementationRefusesAMatrixThatIsNotPositiveDefinite) {
 }
 
 TEST(LinearSolver, TheSparseChoiceSplitsExactlyTheFactorsAboveItsThreshold) {
-  const Eigen::SparseMatrix<double> h = box_hessian();
+  const Eigen::SparseMatrix<double> h = test::stretched_box_hessian();
   SparseCholeskySolver one(std::numeric_limits<double>::infinity());
   one.analyse(h);
   EXPECT_FALSE(one.splits());
@@ -113,12 +98,12 @@ TEST(LinearSolver, TheSparseChoiceSplitsExactlyTheFactorsAboveItsThreshold) {
 }
 
 TEST(LowRankUpdateSolver, SolvesKPlusVVTransposedFromKsFactor) {
-  const Eigen::SparseMatrix<double> k = box_hessian();
+  const Eigen::SparseMatrix<double> k = test::stretched_box_hessian();
   const Eigen::Index n = k.rows();
-  const double scale = dense(k).diagonal().maxCoeff();
+  const double scale = test::dense_symmetric(k).diagonal().maxCoeff();
   const Eigen::MatrixXd v = std::sqrt(scale) * Eigen::MatrixXd::Random(n, 3);
   const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 2);
-  const Eigen::MatrixXd h = dense(k) + v * v.transpose();
+  const Eigen::MatrixXd h = test::dense_symmetric(k) + v * v.transpose();
   for (const auto& make : every_solver()) {
     LowRankUpdateSolver solver(make());
     solver.analyse(k);
@@ -126,7 +111,7 @@ TEST(LowRankUpdateSolver, SolvesKPlusVVTransposedFromKsFactor) {
     EXPECT_LT(backward_error(h, solver.solve(b), b), 1e-14) << solver.k_solver().name();
     // With no columns it is K's own solve.
     ASSERT_TRUE(solver.factorise(k, Eigen::MatrixXd(n, 0)));
-    EXPECT_LT(backward_error(dense(k), solver.solve(b), b), 1e-14);
+    EXPECT_LT(backward_error(test::dense_symmetric(k), solver.solve(b), b), 1e-14);
   }
 }
 

@@ -11,11 +11,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fem/equilibrium_solver.hpp"
-#include "fem/newton_solver.hpp"
-#include "fem/quadratic_body.hpp"
 #include "fem_test_util.hpp"
-#include "scene/scene_file.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/fem/newton_solver.hpp"
+#include "softdrone/fem/quadratic_body.hpp"
+#include "softdrone/scene/scene_file.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
-#include "fem/equilibrium_solver.hpp"
 #include "fem_test_util.hpp"
-#include "io/input_error.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {

@@ -7,14 +7,14 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "fem/derivative_checker.hpp"
-#include "fem/neo_hookean_energy.hpp"
-#include "fem/neo_hookean_p2_energy.hpp"
-#include "fem/neo_hookean_point.hpp"
-#include "fem/sparse_assembler.hpp"
 #include "fem_test_util.hpp"
-#include "io/input_error.hpp"
-#include "mesh/quadratic_tet_mesh.hpp"
+#include "softdrone/fem/derivative_checker.hpp"
+#include "softdrone/fem/neo_hookean_energy.hpp"
+#include "softdrone/fem/neo_hookean_p2_energy.hpp"
+#include "softdrone/fem/neo_hookean_point.hpp"
+#include "softdrone/fem/sparse_assembler.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/quadratic_tet_mesh.hpp"
 
 namespace softdrone {
 namespace {

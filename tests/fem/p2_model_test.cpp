@@ -9,14 +9,14 @@
 #include <string>
 #include <utility>
 
-#include "fem/derivative_checker.hpp"
-#include "fem/equilibrium_output.hpp"
-#include "fem/equilibrium_solver.hpp"
-#include "fem/quadratic_body.hpp"
 #include "fem_test_util.hpp"
-#include "scene/scene_file.hpp"
-#include "io/hdf5_file.hpp"
-#include "io/input_error.hpp"
+#include "softdrone/fem/derivative_checker.hpp"
+#include "softdrone/fem/equilibrium_output.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/fem/quadratic_body.hpp"
+#include "softdrone/io/hdf5_file.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/scene/scene_file.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

@@ -10,30 +10,15 @@
 #include <Eigen/SparseCholesky>
 #include <set>
 
-#include "fem/newton_solver.hpp"
-#include "fem/schur_cholesky.hpp"
 #include "fem_test_util.hpp"
+#include "softdrone/fem/newton_solver.hpp"
+#include "softdrone/fem/schur_cholesky.hpp"
 
 namespace softdrone {
 namespace {
 
-// The lower triangle of a box Hessian (20 x 2 x 3 cells, 1% stretched: positive definite).
-Eigen::SparseMatrix<double> box_hessian() {
-  const FemScene scene = test::box_scene({0.2, 0.02, 0.025}, {20, 2, 3});
-  const FemModel model(scene.bodies[0], scene.material, scene.pin_stiffness, 0);
-  Eigen::VectorXd y = model.rest_positions();
-  for (int i = 0; i < model.num_nodes(); ++i) y[3 * i] *= 1.01;
-  Eigen::SparseMatrix<double> h;
-  model.hessian(y, false, h);
-  return h;
-}
-
-Eigen::MatrixXd dense(const Eigen::SparseMatrix<double>& lower) {
-  return Eigen::MatrixXd(lower).selfadjointView<Eigen::Lower>();
-}
-
 TEST(SchurCholesky, SplitsTheGraphAndSolvesLikeOneFactor) {
-  const Eigen::SparseMatrix<double> h = box_hessian();
+  const Eigen::SparseMatrix<double> h = test::stretched_box_hessian();
   const int n = static_cast<int>(h.rows());
   SchurCholesky split(h);
   // A separator across the beam (a node layer or so, 3 x 4 nodes = 36 rows), two real halves.
@@ -45,7 +30,7 @@ TEST(SchurCholesky, SplitsTheGraphAndSolvesLikeOneFactor) {
   ASSERT_TRUE(split.factorize(h));
   const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 3);
   const Eigen::MatrixXd x = split.solve(b);
-  const Eigen::MatrixXd full = dense(h);
+  const Eigen::MatrixXd full = test::dense_symmetric(h);
   EXPECT_LT((full * x - b).norm() / b.norm(), 1e-11);
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> reference(h);
   ASSERT_EQ(reference.info(), Eigen::Success);
@@ -57,7 +42,7 @@ TEST(SchurCholesky, SplitsTheGraphAndSolvesLikeOneFactor) {
 }
 
 TEST(SchurCholesky, RefusesExactlyTheMatricesThatAreNotPositiveDefinite) {
-  const Eigen::SparseMatrix<double> h = box_hessian();
+  const Eigen::SparseMatrix<double> h = test::stretched_box_hessian();
   SchurCholesky split(h);
   const std::vector<int>& sep = split.separator();
   const std::set<int> in_separator(sep.begin(), sep.end());
@@ -65,7 +50,7 @@ TEST(SchurCholesky, RefusesExactlyTheMatricesThatAreNotPositiveDefinite) {
   // is positive definite iff T - mu I is, T = S - C' H_II^-1 C the Schur complement. Each half
   // holds S - C_h' A_h^-1 C_h >= T, so for mu just above lambda_min(T) the halves still
   // factorise and only T fails.
-  const Eigen::MatrixXd full = dense(h);
+  const Eigen::MatrixXd full = test::dense_symmetric(h);
   const int n = static_cast<int>(h.rows()), ns = split.separator_size();
   std::vector<int> interior;
   for (int i = 0; i < n; ++i)
@@ -82,7 +67,8 @@ TEST(SchurCholesky, RefusesExactlyTheMatricesThatAreNotPositiveDefinite) {
   };
   for (double factor : {0.999, 1.001}) {
     const Eigen::SparseMatrix<double> m = shifted(factor * lambda);
-    const bool positive_definite = Eigen::LLT<Eigen::MatrixXd>(dense(m)).info() == Eigen::Success;
+    const bool positive_definite =
+        Eigen::LLT<Eigen::MatrixXd>(test::dense_symmetric(m)).info() == Eigen::Success;
     EXPECT_EQ(positive_definite, factor < 1.0);
     EXPECT_EQ(split.factorize(m), positive_definite) << "mu = " << factor << " lambda_min(T)";
   }
@@ -98,7 +84,7 @@ TEST(SchurCholesky, RefusesExactlyTheMatricesThatAreNotPositiveDefinite) {
 }
 
 TEST(SchurCholesky, GivesTheSameBitsOnOneThreadAndOnTwo) {
-  const Eigen::SparseMatrix<double> h = box_hessian();
+  const Eigen::SparseMatrix<double> h = test::stretched_box_hessian();
   const Eigen::MatrixXd b = Eigen::MatrixXd::Random(h.rows(), 2);
   const int threads = omp_get_max_threads();
   Eigen::MatrixXd x[2];
@@ -132,7 +118,7 @@ TEST(SchurCholesky, NewtonWithTheSplitFindsTheEquilibriumWithoutIt) {
     const Eigen::VectorXd lambda = solver.solve_at_solution(g);
     Eigen::SparseMatrix<double> h;
     model.hessian(solver.positions(), false, h);
-    EXPECT_LT((dense(h) * lambda - g).norm() / g.norm(), 1e-9);
+    EXPECT_LT((test::dense_symmetric(h) * lambda - g).norm() / g.norm(), 1e-9);
   }
   const Eigen::VectorXd sag = y[0] - model.rest_positions();
   EXPECT_GT(sag.cwiseAbs().maxCoeff(), 1e-3);  // a real deflection

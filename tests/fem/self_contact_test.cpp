@@ -1,5 +1,5 @@
-// Self-contact (lib/fem/self_contact_energy.hpp): derivatives against finite differences at
-// seeded random configurations, zero energy and force while the faces are apart, a repelling
+// Self-contact (lib/softdrone/fem/self_contact_energy.hpp): derivatives against finite differences
+// at seeded random configurations, zero energy and force while the faces are apart, a repelling
 // force when they interpenetrate, invariance under rigid motions, PSD projection.
 #include <gtest/gtest.h>
 
@@ -8,14 +8,14 @@
 #include <cmath>
 #include <random>
 
-#include "fem/derivative_checker.hpp"
-#include "fem/fem_model.hpp"
-#include "fem/newton_solver.hpp"
-#include "fem/self_contact_energy.hpp"
 #include "fem_test_util.hpp"
-#include "io/input_error.hpp"
-#include "mesh/structured_box_mesh.hpp"
-#include "mesh/surface_topology.hpp"
+#include "softdrone/fem/derivative_checker.hpp"
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/newton_solver.hpp"
+#include "softdrone/fem/self_contact_energy.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
+#include "softdrone/mesh/surface_topology.hpp"
 
 namespace softdrone {
 namespace {

@@ -2,8 +2,8 @@
 // finite differences of the whole equilibrium map l -> Y(l).
 #include <gtest/gtest.h>
 
-#include "fem/equilibrium_solver.hpp"
 #include "fem_test_util.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
 
 namespace softdrone {
 namespace {

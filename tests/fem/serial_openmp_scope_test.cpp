@@ -2,7 +2,7 @@
 // by the standard per-thread controls only; outside a scope, on other threads and after it,
 // OpenMP behaves as usual. And the library leaves the process as it found it: libgomp's own
 // GOMP_parallel, SuiteSparse's own allocator, every thread's OpenMP controls restored.
-#include "fem/serial_openmp_scope.hpp"
+#include "softdrone/fem/serial_openmp_scope.hpp"
 
 #include <SuiteSparse_config.h>
 #include <dlfcn.h>
@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
-#include "fem/equilibrium_solver.hpp"
 #include "fem_test_util.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
 
 namespace softdrone {
 namespace {

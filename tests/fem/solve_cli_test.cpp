@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/hdf5_file.hpp"
+#include "softdrone/io/hdf5_file.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

@@ -1,4 +1,4 @@
-#include "geometry/finger_design.hpp"
+#include "softdrone/geometry/finger_design.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {

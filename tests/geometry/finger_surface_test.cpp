@@ -1,4 +1,4 @@
-#include "geometry/finger_surface.hpp"
+#include "softdrone/geometry/finger_surface.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The tendon IK on the FEM forward model (lib/fem): a coarse four-finger gripper of Design 2's
+// The tendon IK on the FEM forward model (lib/softdrone/fem): a coarse four-finger gripper of Design 2's
 // finger boxes (no joint cutouts) placed on the palm, two flexors and two extensors per finger,
 // coupled as in Sec. 3.1.
 #include <gtest/gtest.h>
@@ -6,15 +6,15 @@
 #include <memory>
 #include <stdexcept>
 
-#include "fem/fem_scene.hpp"
-#include "geometry/finger_design.hpp"
-#include "ik/fem_fingertip_model.hpp"
-#include "ik/grasp_plan.hpp"
-#include "ik/tendon_coupling.hpp"
-#include "ik/tendon_ik.hpp"
-#include "ik/translated_copies.hpp"
-#include "mesh/structured_box_mesh.hpp"
-#include "optim/gradient_check.hpp"
+#include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/ik/fem_fingertip_model.hpp"
+#include "softdrone/ik/grasp_plan.hpp"
+#include "softdrone/ik/tendon_coupling.hpp"
+#include "softdrone/ik/tendon_ik.hpp"
+#include "softdrone/ik/translated_copies.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
+#include "softdrone/optim/gradient_check.hpp"
 
 namespace softdrone::ik {
 namespace {

@@ -6,11 +6,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "ik/drone_trajectory.hpp"
-#include "ik/grasp_plan.hpp"
-#include "ik/kinematic_gripper_model.hpp"
-#include "ik/tendon_schedule.hpp"
-#include "io/input_error.hpp"
+#include "softdrone/ik/drone_trajectory.hpp"
+#include "softdrone/ik/grasp_plan.hpp"
+#include "softdrone/ik/kinematic_gripper_model.hpp"
+#include "softdrone/ik/tendon_schedule.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone::ik {

@@ -6,13 +6,13 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "geometry/finger_design.hpp"
-#include "ik/grasp_objective.hpp"
-#include "ik/kinematic_gripper_model.hpp"
-#include "ik/tendon_coupling.hpp"
-#include "ik/tendon_ik.hpp"
-#include "io/input_error.hpp"
-#include "optim/gradient_check.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/ik/grasp_objective.hpp"
+#include "softdrone/ik/kinematic_gripper_model.hpp"
+#include "softdrone/ik/tendon_coupling.hpp"
+#include "softdrone/ik/tendon_ik.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/optim/gradient_check.hpp"
 
 namespace softdrone::ik {
 namespace {

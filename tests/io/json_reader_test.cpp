@@ -1,4 +1,4 @@
-#include "io/json_reader.hpp"
+#include "softdrone/io/json_reader.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "io/plot.hpp"
+#include "softdrone/io/plot.hpp"
 
 #include <gtest/gtest.h>
 

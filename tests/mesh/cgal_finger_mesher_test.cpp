@@ -1,4 +1,4 @@
-#include "mesh/cgal_finger_mesher.hpp"
+#include "softdrone/mesh/cgal_finger_mesher.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "geometry/finger_surface.hpp"
-#include "io/input_error.hpp"
-#include "mesh/finger_assembly.hpp"
-#include "mesh/mesh_quality.hpp"
-#include "mesh/surface_topology.hpp"
+#include "softdrone/geometry/finger_surface.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/finger_assembly.hpp"
+#include "softdrone/mesh/mesh_quality.hpp"
+#include "softdrone/mesh/surface_topology.hpp"
 #include "test_support.hpp"
 
 namespace softdrone {

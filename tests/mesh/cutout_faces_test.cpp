@@ -1,12 +1,12 @@
-// The cutout faces found on a CGAL mesh of Design 2 (lib/mesh/cutout_faces.hpp): they cover
+// The cutout faces found on a CGAL mesh of Design 2 (lib/softdrone/mesh/cutout_faces.hpp): they cover
 // the designed faces (area), lie on them, point into the gap, and a wrong frame is refused.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "io/input_error.hpp"
-#include "mesh/cutout_faces.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/cutout_faces.hpp"
 #include "test_support.hpp"
 
 namespace softdrone {

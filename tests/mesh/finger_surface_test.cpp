@@ -1,13 +1,13 @@
-#include "geometry/finger_surface.hpp"
+#include "softdrone/geometry/finger_surface.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "io/input_error.hpp"
-#include "mesh/stl_io.hpp"
-#include "mesh/surface_topology.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/stl_io.hpp"
+#include "softdrone/mesh/surface_topology.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

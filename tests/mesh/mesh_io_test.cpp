@@ -1,11 +1,11 @@
-#include "mesh/mesh_io.hpp"
+#include "softdrone/mesh/mesh_io.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "io/input_error.hpp"
-#include "mesh/structured_box_mesh.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
 #include "test_support.hpp"
 
 namespace softdrone {

@@ -8,8 +8,8 @@
 #include <set>
 #include <utility>
 
-#include "mesh/quadratic_tet_mesh.hpp"
-#include "mesh/structured_box_mesh.hpp"
+#include "softdrone/mesh/quadratic_tet_mesh.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
 namespace {

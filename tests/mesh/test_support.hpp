@@ -3,8 +3,8 @@
 // the suite fast); the CLI runs through support/cli.hpp.
 #include <filesystem>
 
-#include "geometry/finger_design.hpp"
-#include "mesh/cgal_finger_mesher.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/mesh/cgal_finger_mesher.hpp"
 #include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 

@@ -1,4 +1,4 @@
-#include "metrics/fem_reach.hpp"
+#include "softdrone/metrics/fem_reach.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {
@@ -96,7 +96,7 @@ TEST(FemReach, DistanceToPath) {
 
 TEST(FemReach, Design2SweepConvergesAndCloses) {
   const FemReachResult& r = design2_sweep();
-  ASSERT_EQ(r.status, "ok") << r.stop_reason;
+  ASSERT_EQ(r.status, FemReachStatus::ok) << to_string(r.stop_reason);
   ASSERT_EQ(r.steps.size(), 7u);
   for (const auto& s : r.steps) {
     EXPECT_TRUE(s.summary.converged()) << s.summary.report();
@@ -118,7 +118,7 @@ TEST(FemReach, Design2SweepConvergesAndCloses) {
     EXPECT_GT(r.steps[i].joint_angles[0], r.steps[i - 1].joint_angles[0]) << i;
     EXPECT_GT(r.steps[i].flexor_tension, 0.0) << i;
   }
-  EXPECT_EQ(r.stop_reason, "rest_length_limit");
+  EXPECT_EQ(r.stop_reason, FemReachStop::rest_length_limit);
   EXPECT_GT(r.final_joint1, 8 * kDeg);
   EXPECT_GT(r.workspace, 0.0);
 }
@@ -166,8 +166,8 @@ TEST(FemReach, SelfContactClosesPastTheOldFailurePointWithoutInvertedElements) {
   o.steps = 14;
   o.flexor_rest_length_end = 0.167;
   const FemReachResult r = fem_reach(design2(), design2_mesh(), o);
-  ASSERT_EQ(r.status, "ok") << r.stop_reason;
-  EXPECT_EQ(r.stop_reason, "rest_length_limit");
+  ASSERT_EQ(r.status, FemReachStatus::ok) << to_string(r.stop_reason);
+  EXPECT_EQ(r.stop_reason, FemReachStop::rest_length_limit);
   ASSERT_EQ(r.steps.size(), 15u);
   EXPECT_GT(r.contact_candidates, 0);
   for (const auto& s : r.steps) {
@@ -225,7 +225,7 @@ TEST(FemReach, DefaultQuadraticTetsCloseTheFingerLikeTheLinearModel) {
   o.fingertip_stiffness = true;
   const FingerMesh coarse = mesh_finger(design2());  // the default 8 mm
   const FemReachResult q = fem_reach(design2(), coarse, o);
-  ASSERT_EQ(q.status, "ok") << q.stop_reason;
+  ASSERT_EQ(q.status, FemReachStatus::ok) << to_string(q.stop_reason);
   ASSERT_EQ(q.steps.size(), 2u);
   EXPECT_GT(q.nodes, 4 * coarse.mesh.nodes.rows());  // edge nodes: about 6 x the vertices
   for (const auto& s : q.steps) EXPECT_TRUE(s.summary.converged()) << s.summary.report();

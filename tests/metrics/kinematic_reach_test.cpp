@@ -1,4 +1,4 @@
-#include "metrics/kinematic_reach.hpp"
+#include "softdrone/metrics/kinematic_reach.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <functional>
 #include <numbers>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {

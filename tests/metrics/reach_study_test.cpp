@@ -1,4 +1,4 @@
-#include "metrics/reach_study.hpp"
+#include "softdrone/metrics/reach_study.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -8,7 +8,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 

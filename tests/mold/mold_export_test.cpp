@@ -8,12 +8,12 @@
 #include <numbers>
 #include <sstream>
 
-#include "geometry/finger_design.hpp"
-#include "mesh/stl_io.hpp"
-#include "mold/lay_flat.hpp"
-#include "mold/mold.hpp"
-#include "mold/solid_ops.hpp"
-#include "mold/solid_primitives.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/mesh/stl_io.hpp"
+#include "softdrone/mold/lay_flat.hpp"
+#include "softdrone/mold/mold.hpp"
+#include "softdrone/mold/solid_ops.hpp"
+#include "softdrone/mold/solid_primitives.hpp"
 #include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "geometry/finger_design.hpp"
-#include "io/input_error.hpp"
-#include "mold/lay_flat.hpp"
-#include "mold/mold.hpp"
-#include "mold/solid_ops.hpp"
-#include "mold/solid_primitives.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mold/lay_flat.hpp"
+#include "softdrone/mold/mold.hpp"
+#include "softdrone/mold/solid_ops.hpp"
+#include "softdrone/mold/solid_primitives.hpp"
 
 namespace softdrone {
 namespace {

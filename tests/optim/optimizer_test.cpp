@@ -7,9 +7,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "io/input_error.hpp"
-#include "optim/gradient_check.hpp"
-#include "optim/optimizer.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/optim/gradient_check.hpp"
+#include "softdrone/optim/optimizer.hpp"
 
 namespace softdrone::optim {
 namespace {

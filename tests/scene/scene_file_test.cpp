@@ -7,10 +7,10 @@
 #include <sstream>
 #include <string>
 
-#include "fem/equilibrium_solver.hpp"
-#include "scene/scene_file.hpp"
-#include "io/input_error.hpp"
-#include "mesh/cgal_finger_mesher.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/cgal_finger_mesher.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

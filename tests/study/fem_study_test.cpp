@@ -9,13 +9,13 @@
 #include <fstream>
 #include <numbers>
 
-#include "io/input_error.hpp"
-#include "metrics/fem_reach.hpp"
-#include "study/design_optimizer.hpp"
-#include "study/fem_study_model.hpp"
-#include "study/study_runner.hpp"
-#include "study/study_spec.hpp"
-#include "study/study_table.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/metrics/fem_reach.hpp"
+#include "softdrone/study/design_optimizer.hpp"
+#include "softdrone/study/fem_study_model.hpp"
+#include "softdrone/study/study_runner.hpp"
+#include "softdrone/study/study_spec.hpp"
+#include "softdrone/study/study_table.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

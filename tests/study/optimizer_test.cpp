@@ -4,13 +4,13 @@
 #include <cmath>
 #include <fstream>
 
-#include "geometry/finger_design.hpp"
-#include "io/input_error.hpp"
-#include "metrics/kinematic_reach.hpp"
-#include "optim/gradient_check.hpp"
-#include "study/design_optimizer.hpp"
-#include "study/design_writer.hpp"
-#include "study/fem_study_model.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/metrics/kinematic_reach.hpp"
+#include "softdrone/optim/gradient_check.hpp"
+#include "softdrone/study/design_optimizer.hpp"
+#include "softdrone/study/design_writer.hpp"
+#include "softdrone/study/fem_study_model.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -118,8 +118,8 @@ TEST(DesignOptimizer, FindsTheClosedFormOptimumAndWritesALoadableDesign) {
   const DesignOptimizationSpec spec = load_design_optimization(kData / "closed_form_reach.json");
   const fs::path out = scratch("closed_form");
   const DesignOptimizationResult r = optimize_design(spec, out);
-  ASSERT_TRUE(r.feasible) << r.status;
-  EXPECT_EQ(r.status, "converged");
+  ASSERT_TRUE(r.feasible) << optim::to_string(r.status);
+  EXPECT_EQ(r.status, optim::Status::converged);
   EXPECT_EQ(r.starts.size(), 3u);
   EXPECT_LT(r.gradient_check_error, 1e-5);
   // Closed form: proximal = medial = 0.4 of the phalanges (the bound), distal the rest.
@@ -187,7 +187,7 @@ TEST(DesignOptimizer, RefineFemWithoutAFemRefinementBlockKeepsTheKinematicConstr
       [](const StudyDesign& d, const nlohmann::json&) { return d.finger.palm_width; });
   const DesignOptimizationResult r = optimize_design(spec, scratch("refine_default"));
   set_fem_design_objective(fem_design_objective);
-  ASSERT_TRUE(r.feasible) << r.status;
+  ASSERT_TRUE(r.feasible) << optim::to_string(r.status);
   ASSERT_TRUE(r.fem.is_object()) << r.fem.dump();
   EXPECT_EQ(r.fem["method"], "nlopt-cobyla") << r.fem.dump();
   Eigen::VectorXd x(1), g;

@@ -10,18 +10,18 @@
 #include <set>
 #include <thread>
 
-#include "geometry/finger_design.hpp"
-#include "io/input_error.hpp"
-#include "metrics/kinematic_reach.hpp"
-#include "study/design_parameter_registry.hpp"
-#include "study/design_parameters.hpp"
-#include "study/design_writer.hpp"
-#include "study/sampling.hpp"
-#include "study/study_evaluator.hpp"
-#include "study/study_runner.hpp"
-#include "study/study_spec.hpp"
-#include "study/study_summary.hpp"
-#include "study/study_table.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/metrics/kinematic_reach.hpp"
+#include "softdrone/study/design_parameter_registry.hpp"
+#include "softdrone/study/design_parameters.hpp"
+#include "softdrone/study/design_writer.hpp"
+#include "softdrone/study/sampling.hpp"
+#include "softdrone/study/study_evaluator.hpp"
+#include "softdrone/study/study_runner.hpp"
+#include "softdrone/study/study_spec.hpp"
+#include "softdrone/study/study_summary.hpp"
+#include "softdrone/study/study_table.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

@@ -1,10 +1,10 @@
-#include "trajectory/flatness.hpp"
+#include "softdrone/trajectory/flatness.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
-#include "trajectory/min_snap.hpp"
+#include "softdrone/trajectory/min_snap.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,11 +1,11 @@
-#include "trajectory/min_snap.hpp"
+#include "softdrone/trajectory/min_snap.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 #include <random>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,11 +1,11 @@
-#include "trajectory/trajectory_spec.hpp"
+#include "softdrone/trajectory/trajectory_spec.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <fstream>
 
-#include "io/input_error.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

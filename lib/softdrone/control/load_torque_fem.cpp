@@ -1,0 +1,126 @@
+#include "softdrone/control/load_torque_fem.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+// Lumped node masses (rho V / 4 per tet corner), assembled over the scene's bodies.
+Eigen::VectorXd node_masses(const FemScene& scene) {
+  int n = 0;
+  for (const auto& b : scene.bodies) n += static_cast<int>(b.mesh.nodes.rows());
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(n);
+  int offset = 0;
+  for (const auto& b : scene.bodies) {
+    for (int t = 0; t < b.mesh.tets.rows(); ++t) {
+      const Eigen::Vector3d a = b.mesh.nodes.row(b.mesh.tets(t, 0)).transpose();
+      const Eigen::Matrix3d e =
+          (Eigen::Matrix3d() << b.mesh.nodes.row(b.mesh.tets(t, 1)) - a.transpose(),
+           b.mesh.nodes.row(b.mesh.tets(t, 2)) - a.transpose(),
+           b.mesh.nodes.row(b.mesh.tets(t, 3)) - a.transpose())
+              .finished();
+      const double volume = std::abs(e.determinant()) / 6.0;
+      for (int k = 0; k < 4; ++k)
+        m[offset + b.mesh.tets(t, k)] += scene.material.density * volume / 4;
+    }
+    offset += static_cast<int>(b.mesh.nodes.rows());
+  }
+  return m;
+}
+
+// World from base with the base pitched by THETA (b_z = [-sin, 0, cos], b_x = [cos, 0, sin]).
+Eigen::Isometry3d pitched(const FemScene& scene, double theta) {
+  return Eigen::Isometry3d(Eigen::AngleAxisd(-theta, Eigen::Vector3d::UnitY())) * scene.base_pose;
+}
+
+}  // namespace
+
+FemTorqueCurve fem_load_torque_curve(const FemScene& scene, const FemLoadOptions& o) {
+  if (o.angles < 3 || o.angles % 2 == 0) {
+    throw InputError("", "angles", "must be an odd number >= 3 (the grid contains theta = 0)");
+  }
+  if (!(o.theta_max > 0.0 && o.theta_max <= 1.5707963267948966 + 1e-12)) {
+    throw InputError("", "theta_max", "must be in (0, pi/2] rad");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  FemTorqueCurve out;
+  EquilibriumSolver solver(scene);
+  const Eigen::VectorXd mass = node_masses(scene);
+  out.gripper_mass = mass.sum();
+  const Eigen::MatrixXd rest = solver.rest_positions();  // base frame
+  const double g = scene.gravity.norm();
+  const int half = o.angles / 2;
+  out.theta.assign(static_cast<std::size_t>(o.angles), 0.0);
+  out.torque.assign(static_cast<std::size_t>(o.angles), 0.0);
+  double lever = 0.0;  // a length scale for the torque check
+  for (int i = 0; i < rest.rows(); ++i)
+    lever = std::max(lever, (rest.row(i).transpose() - o.center_of_mass).norm());
+  auto solve_at = [&](int index, const Eigen::MatrixXd* warm) {
+    const double theta = o.theta_max * (index - half) / half;
+    const Eigen::Isometry3d pose = pitched(scene, theta);
+    const SolveSummary s = solver.solve(scene.rest_lengths, pose, warm);
+    if (!s.converged()) {
+      out.converged = false;
+      out.worst_status = "theta = " + std::to_string(theta) + ": " + s.report();
+    }
+    const Eigen::MatrixXd y = solver.positions();
+    const Eigen::Vector3d c = pose * o.center_of_mass;
+    Eigen::Vector3d pin_force = Eigen::Vector3d::Zero(), pin_torque = Eigen::Vector3d::Zero();
+    for (int b = 0; b < solver.num_bodies(); ++b) {
+      const int offset = solver.body_offsets()[static_cast<std::size_t>(b)];
+      for (int p : solver.model(b).body().pins) {
+        const Eigen::Vector3d x = pose * Eigen::Vector3d(rest.row(offset + p).transpose());
+        // The pin spring kappa/2 |y - x|^2 pulls the base point x towards the node y.
+        const Eigen::Vector3d node = y.row(offset + p).transpose();
+        const Eigen::Vector3d f = scene.pin_stiffness * (node - x);
+        pin_force += f;
+        pin_torque += (x - c).cross(f);
+      }
+    }
+    Eigen::Vector3d weight = Eigen::Vector3d::Zero(), gravity_torque = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d effective = scene.gravity - scene.body_acceleration;
+    for (int j = 0; j < y.rows(); ++j) {
+      const Eigen::Vector3d f = mass[j] * effective;
+      weight += f;
+      const Eigen::Vector3d r = y.row(j).transpose() - c;
+      gravity_torque += r.cross(f);
+    }
+    const double w = std::max(weight.norm(), 1e-300);
+    out.max_force_balance_error =
+        std::max(out.max_force_balance_error, (pin_force - weight).norm() / w);
+    out.max_torque_balance_error =
+        std::max(out.max_torque_balance_error,
+                 (pin_torque - gravity_torque).norm() / (w * std::max(lever, 1e-300)));
+    const auto k = static_cast<std::size_t>(index);
+    out.theta[k] = theta;
+    out.torque[k] = -pin_torque.y();  // planar sense: theta grows by a rotation about -y
+    if (index == half) {
+      // m_L = sum m_j (c - y_j) . e_z with the quadrotor level (Theorem 2).
+      for (int j = 0; j < y.rows(); ++j) out.first_moment += mass[j] * (c.z() - y(j, 2));
+    }
+    return y;
+  };
+  const Eigen::MatrixXd level = solve_at(half, nullptr);
+  Eigen::MatrixXd warm = level;
+  for (int i = half + 1; i < o.angles; ++i) warm = solve_at(i, &warm);
+  warm = level;
+  for (int i = half - 1; i >= 0; --i) warm = solve_at(i, &warm);
+  (void)g;
+  out.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::unique_ptr<TableLoad> make_fem_load_torque(const FemScene& scene, const FemLoadOptions& o,
+                                                const std::string& source) {
+  const FemTorqueCurve c = fem_load_torque_curve(scene, o);
+  if (!c.converged) throw ComputationError("FEM load torque: " + c.worst_status);
+  return std::make_unique<TableLoad>(c.theta, c.torque, std::max(c.first_moment, 0.0),
+                                     scene.gravity.norm(), source);
+}
+
+}  // namespace softdrone

@@ -1,0 +1,48 @@
+#pragma once
+// The FEM gripper as a Theorem 2 load (issue 7): the quasi-static gripper is solved with gravity
+// tilted by theta in the body frame (equivalently the base pitched by theta, b_z = [-sin theta,
+// 0, cos theta]), and tau_load(theta) is the moment of the pin reaction forces on the base about
+// the quadrotor's centre of mass, in the planar sense of increasing theta (minus the world y
+// component). m_L is the first moment of the gripper's (lumped) mass below the centre of mass
+// at theta = 0. The curve is tabulated on a grid of angles and interpolated (TableLoad).
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "softdrone/control/load_torque.hpp"
+#include "softdrone/fem/fem_scene.hpp"
+
+namespace softdrone {
+
+struct FemLoadOptions {
+  int angles = 31;                        // grid over [-theta_max, theta_max], odd
+  double theta_max = 1.5707963267948966;  // rad, <= pi/2
+  Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  // quadrotor CoM, base frame (m)
+};
+
+struct FemTorqueCurve {
+  std::vector<double> theta;   // rad
+  std::vector<double> torque;  // N m
+  double first_moment = 0.0;   // m_L, kg m
+  double gripper_mass = 0.0;   // kg
+  // max over angles of |sum of pin forces - gripper weight| / weight: equilibrium check.
+  double max_force_balance_error = 0.0;
+  // max over angles of |pin-reaction torque - gravity torque of the deformed mass| / (m g L):
+  // the two must agree at a quasi-static equilibrium.
+  double max_torque_balance_error = 0.0;
+  bool converged = true;     // every solve converged
+  std::string worst_status;  // a non-converged solve's report, if any
+  double solve_seconds = 0.0;
+};
+
+// Solves SCENE at every grid angle (warm-started outward from theta = 0).
+FemTorqueCurve fem_load_torque_curve(const FemScene& scene, const FemLoadOptions& options = {});
+
+// The curve as a load model; throws ComputationError if a solve did not converge.
+std::unique_ptr<TableLoad> make_fem_load_torque(const FemScene& scene,
+                                                const FemLoadOptions& options = {},
+                                                const std::string& source = "fem");
+
+}  // namespace softdrone

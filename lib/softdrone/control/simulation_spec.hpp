@@ -1,0 +1,46 @@
+#pragma once
+// The simulation file (JSON, SI units, strict keys; all sections optional except reference):
+//   { "duration": 5, "time_step": 0.001, "control_rate_hz": 100,   // 0: continuous control
+//     "body": {"mass": 1, "inertia": [0.08, 0.08, 0.14], "drag": 0, "gravity": [0, 0, -9.81]},
+//     "rotors": {"arm_length": 0.17, "torque_coefficient": 0.016, "min_force": 0,
+//                "max_force": 1e9, "enforce_limits": true},
+//     "controller": {"type": "geometric" | "adaptive" | "feedforward", "k_p": 16, "k_v": 5.6,
+//                    "k_r": 8.81, "k_omega": 2.54, "scale_with_mass": true, "knows_load": true,
+//                    "gamma_f": 10, "gamma_tau": 10, "c_f": 2, "c_tau": 2,
+//                    "bound_f": 20, "bound_tau": 2},
+//     "reference": {"type": "setpoint", "position": [x, y, z], "yaw": 0}
+//                | {"type": "trajectory", "file": "trajectory.json"}   // a trajectory spec
+//                | {"type": "lee2010_case1"},
+//     "initial": {"position", "velocity", "rpy_deg" | "rotation" (9, row-major),
+//                 "angular_velocity", "nominal": false},  // nominal: start on the reference
+//     "targets": {"count": 20, "radius": 1, "center": [0, 0, 0], "seed": 1},  // setpoint runs
+//     "load": {"type": "none"} | {"type": "point_mass", "mass": kg, "offset": [0, 0, -0.1]}
+//           | {"type": "rigid_gripper", "density": kg/m^3, "volume": m^3, "offset": [..]}
+//           | {"type": "fem", "scene": "scene.json", "mount_offset": [..] (body frame, m),
+//              "force_scale_N": base weight (the FEM tolerance is relative to at least this),
+//              "tendon_schedule": {"times": [..], "rest_lengths": [[..], ..]}},
+//     "disturbance": {"force": [..] (world, N), "torque": [..] (body, N m)},
+//     "output": {"vtu_stride": 10} }
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "softdrone/control/simulator.hpp"
+
+namespace softdrone {
+
+struct SimulationSpec {
+  SimulationConfig config;               // the template of every run
+  std::vector<Eigen::Vector3d> targets;  // setpoint runs; empty: one run with the reference
+  std::string reference_type;
+  std::string load_type = "none";
+  int vtu_stride = 10;
+};
+
+// Throws InputError naming the file and field for bad input.
+SimulationSpec load_simulation_spec(const std::filesystem::path& path);
+
+// The configurations to run (one per target, or the template).
+std::vector<SimulationConfig> simulation_runs(const SimulationSpec& spec);
+
+}  // namespace softdrone

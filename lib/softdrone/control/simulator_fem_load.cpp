@@ -1,0 +1,160 @@
+#include "softdrone/control/simulator_fem_load.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <limits>
+
+#include "softdrone/fem/equilibrium_solver.hpp"
+
+namespace softdrone {
+namespace {
+
+struct FemLoadState {
+  explicit FemLoadState(const FemScene& s) : solver(s) {}
+  EquilibriumSolver solver;
+  Eigen::MatrixXd warm;  // last converged equilibrium (body frame), empty before the first
+  LoadWrench last;
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // the scene's gravity
+  std::vector<int> pins;                              // assembled node indices
+  Eigen::MatrixXd pin_rest;                           // #pins by 3, gripper frame
+  double stiffness = 0.0;
+  double mass = 0.0;
+  Eigen::VectorXd rest_lengths;
+};
+
+// Lumped nodal masses (6.19): a quarter of density * volume of every tet on each of its nodes.
+Eigen::VectorXd nodal_masses(const FemBody& body, double density) {
+  const Eigen::MatrixXd& x = body.mesh.nodes;
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(x.rows());
+  for (Eigen::Index e = 0; e < body.mesh.tets.rows(); ++e) {
+    const Eigen::Vector3d a = x.row(body.mesh.tets(e, 0)).transpose();
+    Eigen::Matrix3d d;
+    for (int k = 0; k < 3; ++k) d.col(k) = x.row(body.mesh.tets(e, k + 1)).transpose() - a;
+    const double v = std::abs(d.determinant()) / 6.0;
+    for (int k = 0; k < 4; ++k) m(body.mesh.tets(e, k)) += density * v / 4.0;
+  }
+  return m;
+}
+
+}  // namespace
+
+LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount,
+                           std::function<Eigen::VectorXd(double)> schedule,
+                           std::shared_ptr<FemLoadStats> stats, double force_scale) {
+  // The FEM's load scale is at least |g| |m|_2 (nodal weights) of each body; a FORCE_SCALE above
+  // it loosens the relative tolerance so that tolerance * load scale >= tolerance * FORCE_SCALE.
+  FemScene tuned = scene;
+  double weight = std::numeric_limits<double>::infinity();
+  for (const FemBody& body : scene.bodies) {
+    weight =
+        std::min(weight, scene.gravity.norm() * nodal_masses(body, scene.material.density).norm());
+  }
+  if (force_scale > 0.0 && weight > 0.0 && force_scale > weight) {
+    tuned.solver.tolerance = scene.solver.tolerance * force_scale / weight;
+  }
+  if (stats) stats->tolerance = tuned.solver.tolerance;
+  auto st = std::make_shared<FemLoadState>(tuned);
+  st->stiffness = scene.pin_stiffness;
+  st->gravity = scene.gravity;
+  st->rest_lengths = scene.rest_lengths;
+  // The mass and rest inertia about the drone's centre of mass (lumped nodal masses), and the
+  // pins, in assembled numbering.
+  LoadModel load;
+  load.name = "fem_gripper";
+  std::vector<Eigen::Vector3d> pin_rest;
+  std::vector<Eigen::Vector3d> points;
+  const std::vector<int>& offsets = st->solver.body_offsets();
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const FemBody& body = scene.bodies[b];
+    const Eigen::MatrixXd& x = body.mesh.nodes;
+    const Eigen::VectorXd m = nodal_masses(body, scene.material.density);
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      const Eigen::Vector3d r = mount * Eigen::Vector3d(x.row(i).transpose());
+      load.mass += m(i);
+      load.inertia += m(i) * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+      points.push_back(r);
+    }
+    for (int p : body.pins) {
+      st->pins.push_back(offsets[b] + p);
+      pin_rest.push_back(x.row(p).transpose());
+    }
+  }
+  st->mass = load.mass;
+  st->pin_rest.resize(static_cast<Eigen::Index>(pin_rest.size()), 3);
+  for (std::size_t i = 0; i < pin_rest.size(); ++i) {
+    st->pin_rest.row(static_cast<Eigen::Index>(i)) = pin_rest[i].transpose();
+  }
+  load.points_body.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    load.points_body.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  }
+  load.wrench = [st, mount, schedule, stats](const LoadInput& in) {
+    // The equilibrium is solved in the body frame (thesis Sec. 2.3.2: the gripper in the body
+    // frame under gravity and the base acceleration). Energy (6.2) is invariant under a rigid
+    // motion of the base that also rotates gravity, so the world equilibrium at the drone pose
+    // under g - a is the body-frame one (base at MOUNT, effective gravity R^T (g - a)) carried
+    // rigidly. In the body frame the previous equilibrium is the warm start as it is (no rigid
+    // carry of a configuration expressed at the last pose), and the coordinates stay of the
+    // gripper's size wherever the drone flies.
+    const Eigen::Matrix3d& r = in.state.rotation;
+    const Eigen::Vector3d g_body = r.transpose() * (in.gravity - in.acceleration);
+    st->solver.set_body_acceleration(st->gravity - g_body);  // effective gravity = g_body
+    const Eigen::VectorXd l = schedule ? schedule(in.t) : st->rest_lengths;
+    const SolveSummary s = st->solver.solve(l, mount, st->warm.size() ? &st->warm : nullptr);
+    if (stats) {
+      ++stats->solves;
+      stats->newton_iterations += s.iterations;
+      stats->solve_seconds += s.solve_seconds;
+      stats->worst_residual = std::max(stats->worst_residual, s.residual);
+    }
+    LoadSolveInfo info;
+    info.solved = true;
+    info.converged = s.converged();
+    info.iterations = s.iterations;
+    info.residual = s.residual;
+    info.seconds = s.solve_seconds;
+    if (!s.converged()) {
+      // Never use a non-converged configuration: hold the last wrench and say so.
+      if (stats) {
+        ++stats->failed_solves;
+        stats->last_failure = s.report();
+      }
+      LoadWrench held = st->last;
+      held.solve = info;
+      return held;
+    }
+    st->warm = st->solver.positions();
+    // Pin springs (6.18), quadratic reading: force kappa (y - x) on the base at pin point x.
+    Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < st->pins.size(); ++i) {
+      const Eigen::Vector3d x =
+          mount * Eigen::Vector3d(st->pin_rest.row(static_cast<Eigen::Index>(i)).transpose());
+      const Eigen::Vector3d y = st->warm.row(st->pins[i]).transpose();
+      const Eigen::Vector3d f = st->stiffness * (y - x);
+      force += f;
+      torque += x.cross(f);  // body frame, about the base centre of mass (the body origin)
+    }
+    LoadWrench w;
+    w.force = r * (force - st->mass * g_body);  // world; the weight m_L (g - a) is lumped
+    w.torque = torque;
+    w.solve = info;
+    st->last = w;
+    return w;
+  };
+  return load;
+}
+
+std::function<Eigen::VectorXd(double)> linear_schedule(std::vector<double> times,
+                                                       Eigen::MatrixXd rest_lengths) {
+  return [times, rest_lengths](double t) -> Eigen::VectorXd {
+    if (t <= times.front()) return rest_lengths.row(0).transpose();
+    if (t >= times.back()) return rest_lengths.bottomRows(1).transpose();
+    const auto it = std::upper_bound(times.begin(), times.end(), t);
+    const auto k = static_cast<Eigen::Index>(it - times.begin()) - 1;
+    const double s = (t - times[static_cast<std::size_t>(k)]) /
+                     (times[static_cast<std::size_t>(k) + 1] - times[static_cast<std::size_t>(k)]);
+    return ((1.0 - s) * rest_lengths.row(k) + s * rest_lengths.row(k + 1)).transpose();
+  };
+}
+
+}  // namespace softdrone

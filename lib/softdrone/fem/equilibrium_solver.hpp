@@ -1,0 +1,75 @@
+#pragma once
+// The forward kinematics l -> Y(l, X) of a scene (thesis Sec. 2.2.3) and its sensitivities, for
+// the IK and everyone else. Bodies (fingers) interact only through the rigid base, so each is
+// an independent Newton problem; they are solved in parallel and reported as one assembled
+// configuration: nodes of body 0, then body 1, ... ("assembled" indices below).
+// Vectorised Y is node-major (x0 y0 z0 x1 ...), 3 * num_nodes() long.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/fem/newton_solver.hpp"
+
+namespace softdrone {
+
+class EquilibriumSolver {
+ public:
+  explicit EquilibriumSolver(const FemScene& scene);
+
+  int num_bodies() const { return static_cast<int>(m_models.size()); }
+  int num_nodes() const { return m_offsets.back(); }
+  int num_groups() const { return m_num_groups; }
+  // First assembled node index of each body, plus num_nodes() at the end.
+  const std::vector<int>& body_offsets() const { return m_offsets; }
+  const FemModel& model(int body) const { return *m_models[static_cast<std::size_t>(body)]; }
+
+  // New solver options for every body (tolerance, iterations, ...); keeps the symbolic analysis.
+  void set_options(const NewtonOptions& options);
+  const NewtonOptions& options() const { return m_solvers.front()->options(); }
+  // The base's uniform acceleration (world frame, m/s^2): effective gravity g - a.
+  void set_body_acceleration(const Eigen::Vector3d& acceleration);
+
+  // Equilibrium for REST_LENGTHS (one per group, m) with the base at BASE_POSE (world from base).
+  // WARM_START: assembled num_nodes() by 3 positions (e.g. a previous equilibrium); without one,
+  // the rest configuration at BASE_POSE. The summary is the worst over bodies (status, residual,
+  // iterations) with the wall time of the whole solve.
+  SolveSummary solve(const Eigen::VectorXd& rest_lengths,
+                     const Eigen::Isometry3d& base_pose = Eigen::Isometry3d::Identity(),
+                     const Eigen::MatrixXd* warm_start = nullptr);
+  const SolveSummary& summary() const { return m_summary; }
+  const std::vector<SolveSummary>& body_summaries() const { return m_body_summaries; }
+
+  // num_nodes() by 3 positions of the last solve (m), assembled.
+  Eigen::MatrixXd positions() const;
+  // Rest positions in the base frame, assembled (num_nodes() by 3).
+  Eigen::MatrixXd rest_positions() const;
+  // Tension (6.13) of every tendon (N): body 0's tendons, then body 1's, ...
+  Eigen::VectorXd tendon_tensions() const;
+  // Assembled fingertip node indices and their positions (m).
+  std::vector<int> fingertips() const;
+  Eigen::MatrixXd fingertip_positions() const;
+
+  // dY/dl (3 num_nodes() by num_groups()) at the last solve (6.20)-(6.21); throws
+  // ComputationError unless every body converged to a strict minimum.
+  Eigen::MatrixXd actuator_jacobian();
+  // dC/dl for the objective gradient DC_DY (3 num_nodes()), one extra solve per body.
+  Eigen::VectorXd adjoint_gradient(const Eigen::VectorXd& dc_dy);
+  // H_b^-1 RHS for body B's exact Hessian at the last solve (RHS: 3 model(b).num_dofs() by k);
+  // throws ComputationError unless that body converged to a strict minimum.
+  Eigen::MatrixXd solve_hessian(int body, const Eigen::MatrixXd& rhs);
+
+ private:
+  std::vector<std::unique_ptr<FemModel>> m_models;
+  std::vector<std::unique_ptr<NewtonSolver>> m_solvers;
+  std::vector<int> m_offsets;
+  int m_num_groups;
+  Eigen::Vector3d m_gravity;
+  Eigen::Vector3d m_acceleration;
+  SolveSummary m_summary;
+  std::vector<SolveSummary> m_body_summaries;
+};
+
+}  // namespace softdrone

@@ -1,0 +1,217 @@
+#include "softdrone/fem/self_contact_energy.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "softdrone/fem/dual2.hpp"
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+using D = Dual2<12>;
+using V3 = std::array<D, 3>;
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+
+// Signed distance of the node from the triangle's plane and the barycentric coordinates of its
+// projection, in plain doubles (the cheap test of whether a pair is active).
+struct PairGeometry {
+  double distance = std::numeric_limits<double>::infinity();
+  std::array<double, 3> lambda{-1.0, -1.0, -1.0};
+};
+
+PairGeometry pair_geometry(const double* x) {
+  const Eigen::Map<const Eigen::Vector3d> p(x), a(x + 3), b(x + 6), c(x + 9);
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double nn = n.squaredNorm();
+  PairGeometry g;
+  if (!(nn > 0.0)) return g;  // a degenerate triangle has no plane: inactive
+  g.distance = (p - a).dot(n) / std::sqrt(nn);
+  // lambda_a = n . ((b - p) x (c - p)) / |n|^2: the component of p - q along n (q the
+  // projection) drops out of the triple product, so no explicit projection is needed.
+  g.lambda[0] = n.dot((b - p).cross(c - p)) / nn;
+  g.lambda[1] = n.dot((c - p).cross(a - p)) / nn;
+  g.lambda[2] = 1.0 - g.lambda[0] - g.lambda[1];
+  return g;
+}
+
+V3 sub(const V3& u, const V3& v) {
+  return {u[0] - v[0], u[1] - v[1], u[2] - v[2]};
+}
+V3 cross(const V3& u, const V3& v) {
+  return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+}
+D dot(const V3& u, const V3& v) {
+  return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+}
+
+// C2 smoothstep of the barycentric blend: 0 for l <= -beta, 1 for l >= beta.
+D blend(const D& l, double beta) {
+  const double w = 2.0 * beta;
+  const double t = (l.v + beta) / w;
+  if (t <= 0.0) return D::constant(0.0);
+  if (t >= 1.0) return D::constant(1.0);
+  const double s = t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+  const double s1 = 30.0 * t * t * (1.0 - t) * (1.0 - t) / w;
+  const double s2 = 60.0 * t * (1.0 - t) * (1.0 - 2.0 * t) / (w * w);
+  return chain(l, s, s1, s2);
+}
+
+double blend_value(double l, double beta) {
+  const double t = std::clamp((l + beta) / (2.0 * beta), 0.0, 1.0);
+  return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+}
+
+}  // namespace
+
+bool SelfContactOptions::is_valid(std::string* error) const {
+  auto fail = [&](const char* message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (!(stiffness_scale > 0.0 && std::isfinite(stiffness_scale)))
+    return fail("stiffness_scale must be in (0, inf)");
+  if (!(margin_scale > 0.0 && margin_scale < 1.0)) return fail("margin_scale must be in (0, 1)");
+  return true;
+}
+
+SelfContactEnergy::SelfContactEnergy(const Eigen::MatrixXd& rest_nodes,
+                                     const std::vector<FacingSurfaces>& surfaces,
+                                     double youngs_modulus, const SelfContactOptions& options) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("self_contact: " + error);
+  if (!(youngs_modulus > 0.0)) throw InputError("self_contact: Young's modulus must be > 0 Pa");
+  const auto n = static_cast<int>(rest_nodes.rows());
+  double edge_sum = 0.0;
+  int edges = 0;
+  for (const FacingSurfaces& s : surfaces)
+    for (const Eigen::MatrixXi* t : {&s.first, &s.second})
+      for (Eigen::Index f = 0; f < t->rows(); ++f)
+        for (int k = 0; k < 3; ++k) {
+          const int u = (*t)(f, k), v = (*t)(f, (k + 1) % 3);
+          if (u < 0 || u >= n || v < 0 || v >= n)
+            throw InputError("self_contact: " + s.name + " has a node index outside [0, " +
+                             std::to_string(n) + ")");
+          edge_sum += (rest_nodes.row(u) - rest_nodes.row(v)).norm();
+          ++edges;
+        }
+  if (edges == 0) return;  // nothing can touch
+  m_edge_length = edge_sum / edges;
+  m_margin = options.margin_scale * m_edge_length;
+  m_stiffness = options.stiffness_scale * youngs_modulus / options.margin_scale;
+
+  for (const FacingSurfaces& s : surfaces) {
+    for (const auto& [from, to] :
+         {std::pair{&s.first, &s.second}, std::pair{&s.second, &s.first}}) {
+      std::set<int> nodes;
+      for (Eigen::Index f = 0; f < from->rows(); ++f)
+        for (int k = 0; k < 3; ++k) nodes.insert((*from)(f, k));
+      for (int node : nodes)
+        for (Eigen::Index f = 0; f < to->rows(); ++f) {
+          const std::array<int, 4> pair = {node, (*to)(f, 0), (*to)(f, 1), (*to)(f, 2)};
+          if (node == pair[1] || node == pair[2] || node == pair[3]) continue;
+          double x[12];
+          for (int a = 0; a < 4; ++a)
+            for (int c = 0; c < 3; ++c)
+              x[3 * a + c] = rest_nodes(pair[static_cast<std::size_t>(a)], c);
+          // Near an apex the faces are closer than the margin at rest and meet inside the
+          // material: those pairs are the elastic body's business, not contact's.
+          if (!(pair_geometry(x).distance >= 2.0 * m_margin)) continue;
+          m_pairs.insert(m_pairs.end(), pair.begin(), pair.end());
+        }
+    }
+  }
+}
+
+double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradient,
+                                       double* hessian, bool project_psd) const {
+  const PairGeometry geometry = pair_geometry(x);
+  const double beta = kBlend;
+  const bool active =
+      geometry
+          .distance<m_margin&& * std::min_element(geometry.lambda.begin(), geometry.lambda.end())> -
+      beta;
+  if (!active) {
+    if (gradient) std::fill(gradient, gradient + 12, 0.0);
+    if (hessian) std::fill(hessian, hessian + 144, 0.0);
+    return 0.0;
+  }
+  const double overlap = m_margin - geometry.distance;
+  if (!gradient && !hessian) {
+    double w = 1.0;
+    for (double l : geometry.lambda) w *= blend_value(l, beta);
+    return m_stiffness / 3.0 * overlap * overlap * overlap * w;
+  }
+  // Value, gradient and Hessian by second-order forward differentiation of the same formulas.
+  V3 p, a, b, c;
+  for (int k = 0; k < 3; ++k) {
+    p[static_cast<std::size_t>(k)] = D::variable(x[k], k);
+    a[static_cast<std::size_t>(k)] = D::variable(x[3 + k], 3 + k);
+    b[static_cast<std::size_t>(k)] = D::variable(x[6 + k], 6 + k);
+    c[static_cast<std::size_t>(k)] = D::variable(x[9 + k], 9 + k);
+  }
+  const V3 normal = cross(sub(b, a), sub(c, a));
+  const D nn = dot(normal, normal);
+  const D inv_nn = chain(nn, 1.0 / nn.v, -1.0 / (nn.v * nn.v), 2.0 / (nn.v * nn.v * nn.v));
+  const double r = 1.0 / std::sqrt(nn.v);
+  const D inv_norm = chain(nn, r, -0.5 * r * r * r, 0.75 * r * r * r * r * r);
+  const D distance = dot(sub(p, a), normal) * inv_norm;
+  const D l0 = dot(normal, cross(sub(b, p), sub(c, p))) * inv_nn;
+  const D l1 = dot(normal, cross(sub(c, p), sub(a, p))) * inv_nn;
+  const D l2 = D::constant(1.0) - l0 - l1;
+  // P(d) = k/3 (margin - d)^3: dP/dd = -k (margin - d)^2, d2P/dd2 = 2 k (margin - d).
+  const double u = m_margin - distance.v;
+  const D penalty =
+      chain(distance, m_stiffness / 3.0 * u * u * u, -m_stiffness * u * u, 2.0 * m_stiffness * u);
+  const D energy = penalty * (blend(l0, beta) * blend(l1, beta) * blend(l2, beta));
+  if (gradient) Eigen::Map<Vector12d>{gradient} = energy.g;
+  if (hessian) {
+    Eigen::Map<Matrix12d> h{hessian};
+    h = 0.5 * (energy.h + energy.h.transpose());
+    if (project_psd) {
+      const Eigen::SelfAdjointEigenSolver<Matrix12d> eig(h);
+      const Vector12d clamped = eig.eigenvalues().cwiseMax(0.0);
+      h = eig.eigenvectors() * clamped.asDiagonal() * eig.eigenvectors().transpose();
+    }
+  }
+  return energy.v;
+}
+
+void SelfContactEnergy::active_elements(const Eigen::VectorXd& y, std::vector<int>& active) const {
+  active.clear();
+  double x[12];
+  for (int e = 0; e < num_elements(); ++e) {
+    const int* nodes = m_pairs.data() + 4 * static_cast<std::size_t>(e);
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 3; ++c) x[3 * a + c] = y[3 * nodes[a] + c];
+    const PairGeometry g = pair_geometry(x);
+    if (g.distance<m_margin&& * std::min_element(g.lambda.begin(), g.lambda.end())> - kBlend)
+      active.push_back(e);
+  }
+}
+
+SelfContactState SelfContactEnergy::state(const Eigen::VectorXd& y) const {
+  SelfContactState s;
+  s.min_distance = m_margin;
+  double x[12];
+  for (int e = 0; e < num_elements(); ++e) {
+    const auto nodes = element_nodes(e);
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 3; ++c) x[3 * a + c] = y[3 * nodes[static_cast<std::size_t>(a)] + c];
+    const double energy = element_eval(e, x, nullptr, nullptr, false);
+    if (energy > 0.0) {
+      ++s.active_pairs;
+      s.energy += energy;
+      s.min_distance = std::min(s.min_distance, pair_geometry(x).distance);
+    }
+  }
+  return s;
+}
+
+}  // namespace softdrone

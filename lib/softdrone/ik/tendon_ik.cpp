@@ -1,0 +1,458 @@
+#include "softdrone/ik/tendon_ik.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone::ik {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string scientific(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2e", value);
+  return buffer;
+}
+
+// F by 3 dC/dfingertips as the 3F vector of fingertip_jacobian()'s rows (3i + k).
+Eigen::VectorXd flatten(const Eigen::MatrixXd& per_tip) {
+  const Eigen::MatrixXd t = per_tip.transpose();
+  return Eigen::Map<const Eigen::VectorXd>(t.data(), t.size());
+}
+
+double projected_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
+                          const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  return (x - (x - g).cwiseMax(lower).cwiseMin(upper)).lpNorm<Eigen::Infinity>();
+}
+
+// What both strategies share: the problem as lib/softdrone/optim sees it and the settings of a backend.
+struct Setup {
+  optim::Problem problem;  // the true objective C(Y(l)) on the travel
+  optim::Options options;  // backend options with the absolute gradient tolerance
+};
+
+// Model-based trust region (IkStrategy::trust_region, see tendon_ik.hpp).
+IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
+                            const IkOptions& options, const Setup& setup) {
+  const auto start = std::chrono::steady_clock::now();
+  IkResult r;
+  optim::Summary& s = r.summary;
+  s.method = options.method;
+  Eigen::VectorXd x = setup.problem.x0;
+  const Eigen::VectorXd& lower = setup.problem.lower;
+  const Eigen::VectorXd& upper = setup.problem.upper;
+  const double tolerance = setup.options.gradient_tolerance;
+
+  // The accepted point: its fingertips, C, dC/dtips, the fingertip Jacobian and dC/dl.
+  Eigen::MatrixXd tips, dc_dtips, jacobian;
+  double f = 0.0;
+  Eigen::VectorXd g;
+  auto take = [&]() {
+    tips = model.fingertips();
+    f = fingertip_objective(problem.objective, tips, problem.target, &dc_dtips);
+    jacobian = model.fingertip_jacobian();
+    g = jacobian.transpose() * flatten(dc_dtips);  // dC/dl = (dy/dl)^T dC/dy
+  };
+  s.function_evaluations = 1;
+  if (!model.solve(x, problem.base)) {
+    r.status = IkStatus::equilibrium_failed;
+    s.status = optim::Status::failed;
+    s.x = x;
+    s.message = "no equilibrium at the initial rest lengths: " + model.last_error();
+    s.time_s = seconds_since(start);
+    return r;
+  }
+  take();
+  s.gradient_evaluations = 1;
+  s.initial_objective = f;
+
+  // The model m(l) = C(y_k + J (l - l_k)) + 1/2 p^T S p, p = l - l_k, minimised by the method.
+  // The linearised tips miss the curvature of l -> y (sum_i dC/dy_i d2y_i/dl2); S estimates it
+  // by the structured secant of NL2SOL (Dennis, Gay & Welsch 1981): S s = (J_new - J_old)^T
+  // dC/dy(y_new), symmetric rank-one updates, so that the model's Hessian sees what C does.
+  const Eigen::Index n = x.size();
+  Eigen::MatrixXd curvature = Eigen::MatrixXd::Zero(n, n);
+  optim::Problem sub;
+  sub.objective = [&](const Eigen::VectorXd& l, Eigen::VectorXd* gradient) {
+    const Eigen::VectorXd p = l - x;
+    const Eigen::VectorXd dy = jacobian * p;
+    const Eigen::MatrixXd moved =
+        tips + Eigen::Map<const Eigen::MatrixXd>(dy.data(), 3, tips.rows()).transpose();
+    Eigen::MatrixXd d;
+    const Eigen::VectorXd sp = curvature * p;
+    const double c =
+        fingertip_objective(problem.objective, moved, problem.target, gradient ? &d : nullptr) +
+        0.5 * p.dot(sp);
+    if (gradient) *gradient = jacobian.transpose() * flatten(d) + sp;
+    return c;
+  };
+  optim::Options sub_options = setup.options;
+  sub_options.gradient_tolerance = 1e-3 * tolerance;
+  sub_options.max_iterations = 1000;
+  sub_options.time_limit_s = std::numeric_limits<double>::infinity();
+  int sub_evaluations = 0, accepted = 0;
+  Eigen::VectorXd unsolved;  // the last trial without equilibrium
+  double radius = options.trust_radius_m;
+  s.status = optim::Status::max_iterations;
+  for (;;) {
+    if (projected_gradient(x, g, lower, upper) <= tolerance) {
+      s.status = optim::Status::converged;
+      break;
+    }
+    if (s.iterations >= options.max_iterations) {
+      s.status = optim::Status::max_iterations;
+      break;
+    }
+    if (seconds_since(start) > options.time_limit_s) {
+      s.status = optim::Status::time_limit;
+      break;
+    }
+    if (radius < options.min_trust_radius_m) {
+      s.status = optim::Status::parameter_tolerance;
+      s.message = "trust region below " + scientific(options.min_trust_radius_m) + " m";
+      break;
+    }
+    ++s.iterations;
+    sub.x0 = x;
+    sub.lower = lower.cwiseMax((x.array() - radius).matrix());
+    sub.upper = upper.cwiseMin((x.array() + radius).matrix());
+    const optim::Summary step = optim::minimize(sub, sub_options);
+    sub_evaluations += step.function_evaluations;
+    const Eigen::VectorXd trial = step.x;
+    const double predicted = f - step.objective;
+    const double length = (trial - x).lpNorm<Eigen::Infinity>();
+    if (!(predicted > 1e-14 * std::abs(f)) || !(length > 0.0)) {
+      // The model sees no descent inside the region although the gradient is not small: the
+      // model is poor at this scale (a kink of a one-sided tendon); shrink.
+      radius *= 0.25;
+      continue;
+    }
+    if (length < options.step_tolerance_m) {
+      s.status = optim::Status::parameter_tolerance;
+      s.message = "step below " + scientific(options.step_tolerance_m) + " m";
+      break;
+    }
+    ++s.function_evaluations;
+    double ratio = -std::numeric_limits<double>::infinity();
+    double f_trial = std::numeric_limits<double>::quiet_NaN();
+    if (model.solve(trial, problem.base)) {
+      f_trial = fingertip_objective(problem.objective, model.fingertips(), problem.target, nullptr);
+      ratio = (f - f_trial) / predicted;
+    } else {
+      ++r.failed_trials;  // no equilibrium there: a rejected step
+      if (length <= options.edge_tolerance_m) {
+        r.status = IkStatus::solvable_edge;
+        s.status = optim::Status::parameter_tolerance;
+        s.message = "no equilibrium " + scientific(length) + " m from l* in the descent direction";
+        break;
+      }
+    }
+    if (ratio >= 0.1) {
+      const Eigen::VectorXd step_taken = trial - x;
+      const Eigen::MatrixXd old_jacobian = jacobian;
+      x = trial;
+      take();
+      // SR1 on the structured secant (skipped when the denominator is negligible).
+      const Eigen::VectorXd secant = (jacobian - old_jacobian).transpose() * flatten(dc_dtips);
+      const Eigen::VectorXd v = secant - curvature * step_taken;
+      const double denominator = v.dot(step_taken);
+      if (std::abs(denominator) > 1e-8 * v.norm() * step_taken.norm()) {
+        curvature += v * v.transpose() / denominator;
+      }
+      ++accepted;
+      ++s.gradient_evaluations;
+      if (ratio > 0.75 && length > 0.99 * radius) {
+        radius = std::min(2.0 * radius, options.max_trust_radius_m);
+      }
+      // Towards a point without equilibrium, bisect: at most half way there.
+      if (unsolved.size() > 0) {
+        const double gap = (unsolved - x).lpNorm<Eigen::Infinity>();
+        radius = std::min(radius, 0.5 * gap);
+        if (gap <= options.edge_tolerance_m && projected_gradient(x, g, lower, upper) > tolerance) {
+          r.status = IkStatus::solvable_edge;
+          s.status = optim::Status::parameter_tolerance;
+          s.message = "no equilibrium " + scientific(gap) + " m from l* in the descent direction";
+          break;
+        }
+      }
+    } else if (std::isfinite(f_trial)) {
+      radius = 0.25 * length;
+    } else {
+      unsolved = trial;
+      radius = 0.5 * length;
+    }
+  }
+  // Leave the model at l* (a remembered point: no solve).
+  if (!model.solve(x, problem.base)) {
+    r.status = IkStatus::equilibrium_failed;
+    s.status = optim::Status::failed;
+  }
+  s.x = x;
+  s.objective = f;
+  s.kkt_error = projected_gradient(x, g, lower, upper);
+  s.time_s = seconds_since(start);
+  const std::string detail =
+      std::to_string(accepted) + " accepted steps, " + std::to_string(r.failed_trials) +
+      " trials without equilibrium, " + std::to_string(sub_evaluations) + " model evaluations by " +
+      optim::to_string(options.method) + ", radius " + scientific(radius) + " m";
+  s.message = s.message.empty() ? detail : s.message + "; " + detail;
+  return r;
+}
+
+// IkStrategy::direct: the method on the true objective.
+IkResult solve_direct(const IkOptions& options, Setup setup) {
+  IkResult r;
+  const Eigen::VectorXd lower = setup.problem.lower, upper = setup.problem.upper;
+  if (options.method == optim::Method::gradient_descent) {
+    r.summary = optim::minimize(setup.problem, setup.options);  // its own step limit
+    return r;
+  }
+  // Ipopt and NLopt: a moving box |l - l_c|_inf <= radius, re-centred on the solution while that
+  // lies on a face of the box that is not a winch-travel bound; a solve that fails (evaluations
+  // without equilibrium it could not step around) is retried on a box half the size.
+  const auto start = std::chrono::steady_clock::now();
+  Eigen::VectorXd centre = setup.problem.x0;
+  double radius = options.trust_radius_m;
+  optim::Summary total;
+  total.method = options.method;
+  bool first = true;
+  for (int round = 0;; ++round) {
+    setup.problem.x0 = centre;
+    setup.problem.lower = lower.cwiseMax((centre.array() - radius).matrix());
+    setup.problem.upper = upper.cwiseMin((centre.array() + radius).matrix());
+    setup.options.max_iterations = std::max(1, options.max_iterations - total.iterations);
+    setup.options.time_limit_s = std::max(1e-3, options.time_limit_s - seconds_since(start));
+    const optim::Summary s = optim::minimize(setup.problem, setup.options);
+    if (first) total.initial_objective = s.initial_objective;
+    first = false;
+    total.iterations += s.iterations;
+    total.function_evaluations += s.function_evaluations;
+    total.gradient_evaluations += s.gradient_evaluations;
+    const bool improved = std::isfinite(s.objective) &&
+                          (!std::isfinite(total.objective) || s.objective <= total.objective);
+    if (improved) {
+      total.x = s.x;
+      total.objective = s.objective;
+    }
+    total.status = s.status;
+    total.message = s.message;
+    const bool budget_left = round < 100 && total.iterations < options.max_iterations &&
+                             seconds_since(start) <= options.time_limit_s;
+    if (!s.converged()) {
+      if (s.status != optim::Status::failed && s.status != optim::Status::line_search_failed) break;
+      if (!budget_left || radius < options.min_trust_radius_m || total.x.size() == 0) break;
+      centre = total.x;  // back off: the best point, a smaller box
+      radius *= 0.5;
+      continue;
+    }
+    // On a face of the box (not a travel bound) with the gradient pushing outwards? An interior
+    // point method stops near, not on, an active bound: within 1e-3 of the radius counts.
+    Eigen::VectorXd grad = Eigen::VectorXd::Zero(centre.size());
+    setup.problem.objective(s.x, &grad);
+    bool on_face = false;
+    for (Eigen::Index i = 0; i < centre.size(); ++i) {
+      const double eps = 1e-3 * radius;
+      on_face = on_face || (setup.problem.lower[i] > lower[i] &&
+                            s.x[i] <= setup.problem.lower[i] + eps && grad[i] > 0.0);
+      on_face = on_face || (setup.problem.upper[i] < upper[i] &&
+                            s.x[i] >= setup.problem.upper[i] - eps && grad[i] < 0.0);
+    }
+    if (!on_face) break;  // a stationary point of the travel-bounded problem
+    if (!budget_left) {
+      total.status = seconds_since(start) > options.time_limit_s ? optim::Status::time_limit
+                                                                 : optim::Status::max_iterations;
+      break;
+    }
+    centre = s.x;
+    radius = std::min(2.0 * radius, options.max_trust_radius_m);
+  }
+  if (total.x.size() == 0) total.x = setup.problem.x0;
+  setup.problem.lower = lower;
+  setup.problem.upper = upper;
+  if (std::isfinite(total.objective))
+    total.kkt_error = optim::kkt_error(setup.problem, total.x, 1e-7);
+  total.time_s = seconds_since(start);
+  r.summary = total;
+  return r;
+}
+
+}  // namespace
+
+std::string to_string(IkStrategy strategy) {
+  return strategy == IkStrategy::direct ? "direct" : "trust-region";
+}
+
+IkStrategy ik_strategy_from_string(const std::string& name, const std::string& field) {
+  if (name == "trust-region") return IkStrategy::trust_region;
+  if (name == "direct") return IkStrategy::direct;
+  throw unknown_name_error(field, "IK strategy", name, {"trust-region", "direct"});
+}
+
+bool IkOptions::is_valid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(gradient_tolerance > 0.0)) return fail("gradient_tolerance must be > 0");
+  if (!(step_tolerance_m >= 0.0)) return fail("step_tolerance_m must be >= 0");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(time_limit_s > 0.0)) return fail("time_limit_s must be > 0");
+  if (!(min_trust_radius_m > 0.0 && trust_radius_m >= min_trust_radius_m &&
+        max_trust_radius_m >= trust_radius_m && std::isfinite(max_trust_radius_m))) {
+    return fail("trust radii must satisfy 0 < min <= initial <= max < inf");
+  }
+  if (!(edge_tolerance_m >= 0.0)) return fail("edge_tolerance_m must be >= 0");
+  if (!(min_step_m >= 0.0 && max_step_m >= min_step_m))
+    return fail("step norms must satisfy 0 <= min_step_m <= max_step_m");
+  return true;
+}
+
+std::vector<std::string> ik_method_names() {
+  return {"ipopt",       "nlopt",  "nlopt-lbfgs",     "nlopt-mma",
+          "nlopt-slsqp", "thesis", "gradient-descent"};
+}
+
+optim::Method ik_method_from_string(const std::string& name, const std::string& field) {
+  if (name == "nlopt") return optim::Method::nlopt_lbfgs;
+  for (const auto& allowed : ik_method_names()) {
+    if (name == allowed) return optim::method_from_string(name);
+  }
+  throw unknown_name_error(field, "IK method", name, ik_method_names());
+}
+
+double ik_objective(FingertipModel& model, const IkProblem& problem, const Eigen::VectorXd& l,
+                    Eigen::VectorXd* gradient) {
+  if (!model.solve(l, problem.base)) return std::numeric_limits<double>::quiet_NaN();
+  Eigen::MatrixXd dc_dtips;
+  const double c = fingertip_objective(problem.objective, model.fingertips(), problem.target,
+                                       gradient ? &dc_dtips : nullptr);
+  if (gradient) *gradient = model.adjoint_gradient(dc_dtips);  // dC/dl = (dY/dl)^T dC/dY
+  return c;
+}
+
+std::string IkResult::status_name() const {
+  switch (status) {
+    case IkStatus::equilibrium_failed:
+      return "equilibrium_failed";
+    case IkStatus::solvable_edge:
+      return "solvable_edge";
+    case IkStatus::optimizer:
+      break;
+  }
+  return optim::to_string(summary.status);
+}
+
+std::string IkResult::brief_report() const {
+  return "IK " + status_name() + " (" + to_string(strategy) + "): " + summary.brief_report() +
+         ", " + std::to_string(solves) + " equilibrium solves";
+}
+
+IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
+                         const IkOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = model.num_rest_lengths();
+  if (problem.initial_rest_lengths.size() != n || problem.lower.size() != n ||
+      problem.upper.size() != n) {
+    throw std::invalid_argument("tendon IK: the model has " + std::to_string(n) +
+                                " rest lengths; initial, lower and upper must match");
+  }
+  if ((problem.lower.array() > problem.upper.array()).any()) {
+    throw std::invalid_argument("tendon IK: lower rest-length bound exceeds upper");
+  }
+  std::string why;
+  if (!options.is_valid(&why)) throw std::invalid_argument("tendon IK options: " + why);
+  const int solves_before = model.equilibrium_solves();
+
+  Setup setup;
+  optim::Problem& p = setup.problem;
+  p.x0 = problem.initial_rest_lengths.cwiseMax(problem.lower).cwiseMin(problem.upper);
+  p.lower = problem.lower;
+  p.upper = problem.upper;
+  int failed_evaluations = 0;
+  p.objective = [&](const Eigen::VectorXd& l, Eigen::VectorXd* g) {
+    const double c = ik_objective(model, problem, l, g);
+    if (!std::isfinite(c)) ++failed_evaluations;  // reported to the backend as non-finite
+    return c;
+  };
+
+  // The objective's scale, for a tolerance that means the same for every objective and target.
+  double scale_length = 0.01;
+  const bool start_ok = model.solve(p.x0, problem.base);
+  if (start_ok) {
+    const Eigen::MatrixXd tips = model.fingertips();
+    for (Eigen::Index i = 0; i < tips.rows(); ++i) {
+      scale_length = std::max(scale_length, (tips.row(i).transpose() - problem.target).norm());
+    }
+  }
+  const double scale = problem.objective == IkObjective::approach_c2 ? std::pow(scale_length, 4)
+                                                                     : std::pow(scale_length, 2);
+  optim::Options& o = setup.options;
+  o.method = options.method;
+  o.gradient_tolerance = options.gradient_tolerance * scale;
+  o.max_iterations = options.max_iterations;
+  o.time_limit_s = options.time_limit_s;
+  o.gradient_descent.learning_rate = std::isnan(options.learning_rate)
+                                         ? (is_approach(problem.objective) ? 2.5 : 0.25)
+                                         : options.learning_rate;
+  o.gradient_descent.min_step_norm = options.min_step_m;
+  o.gradient_descent.max_step_norm = options.max_step_m;
+  o.gradient_descent.armijo_alpha = 0.5;
+  o.gradient_descent.armijo_beta = 0.1;
+
+  IkResult result;
+  // From here on the model's solves are trial points (the start has been solved in full).
+  struct TrialMode {
+    FingertipModel& model;
+    explicit TrialMode(FingertipModel& m) : model(m) { model.set_trial_mode(true); }
+    ~TrialMode() { model.set_trial_mode(false); }
+    TrialMode(const TrialMode&) = delete;
+    TrialMode& operator=(const TrialMode&) = delete;
+  } trial_mode(model);
+  if (!start_ok) {
+    result.summary.method = options.method;
+    result.summary.status = optim::Status::failed;
+    result.summary.x = p.x0;
+    result.summary.message = "no equilibrium at the initial rest lengths: " + model.last_error();
+    result.status = IkStatus::equilibrium_failed;
+  } else if (options.strategy == IkStrategy::trust_region) {
+    result = solve_trust_region(model, problem, options, setup);
+  } else {
+    result = solve_direct(options, setup);
+    result.failed_trials = failed_evaluations;
+    result.status = IkStatus::optimizer;
+    if (result.summary.x.size() == n) {
+      // Report the fingertips of l* itself (the model may have last solved a rejected trial).
+      if (!model.solve(result.summary.x, problem.base)) {
+        result.status = IkStatus::equilibrium_failed;
+        result.summary.message += (result.summary.message.empty() ? "" : "; ") + model.last_error();
+      }
+    }
+    if (failed_evaluations > 0) {
+      result.summary.message += (result.summary.message.empty() ? "" : "; ") +
+                                std::to_string(failed_evaluations) +
+                                " evaluations without equilibrium";
+    }
+  }
+  result.strategy = options.strategy;
+  result.initial_rest_lengths = p.x0;
+  result.gradient_tolerance = o.gradient_tolerance;
+  result.rest_lengths = result.summary.x;
+  result.objective = result.summary.objective;
+  result.initial_objective = result.summary.initial_objective;
+  result.kkt_error = result.summary.kkt_error;
+  result.iterations = result.summary.iterations;
+  if (result.status != IkStatus::equilibrium_failed) result.fingertips = model.fingertips();
+  result.solves = model.equilibrium_solves() - solves_before;
+  result.time_s = seconds_since(start);
+  result.summary.time_s = result.time_s;
+  return result;
+}
+
+}  // namespace softdrone::ik

@@ -1,0 +1,232 @@
+#include "softdrone/mesh/cgal_finger_mesher.hpp"
+
+// CGAL stays in this unit (docs/architecture.md). Its halfedge lists trip GCC's flow-sensitive
+// -Wnull-dereference, and boost graph edges -Wmaybe-uninitialized, once inlined here (false
+// positives inside /usr/include/CGAL and boost).
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_polyhedron_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
+#include <CGAL/Random.h>
+#include <CGAL/make_mesh_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include "softdrone/geometry/finger_surface.hpp"
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Polyhedron = CGAL::Mesh_polyhedron_3<Kernel>::type;
+using Domain = CGAL::Polyhedral_mesh_domain_with_features_3<Kernel>;
+using Triangulation = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation, Domain::Corner_index,
+                                                     Domain::Curve_index>;
+using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
+using Polyline = std::vector<Point>;
+using PolylineWithContext =
+    CGAL::Mesh_3::Polyline_with_context<Domain::Surface_patch_index, Domain::Curve_index, Polyline>;
+
+Polyhedron to_polyhedron(const TriMesh& surface) {
+  std::vector<Point> points;
+  for (Eigen::Index v = 0; v < surface.vertices.rows(); ++v) {
+    points.emplace_back(surface.vertices(v, 0), surface.vertices(v, 1), surface.vertices(v, 2));
+  }
+  std::vector<std::vector<std::size_t>> polygons;
+  for (Eigen::Index f = 0; f < surface.faces.rows(); ++f) {
+    polygons.push_back({static_cast<std::size_t>(surface.faces(f, 0)),
+                        static_cast<std::size_t>(surface.faces(f, 1)),
+                        static_cast<std::size_t>(surface.faces(f, 2))});
+  }
+  Polyhedron polyhedron;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, polyhedron);
+  return polyhedron;
+}
+
+// The sharpest dihedral deviation in the solid is min(90 - wedge/2) degrees (palm face to
+// cutout flank); coplanar strip edges of finger_surface deviate by round-off only. Half of it
+// separates the two.
+double feature_angle_deg(const FingerDesign& design) {
+  double smallest = 90.0;
+  for (const auto& j : design.joints) {
+    smallest = std::min(smallest, 90.0 - 0.5 * j.wedge_angle * 180.0 / std::numbers::pi);
+  }
+  return std::clamp(0.5 * smallest, 0.01, 60.0);
+}
+
+// Nodes on the line {(x, y, z): x in [x_min, x_max]} at the tendon's (y, z), tip first.
+std::vector<int> nodes_on_tendon(const Eigen::MatrixXd& nodes, const TendonPath& path,
+                                 double tolerance) {
+  std::vector<std::pair<double, int>> found;
+  for (Eigen::Index n = 0; n < nodes.rows(); ++n) {
+    if (std::abs(nodes(n, 1) - path.attachment.y()) <= tolerance &&
+        std::abs(nodes(n, 2) - path.attachment.z()) <= tolerance &&
+        nodes(n, 0) <= path.attachment.x() + tolerance &&
+        nodes(n, 0) >= path.exit.x() - tolerance) {
+      found.emplace_back(nodes(n, 0), static_cast<int>(n));
+    }
+  }
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<int> ordered;
+  for (const auto& [x, n] : found) ordered.push_back(n);
+  return ordered;
+}
+}  // namespace
+
+void MeshingOptions::validate(const std::string& file) const {
+  auto check = [&](bool ok, const std::string& field, const std::string& message) {
+    if (!ok) throw InputError(file, field, message);
+  };
+  check(std::isfinite(edge_length) && edge_length > 0.0, "edge_length_m",
+        "edge length " + std::to_string(edge_length) + " m must lie in (0, inf)");
+  check(std::isfinite(facet_distance) && facet_distance > 0.0, "facet_distance_m",
+        "facet distance " + std::to_string(facet_distance) + " m must lie in (0, inf)");
+  check(facet_angle_deg > 0.0 && facet_angle_deg <= 30.0, "facet_angle_deg",
+        "must lie in (0, 30] (CGAL terminates only for bounds up to 30 degrees)");
+  check(sliver_bound_deg >= 0.0 && sliver_bound_deg < 70.0, "sliver_bound_deg",
+        "must lie in [0, 70) degrees");
+  check(cell_radius_edge_ratio >= 2.0, "cell_radius_edge_ratio",
+        "must lie in [2, inf) (Delaunay refinement terminates only for bounds >= 2)");
+}
+
+MeshingOptions read_meshing_options(JsonReader& reader) {
+  MeshingOptions o;
+  o.edge_length = reader.number_or("edge_length_m", o.edge_length, Range::positive());
+  o.facet_distance = reader.number_or("facet_distance_m", o.facet_distance, Range::positive());
+  o.optimize = reader.boolean_or("optimize", o.optimize);
+  o.lloyd = reader.boolean_or("lloyd", o.lloyd);
+  o.odt = reader.boolean_or("odt", o.odt);
+  o.sliver_bound_deg =
+      reader.number_or("sliver_bound_deg", o.sliver_bound_deg, Range{0.0, 70.0, false, true});
+  o.validate(reader.file().string());
+  return o;
+}
+
+FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options) {
+  options.validate();
+  namespace params = CGAL::parameters;
+  CGAL::get_default_random() = CGAL::Random(options.seed);
+  CGAL::Random domain_random(options.seed);
+
+  Domain domain(to_polyhedron(finger_surface(design)), &domain_random);
+  domain.detect_features(feature_angle_deg(design));
+  // Tendon spans inside material as interior 1D features (incident to no surface patch).
+  std::vector<PolylineWithContext> tendon_features;
+  const auto paths = design.tendon_paths();
+  for (const TendonPath& path : paths) {
+    for (const auto& span : tendon_material_spans(design, path)) {
+      PolylineWithContext feature;
+      feature.polyline_content = {Point(span[0], path.attachment.y(), path.attachment.z()),
+                                  Point(span[1], path.attachment.y(), path.attachment.z())};
+      tendon_features.push_back(feature);
+    }
+  }
+  domain.add_features_with_context(tendon_features.begin(), tendon_features.end());
+
+  const double h = options.edge_length;
+  Criteria criteria(params::edge_size = h, params::facet_angle = options.facet_angle_deg,
+                    params::facet_size = h, params::facet_distance = options.facet_distance,
+                    params::cell_radius_edge_ratio = options.cell_radius_edge_ratio,
+                    params::cell_size = h);
+  C3t3 c3t3;
+  try {
+    // Explicit time limits of 0 (none): CGAL's defaults tie the optimisers' time budget to the
+    // refinement's wall time, which makes the result depend on the machine load.
+    c3t3 = CGAL::make_mesh_3<C3t3>(
+        domain, criteria,
+        options.lloyd ? params::lloyd(params::time_limit = 0, params::max_iteration_number = 20)
+                      : params::no_lloyd(),
+        options.odt ? params::odt(params::time_limit = 0, params::max_iteration_number = 20)
+                    : params::no_odt(),
+        options.optimize ? params::perturb(params::time_limit = 0,
+                                           params::sliver_bound = options.sliver_bound_deg)
+                         : params::no_perturb(),
+        // Exudation always runs: without it Delaunay refinement can leave flat (zero-volume)
+        // slivers, which no FEM can use.
+        params::exude(params::time_limit = 0, params::sliver_bound = options.sliver_bound_deg));
+  } catch (const std::exception& e) {
+    throw ComputationError(std::string("CGAL Mesh_3 failed on ") + design.name + ": " + e.what());
+  }
+
+  // Nodes in the triangulation's vertex order, restricted to vertices of cells in the complex.
+  std::map<Triangulation::Vertex_handle, int> index;
+  const auto& tr = c3t3.triangulation();
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
+    for (int k = 0; k < 4; ++k) index.emplace(c->vertex(k), -1);
+  }
+  FingerMesh out;
+  TetMesh& mesh = out.mesh;
+  mesh.nodes.resize(static_cast<Eigen::Index>(index.size()), 3);
+  int next = 0;
+  for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
+    auto it = index.find(v);
+    if (it == index.end()) continue;
+    it->second = next;
+    const auto& p = tr.geom_traits().construct_point_3_object()(v->point());
+    mesh.nodes.row(next) << p.x(), p.y(), p.z();
+    ++next;
+  }
+  mesh.tets.resize(static_cast<Eigen::Index>(c3t3.number_of_cells_in_complex()), 4);
+  Eigen::Index t = 0;
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c, ++t) {
+    for (int k = 0; k < 4; ++k) mesh.tets(t, k) = index.at(c->vertex(k));
+  }
+  // Orientation: CGAL cells are positively oriented, but check and repair rather than assume.
+  // A degenerate tet (flat to round-off: volume below 1e-12 of its longest edge cubed) is an
+  // error the FEM could not recover from; slivers of small but real volume are reported by
+  // mesh_quality instead (and removed by exudation when optimisation is on).
+  for (Eigen::Index e = 0; e < mesh.tets.rows(); ++e) {
+    double v6 = tet_signed_volume6(mesh, static_cast<int>(e));
+    if (v6 < 0.0) {
+      std::swap(mesh.tets(e, 2), mesh.tets(e, 3));
+      v6 = -v6;
+    }
+    double longest = 0.0;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = a + 1; b < 4; ++b) {
+        longest = std::max(
+            longest, (mesh.nodes.row(mesh.tets(e, a)) - mesh.nodes.row(mesh.tets(e, b))).norm());
+      }
+    }
+    if (!(v6 > 6e-12 * longest * longest * longest)) {
+      std::ostringstream message;
+      message << "mesh of " << design.name << " has a degenerate tet " << e << " (volume "
+              << v6 / 6.0 << " m^3, longest edge " << longest << " m); try another edge length";
+      throw ComputationError(message.str());
+    }
+  }
+
+  const double tolerance = 1e-9 * std::max({design.length, design.width, design.thickness});
+  for (Eigen::Index n = 0; n < mesh.nodes.rows(); ++n) {
+    if (std::abs(mesh.nodes(n, 0)) <= tolerance) out.pins.push_back(static_cast<int>(n));
+  }
+  const Eigen::Vector3d tip = design.fingertip_point();
+  const Eigen::VectorXd distance = (mesh.nodes.rowwise() - tip.transpose()).rowwise().norm();
+  const double nearest = distance.minCoeff();
+  for (Eigen::Index n = 0; n < mesh.nodes.rows(); ++n) {
+    if (distance[n] <= nearest + tolerance) out.fingertips.push_back(static_cast<int>(n));
+  }
+  for (const TendonPath& path : paths) {
+    MeshedTendon tendon{path.side, path.lateral, nodes_on_tendon(mesh.nodes, path, tolerance)};
+    if (tendon.nodes.size() < 2) {
+      throw ComputationError("mesh of " + design.name + ": a tendon path is not resolved by nodes");
+    }
+    out.tendons.push_back(std::move(tendon));
+  }
+  return out;
+}
+
+}  // namespace softdrone

@@ -1,0 +1,24 @@
+#pragma once
+// Element quality of a tetrahedral mesh: the numbers `softdrone mesh` reports.
+#include "softdrone/mesh_data/tet_mesh.hpp"
+
+namespace softdrone {
+
+struct MeshQuality {
+  int nodes = 0;
+  int tets = 0;
+  double min_dihedral_deg = 0.0;       // smallest of the six dihedral angles over all tets
+  double max_dihedral_deg = 0.0;       // largest
+  double max_radius_edge_ratio = 0.0;  // circumradius / shortest edge (regular tet: 0.612)
+  double volume = 0.0;                 // m^3, sum of signed tet volumes
+  double min_tet_volume = 0.0;         // m^3, smallest signed tet volume (> 0 when valid)
+};
+
+MeshQuality mesh_quality(const TetMesh& mesh);
+
+// The six dihedral angles (rad) of tet T, at edges 01, 02, 03, 12, 13, 23.
+Eigen::Matrix<double, 6, 1> tet_dihedral_angles(const TetMesh& mesh, int t);
+// Circumradius over shortest edge of tet T.
+double tet_radius_edge_ratio(const TetMesh& mesh, int t);
+
+}  // namespace softdrone

@@ -1,0 +1,15 @@
+#pragma once
+// The scene file (docs/fem.md, "Scene file"): a mesh, a box or a finger design meshed by the
+// CGAL mesher, its pins, tendons, fingertips, material, loads and solver options, read into a
+// FemScene. The layer between the mesher and the FEM: lib/softdrone/fem itself never meshes.
+#include <filesystem>
+
+#include "softdrone/fem/fem_scene.hpp"
+
+namespace softdrone {
+
+// Reads a scene file (strict: unknown keys, bad ranges and bad node indices are InputErrors
+// naming the file and the field). Paths inside are relative to the file's folder.
+FemScene load_fem_scene(const std::filesystem::path& path);
+
+}  // namespace softdrone

@@ -1,0 +1,89 @@
+#pragma once
+// A design study file (JSON, strict): what to vary, how to sample it, which model evaluates a
+// design and which metrics each result row records. See docs/study.md for the format.
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "softdrone/metrics/fem_reach.hpp"
+#include "softdrone/study/design_parameters.hpp"
+
+namespace softdrone {
+
+enum class SamplingMethod { grid, latin_hypercube, sobol };
+enum class StudyModel {
+  kinematic,  // the thesis' 1-DOF chain (Sec. 3.2.1 footnote), lib/softdrone/metrics
+  fem,        // quasi-static FEM of the meshed finger
+  synthetic   // a closed-form stand-in for tests of the runner (no physics)
+};
+
+// A varied parameter: either explicit levels, or a range [min, max] (with a level count for
+// grids; LHS and Sobol sample the range continuously, or pick among explicit levels).
+struct StudyParameter {
+  std::string name;
+  std::vector<double> levels;  // explicit or evenly spaced; empty for a continuous range
+  double min = 0.0;
+  double max = 0.0;
+};
+
+// A recorded metric: a column of the result table.
+enum class MetricKind {
+  reach_at,               // reach (m) at a joint-1 angle (the angle is a parameter)
+  workspace,              // area swept by the base-to-fingertip segment (m^2)
+  longest_rigid_segment,  // adaptability indicator (m), smaller is more adaptable
+  tendon_force_proxy,     // 1 / metacarpal length (1/m): larger needs more tendon force
+  closing_angle,          // joint-1 angle where the motion stops (contact or limits), deg
+  fingertip_stiffness,    // FEM: fingertip force per displacement, N/m
+  closing_tension         // FEM: flexor tension needed to close the finger, N
+};
+
+struct StudyMetric {
+  MetricKind kind = MetricKind::workspace;
+  double angle_deg = 0.0;  // reach_at only
+  std::string column;      // the table column name
+};
+
+struct StudySpec {
+  std::string name;
+  std::filesystem::path file;         // the study file
+  std::filesystem::path base_design;  // resolved path
+  StudyDesign base;                   // the base design (loaded) and material
+  StudyModel model = StudyModel::kinematic;
+  std::vector<StudyParameter> parameters;
+  SamplingMethod sampling = SamplingMethod::grid;
+  int sample_count = 0;    // LHS / Sobol; grids: the product of the level counts
+  std::uint64_t seed = 0;  // LHS / Sobol
+  std::vector<StudyMetric> metrics;
+  int reach_samples = 100;      // kinematic: samples of each reach curve
+  double joint1_max_deg = 0.0;  // kinematic: stop angle override (0: contact / joint limits)
+  // fem: the flexor sweep of each design (lib/softdrone/metrics FEM reach; the study's "fem" object) and
+  // its mesh (edge_length_m); the material comes from the design (StudyDesign::material).
+  FemReachOptions fem;
+  double time_limit_s = 60.0;  // per evaluation
+  // synthetic model only (tests): sleep per evaluation, and samples that fail or hang.
+  double synthetic_delay_s = 0.0;
+  std::vector<long long> synthetic_hang;
+  // Summary options: the heat map axes and value, the Pareto pair, the reference designs.
+  std::string heat_x, heat_y, heat_value;
+  std::string pareto_maximize, pareto_minimize;
+  std::vector<std::filesystem::path> reference_designs;
+  std::string fingerprint;  // FNV-1a hash of the study content and the base design's content
+  std::string source_json;  // the study file's JSON (stored in result tables)
+  // sample_count by #parameters: the parameter values of every sample, in index order.
+  std::vector<std::vector<double>> samples;
+
+  std::vector<std::string> parameter_names() const;
+  std::vector<std::string> metric_columns() const;
+};
+
+// Reads and validates a study file; InputError names the file, field and allowed range.
+StudySpec load_study(const std::filesystem::path& path);
+// The same from already-parsed JSON (as stored in a result table); FILE resolves relative paths.
+StudySpec load_study_json(const nlohmann::json& json, const std::filesystem::path& file);
+
+const char* to_string(StudyModel model);
+const char* to_string(SamplingMethod method);
+
+}  // namespace softdrone

@@ -91,46 +91,45 @@ RigidBodyState nominal_state(const FlatReference& ref, const RigidBodyParams& mo
   return s;
 }
 
-SimulationResult simulate(const SimulationConfig& cfg) {
+namespace {
+
+void check_config(const SimulationConfig& cfg) {
   if (!(cfg.duration > 0.0)) throw InputError("", "duration", "must be > 0 s");
   if (!(cfg.time_step > 0.0)) throw InputError("", "time_step", "must be > 0 s");
   if (cfg.control_rate_hz < 0.0) throw InputError("", "control_rate_hz", "must be >= 0");
   if (!cfg.reference) throw InputError("", "reference", "is missing");
+}
 
-  RigidBodyParams plant = cfg.body;  // base plus the lumped load
+// The base plus the lumped load.
+RigidBodyParams plant_of(const SimulationConfig& cfg) {
+  RigidBodyParams plant = cfg.body;
   plant.mass += cfg.load.mass;
   plant.inertia += cfg.load.inertia;
-  const RigidBodyParams model = cfg.controller_knows_load ? plant : cfg.body;
-  GeometricController geometric(model, cfg.gains);
-  AdaptiveGeometricController adaptive(model, cfg.gains, cfg.adaptive);
+  return plant;
+}
 
-  const bool continuous = cfg.control_rate_hz == 0.0;
-  const double period = continuous ? cfg.time_step : 1.0 / cfg.control_rate_hz;
-  const int substeps =
-      continuous ? 1 : std::max(1, static_cast<int>(std::ceil(period / cfg.time_step - 1e-9)));
-  const double h = period / substeps;
-  const auto ticks = static_cast<long>(std::llround(cfg.duration / period));
+// The control period, its RK4 substeps of length H, and the number of control steps.
+struct StepSchedule {
+  bool continuous = false;  // control inside every RK4 stage (control_rate_hz 0)
+  double period = 0.0;
+  int substeps = 1;
+  double h = 0.0;
+  long ticks = 0;
+};
 
-  // ACCEL: the measured base acceleration (from the last step; empty inside RK4 stages, where
-  // the controller falls back to its model).
-  auto control = [&](const RigidBodyState& s, const FlatReference& ref,
-                     const std::optional<Eigen::Vector3d>& accel) {
-    switch (cfg.controller) {
-      case ControllerType::adaptive:
-        return adaptive.compute(s, ref, accel);
-      case ControllerType::feedforward:
-        return geometric.feedforward(s, ref);
-      case ControllerType::geometric:
-      default: {
-        ControlBias bias;
-        bias.measured_acceleration = accel;
-        return geometric.compute(s, ref, bias);
-      }
-    }
-  };
+StepSchedule step_schedule(const SimulationConfig& cfg) {
+  StepSchedule p;
+  p.continuous = cfg.control_rate_hz == 0.0;
+  p.period = p.continuous ? cfg.time_step : 1.0 / cfg.control_rate_hz;
+  p.substeps =
+      p.continuous ? 1 : std::max(1, static_cast<int>(std::ceil(p.period / cfg.time_step - 1e-9)));
+  p.h = p.period / p.substeps;
+  p.ticks = static_cast<long>(std::llround(cfg.duration / p.period));
+  return p;
+}
 
-  SimulationResult res;
-  const auto n = static_cast<Eigen::Index>(ticks + 1);
+// The recorded matrices sized for N control steps.
+void size_result(SimulationResult& res, Eigen::Index n) {
   res.position.resize(n, 3);
   res.velocity.resize(n, 3);
   res.rotation.resize(n, 9);
@@ -140,85 +139,10 @@ SimulationResult simulate(const SimulationConfig& cfg) {
   res.rotor_forces.resize(n, 4);
   res.force_estimate.resize(n, 3);
   res.torque_estimate.resize(n, 3);
+}
 
-  RigidBodyState s = cfg.initial;
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
-  double t = 0.0;
-  Eigen::Index rows = 0;
-  for (long k = 0; k <= ticks; ++k) {
-    t = static_cast<double>(k) * period;
-    const FlatReference ref = cfg.reference(t);
-    const ControlOutput out = control(
-        s, ref, k == 0 || continuous ? std::nullopt : std::optional<Eigen::Vector3d>(accel));
-    const RotorCommand cmd = allocate_rotors(cfg.rotors, out.thrust, out.torque);
-    // Record.
-    res.time.push_back(t);
-    res.position.row(rows) = s.position.transpose();
-    res.velocity.row(rows) = s.velocity.transpose();
-    for (int i = 0; i < 9; ++i) res.rotation(rows, i) = s.rotation(i / 3, i % 3);
-    res.angular_velocity.row(rows) = s.angular_velocity.transpose();
-    res.desired_position.row(rows) = ref.position.transpose();
-    res.desired_velocity.row(rows) = ref.velocity.transpose();
-    res.rotor_forces.row(rows) = cmd.forces.transpose();
-    res.force_estimate.row(rows) = adaptive.force_estimate().transpose();
-    res.torque_estimate.row(rows) = adaptive.torque_estimate().transpose();
-    res.error_position.push_back(out.e_p.norm());
-    res.error_velocity.push_back(out.e_v.norm());
-    res.error_rotation.push_back(out.e_r.norm());
-    res.error_omega.push_back(out.e_omega.norm());
-    res.thrust.push_back(cmd.thrust);
-    res.saturated.push_back(cmd.saturated);
-    if (cmd.saturated > 0) ++res.saturated_steps;
-    ++rows;
-    if (!std::isfinite(out.e_p.norm()) || out.e_p.norm() > cfg.divergence_limit) {
-      res.status = "diverged";
-      break;
-    }
-    if (k == ticks) break;
-
-    BodyInputs u;
-    u.thrust = cmd.thrust;
-    u.torque = cmd.torque;
-    u.external_force = cfg.disturbance_force;
-    u.external_torque = cfg.disturbance_torque;
-    if (cfg.load.wrench) {
-      LoadInput in;
-      in.t = t;
-      in.state = s;
-      in.acceleration = accel;
-      in.gravity = plant.gravity;
-      const LoadWrench w = cfg.load.wrench(in);
-      u.external_force += w.force;
-      u.external_torque += w.torque;
-      if (w.solve.solved) {
-        ++res.load_solves;
-        if (!w.solve.converged) ++res.load_failed_solves;
-        res.load_worst_residual = std::max(res.load_worst_residual, w.solve.residual);
-        res.load_iterations.push_back(w.solve.iterations);
-        res.load_converged.push_back(w.solve.converged ? 1 : 0);
-        res.load_residual.push_back(w.solve.residual);
-        res.load_seconds.push_back(w.solve.seconds);
-      }
-    }
-    if (continuous) {
-      // Control inside every RK4 stage: the controller sees the stage state and time.
-      auto rate = [&](double tt, const RigidBodyState& x) {
-        const ControlOutput o = control(x, cfg.reference(tt), std::nullopt);
-        const RotorCommand c = allocate_rotors(cfg.rotors, o.thrust, o.torque);
-        BodyInputs v = u;
-        v.thrust = c.thrust;
-        v.torque = c.torque;
-        return rigid_body_rate(plant, x, v);
-      };
-      StateRate k4;
-      s = rk4_step(rate, t, s, h, &k4);
-      accel = k4.acceleration;
-    } else {
-      for (int i = 0; i < substeps; ++i) s = rk4_step(plant, s, u, h);
-      accel = rigid_body_rate(plant, s, u).acceleration;
-    }
-    if (cfg.controller == ControllerType::adaptive) adaptive.adapt(out, period);
-  }
+// Trims the matrices to the ROWS recorded and sets the summary errors.
+void finish_result(SimulationResult& res, Eigen::Index rows) {
   const auto conserve = [rows](Eigen::MatrixXd& m) { m.conservativeResize(rows, m.cols()); };
   for (auto* m :
        {&res.position, &res.velocity, &res.rotation, &res.angular_velocity, &res.desired_position,
@@ -229,7 +153,163 @@ SimulationResult simulate(const SimulationConfig& cfg) {
   res.max_position_error = 0.0;
   for (double e : res.error_position) res.max_position_error = std::max(res.max_position_error, e);
   res.decay_95_time = decay_time(res.time, res.error_position);
-  return res;
+}
+
+void record_load_solve(SimulationResult& res, const LoadSolveInfo& solve) {
+  ++res.load_solves;
+  if (!solve.converged) ++res.load_failed_solves;
+  res.load_worst_residual = std::max(res.load_worst_residual, solve.residual);
+  res.load_iterations.push_back(solve.iterations);
+  res.load_converged.push_back(solve.converged ? 1 : 0);
+  res.load_residual.push_back(solve.residual);
+  res.load_seconds.push_back(solve.seconds);
+}
+
+// One closed-loop run: controller, rotor allocation, load wrench (held over the control
+// period) and RK4 integration of the plant (2.17).
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const SimulationConfig& cfg)
+      : m_cfg(cfg),
+        m_plant(plant_of(cfg)),
+        m_model(cfg.controller_knows_load ? m_plant : cfg.body),
+        m_geometric(m_model, cfg.gains),
+        m_adaptive(m_model, cfg.gains, cfg.adaptive),
+        m_steps(step_schedule(cfg)) {}
+
+  SimulationResult run();
+
+ private:
+  // ACCEL: the measured base acceleration (from the last step; empty inside RK4 stages, where
+  // the controller falls back to its model).
+  ControlOutput control(const RigidBodyState& s, const FlatReference& ref,
+                        const std::optional<Eigen::Vector3d>& accel) const;
+  void record(double t, const RigidBodyState& s, const FlatReference& ref, const ControlOutput& out,
+              const RotorCommand& cmd);
+  // The inputs held over the control period, with the load's wrench evaluated at (T, S).
+  BodyInputs held_inputs(const RotorCommand& cmd, double t, const RigidBodyState& s);
+  // Integrates S over one control period from T and updates the measured acceleration.
+  void advance(double t, RigidBodyState& s, const BodyInputs& u);
+
+  const SimulationConfig& m_cfg;
+  const RigidBodyParams m_plant;
+  const RigidBodyParams m_model;
+  GeometricController m_geometric;
+  AdaptiveGeometricController m_adaptive;
+  const StepSchedule m_steps;
+  SimulationResult m_res;
+  Eigen::Index m_rows = 0;
+  Eigen::Vector3d m_accel = Eigen::Vector3d::Zero();
+};
+
+ControlOutput ClosedLoop::control(const RigidBodyState& s, const FlatReference& ref,
+                                  const std::optional<Eigen::Vector3d>& accel) const {
+  switch (m_cfg.controller) {
+    case ControllerType::adaptive:
+      return m_adaptive.compute(s, ref, accel);
+    case ControllerType::feedforward:
+      return m_geometric.feedforward(s, ref);
+    case ControllerType::geometric:
+    default: {
+      ControlBias bias;
+      bias.measured_acceleration = accel;
+      return m_geometric.compute(s, ref, bias);
+    }
+  }
+}
+
+void ClosedLoop::record(double t, const RigidBodyState& s, const FlatReference& ref,
+                        const ControlOutput& out, const RotorCommand& cmd) {
+  SimulationResult& res = m_res;
+  const Eigen::Index row = m_rows++;
+  res.time.push_back(t);
+  res.position.row(row) = s.position.transpose();
+  res.velocity.row(row) = s.velocity.transpose();
+  for (int i = 0; i < 9; ++i) res.rotation(row, i) = s.rotation(i / 3, i % 3);
+  res.angular_velocity.row(row) = s.angular_velocity.transpose();
+  res.desired_position.row(row) = ref.position.transpose();
+  res.desired_velocity.row(row) = ref.velocity.transpose();
+  res.rotor_forces.row(row) = cmd.forces.transpose();
+  res.force_estimate.row(row) = m_adaptive.force_estimate().transpose();
+  res.torque_estimate.row(row) = m_adaptive.torque_estimate().transpose();
+  res.error_position.push_back(out.e_p.norm());
+  res.error_velocity.push_back(out.e_v.norm());
+  res.error_rotation.push_back(out.e_r.norm());
+  res.error_omega.push_back(out.e_omega.norm());
+  res.thrust.push_back(cmd.thrust);
+  res.saturated.push_back(cmd.saturated);
+  if (cmd.saturated > 0) ++res.saturated_steps;
+}
+
+BodyInputs ClosedLoop::held_inputs(const RotorCommand& cmd, double t, const RigidBodyState& s) {
+  BodyInputs u;
+  u.thrust = cmd.thrust;
+  u.torque = cmd.torque;
+  u.external_force = m_cfg.disturbance_force;
+  u.external_torque = m_cfg.disturbance_torque;
+  if (m_cfg.load.wrench) {
+    LoadInput in;
+    in.t = t;
+    in.state = s;
+    in.acceleration = m_accel;
+    in.gravity = m_plant.gravity;
+    const LoadWrench w = m_cfg.load.wrench(in);
+    u.external_force += w.force;
+    u.external_torque += w.torque;
+    if (w.solve.solved) record_load_solve(m_res, w.solve);
+  }
+  return u;
+}
+
+void ClosedLoop::advance(double t, RigidBodyState& s, const BodyInputs& u) {
+  if (m_steps.continuous) {
+    // Control inside every RK4 stage: the controller sees the stage state and time.
+    auto rate = [&](double tt, const RigidBodyState& x) {
+      const ControlOutput o = control(x, m_cfg.reference(tt), std::nullopt);
+      const RotorCommand c = allocate_rotors(m_cfg.rotors, o.thrust, o.torque);
+      BodyInputs v = u;
+      v.thrust = c.thrust;
+      v.torque = c.torque;
+      return rigid_body_rate(m_plant, x, v);
+    };
+    StateRate k4;
+    s = rk4_step(rate, t, s, m_steps.h, &k4);
+    m_accel = k4.acceleration;
+  } else {
+    for (int i = 0; i < m_steps.substeps; ++i) s = rk4_step(m_plant, s, u, m_steps.h);
+    m_accel = rigid_body_rate(m_plant, s, u).acceleration;
+  }
+}
+
+SimulationResult ClosedLoop::run() {
+  size_result(m_res, static_cast<Eigen::Index>(m_steps.ticks + 1));
+  RigidBodyState s = m_cfg.initial;
+  for (long k = 0; k <= m_steps.ticks; ++k) {
+    const double t = static_cast<double>(k) * m_steps.period;
+    const FlatReference ref = m_cfg.reference(t);
+    const ControlOutput out = control(
+        s, ref,
+        k == 0 || m_steps.continuous ? std::nullopt : std::optional<Eigen::Vector3d>(m_accel));
+    const RotorCommand cmd = allocate_rotors(m_cfg.rotors, out.thrust, out.torque);
+    record(t, s, ref, out, cmd);
+    if (!std::isfinite(out.e_p.norm()) || out.e_p.norm() > m_cfg.divergence_limit) {
+      m_res.status = "diverged";
+      break;
+    }
+    if (k == m_steps.ticks) break;
+    const BodyInputs u = held_inputs(cmd, t, s);
+    advance(t, s, u);
+    if (m_cfg.controller == ControllerType::adaptive) m_adaptive.adapt(out, m_steps.period);
+  }
+  finish_result(m_res, m_rows);
+  return std::move(m_res);
+}
+
+}  // namespace
+
+SimulationResult simulate(const SimulationConfig& cfg) {
+  check_config(cfg);
+  return ClosedLoop(cfg).run();
 }
 
 }  // namespace softdrone

@@ -83,178 +83,231 @@ void plot_errors(const std::filesystem::path& png, const std::string& what,
   write_plot_png(png, spec);
 }
 
-Action setup(CLI::App& app) {
-  auto spec_path = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
-  auto json = std::make_shared<bool>(false);
-  auto no_plots = std::make_shared<bool>(false);
-  app.add_option("SIM", *spec_path, "Simulation file (JSON)")->required();
-  app.add_option("--out", *out, "Output folder")->required();
-  app.add_flag("--no-plots", *no_plots, "Skip the gnuplot PNGs");
-  app.add_flag("--json", *json, "Print one JSON object on stdout");
-  return [=]() {
-    const SimulationSpec spec = load_simulation_spec(*spec_path);
-    const std::vector<SimulationConfig> configs = simulation_runs(spec);
-    std::vector<SimulationResult> runs;
-    const auto start = std::chrono::steady_clock::now();
-    {
-      ProgressBar bar(configs.size(), "simulate");
-      for (const auto& c : configs) {
-        runs.push_back(simulate(c));
-        bar.advance();
-      }
-      bar.finish();
+struct Options {
+  std::string spec_path;
+  std::string out;
+  bool json = false;
+  bool no_plots = false;
+};
+
+void declare_options(CLI::App& app, Options& o) {
+  app.add_option("SIM", o.spec_path, "Simulation file (JSON)")->required();
+  app.add_option("--out", o.out, "Output folder")->required();
+  app.add_flag("--no-plots", o.no_plots, "Skip the gnuplot PNGs");
+  app.add_flag("--json", o.json, "Print one JSON object on stdout");
+}
+
+// Every run of SPEC, with a progress bar; WALL: the seconds they took.
+std::vector<SimulationResult> simulate_all(const SimulationSpec& spec, double& wall) {
+  const std::vector<SimulationConfig> configs = simulation_runs(spec);
+  std::vector<SimulationResult> runs;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    ProgressBar bar(configs.size(), "simulate");
+    for (const auto& c : configs) {
+      runs.push_back(simulate(c));
+      bar.advance();
     }
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::filesystem::path dir(*out);
-    std::filesystem::create_directories(dir);
-    write_atomically(dir / "history.h5", [&](const std::filesystem::path& tmp) {
-      Hdf5File h5(tmp, Hdf5File::Mode::create);
-      for (std::size_t k = 0; k < runs.size(); ++k) {
-        const SimulationResult& r = runs[k];
-        const std::string g = "runs/" + std::to_string(k) + "/";
-        h5.write(g + "time", r.time);
-        h5.write(g + "position", r.position);
-        h5.write(g + "velocity", r.velocity);
-        h5.write(g + "rotation", r.rotation);
-        h5.write(g + "angular_velocity", r.angular_velocity);
-        h5.write(g + "desired_position", r.desired_position);
-        h5.write(g + "desired_velocity", r.desired_velocity);
-        h5.write(g + "rotor_forces", r.rotor_forces);
-        h5.write(g + "force_estimate", r.force_estimate);
-        h5.write(g + "torque_estimate", r.torque_estimate);
-        h5.write(g + "error_position", r.error_position);
-        h5.write(g + "error_velocity", r.error_velocity);
-        h5.write(g + "error_rotation", r.error_rotation);
-        h5.write(g + "error_omega", r.error_omega);
-        h5.write(g + "thrust", r.thrust);
-        h5.write(g + "saturated", r.saturated);
-        if (r.load_solves > 0) {  // one entry per control step that solved the FEM gripper
-          h5.write(g + "load_iterations", r.load_iterations);
-          h5.write(g + "load_converged", r.load_converged);
-          h5.write(g + "load_residual", r.load_residual);
-          h5.write(g + "load_seconds", r.load_seconds);
-        }
-        h5.write_attribute(g + "time", "status", r.status);
-      }
-      h5.write_attribute("/", "runs", static_cast<long long>(runs.size()));
-    });
-    // ParaView series of the first run.
-    std::vector<std::string> files;
-    std::vector<double> times;
-    const SimulationResult& first = runs.front();
-    for (std::size_t i = 0; i < first.time.size(); i += static_cast<std::size_t>(spec.vtu_stride)) {
-      std::ostringstream name;
-      name << "drone/drone_" << std::setw(5) << std::setfill('0') << files.size() << ".vtu";
-      write_vtu(dir / name.str(),
-                drone_grid(first, static_cast<Eigen::Index>(i), spec.config.rotors.arm_length,
-                           spec.config.load.points_body));
-      files.push_back(name.str());
-      times.push_back(first.time[i]);
-    }
-    write_pvd(dir / "drone.pvd", files, times);
-    if (!*no_plots) {
-      plot_errors(dir / "error_position.png", "|e_p| (m)", runs, &SimulationResult::error_position);
-      plot_errors(dir / "error_velocity.png", "|e_v| (m/s)", runs,
-                  &SimulationResult::error_velocity);
-      plot_errors(dir / "error_rotation.png", "|e_R|", runs, &SimulationResult::error_rotation);
-    }
-    // Summary.
-    int diverged = 0;
-    long saturated = 0;
-    double final_sum = 0.0, decay_sum = 0.0, decay_sq = 0.0, final_max = 0.0;
-    int decay_n = 0;
-    long load_solves = 0, load_failed = 0, load_iterations = 0;
-    int load_max_iterations = 0;
-    double load_worst = 0.0, load_seconds = 0.0;
-    std::vector<double> step_seconds;
-    nlohmann::json per_run = nlohmann::json::array();
+    bar.finish();
+  }
+  wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return runs;
+}
+
+// One run's histories under group G ("runs/<k>/").
+void write_run_history(Hdf5File& h5, const std::string& g, const SimulationResult& r) {
+  h5.write(g + "time", r.time);
+  h5.write(g + "position", r.position);
+  h5.write(g + "velocity", r.velocity);
+  h5.write(g + "rotation", r.rotation);
+  h5.write(g + "angular_velocity", r.angular_velocity);
+  h5.write(g + "desired_position", r.desired_position);
+  h5.write(g + "desired_velocity", r.desired_velocity);
+  h5.write(g + "rotor_forces", r.rotor_forces);
+  h5.write(g + "force_estimate", r.force_estimate);
+  h5.write(g + "torque_estimate", r.torque_estimate);
+  h5.write(g + "error_position", r.error_position);
+  h5.write(g + "error_velocity", r.error_velocity);
+  h5.write(g + "error_rotation", r.error_rotation);
+  h5.write(g + "error_omega", r.error_omega);
+  h5.write(g + "thrust", r.thrust);
+  h5.write(g + "saturated", r.saturated);
+  if (r.load_solves > 0) {  // one entry per control step that solved the FEM gripper
+    h5.write(g + "load_iterations", r.load_iterations);
+    h5.write(g + "load_converged", r.load_converged);
+    h5.write(g + "load_residual", r.load_residual);
+    h5.write(g + "load_seconds", r.load_seconds);
+  }
+  h5.write_attribute(g + "time", "status", r.status);
+}
+
+void write_history(const std::filesystem::path& h5_path,
+                   const std::vector<SimulationResult>& runs) {
+  write_atomically(h5_path, [&](const std::filesystem::path& tmp) {
+    Hdf5File h5(tmp, Hdf5File::Mode::create);
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      const SimulationResult& r = runs[k];
-      if (r.status != "ok") ++diverged;
-      saturated += r.saturated_steps;
-      final_sum += r.final_position_error;
-      final_max = std::max(final_max, r.final_position_error);
-      if (std::isfinite(r.decay_95_time)) {
-        decay_sum += r.decay_95_time;
-        decay_sq += r.decay_95_time * r.decay_95_time;
-        ++decay_n;
-      }
-      load_solves += r.load_solves;
-      load_failed += r.load_failed_solves;
-      load_worst = std::max(load_worst, r.load_worst_residual);
-      for (int it : r.load_iterations) {
-        load_iterations += it;
-        load_max_iterations = std::max(load_max_iterations, it);
-      }
-      for (double sec : r.load_seconds) load_seconds += sec;
-      step_seconds.insert(step_seconds.end(), r.load_seconds.begin(), r.load_seconds.end());
-      nlohmann::json one = {{"status", r.status},
-                            {"final_position_error_m", r.final_position_error},
-                            {"decay_95_s", number_or_null(r.decay_95_time)},
-                            {"saturated_steps", r.saturated_steps}};
-      if (r.load_solves > 0) {
-        one["load_solves"] = r.load_solves;
-        one["load_failed_solves"] = r.load_failed_solves;
-        one["load_worst_residual"] = r.load_worst_residual;
-      }
-      if (!spec.targets.empty()) {
-        const Eigen::Vector3d& t = spec.targets[k];
-        one["target"] = {t.x(), t.y(), t.z()};
-      }
-      per_run.push_back(one);
+      write_run_history(h5, "runs/" + std::to_string(k) + "/", runs[k]);
     }
-    const double nruns = static_cast<double>(runs.size());
-    const double decay_mean = decay_n ? decay_sum / decay_n : std::nan("");
-    const double decay_std =
-        decay_n ? std::sqrt(std::max(0.0, decay_sq / decay_n - decay_mean * decay_mean))
-                : std::nan("");
-    // A load solve that did not converge held the previous wrench: the run is not what the
-    // model says, so the status says so (exit 1) with the count and the worst residual.
-    const std::string status = diverged ? "diverged" : load_failed ? "load_not_converged" : "ok";
-    nlohmann::json j = {
-        {"status", status},
-        {"runs", runs.size()},
-        {"diverged_runs", diverged},
-        {"controller", spec.config.controller == ControllerType::adaptive      ? "adaptive"
-                       : spec.config.controller == ControllerType::feedforward ? "feedforward"
-                                                                               : "geometric"},
-        {"load", spec.load_type},
-        {"load_mass_kg", spec.config.load.mass},
-        {"final_position_error_m", final_sum / nruns},
-        {"final_position_error_max_m", final_max},
-        {"decay_95_s", number_or_null(decay_mean)},
-        {"decay_95_std_s", number_or_null(decay_std)},
-        {"decay_95_runs", decay_n},
-        {"saturated_steps", saturated},
-        {"simulated_s", spec.config.duration * nruns},
-        {"wall_s", wall},
-        {"per_run", per_run},
-        {"load_solves", load_solves},
-        {"load_failed_solves", load_failed},
-        {"load_worst_residual", load_worst},
-        {"load_newton_iterations_per_step",
-         load_solves ? static_cast<double>(load_iterations) / static_cast<double>(load_solves)
+    h5.write_attribute("/", "runs", static_cast<long long>(runs.size()));
+  });
+}
+
+// ParaView series of the FIRST run, every spec.vtu_stride-th step.
+void write_drone_series(const std::filesystem::path& dir, const SimulationResult& first,
+                        const SimulationSpec& spec) {
+  std::vector<std::string> files;
+  std::vector<double> times;
+  for (std::size_t i = 0; i < first.time.size(); i += static_cast<std::size_t>(spec.vtu_stride)) {
+    std::ostringstream name;
+    name << "drone/drone_" << std::setw(5) << std::setfill('0') << files.size() << ".vtu";
+    write_vtu(dir / name.str(),
+              drone_grid(first, static_cast<Eigen::Index>(i), spec.config.rotors.arm_length,
+                         spec.config.load.points_body));
+    files.push_back(name.str());
+    times.push_back(first.time[i]);
+  }
+  write_pvd(dir / "drone.pvd", files, times);
+}
+
+void write_error_plots(const std::filesystem::path& dir,
+                       const std::vector<SimulationResult>& runs) {
+  plot_errors(dir / "error_position.png", "|e_p| (m)", runs, &SimulationResult::error_position);
+  plot_errors(dir / "error_velocity.png", "|e_v| (m/s)", runs, &SimulationResult::error_velocity);
+  plot_errors(dir / "error_rotation.png", "|e_R|", runs, &SimulationResult::error_rotation);
+}
+
+// Sums over the runs for the summary.
+struct RunTotals {
+  int diverged = 0;
+  long saturated = 0;
+  double final_sum = 0.0, decay_sum = 0.0, decay_sq = 0.0, final_max = 0.0;
+  int decay_n = 0;  // runs whose error decayed to 5%
+  long load_solves = 0, load_failed = 0, load_iterations = 0;
+  int load_max_iterations = 0;
+  double load_worst = 0.0, load_seconds = 0.0;
+  std::vector<double> step_seconds;  // every load solve's wall time
+
+  void add(const SimulationResult& r) {
+    if (r.status != "ok") ++diverged;
+    saturated += r.saturated_steps;
+    final_sum += r.final_position_error;
+    final_max = std::max(final_max, r.final_position_error);
+    if (std::isfinite(r.decay_95_time)) {
+      decay_sum += r.decay_95_time;
+      decay_sq += r.decay_95_time * r.decay_95_time;
+      ++decay_n;
+    }
+    load_solves += r.load_solves;
+    load_failed += r.load_failed_solves;
+    load_worst = std::max(load_worst, r.load_worst_residual);
+    for (int it : r.load_iterations) {
+      load_iterations += it;
+      load_max_iterations = std::max(load_max_iterations, it);
+    }
+    for (double sec : r.load_seconds) load_seconds += sec;
+    step_seconds.insert(step_seconds.end(), r.load_seconds.begin(), r.load_seconds.end());
+  }
+  double decay_mean() const { return decay_n ? decay_sum / decay_n : std::nan(""); }
+  double decay_std() const {
+    const double mean = decay_mean();
+    return decay_n ? std::sqrt(std::max(0.0, decay_sq / decay_n - mean * mean)) : std::nan("");
+  }
+};
+
+// Run K's entry of "per_run".
+nlohmann::json run_json(const SimulationResult& r, std::size_t k, const SimulationSpec& spec) {
+  nlohmann::json one = {{"status", r.status},
+                        {"final_position_error_m", r.final_position_error},
+                        {"decay_95_s", number_or_null(r.decay_95_time)},
+                        {"saturated_steps", r.saturated_steps}};
+  if (r.load_solves > 0) {
+    one["load_solves"] = r.load_solves;
+    one["load_failed_solves"] = r.load_failed_solves;
+    one["load_worst_residual"] = r.load_worst_residual;
+  }
+  if (!spec.targets.empty()) {
+    const Eigen::Vector3d& t = spec.targets[k];
+    one["target"] = {t.x(), t.y(), t.z()};
+  }
+  return one;
+}
+
+nlohmann::json summary_json(const SimulationSpec& spec, std::size_t runs, const RunTotals& s,
+                            double wall, const nlohmann::json& per_run,
+                            const std::filesystem::path& dir) {
+  const double nruns = static_cast<double>(runs);
+  // A load solve that did not converge held the previous wrench: the run is not what the
+  // model says, so the status says so (exit 1) with the count and the worst residual.
+  const std::string status = s.diverged ? "diverged" : s.load_failed ? "load_not_converged" : "ok";
+  return {
+      {"status", status},
+      {"runs", runs},
+      {"diverged_runs", s.diverged},
+      {"controller", spec.config.controller == ControllerType::adaptive      ? "adaptive"
+                     : spec.config.controller == ControllerType::feedforward ? "feedforward"
+                                                                             : "geometric"},
+      {"load", spec.load_type},
+      {"load_mass_kg", spec.config.load.mass},
+      {"final_position_error_m", s.final_sum / nruns},
+      {"final_position_error_max_m", s.final_max},
+      {"decay_95_s", number_or_null(s.decay_mean())},
+      {"decay_95_std_s", number_or_null(s.decay_std())},
+      {"decay_95_runs", s.decay_n},
+      {"saturated_steps", s.saturated},
+      {"simulated_s", spec.config.duration * nruns},
+      {"wall_s", wall},
+      {"per_run", per_run},
+      {"load_solves", s.load_solves},
+      {"load_failed_solves", s.load_failed},
+      {"load_worst_residual", s.load_worst},
+      {"load_newton_iterations_per_step",
+       s.load_solves ? static_cast<double>(s.load_iterations) / static_cast<double>(s.load_solves)
                      : 0.0},
-        {"load_newton_iterations_max", load_max_iterations},
-        {"load_solve_s", load_seconds},
-        {"load_solve_s_median",
-         step_seconds.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(step_seconds))},
-        {"out", dir.string()}};
-    if (*json) {
-      print_json(j);
-    } else {
-      std::cout << "simulate: " << runs.size() << " run(s), " << diverged
-                << " diverged; final |e_p| " << final_sum / nruns << " m, 95% decay " << decay_mean
-                << " s; " << wall << " s wall -> " << dir.string() << "\n";
-      if (load_solves > 0) {
-        std::cout << "load: " << load_solves << " solves, " << load_failed
-                  << " not converged (previous wrench held), worst residual " << load_worst << "\n";
-      }
-    }
-    return diverged || load_failed ? 1 : 0;
-  };
+      {"load_newton_iterations_max", s.load_max_iterations},
+      {"load_solve_s", s.load_seconds},
+      {"load_solve_s_median",
+       s.step_seconds.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(s.step_seconds))},
+      {"out", dir.string()}};
+}
+
+void print_summary(std::size_t runs, const RunTotals& s, double wall,
+                   const std::filesystem::path& dir) {
+  std::cout << "simulate: " << runs << " run(s), " << s.diverged << " diverged; final |e_p| "
+            << s.final_sum / static_cast<double>(runs) << " m, 95% decay " << s.decay_mean()
+            << " s; " << wall << " s wall -> " << dir.string() << "\n";
+  if (s.load_solves > 0) {
+    std::cout << "load: " << s.load_solves << " solves, " << s.load_failed
+              << " not converged (previous wrench held), worst residual " << s.load_worst << "\n";
+  }
+}
+
+int run(const Options& o) {
+  const SimulationSpec spec = load_simulation_spec(o.spec_path);
+  double wall = 0.0;
+  const std::vector<SimulationResult> runs = simulate_all(spec, wall);
+  const std::filesystem::path dir(o.out);
+  std::filesystem::create_directories(dir);
+  write_history(dir / "history.h5", runs);
+  write_drone_series(dir, runs.front(), spec);
+  if (!o.no_plots) write_error_plots(dir, runs);
+  RunTotals totals;
+  nlohmann::json per_run = nlohmann::json::array();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    totals.add(runs[k]);
+    per_run.push_back(run_json(runs[k], k, spec));
+  }
+  if (o.json) {
+    print_json(summary_json(spec, runs.size(), totals, wall, per_run, dir));
+  } else {
+    print_summary(runs.size(), totals, wall, dir);
+  }
+  return totals.diverged || totals.load_failed ? 1 : 0;
+}
+
+Action setup(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  declare_options(app, *o);
+  return [o]() { return run(*o); };
 }
 
 const Registrar registrar("simulate",

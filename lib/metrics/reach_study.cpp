@@ -256,11 +256,12 @@ nlohmann::json reach_designs_json(const std::vector<ReachEvaluation>& evaluation
   return list;
 }
 
-std::vector<std::filesystem::path> write_reach_outputs(
-    const std::filesystem::path& dir, const std::vector<ReachEvaluation>& evaluations,
-    const ReachStudy& study, const std::vector<std::vector<ReachCurve>>& extra_curves) {
-  std::vector<std::filesystem::path> written;
-  std::filesystem::create_directories(dir);
+namespace {
+
+// Per evaluation: its FEM sweep (if any), then the caller's extra curves.
+std::vector<std::vector<ReachCurve>> curves_over_kinematic(
+    const std::vector<ReachEvaluation>& evaluations,
+    const std::vector<std::vector<ReachCurve>>& extra_curves) {
   std::vector<std::vector<ReachCurve>> all_extra(evaluations.size());
   for (std::size_t i = 0; i < evaluations.size(); ++i) {
     if (evaluations[i].fem) all_extra[i].push_back(fem_curve(*evaluations[i].fem));
@@ -268,156 +269,184 @@ std::vector<std::filesystem::path> write_reach_outputs(
       all_extra[i].insert(all_extra[i].end(), extra_curves[i].begin(), extra_curves[i].end());
     }
   }
-  auto extras = [&](std::size_t i) -> const std::vector<ReachCurve>& { return all_extra[i]; };
+  return all_extra;
+}
 
-  // CSV of every curve, long format.
-  {
-    std::ostringstream csv;
-    csv << std::setprecision(17);
-    csv << "design,model,sample,joint1_deg,reach_m,tip_x_m,tip_z_m\n";
-    for (std::size_t i = 0; i < evaluations.size(); ++i) {
-      const auto& r = evaluations[i].kinematic;
-      for (std::size_t k = 0; k < r.s.size(); ++k) {
-        csv << evaluations[i].design->name << ",kinematic," << k << ',' << r.joint1[k] / kDeg << ','
-            << r.reach[k] << ',' << r.tip_path[k].x() << ',' << r.tip_path[k].y() << '\n';
-      }
-      for (const auto& c : extras(i)) {
-        for (std::size_t k = 0; k < c.reach.size(); ++k) {
-          csv << evaluations[i].design->name << ',' << c.model << ',' << k << ','
-              << c.joint1[k] / kDeg << ',' << c.reach[k] << ',' << c.tip_path[k].x() << ','
-              << c.tip_path[k].y() << '\n';
-        }
-      }
-    }
-    written.push_back(dir / "reach_curves.csv");
-    write_text_atomically(written.back(), csv.str());
+// The first N samples of one curve as CSV rows.
+void write_curve_rows(std::ostream& csv, const std::string& design, const std::string& model,
+                      std::size_t n, const std::vector<double>& joint1,
+                      const std::vector<double>& reach, const std::vector<Eigen::Vector2d>& tip) {
+  for (std::size_t k = 0; k < n; ++k) {
+    csv << design << ',' << model << ',' << k << ',' << joint1[k] / kDeg << ',' << reach[k] << ','
+        << tip[k].x() << ',' << tip[k].y() << '\n';
   }
+}
 
-  // Fig. 3-4 bottom: reach against the joint-1 angle.
-  {
-    PlotSpec spec;
-    spec.title = "Fingertip reach (base to tip) through the range of motion";
-    spec.x_label = "joint 1 angle (deg)";
-    spec.y_label = "reach (m)";
-    for (std::size_t i = 0; i < evaluations.size(); ++i) {
-      const auto& r = evaluations[i].kinematic;
-      PlotSeries s;
-      s.title = evaluations[i].design->name + " (1-DOF, stop: " + to_string(r.stop_reason) + ")";
-      for (std::size_t k = 0; k < r.s.size(); ++k) {
-        s.x.push_back(r.joint1[k] / kDeg);
-        s.y.push_back(r.reach[k]);
-      }
-      s.extra = "lw 2 lc rgb '" + colour(i) + "'";
-      spec.series.push_back(s);
-      for (const auto& c : extras(i)) {
-        PlotSeries f;
-        f.title = evaluations[i].design->name + " (" + c.model + ")";
-        for (std::size_t k = 0; k < c.reach.size(); ++k) {
-          f.x.push_back(c.joint1[k] / kDeg);
-          f.y.push_back(c.reach[k]);
-        }
-        f.style = "linespoints";
-        f.extra = "lw 1 dt 2 pt 7 ps 0.5 lc rgb '" + colour(i) + "'";
-        spec.series.push_back(f);
-      }
+// Every curve, long format.
+std::string reach_curves_csv(const std::vector<ReachEvaluation>& evaluations,
+                             const std::vector<std::vector<ReachCurve>>& extras) {
+  std::ostringstream csv;
+  csv << std::setprecision(17);
+  csv << "design,model,sample,joint1_deg,reach_m,tip_x_m,tip_z_m\n";
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    const auto& name = evaluations[i].design->name;
+    const auto& r = evaluations[i].kinematic;
+    write_curve_rows(csv, name, "kinematic", r.s.size(), r.joint1, r.reach, r.tip_path);
+    for (const auto& c : extras[i]) {
+      write_curve_rows(csv, name, c.model, c.reach.size(), c.joint1, c.reach, c.tip_path);
     }
-    written.push_back(dir / "reach_vs_joint1.png");
-    write_plot_png(written.back(), spec);
   }
+  return csv.str();
+}
 
-  auto add_outlines = [](PlotSeries& s, const KinematicFinger& f, double sv, double mirror) {
-    for (const auto& outline : finger_outline(f, sv)) {
-      for (const auto& p : outline) {
-        s.x.push_back(mirror * p.x());
-        s.y.push_back(p.y());
-      }
-      s.x.push_back(std::numeric_limits<double>::quiet_NaN());  // breaks the line
-      s.y.push_back(std::numeric_limits<double>::quiet_NaN());
+// The first N samples of reach against joint 1 (deg).
+PlotSeries reach_series(std::size_t n, const std::vector<double>& joint1,
+                        const std::vector<double>& reach) {
+  PlotSeries s;
+  for (std::size_t k = 0; k < n; ++k) {
+    s.x.push_back(joint1[k] / kDeg);
+    s.y.push_back(reach[k]);
+  }
+  return s;
+}
+
+// Fig. 3-4 bottom: reach against the joint-1 angle.
+PlotSpec reach_vs_joint1_plot(const std::vector<ReachEvaluation>& evaluations,
+                              const std::vector<std::vector<ReachCurve>>& extras) {
+  PlotSpec spec;
+  spec.title = "Fingertip reach (base to tip) through the range of motion";
+  spec.x_label = "joint 1 angle (deg)";
+  spec.y_label = "reach (m)";
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    const auto& r = evaluations[i].kinematic;
+    PlotSeries s = reach_series(r.s.size(), r.joint1, r.reach);
+    s.title = evaluations[i].design->name + " (1-DOF, stop: " + to_string(r.stop_reason) + ")";
+    s.extra = "lw 2 lc rgb '" + colour(i) + "'";
+    spec.series.push_back(s);
+    for (const auto& c : extras[i]) {
+      PlotSeries f = reach_series(c.reach.size(), c.joint1, c.reach);
+      f.title = evaluations[i].design->name + " (" + c.model + ")";
+      f.style = "linespoints";
+      f.extra = "lw 1 dt 2 pt 7 ps 0.5 lc rgb '" + colour(i) + "'";
+      spec.series.push_back(f);
     }
-  };
-  auto path_series = [](const std::vector<Eigen::Vector2d>& path, double mirror) {
-    PlotSeries s;
-    for (const auto& p : path) {
+  }
+  return spec;
+}
+
+// Appends the finger's outlines at relative joint rate SV, x scaled by MIRROR (1 or -1).
+void add_outlines(PlotSeries& s, const KinematicFinger& f, double sv, double mirror) {
+  for (const auto& outline : finger_outline(f, sv)) {
+    for (const auto& p : outline) {
       s.x.push_back(mirror * p.x());
       s.y.push_back(p.y());
     }
-    return s;
-  };
+    s.x.push_back(std::numeric_limits<double>::quiet_NaN());  // breaks the line
+    s.y.push_back(std::numeric_limits<double>::quiet_NaN());
+  }
+}
 
-  // Fig. 3-4 top, one picture per design: the finger (and its facing mirror image) at a few
-  // poses, the palm, and the fingertip path.
+PlotSeries path_series(const std::vector<Eigen::Vector2d>& path, double mirror) {
+  PlotSeries s;
+  for (const auto& p : path) {
+    s.x.push_back(mirror * p.x());
+    s.y.push_back(p.y());
+  }
+  return s;
+}
+
+// Fig. 3-4 top, one picture per design: the finger (and its facing mirror image) at a few
+// poses, the palm, and the fingertip path.
+PlotSpec motion_plot(const ReachEvaluation& e, const std::vector<ReachCurve>& extras,
+                     const std::vector<double>& pose_fractions) {
+  const auto& r = e.kinematic;
+  PlotSpec spec;
+  std::ostringstream title;
+  title << std::fixed << std::setprecision(1) << e.design->name << ": 1-DOF motion, stop ("
+        << to_string(r.stop_reason) << ") at joint 1 = " << r.stop_joint1 / kDeg << " deg";
+  spec.title = title.str();
+  spec.x_label = "x (m), palm centre at 0";
+  spec.y_label = "z (m), palm plane at 0";
+  spec.equal_axes = true;
+  PlotSeries palm;
+  palm.title = "palm";
+  palm.x = {-0.5 * e.design->finger.palm_width, 0.5 * e.design->finger.palm_width};
+  palm.y = {0.0, 0.0};
+  palm.extra = "lw 4 lc rgb '#404040'";
+  PlotSeries own, facing;
+  own.title = "finger at poses";
+  own.extra = "lw 1 lc rgb '#808080'";
+  facing.title = "facing finger (mirror)";
+  facing.extra = "lw 1 lc rgb '#c0c0c0'";
+  for (double frac : pose_fractions) {
+    add_outlines(own, e.design->finger, frac * r.stop_s, 1.0);
+    add_outlines(facing, e.design->finger, frac * r.stop_s, -1.0);
+  }
+  PlotSeries tip = path_series(r.tip_path, 1.0);
+  tip.title = "fingertip path (1-DOF)";
+  tip.extra = "lw 2 lc rgb '#7570b3'";
+  PlotSeries tip_mirror = path_series(r.tip_path, -1.0);
+  tip_mirror.title = "";
+  tip_mirror.extra = "lw 2 dt 2 lc rgb '#7570b3'";
+  spec.series = {palm, facing, own, tip, tip_mirror};
+  for (const auto& c : extras) {
+    PlotSeries f = path_series(c.tip_path, 1.0);
+    f.title = "fingertip path (" + c.model + ")";
+    f.style = "linespoints";
+    f.extra = "lw 1 pt 7 ps 0.6 lc rgb '#1b9e77'";
+    spec.series.push_back(f);
+  }
+  return spec;
+}
+
+// All fingertip paths together over the straight and final poses.
+PlotSpec fingertip_paths_plot(const std::vector<ReachEvaluation>& evaluations) {
+  PlotSpec spec;
+  spec.title = "Fingertip paths (1-DOF model), straight and final poses";
+  spec.x_label = "x (m), palm centre at 0";
+  spec.y_label = "z (m), palm plane at 0";
+  spec.equal_axes = true;
   for (std::size_t i = 0; i < evaluations.size(); ++i) {
     const auto& e = evaluations[i];
-    const auto& r = e.kinematic;
-    PlotSpec spec;
-    std::ostringstream title;
-    title << std::fixed << std::setprecision(1) << e.design->name << ": 1-DOF motion, stop ("
-          << to_string(r.stop_reason) << ") at joint 1 = " << r.stop_joint1 / kDeg << " deg";
-    spec.title = title.str();
-    spec.x_label = "x (m), palm centre at 0";
-    spec.y_label = "z (m), palm plane at 0";
-    spec.equal_axes = true;
-    PlotSeries palm;
-    palm.title = "palm";
-    palm.x = {-0.5 * e.design->finger.palm_width, 0.5 * e.design->finger.palm_width};
-    palm.y = {0.0, 0.0};
-    palm.extra = "lw 4 lc rgb '#404040'";
-    PlotSeries own, facing;
-    own.title = "finger at poses";
-    own.extra = "lw 1 lc rgb '#808080'";
-    facing.title = "facing finger (mirror)";
-    facing.extra = "lw 1 lc rgb '#c0c0c0'";
-    for (double frac : study.pose_fractions) {
-      add_outlines(own, e.design->finger, frac * r.stop_s, 1.0);
-      add_outlines(facing, e.design->finger, frac * r.stop_s, -1.0);
-    }
-    PlotSeries tip = path_series(r.tip_path, 1.0);
-    tip.title = "fingertip path (1-DOF)";
-    tip.extra = "lw 2 lc rgb '#7570b3'";
-    PlotSeries tip_mirror = path_series(r.tip_path, -1.0);
-    tip_mirror.title = "";
-    tip_mirror.extra = "lw 2 dt 2 lc rgb '#7570b3'";
-    spec.series = {palm, facing, own, tip, tip_mirror};
-    for (const auto& c : extras(i)) {
-      PlotSeries f = path_series(c.tip_path, 1.0);
-      f.title = "fingertip path (" + c.model + ")";
-      f.style = "linespoints";
-      f.extra = "lw 1 pt 7 ps 0.6 lc rgb '#1b9e77'";
-      spec.series.push_back(f);
-    }
-    written.push_back(dir / (file_stem(e.design->name) + "_motion.png"));
-    write_plot_png(written.back(), spec);
+    PlotSeries outline;
+    outline.title = e.design->name + " straight / final";
+    add_outlines(outline, e.design->finger, 0.0, 1.0);
+    add_outlines(outline, e.design->finger, e.kinematic.stop_s, 1.0);
+    outline.extra = "lw 1 lc rgb '" + colour(i) + "'";
+    PlotSeries tip = path_series(e.kinematic.tip_path, 1.0);
+    tip.title = e.design->name + " fingertip path";
+    tip.extra = "lw 3 lc rgb '" + colour(i) + "'";
+    spec.series.push_back(outline);
+    spec.series.push_back(tip);
   }
+  PlotSeries mirror;
+  mirror.title = "mirror plane x = 0";
+  mirror.x = {0.0, 0.0};
+  mirror.y = {0.02, -0.22};
+  mirror.extra = "lw 1 dt 3 lc rgb '#000000'";
+  spec.series.push_back(mirror);
+  return spec;
+}
 
-  // All fingertip paths together over the straight and final poses.
-  {
-    PlotSpec spec;
-    spec.title = "Fingertip paths (1-DOF model), straight and final poses";
-    spec.x_label = "x (m), palm centre at 0";
-    spec.y_label = "z (m), palm plane at 0";
-    spec.equal_axes = true;
-    for (std::size_t i = 0; i < evaluations.size(); ++i) {
-      const auto& e = evaluations[i];
-      PlotSeries outline;
-      outline.title = e.design->name + " straight / final";
-      add_outlines(outline, e.design->finger, 0.0, 1.0);
-      add_outlines(outline, e.design->finger, e.kinematic.stop_s, 1.0);
-      outline.extra = "lw 1 lc rgb '" + colour(i) + "'";
-      PlotSeries tip = path_series(e.kinematic.tip_path, 1.0);
-      tip.title = e.design->name + " fingertip path";
-      tip.extra = "lw 3 lc rgb '" + colour(i) + "'";
-      spec.series.push_back(outline);
-      spec.series.push_back(tip);
-    }
-    PlotSeries mirror;
-    mirror.title = "mirror plane x = 0";
-    mirror.x = {0.0, 0.0};
-    mirror.y = {0.02, -0.22};
-    mirror.extra = "lw 1 dt 3 lc rgb '#000000'";
-    spec.series.push_back(mirror);
-    written.push_back(dir / "fingertip_paths.png");
-    write_plot_png(written.back(), spec);
+}  // namespace
+
+std::vector<std::filesystem::path> write_reach_outputs(
+    const std::filesystem::path& dir, const std::vector<ReachEvaluation>& evaluations,
+    const ReachStudy& study, const std::vector<std::vector<ReachCurve>>& extra_curves) {
+  std::vector<std::filesystem::path> written;
+  std::filesystem::create_directories(dir);
+  const auto extras = curves_over_kinematic(evaluations, extra_curves);
+  written.push_back(dir / "reach_curves.csv");
+  write_text_atomically(written.back(), reach_curves_csv(evaluations, extras));
+  written.push_back(dir / "reach_vs_joint1.png");
+  write_plot_png(written.back(), reach_vs_joint1_plot(evaluations, extras));
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    const auto& e = evaluations[i];
+    written.push_back(dir / (file_stem(e.design->name) + "_motion.png"));
+    write_plot_png(written.back(), motion_plot(e, extras[i], study.pose_fractions));
   }
+  written.push_back(dir / "fingertip_paths.png");
+  write_plot_png(written.back(), fingertip_paths_plot(evaluations));
   return written;
 }
 

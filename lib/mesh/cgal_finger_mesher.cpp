@@ -115,17 +115,12 @@ MeshingOptions read_meshing_options(JsonReader& reader) {
   return o;
 }
 
-FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options) {
-  options.validate();
-  namespace params = CGAL::parameters;
-  CGAL::get_default_random() = CGAL::Random(options.seed);
-  CGAL::Random domain_random(options.seed);
+namespace {
 
-  Domain domain(to_polyhedron(finger_surface(design)), &domain_random);
-  domain.detect_features(feature_angle_deg(design));
-  // Tendon spans inside material as interior 1D features (incident to no surface patch).
+// Tendon spans inside material as interior 1D features (incident to no surface patch).
+void add_tendon_features(Domain& domain, const FingerDesign& design,
+                         const std::vector<TendonPath>& paths) {
   std::vector<PolylineWithContext> tendon_features;
-  const auto paths = design.tendon_paths();
   for (const TendonPath& path : paths) {
     for (const auto& span : tendon_material_spans(design, path)) {
       PolylineWithContext feature;
@@ -135,7 +130,11 @@ FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options
     }
   }
   domain.add_features_with_context(tendon_features.begin(), tendon_features.end());
+}
 
+// Delaunay refinement and the optional optimisers; NAME is for the error message.
+C3t3 refine_mesh(const Domain& domain, const MeshingOptions& options, const std::string& name) {
+  namespace params = CGAL::parameters;
   const double h = options.edge_length;
   Criteria criteria(params::edge_size = h, params::facet_angle = options.facet_angle_deg,
                     params::facet_size = h, params::facet_distance = options.facet_distance,
@@ -158,17 +157,19 @@ FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options
         // slivers, which no FEM can use.
         params::exude(params::time_limit = 0, params::sliver_bound = options.sliver_bound_deg));
   } catch (const std::exception& e) {
-    throw ComputationError(std::string("CGAL Mesh_3 failed on ") + design.name + ": " + e.what());
+    throw ComputationError(std::string("CGAL Mesh_3 failed on ") + name + ": " + e.what());
   }
+  return c3t3;
+}
 
-  // Nodes in the triangulation's vertex order, restricted to vertices of cells in the complex.
+// Nodes in the triangulation's vertex order, restricted to vertices of cells in the complex.
+TetMesh tet_mesh_of(const C3t3& c3t3) {
   std::map<Triangulation::Vertex_handle, int> index;
   const auto& tr = c3t3.triangulation();
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
     for (int k = 0; k < 4; ++k) index.emplace(c->vertex(k), -1);
   }
-  FingerMesh out;
-  TetMesh& mesh = out.mesh;
+  TetMesh mesh;
   mesh.nodes.resize(static_cast<Eigen::Index>(index.size()), 3);
   int next = 0;
   for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
@@ -184,10 +185,14 @@ FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c, ++t) {
     for (int k = 0; k < 4; ++k) mesh.tets(t, k) = index.at(c->vertex(k));
   }
-  // Orientation: CGAL cells are positively oriented, but check and repair rather than assume.
-  // A degenerate tet (flat to round-off: volume below 1e-12 of its longest edge cubed) is an
-  // error the FEM could not recover from; slivers of small but real volume are reported by
-  // mesh_quality instead (and removed by exudation when optimisation is on).
+  return mesh;
+}
+
+// Orientation: CGAL cells are positively oriented, but check and repair rather than assume.
+// A degenerate tet (flat to round-off: volume below 1e-12 of its longest edge cubed) is an
+// error the FEM could not recover from; slivers of small but real volume are reported by
+// mesh_quality instead (and removed by exudation when optimisation is on).
+void orient_and_check_tets(TetMesh& mesh, const std::string& name) {
   for (Eigen::Index e = 0; e < mesh.tets.rows(); ++e) {
     double v6 = tet_signed_volume6(mesh, static_cast<int>(e));
     if (v6 < 0.0) {
@@ -203,12 +208,16 @@ FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options
     }
     if (!(v6 > 6e-12 * longest * longest * longest)) {
       std::ostringstream message;
-      message << "mesh of " << design.name << " has a degenerate tet " << e << " (volume "
-              << v6 / 6.0 << " m^3, longest edge " << longest << " m); try another edge length";
+      message << "mesh of " << name << " has a degenerate tet " << e << " (volume " << v6 / 6.0
+              << " m^3, longest edge " << longest << " m); try another edge length";
       throw ComputationError(message.str());
     }
   }
+}
 
+// The pinned base (x = 0), the fingertip nodes and each tendon's nodes of OUT.mesh.
+void mark_nodes(FingerMesh& out, const FingerDesign& design, const std::vector<TendonPath>& paths) {
+  const TetMesh& mesh = out.mesh;
   const double tolerance = 1e-9 * std::max({design.length, design.width, design.thickness});
   for (Eigen::Index n = 0; n < mesh.nodes.rows(); ++n) {
     if (std::abs(mesh.nodes(n, 0)) <= tolerance) out.pins.push_back(static_cast<int>(n));
@@ -226,6 +235,22 @@ FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options
     }
     out.tendons.push_back(std::move(tendon));
   }
+}
+
+}  // namespace
+
+FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options) {
+  options.validate();
+  CGAL::get_default_random() = CGAL::Random(options.seed);
+  CGAL::Random domain_random(options.seed);
+  Domain domain(to_polyhedron(finger_surface(design)), &domain_random);
+  domain.detect_features(feature_angle_deg(design));
+  const auto paths = design.tendon_paths();
+  add_tendon_features(domain, design, paths);
+  FingerMesh out;
+  out.mesh = tet_mesh_of(refine_mesh(domain, options, design.name));
+  orient_and_check_tets(out.mesh, design.name);
+  mark_nodes(out, design, paths);
   return out;
 }
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """scripts/bench_table.py on tests/data/bench: fresh rows, baselines, status, one table per area."""
+import json
 import pathlib
 import subprocess
 import sys
@@ -60,7 +61,8 @@ class BenchTable(unittest.TestCase):
     def test_one_table_per_area(self):
         areas = [l for l in self.lines if l.startswith("## ")]
         headers = [l for l in self.lines if l.startswith("| what | command | figure |")]
-        self.assertEqual(len(areas), 8)
+        targets = json.loads((SOURCE / "bench" / "targets.json").read_text())
+        self.assertEqual(areas, ["## " + a["area"] for a in targets["areas"]])
         self.assertEqual(len(headers), len(areas))
 
     def test_filter_of_a_program(self):

@@ -9,13 +9,13 @@
 #include <numbers>
 #include <sstream>
 
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
 #include "softdrone/io/log.hpp"
+#include "softdrone/scene/scene_file.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {
@@ -68,122 +68,148 @@ nlohmann::json vector_json(const Eigen::VectorXd& v) {
   return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
-Action setup(CLI::App& app) {
-  struct Args {
-    std::string scene, objective, target, pose, drone_position, method = "ipopt", design, initial,
-                                                                strategy = "trust-region";
-    int max_iterations = 200;
-    bool json = false;
-  };
-  auto a = std::make_shared<Args>();
-  app.add_option("SCENE", a->scene, "Gripper scene file (JSON, see docs/fem.md)")->required();
-  app.add_option("--objective", a->objective, "grasp | approach-c1 | approach-c2 (Sec. 2.2.1)")
+struct IkArgs {
+  std::string scene, objective, target, pose, drone_position, method = "ipopt", design, initial,
+                                                              strategy = "trust-region";
+  int max_iterations = 200;
+  bool json = false;
+};
+
+void declare_options(CLI::App& app, IkArgs& a) {
+  app.add_option("SCENE", a.scene, "Gripper scene file (JSON, see docs/fem.md)")->required();
+  app.add_option("--objective", a.objective, "grasp | approach-c1 | approach-c2 (Sec. 2.2.1)")
       ->required();
-  app.add_option("--target", a->target, "Target centroid o in the world frame, X,Y,Z (m)")
+  app.add_option("--target", a.target, "Target centroid o in the world frame, X,Y,Z (m)")
       ->required();
-  auto* pose = app.add_option("--pose", a->pose,
-                              "Drone pose file: {position_m, rpy_deg, acceleration_m_s2}");
-  app.add_option("--drone-position", a->drone_position, "Drone position X,Y,Z (m), level")
+  auto* pose =
+      app.add_option("--pose", a.pose, "Drone pose file: {position_m, rpy_deg, acceleration_m_s2}");
+  app.add_option("--drone-position", a.drone_position, "Drone position X,Y,Z (m), level")
       ->excludes(pose);
-  app.add_option("--method", a->method, "ipopt (default) | nlopt | thesis");
-  app.add_option("--strategy", a->strategy,
+  app.add_option("--method", a.method, "ipopt (default) | nlopt | thesis");
+  app.add_option("--strategy", a.strategy,
                  "trust-region (default: the method minimises a linearised fingertip model, the "
                  "FEM is solved at its steps) | direct (every evaluation an FEM solve)");
-  app.add_option("--design", a->design, "Design file for the winch travel (default: the scene's)");
-  app.add_option("--initial", a->initial, "Initial rest lengths L0,L1,L2,L3 (m; default: scene)");
-  app.add_option("--max-iterations", a->max_iterations, "Optimizer iteration limit");
-  app.add_flag("--json", a->json, "Print one JSON object on stdout");
-  return [a]() {
-    ik::IkProblem problem;
-    problem.objective = ik::objective_from_string(a->objective, "--objective");
-    ik::IkOptions options;
-    options.method = ik::ik_method_from_string(a->method, "--method");
-    options.strategy = ik::ik_strategy_from_string(a->strategy, "--strategy");
-    if (a->max_iterations < 1) throw InputError("", "--max-iterations", "must be >= 1");
-    options.max_iterations = a->max_iterations;
-    const auto o = parse_triple("--target", a->target);
-    problem.target = Eigen::Vector3d(o[0], o[1], o[2]);
-    if (!a->pose.empty()) {
-      problem.base = load_pose(a->pose);
-    } else if (!a->drone_position.empty()) {
-      const auto p = parse_triple("--drone-position", a->drone_position);
-      problem.base.pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  app.add_option("--design", a.design, "Design file for the winch travel (default: the scene's)");
+  app.add_option("--initial", a.initial, "Initial rest lengths L0,L1,L2,L3 (m; default: scene)");
+  app.add_option("--max-iterations", a.max_iterations, "Optimizer iteration limit");
+  app.add_flag("--json", a.json, "Print one JSON object on stdout");
+}
+
+// --initial L0,L1,L2,L3 (m).
+Eigen::Vector4d parse_initial(const std::string& text) {
+  std::vector<double> l;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    try {
+      l.push_back(std::stod(part));
+    } catch (const std::exception&) {
+      l.clear();
+      break;
     }
-    const std::filesystem::path scene_path = a->scene;
-    const FingerDesign design = load_finger_design(design_of_scene(scene_path, a->design));
-    const FemScene scene = load_fem_scene(scene_path);
-    if (scene.num_groups != 4) {
-      throw InputError(scene_path, "tendons",
-                       "the IK needs the four coupled rest lengths of Sec. 3.1 (groups 0-3); "
-                       "the scene has " +
-                           std::to_string(scene.num_groups));
+  }
+  if (l.size() != 4) throw InputError("", "--initial", "expected four lengths L0,L1,L2,L3 (m)");
+  return {l[0], l[1], l[2], l[3]};
+}
+
+// The objective, target and base of the options (in the order the options are checked).
+void read_objective(const IkArgs& a, ik::IkProblem& problem) {
+  const auto o = parse_triple("--target", a.target);
+  problem.target = Eigen::Vector3d(o[0], o[1], o[2]);
+  if (!a.pose.empty()) {
+    problem.base = load_pose(a.pose);
+  } else if (!a.drone_position.empty()) {
+    const auto p = parse_triple("--drone-position", a.drone_position);
+    problem.base.pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+}
+
+// The winch travel of DESIGN as the bounds, and the initial rest lengths (the scene's or
+// --initial) inside them.
+void read_rest_lengths(const IkArgs& a, const std::filesystem::path& scene_path,
+                       const FemScene& scene, const FingerDesign& design, ik::IkProblem& problem) {
+  if (scene.num_groups != 4) {
+    throw InputError(scene_path, "tendons",
+                     "the IK needs the four coupled rest lengths of Sec. 3.1 (groups 0-3); "
+                     "the scene has " +
+                         std::to_string(scene.num_groups));
+  }
+  const double lo = design.tendons.rest_length_min, hi = design.tendons.rest_length_max;
+  problem.lower = Eigen::Vector4d::Constant(lo);
+  problem.upper = Eigen::Vector4d::Constant(hi);
+  problem.initial_rest_lengths = scene.rest_lengths;
+  if (!a.initial.empty()) problem.initial_rest_lengths = parse_initial(a.initial);
+  for (int k = 0; k < 4; ++k) {
+    const double l = problem.initial_rest_lengths[k];
+    if (!(l >= lo && l <= hi)) {
+      throw InputError(a.initial.empty() ? scene_path.string() : "",
+                       a.initial.empty() ? "tendons.rest_length" : "--initial",
+                       "initial rest length " + std::to_string(l) +
+                           " m is outside the winch "
+                           "travel [" +
+                           std::to_string(lo) + ", " + std::to_string(hi) + "] m");
     }
-    const double lo = design.tendons.rest_length_min, hi = design.tendons.rest_length_max;
-    problem.lower = Eigen::Vector4d::Constant(lo);
-    problem.upper = Eigen::Vector4d::Constant(hi);
-    problem.initial_rest_lengths = scene.rest_lengths;
-    if (!a->initial.empty()) {
-      std::vector<double> l;
-      std::stringstream ss(a->initial);
-      std::string part;
-      while (std::getline(ss, part, ',')) {
-        try {
-          l.push_back(std::stod(part));
-        } catch (const std::exception&) {
-          l.clear();
-          break;
-        }
-      }
-      if (l.size() != 4) throw InputError("", "--initial", "expected four lengths L0,L1,L2,L3 (m)");
-      problem.initial_rest_lengths = Eigen::Vector4d(l[0], l[1], l[2], l[3]);
+  }
+}
+
+nlohmann::json result_json(const IkArgs& a, const ik::IkProblem& problem,
+                           const ik::IkOptions& options, const ik::IkResult& r,
+                           const ik::FemFingertipModel& model) {
+  return {{"status", r.status_name()},
+          {"objective_name", a.objective},
+          {"method", optim::to_string(options.method)},
+          {"strategy", ik::to_string(r.strategy)},
+          {"initial_rest_lengths_m", vector_json(r.initial_rest_lengths)},
+          {"rest_lengths_m", vector_json(r.rest_lengths)},
+          {"objective", r.objective},
+          {"initial_objective", r.initial_objective},
+          {"kkt_error",
+           std::isnan(r.kkt_error) ? nlohmann::json(nullptr) : nlohmann::json(r.kkt_error)},
+          {"fingertips", matrix_rows(r.fingertips)},
+          {"target_m", {problem.target.x(), problem.target.y(), problem.target.z()}},
+          {"iterations", r.iterations},
+          {"solves", r.solves},
+          {"failed_trials", r.failed_trials},
+          {"newton_iterations", model.newton_iterations()},
+          {"time_s", r.time_s},
+          {"report", r.brief_report()}};
+}
+
+int run(const IkArgs& a) {
+  ik::IkProblem problem;
+  problem.objective = ik::objective_from_string(a.objective, "--objective");
+  ik::IkOptions options;
+  options.method = ik::ik_method_from_string(a.method, "--method");
+  options.strategy = ik::ik_strategy_from_string(a.strategy, "--strategy");
+  if (a.max_iterations < 1) throw InputError("", "--max-iterations", "must be >= 1");
+  options.max_iterations = a.max_iterations;
+  read_objective(a, problem);
+  const std::filesystem::path scene_path = a.scene;
+  const FingerDesign design = load_finger_design(design_of_scene(scene_path, a.design));
+  const FemScene scene = load_fem_scene(scene_path);
+  read_rest_lengths(a, scene_path, scene, design, problem);
+  ik::FemFingertipModel model(scene);
+  log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() + " (" +
+           std::to_string(model.num_nodes()) + " nodes, " +
+           std::to_string(model.num_solved_nodes()) + " solved for)");
+  const ik::IkResult r = ik::solve_tendon_ik(model, problem, options);
+  log_info(r.brief_report());
+  if (a.json) {
+    print_json(result_json(a, problem, options, r, model));
+  } else {
+    std::cout << r.brief_report() << "\nrest lengths (mm):";
+    for (Eigen::Index k = 0; k < r.rest_lengths.size(); ++k) {
+      std::cout << ' ' << r.rest_lengths[k] * 1e3;
     }
-    for (int k = 0; k < 4; ++k) {
-      const double l = problem.initial_rest_lengths[k];
-      if (!(l >= lo && l <= hi)) {
-        throw InputError(a->initial.empty() ? scene_path.string() : "",
-                         a->initial.empty() ? "tendons.rest_length" : "--initial",
-                         "initial rest length " + std::to_string(l) +
-                             " m is outside the winch "
-                             "travel [" +
-                             std::to_string(lo) + ", " + std::to_string(hi) + "] m");
-      }
-    }
-    ik::FemFingertipModel model(scene);
-    log_info("ik: " + a->objective + " with " + a->method + " on " + scene_path.string() + " (" +
-             std::to_string(model.num_nodes()) + " nodes, " +
-             std::to_string(model.num_solved_nodes()) + " solved for)");
-    const ik::IkResult r = ik::solve_tendon_ik(model, problem, options);
-    log_info(r.brief_report());
-    const nlohmann::json out = {
-        {"status", r.status_name()},
-        {"objective_name", a->objective},
-        {"method", optim::to_string(options.method)},
-        {"strategy", ik::to_string(r.strategy)},
-        {"initial_rest_lengths_m", vector_json(r.initial_rest_lengths)},
-        {"rest_lengths_m", vector_json(r.rest_lengths)},
-        {"objective", r.objective},
-        {"initial_objective", r.initial_objective},
-        {"kkt_error",
-         std::isnan(r.kkt_error) ? nlohmann::json(nullptr) : nlohmann::json(r.kkt_error)},
-        {"fingertips", matrix_rows(r.fingertips)},
-        {"target_m", {problem.target.x(), problem.target.y(), problem.target.z()}},
-        {"iterations", r.iterations},
-        {"solves", r.solves},
-        {"failed_trials", r.failed_trials},
-        {"newton_iterations", model.newton_iterations()},
-        {"time_s", r.time_s},
-        {"report", r.brief_report()}};
-    if (a->json) {
-      print_json(out);
-    } else {
-      std::cout << r.brief_report() << "\nrest lengths (mm):";
-      for (Eigen::Index k = 0; k < r.rest_lengths.size(); ++k) {
-        std::cout << ' ' << r.rest_lengths[k] * 1e3;
-      }
-      std::cout << "\n";
-    }
-    return r.usable() ? 0 : 1;  // solvable_edge: a usable l*, its status says what it is
-  };
+    std::cout << "\n";
+  }
+  return r.usable() ? 0 : 1;  // solvable_edge: a usable l*, its status says what it is
+}
+
+Action setup(CLI::App& app) {
+  auto a = std::make_shared<IkArgs>();
+  declare_options(app, *a);
+  return [a]() { return run(*a); };
 }
 
 const Registrar registrar("ik", "Tendon rest lengths for a fingertip objective (IK, Sec. 2.2)",

@@ -17,8 +17,8 @@
 #include <limits>
 
 #include "softdrone/fem/equilibrium_solver.hpp"
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/mesh/structured_box_mesh.hpp"
+#include "softdrone/scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

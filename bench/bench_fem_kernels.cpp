@@ -1,4 +1,5 @@
-// GCC 12 false -Wnull-dereference inside Eigen's CHOLMOD wrapper, as in lib/softdrone/fem/newton_solver.cpp.
+// GCC 12 false -Wnull-dereference inside Eigen's CHOLMOD wrapper, as in
+// lib/softdrone/fem/newton_solver.cpp.
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 // The pieces of one Newton iteration on the 1230-node box of bench_fem (docs/fem.md): element
 // assembly of energy / gradient / Hessian, and the sparse Cholesky factorisation with each
@@ -14,9 +15,9 @@
 #include <utility>
 
 #include "softdrone/fem/fem_model.hpp"
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/fem/serial_openmp_scope.hpp"
 #include "softdrone/mesh/structured_box_mesh.hpp"
+#include "softdrone/scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {
@@ -61,8 +62,8 @@ void BM_Hessian(benchmark::State& state) {
 BENCHMARK(BM_Hessian)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // Numeric factorisation of the fixture's Hessian. Second argument: 1 = inside a
-// SerialOpenMpScope as the Newton solver runs it (lib/softdrone/fem), 0 = without, so that CHOLMOD 3 opens
-// its 4-thread OpenMP teams in every supernode. (SOFTDRONE_PLAIN_RUNTIME=1 times the serial
+// SerialOpenMpScope as the Newton solver runs it (lib/softdrone/fem), 0 = without, so that CHOLMOD
+// 3 opens its 4-thread OpenMP teams in every supernode. (SOFTDRONE_PLAIN_RUNTIME=1 times the serial
 // scope's inactive regions through libgomp instead of on the calling thread, tools/runtime.)
 template <typename Solver>
 void BM_Factorize(benchmark::State& state) {

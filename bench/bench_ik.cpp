@@ -13,11 +13,11 @@
 
 #include <memory>
 
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/kinematic_gripper_model.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
+#include "softdrone/scene/scene_file.hpp"
 
 namespace {
 

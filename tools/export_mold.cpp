@@ -1,5 +1,6 @@
 // softdrone export-mold DESIGN.json --out DIR [--wall M] [--clearance M] [--json]: the two-part
-// casting mold of a finger (lib/softdrone/mold), written as laid-flat STL parts, a VTU preview and JSON.
+// casting mold of a finger (lib/softdrone/mold), written as laid-flat STL parts, a VTU preview and
+// JSON.
 #include <iostream>
 
 #include "softdrone/geometry/finger_design.hpp"

@@ -9,7 +9,6 @@
 #include <memory>
 #include <sstream>
 
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/grasp_plan.hpp"
 #include "softdrone/ik/kinematic_gripper_model.hpp"
@@ -19,6 +18,7 @@
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/plot.hpp"
 #include "softdrone/io/vtu_writer.hpp"
+#include "softdrone/scene/scene_file.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

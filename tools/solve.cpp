@@ -4,9 +4,9 @@
 
 #include "softdrone/fem/equilibrium_output.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/vtu_writer.hpp"
+#include "softdrone/scene/scene_file.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

@@ -9,8 +9,8 @@
 #include "softdrone/io/hdf5_file.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
-#include "subcommand.hpp"
 #include "softdrone/trajectory/trajectory_spec.hpp"
+#include "subcommand.hpp"
 
 namespace softdrone::cli {
 namespace {

@@ -24,8 +24,8 @@ int main() {
   const int threads = omp_get_max_threads();
   EquilibriumSolver solver(scene);
   const SolveSummary s = solver.solve(Eigen::VectorXd());
-  const double sag = solver.rest_positions()(body.fingertips[0], 2) -
-                     solver.positions()(body.fingertips[0], 2);
+  const double sag =
+      solver.rest_positions()(body.fingertips[0], 2) - solver.positions()(body.fingertips[0], 2);
   std::printf("%s, tip sag %.6f mm\n", s.report().c_str(), 1e3 * sag);
   int team = 0;
 #pragma omp parallel num_threads(2)

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/mesh/structured_box_mesh.hpp"
+#include "softdrone/scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,6 +1,6 @@
-// The tendon IK on the FEM forward model (lib/softdrone/fem): a coarse four-finger gripper of Design 2's
-// finger boxes (no joint cutouts) placed on the palm, two flexors and two extensors per finger,
-// coupled as in Sec. 3.1.
+// The tendon IK on the FEM forward model (lib/softdrone/fem): a coarse four-finger gripper of
+// Design 2's finger boxes (no joint cutouts) placed on the palm, two flexors and two extensors per
+// finger, coupled as in Sec. 3.1.
 #include <gtest/gtest.h>
 
 #include <memory>

@@ -1,5 +1,5 @@
-// The cutout faces found on a CGAL mesh of Design 2 (lib/softdrone/mesh/cutout_faces.hpp): they cover
-// the designed faces (area), lie on them, point into the gap, and a wrong frame is refused.
+// The cutout faces found on a CGAL mesh of Design 2 (lib/softdrone/mesh/cutout_faces.hpp): they
+// cover the designed faces (area), lie on them, point into the gap, and a wrong frame is refused.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

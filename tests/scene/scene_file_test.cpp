@@ -8,9 +8,9 @@
 #include <string>
 
 #include "softdrone/fem/equilibrium_solver.hpp"
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/mesh/cgal_finger_mesher.hpp"
+#include "softdrone/scene/scene_file.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {

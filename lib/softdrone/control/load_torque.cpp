@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "softdrone/control/load_torque_fem.hpp"
-#include "softdrone/scene/scene_file.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
+#include "softdrone/scene/scene_file.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,13 +1,14 @@
 #pragma once
 // Self-contact between facing surfaces of one body (the two cut faces of each finger joint
-// cutout, lib/softdrone/mesh/cutout_faces.hpp), as a penalty energy: without it the faces of a closing
-// joint pass through each other and the tets between them invert (docs/fem.md "Self-contact").
+// cutout, lib/softdrone/mesh/cutout_faces.hpp), as a penalty energy: without it the faces of a
+// closing joint pass through each other and the tets between them invert (docs/fem.md
+// "Self-contact").
 //
 // Elements are node-triangle pairs: every node of one surface against every triangle of the
 // facing one, and vice versa. FemModel assembles only the active ones (active_elements,
-// lib/softdrone/fem/active_set_assembly.hpp). With d the signed distance of the node from the deformed
-// triangle's plane (positive on the outward side, i.e. in the gap) and lambda_i the barycentric
-// coordinates of its projection onto that plane,
+// lib/softdrone/fem/active_set_assembly.hpp). With d the signed distance of the node from the
+// deformed triangle's plane (positive on the outward side, i.e. in the gap) and lambda_i the
+// barycentric coordinates of its projection onto that plane,
 //   E = k/3 max(0, margin - d)^3 * S(lambda_0) S(lambda_1) S(lambda_2),
 // where S is the C2 smoothstep from 0 at lambda = -beta to 1 at +beta (S(l) + S(-l) = 1, so
 // neighbouring triangles share an edge seamlessly). E is C2 in the positions, zero while the

@@ -1,6 +1,6 @@
 #pragma once
-// The tendon IK's forward model on the FEM (lib/softdrone/fem): the quasi-static equilibrium Y(l, X) of
-// a scene (Newton, thesis Sec. 2.2.3), dY/dl (2.16) and dC/dl = (dY/dl)^T dC/dY, with the
+// The tendon IK's forward model on the FEM (lib/softdrone/fem): the quasi-static equilibrium Y(l,
+// X) of a scene (Newton, thesis Sec. 2.2.3), dY/dl (2.16) and dC/dl = (dY/dl)^T dC/dY, with the
 // thesis' warm start Y + dY/dl dl (Sec. 2.2.2, footnote 3) from the nearest equilibrium found
 // so far. Fingertip i is the mean of body i's fingertip nodes (one body per finger in the
 // gripper scenes); a one-body scene has one fingertip per fingertip node.

@@ -32,7 +32,8 @@ double projected_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
   return (x - (x - g).cwiseMax(lower).cwiseMin(upper)).lpNorm<Eigen::Infinity>();
 }
 
-// What both strategies share: the problem as lib/softdrone/optim sees it and the settings of a backend.
+// What both strategies share: the problem as lib/softdrone/optim sees it and the settings of a
+// backend.
 struct Setup {
   optim::Problem problem;  // the true objective C(Y(l)) on the travel
   optim::Options options;  // backend options with the absolute gradient tolerance

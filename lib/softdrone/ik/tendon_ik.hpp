@@ -1,8 +1,8 @@
 #pragma once
 // Tendon inverse kinematics (thesis Sec. 2.2.2): the four coupled rest lengths l that minimise a
 // fingertip objective C(Y(l, X)) of Sec. 2.2.1, with dC/dl = (dY/dl)^T dC/dY by the adjoint of
-// the forward model, solved through lib/softdrone/optim (Ipopt, NLopt L-BFGS or the thesis' gradient
-// descent), inside the winch travel [rest_length_min, rest_length_max] of the design.
+// the forward model, solved through lib/softdrone/optim (Ipopt, NLopt L-BFGS or the thesis'
+// gradient descent), inside the winch travel [rest_length_min, rest_length_max] of the design.
 #include <Eigen/Core>
 #include <limits>
 #include <string>
@@ -112,7 +112,8 @@ struct IkResult {
 };
 
 // The IK's method names: "ipopt" (default), "nlopt" (= "nlopt-lbfgs"), "nlopt-mma",
-// "nlopt-slsqp", "thesis" (= "gradient-descent"): the gradient-based methods of lib/softdrone/optim.
+// "nlopt-slsqp", "thesis" (= "gradient-descent"): the gradient-based methods of
+// lib/softdrone/optim.
 std::vector<std::string> ik_method_names();
 // Throws InputError naming FIELD and listing ik_method_names() for anything else.
 optim::Method ik_method_from_string(const std::string& name, const std::string& field = "method");

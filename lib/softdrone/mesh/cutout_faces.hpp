@@ -1,8 +1,8 @@
 #pragma once
 // The two cut faces of each joint cutout of a meshed finger (thesis Sec. 3.2, Fig. 3-2): the
 // surfaces that meet when the joint closes, which the FEM's self-contact keeps apart
-// (lib/softdrone/fem/self_contact_energy.hpp). Found geometrically from the tet mesh's boundary and the
-// design's wedge geometry; no CGAL.
+// (lib/softdrone/fem/self_contact_energy.hpp). Found geometrically from the tet mesh's boundary and
+// the design's wedge geometry; no CGAL.
 #include <Eigen/Core>
 #include <string>
 #include <vector>

@@ -1,6 +1,7 @@
 #pragma once
 // A meshed finger with what the FEM needs marked on it (all indices zero-based into
-// mesh.nodes). Produced by mesh_finger (lib/softdrone/mesh/cgal_finger_mesher.hpp) or read from files.
+// mesh.nodes). Produced by mesh_finger (lib/softdrone/mesh/cgal_finger_mesher.hpp) or read from
+// files.
 #include <vector>
 
 #include "softdrone/geometry/finger_design.hpp"

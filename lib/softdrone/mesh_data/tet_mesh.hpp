@@ -1,5 +1,6 @@
 #pragma once
-// The plain mesh structs every module outside lib/softdrone/mesh and lib/softdrone/mold sees (no CGAL here).
+// The plain mesh structs every module outside lib/softdrone/mesh and lib/softdrone/mold sees (no
+// CGAL here).
 #include <Eigen/Core>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
-// Internal to lib/softdrone/optim: the objective as the backends see it. Counts evaluations, caches the
-// last point (Ipopt asks for f and grad f at the same x separately) and the best bound-
+// Internal to lib/softdrone/optim: the objective as the backends see it. Counts evaluations, caches
+// the last point (Ipopt asks for f and grad f at the same x separately) and the best bound-
 // feasible one (a backend's answer is usually its best point), and knows the deadline.
 #include <Eigen/Core>
 #include <chrono>

@@ -232,7 +232,8 @@ void read_material(JsonReader& scene, Material& material) {
 // nodes marked by the mesher or the mesh file. Default coupling (thesis Sec. 3.1): flexors of
 // each pair of fingers facing the same way share a group, and so do their extensors: for 4
 // fingers, 0: flexors of fingers 0, 1; 1: flexors of 2, 3; 2: extensors of 0, 1; 3: extensors of
-// 2, 3. One body: flexors 0, extensors 1. The same numbering as lib/softdrone/ik/tendon_coupling.hpp.
+// 2, 3. One body: flexors 0, extensors 1. The same numbering as
+// lib/softdrone/ik/tendon_coupling.hpp.
 void read_design_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene& out,
                          std::map<int, double>& group_length) {
   JsonReader t = scene.object("tendons");

@@ -123,9 +123,10 @@ void refine_with_fem(const DesignOptimizationSpec& spec, const KinematicDesignPr
                      const std::filesystem::path& out_dir, DesignOptimizationResult& result) {
   const FemDesignObjective fem = installed_fem_objective();
   if (!fem) {
-    result.fem = {
-        {"status", "unavailable"},
-        {"reason", "no FEM design objective is linked into this build (lib/softdrone/fem, lib/softdrone/mesh)"}};
+    result.fem = {{"status", "unavailable"},
+                  {"reason",
+                   "no FEM design objective is linked into this build (lib/softdrone/fem, "
+                   "lib/softdrone/mesh)"}};
     return;
   }
   if (!result.feasible) {

@@ -1,10 +1,10 @@
 #pragma once
 // The FEM model of design studies and of the optimizer's FEM refinement (issue 6): each design
-// is meshed by the CGAL mesher (lib/softdrone/mesh) and its flexors are swept from slack by the FEM reach
-// continuation of lib/softdrone/metrics (thesis Sec. 3.2.1, the FEM counterpart of the 1-DOF model), with
-// the design's material. A design that cannot be meshed or whose straight or first closing
-// equilibrium does not converge throws InfeasibleDesign with the reason; the sweep polls the
-// per-evaluation deadline between equilibria.
+// is meshed by the CGAL mesher (lib/softdrone/mesh) and its flexors are swept from slack by the FEM
+// reach continuation of lib/softdrone/metrics (thesis Sec. 3.2.1, the FEM counterpart of the 1-DOF
+// model), with the design's material. A design that cannot be meshed or whose straight or first
+// closing equilibrium does not converge throws InfeasibleDesign with the reason; the sweep polls
+// the per-evaluation deadline between equilibria.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <vector>

@@ -1,5 +1,6 @@
 // The kinematic design problem: objective and constraints over the variables, with analytic
-// gradients through the ratio Jacobian of lib/softdrone/metrics and the registry's ratio derivatives.
+// gradients through the ratio Jacobian of lib/softdrone/metrics and the registry's ratio
+// derivatives.
 #include <cmath>
 #include <limits>
 #include <numbers>

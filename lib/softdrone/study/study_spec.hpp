@@ -58,8 +58,9 @@ struct StudySpec {
   std::vector<StudyMetric> metrics;
   int reach_samples = 100;      // kinematic: samples of each reach curve
   double joint1_max_deg = 0.0;  // kinematic: stop angle override (0: contact / joint limits)
-  // fem: the flexor sweep of each design (lib/softdrone/metrics FEM reach; the study's "fem" object) and
-  // its mesh (edge_length_m); the material comes from the design (StudyDesign::material).
+  // fem: the flexor sweep of each design (lib/softdrone/metrics FEM reach; the study's "fem"
+  // object) and its mesh (edge_length_m); the material comes from the design
+  // (StudyDesign::material).
   FemReachOptions fem;
   double time_limit_s = 60.0;  // per evaluation
   // synthetic model only (tests): sleep per evaluation, and samples that fail or hang.

@@ -73,8 +73,7 @@ EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
 }
 
 void EquilibriumSolver::set_options(const NewtonOptions& options) {
-  std::string error;
-  if (!options.is_valid(&error)) throw InputError("solver: " + error);
+  // NewtonLoop::set_options checks them: invalid options throw at the first body, unchanged.
   for (auto& solver : m_solvers) solver->set_options(options);
 }
 

@@ -42,6 +42,13 @@ std::vector<int> diagonal_positions(const Eigen::SparseMatrix<double>& lower) {
   return d;
 }
 
+// OPTIONS, or InputError naming the bad option.
+const NewtonOptions& validated(const NewtonOptions& options) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("solver: " + error);
+  return options;
+}
+
 }  // namespace
 
 bool NewtonOptions::is_valid(std::string* error) const {
@@ -87,16 +94,12 @@ std::string SolveSummary::report() const {
 
 NewtonLoop::NewtonLoop(const NewtonProblem& problem, const NewtonOptions& options,
                        LinearSolverFactory make_solver)
-    : m_problem(problem), m_options(options), m_make_solver(std::move(make_solver)) {
-  std::string error;
-  if (!options.is_valid(&error)) throw InputError("solver: " + error);
+    : m_problem(problem), m_options(validated(options)), m_make_solver(std::move(make_solver)) {
   analyse(wants_low_rank());
 }
 
 void NewtonLoop::set_options(const NewtonOptions& options) {
-  std::string error;
-  if (!options.is_valid(&error)) throw InputError("solver: " + error);
-  m_options = options;
+  m_options = validated(options);
 }
 
 void NewtonLoop::analyse(bool low_rank) {

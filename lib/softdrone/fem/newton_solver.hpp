@@ -44,8 +44,7 @@ class NewtonSolver {
   }
 
  private:
-  const FemModel& m_model;
-  FemNewtonProblem m_problem;
+  FemNewtonProblem m_problem;  // holds the model
   NewtonLoop m_loop;
 };
 

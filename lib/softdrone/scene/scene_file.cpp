@@ -51,15 +51,22 @@ int farthest_from_pins(const TetMesh& mesh, const std::vector<int>& pins) {
   return best;
 }
 
+// The scene's bodies as read, their meshing flavour and the palm's finger count.
+struct SceneMeshes {
+  std::vector<SceneBody> bodies;
+  bool from_design = false;
+  int finger_count = 1;
+  bool multi_body() const { return bodies.size() > 1 || from_design; }
+};
+
 // "mesh": a .msh/.mesh path (one body), {"design": PATH, meshing options..., "fingers": [..]}
 // (one body per finger, placed on the palm), or {"box": [sx, sy, sz], "cells": [nx, ny, nz],
 // "copies": [{"center": [x, y, z], "yaw_deg": a}, ...]} (one box body per copy, e.g. the
 // thesis' SOFA gripper of four fingers).
-std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& finger_count) {
-  from_design = false;
-  finger_count = 1;
+SceneMeshes read_mesh(JsonReader& scene) {
+  SceneMeshes out;
   const nlohmann::json& value = scene.raw("mesh");
-  std::vector<SceneBody> bodies;
+  std::vector<SceneBody>& bodies = out.bodies;
   if (value.is_string()) {
     const std::filesystem::path path = scene.resolve(value.get<std::string>());
     if (!std::filesystem::exists(path))
@@ -69,17 +76,17 @@ std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& fing
     } catch (const InputError& e) {
       scene.fail("mesh", std::string("cannot read the mesh: ") + e.what());
     }
-    return bodies;
+    return out;
   }
   if (!value.is_object()) scene.fail("mesh", "expected a mesh file path or an object");
   JsonReader mesh = scene.nested(value, scene.field("mesh"));
   if (mesh.has("design")) {
-    from_design = true;
+    out.from_design = true;
     const std::filesystem::path path = mesh.path("design");
     if (!std::filesystem::exists(path))
       mesh.fail("design", "design file " + path.string() + " does not exist");
     const FingerDesign design = load_finger_design(path);
-    finger_count = design.finger_count;
+    out.finger_count = design.finger_count;
     const MeshingOptions options = read_meshing_options(mesh);
     std::vector<int> fingers(static_cast<std::size_t>(design.finger_count));
     for (int f = 0; f < design.finger_count; ++f) fingers[static_cast<std::size_t>(f)] = f;
@@ -95,7 +102,7 @@ std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& fing
           (finger.mesh.nodes * p.linear().transpose()).rowwise() + p.translation().transpose();
       bodies.push_back(std::move(body));
     }
-    return bodies;
+    return out;
   }
   const std::vector<double> size = mesh.numbers("box", Range::positive());
   const std::vector<int> cells = mesh.indices("cells", 1, 1000);
@@ -131,7 +138,7 @@ std::vector<SceneBody> read_mesh(JsonReader& scene, bool& from_design, int& fing
     body.finger = static_cast<int>(k);
     bodies.push_back(std::move(body));
   }
-  return bodies;
+  return out;
 }
 
 // The pinned nodes of one body; a node list or box region applies to every body of a box scene
@@ -208,14 +215,6 @@ void read_self_contact(JsonReader& scene, bool from_design, SelfContactOptions& 
                "only a design scene ({\"mesh\": {\"design\": ...}}) knows its cutout faces; "
                "use false or leave the key out");
 }
-
-// The scene's bodies as read, their meshing flavour and the palm's finger count.
-struct SceneMeshes {
-  std::vector<SceneBody> bodies;
-  bool from_design = false;
-  int finger_count = 1;
-  bool multi_body() const { return bodies.size() > 1 || from_design; }
-};
 
 void read_material(JsonReader& scene, Material& material) {
   auto m = scene.optional_object("material");
@@ -358,8 +357,7 @@ void read_solver(JsonReader& scene, NewtonOptions& solver) {
 FemScene load_fem_scene(const std::filesystem::path& path) {
   JsonReader scene = JsonReader::from_file(path);
   FemScene out;
-  SceneMeshes meshes;
-  meshes.bodies = read_mesh(scene, meshes.from_design, meshes.finger_count);
+  const SceneMeshes meshes = read_mesh(scene);
   read_material(scene, out.material);
   for (std::size_t k = 0; k < meshes.bodies.size(); ++k) {
     const SceneBody& b = meshes.bodies[k];

@@ -15,29 +15,12 @@
 
 #include "fem_test_util.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
+#include "support/openmp_region.hpp"
 
 namespace softdrone {
 namespace {
 
-struct RegionReport {
-  int team_size = 0;
-  long loop_sum = 0;  // of 0 .. 999 over the worksharing loop, across the team
-};
-
-RegionReport run_region() {
-  RegionReport r;
-#pragma omp parallel num_threads(2)
-  {
-#pragma omp single
-    r.team_size = omp_get_num_threads();
-    long local = 0;
-#pragma omp for schedule(static)
-    for (int i = 0; i < 1000; ++i) local += i;
-#pragma omp atomic
-    r.loop_sum += local;
-  }
-  return r;
-}
+using test::run_region;
 
 TEST(SerialOpenMpScope, MakesRegionsTeamsOfOneAndRestoresTheControls) {
   const int threads = omp_get_max_threads(), levels = omp_get_max_active_levels();
@@ -47,7 +30,7 @@ TEST(SerialOpenMpScope, MakesRegionsTeamsOfOneAndRestoresTheControls) {
     const SerialOpenMpScope serial;
     EXPECT_FALSE(SerialOpenMpScope::may_use_threads());
     EXPECT_EQ(omp_get_max_threads(), 1);
-    const RegionReport r = run_region();
+    const test::RegionReport r = run_region();
     EXPECT_EQ(r.team_size, 1);
     EXPECT_EQ(r.loop_sum, 499500);
     {
@@ -106,7 +89,7 @@ TEST(LibraryProcessState, AProgramLinkingTheLibrarySeesOpenMpAndSuiteSparseAsUsu
   EXPECT_TRUE(SuiteSparse_config.free_func == &std::free);
   EXPECT_EQ(omp_get_max_threads(), threads);
   EXPECT_EQ(omp_get_max_active_levels(), levels);
-  const RegionReport r = run_region();
+  const test::RegionReport r = run_region();
   EXPECT_EQ(r.team_size, 2);
   EXPECT_EQ(r.loop_sum, 499500);
 }

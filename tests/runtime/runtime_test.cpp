@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "softdrone/fem/serial_openmp_scope.hpp"
+#include "support/openmp_region.hpp"
 
 namespace softdrone {
 namespace {
@@ -23,43 +24,22 @@ bool plain() {
   return v != nullptr && std::strcmp(v, "0") != 0;
 }
 
-struct Region {
-  int team = 0, level = 0;
-  long sum = 0;
-};
-
-Region run_region() {
-  Region r;
-#pragma omp parallel num_threads(2)
-  {
-#pragma omp single
-    {
-      r.team = omp_get_num_threads();
-      r.level = omp_get_level();
-    }
-    long local = 0;
-#pragma omp for schedule(static)
-    for (int i = 0; i < 1000; ++i) local += i;
-#pragma omp atomic
-    r.sum += local;
-  }
-  return r;
-}
+using test::run_region;
 
 TEST(Runtime, AnInactiveRegionRunsOnTheCallingThreadOnlyWhereOpenMpMakesItOne) {
-  const Region outside = run_region();  // an active region: libgomp's team
-  EXPECT_EQ(outside.team, 2);
+  const test::RegionReport outside = run_region();  // an active region: libgomp's team
+  EXPECT_EQ(outside.team_size, 2);
   EXPECT_EQ(outside.level, 1);
-  EXPECT_EQ(outside.sum, 499500);
+  EXPECT_EQ(outside.loop_sum, 499500);
   {
     const SerialOpenMpScope serial;
-    const Region inside = run_region();
-    EXPECT_EQ(inside.team, 1);
-    EXPECT_EQ(inside.sum, 499500);
+    const test::RegionReport inside = run_region();
+    EXPECT_EQ(inside.team_size, 1);
+    EXPECT_EQ(inside.loop_sum, 499500);
     // Run directly, the region opens no nesting level; through libgomp it opens one.
     EXPECT_EQ(inside.level, plain() ? 1 : 0);
     int other = 0;
-    std::thread([&] { other = run_region().team; }).join();
+    std::thread([&] { other = run_region().team_size; }).join();
     EXPECT_EQ(other, 2);
   }
   // Nested in an active team of two, an inactive region always goes through libgomp (an
@@ -68,8 +48,8 @@ TEST(Runtime, AnInactiveRegionRunsOnTheCallingThreadOnlyWhereOpenMpMakesItOne) {
 #pragma omp parallel num_threads(2)
   {
     const SerialOpenMpScope serial;
-    const Region nested = run_region();
-    sums[omp_get_thread_num()] = nested.sum;
+    const test::RegionReport nested = run_region();
+    sums[omp_get_thread_num()] = nested.loop_sum;
   }
   EXPECT_EQ(sums[0], 499500);
   EXPECT_EQ(sums[1], 499500);

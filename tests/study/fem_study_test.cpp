@@ -16,6 +16,7 @@
 #include "softdrone/study/study_runner.hpp"
 #include "softdrone/study/study_spec.hpp"
 #include "softdrone/study/study_table.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -34,10 +35,7 @@ fs::path scratch(const std::string& name) {
 }
 
 int run_cli(const std::string& args, const std::string& env = "") {
-  const std::string command =
-      env + " " + std::string(SOFTDRONE_CLI) + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(command.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return test::run_cli(args, env).exit_code;
 }
 
 TEST(FemStudy, RowsAreTheSweepOfEachDesignAndResumeAfterAKillGivesTheSameTable) {

@@ -22,6 +22,7 @@
 #include "softdrone/study/study_spec.hpp"
 #include "softdrone/study/study_summary.hpp"
 #include "softdrone/study/study_table.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -55,10 +56,7 @@ fs::path study_variant(const std::string& name, const std::function<void(nlohman
 }
 
 int run_cli(const std::string& args, const std::string& env = "") {
-  const std::string command =
-      env + " " + std::string(SOFTDRONE_CLI) + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(command.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return test::run_cli(args, env).exit_code;
 }
 
 void expect_same_tables(const StudyTable& a, const StudyTable& b) {

@@ -17,12 +17,13 @@ struct CliResult {
   std::string err;
 };
 
-// Runs `softdrone ARGS` (ARGS already shell-quoted where needed).
-inline CliResult run_cli(const std::string& args) {
+// Runs `softdrone ARGS` (ARGS already shell-quoted where needed), with the environment
+// assignments ENV ("NAME=value ...") in front of it.
+inline CliResult run_cli(const std::string& args, const std::string& env = "") {
   const TempDir dir("softdrone_cli");
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = std::string("'") + SOFTDRONE_CLI + "' " + args + " >'" +
-                              out.string() + "' 2>'" + err.string() + "'";
+  const std::string command = env + " '" + SOFTDRONE_CLI + "' " + args + " >'" + out.string() +
+                              "' 2>'" + err.string() + "'";
   const int status = std::system(command.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

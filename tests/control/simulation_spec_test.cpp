@@ -99,7 +99,8 @@ TEST(SimulationSpec, CliReportsFemLoadSolvesAndFailsOnNonConvergedOnes) {
           "material": {"youngs_modulus": 2e5, "poisson_ratio": 0.25, "density": 250},
           "pins": "mount", "pin_stiffness": 1e5, )";
   write_file("fem_ok.json", scene_head + R"("solver": {"tolerance": 1e-8}})");
-  write_file("fem_stuck.json", scene_head + R"("solver": {"max_iterations": 0}})");
+  write_file("fem_stuck.json",
+             scene_head + R"("solver": {"max_iterations": 0, "continuation": false}})");
   const std::string cli = SOFTDRONE_CLI;
   auto run = [&](const std::string& scene, nlohmann::json& out) {
     const auto sim = write_file("fem_sim.json", R"({"duration": 0.2, "body": {"drag": 0.3},
@@ -121,7 +122,8 @@ TEST(SimulationSpec, CliReportsFemLoadSolvesAndFailsOnNonConvergedOnes) {
   EXPECT_EQ(j["load_failed_solves"], 0);
   EXPECT_LE(j["load_worst_residual"].get<double>(), 1e-8);
   EXPECT_GT(j["load_newton_iterations_per_step"].get<double>(), 0.0);
-  // No Newton iterations allowed: every solve fails, the run says so and exits 1.
+  // No Newton iterations allowed (and no continuation): every solve fails, the run says so and
+  // exits 1.
   EXPECT_EQ(run("fem_stuck.json", j), 1);
   EXPECT_EQ(j["status"], "load_not_converged");
   EXPECT_EQ(j["load_failed_solves"], 20);

@@ -70,6 +70,7 @@ TEST(Newton, ClampedCantileverUnderSmallGravityMatchesBeamTheory) {
 TEST(Newton, StatusesAreHonest) {
   FemScene scene = test::box_scene({0.1, 0.01, 0.01}, {10, 1, 1}, true);
   scene.solver.max_iterations = 1;
+  scene.solver.continuation = false;  // the plain Newton solve (continuation: its own tests)
   EquilibriumSolver solver(scene);
   const SolveSummary s = solver.solve(Eigen::VectorXd::Constant(1, 0.09));  // 10 mm pull
   EXPECT_EQ(s.status, SolveStatus::max_iterations) << s.report();
@@ -155,6 +156,7 @@ TEST(Newton, AWarmStartAtTheSolutionCostsNoFactorisationAndOptionsChangeInPlace)
   NewtonOptions options = solver.options();
   options.tolerance = 1e-17;
   options.max_iterations = 5;
+  options.continuation = false;  // a path would end at the same floor (stalled)
   solver.set_options(options);
   EXPECT_EQ(solver.solve(l).status, SolveStatus::max_iterations);
   options.tolerance = 1e-9;

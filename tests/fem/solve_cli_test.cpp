@@ -67,6 +67,20 @@ TEST(SolveCli, NotConvergedIsExitOneWithStatusAndBadInputIsExitTwo) {
   std::string text = buffer.str();
   const std::string from = "\"max_iterations\": 100";
   text.replace(text.find(from), from.size(), "\"max_iterations\": 1");
+  // One direct iteration is not enough; the continuation gets there and says so.
+  const auto continued = dir / "continued.json";
+  std::ofstream(continued) << text;
+  const CliRun c =
+      run_cli("solve " + continued.string() + " --out " + (dir / "c.h5").string() + " --json");
+  EXPECT_EQ(c.code, 0) << c.out;
+  const nlohmann::json cj = nlohmann::json::parse(c.out);
+  EXPECT_EQ(cj["status"], "converged");
+  EXPECT_EQ(cj["continued"], true);
+  EXPECT_GT(cj["continuation_steps"].get<int>(), 0);
+  EXPECT_LE(cj["residual"].get<double>(), 1e-9);
+  // Without continuation it ends unconverged: exit 1, with the status.
+  const std::string solver = "\"solver\": {";
+  text.replace(text.find(solver), solver.size(), solver + "\"continuation\": false, ");
   const auto scene = dir / "one_iteration.json";
   std::ofstream(scene) << text;
   const CliRun r =

@@ -23,6 +23,10 @@ FingerDesign design2() {
   return load_finger_design(SOFTDRONE_SOURCE_DIR "/geometry/design2.json");
 }
 
+// The box fingers' tendons are routed 0.2 m long: flexors (groups 2, 3) 10 mm taut, extensors
+// (groups 0, 1) slack, so that the grasp IK has a gradient from the start.
+const Eigen::Vector4d kTautFlexors(0.208, 0.208, 0.190, 0.190);
+
 // Four box fingers (CELLS along the length) of DESIGN on its palm placements.
 FemScene box_gripper(const FingerDesign& d, int cells) {
   FemScene scene;
@@ -58,7 +62,7 @@ FemScene box_gripper(const FingerDesign& d, int cells) {
   scene.material = Material{1.0e6, 0.25, 1000.0};  // Dragon Skin 30 (Sec. 4.1.2)
   scene.pin_stiffness = 1.0e4;
   scene.num_groups = 4;
-  scene.rest_lengths = Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
+  scene.rest_lengths = kTautFlexors;
   scene.solver.tolerance = 1e-11;
   return scene;
 }
@@ -67,7 +71,7 @@ IkProblem problem_for(const FingerDesign& d, IkObjective c, const Eigen::Vector3
   IkProblem p;
   p.objective = c;
   p.target = o;
-  p.initial_rest_lengths = Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
+  p.initial_rest_lengths = kTautFlexors;
   p.lower = Eigen::Vector4d::Constant(d.tendons.rest_length_min);
   p.upper = Eigen::Vector4d::Constant(d.tendons.rest_length_max);
   return p;
@@ -222,13 +226,13 @@ TEST(FemIk, FingertipJacobianMatchesFiniteDifferences) {
 
 TEST(FemIk, FailedSolveIsCappedAndKeepsTheRememberedEquilibria) {
   FemFingertipModel model(box_gripper(design2(), 6), {.warm_max_newton_iterations = 2});
-  const Eigen::Vector4d l(0.19, 0.19, 0.208, 0.208);
+  const Eigen::Vector4d l = kTautFlexors;
   ASSERT_TRUE(model.solve(l, {}));
   model.set_trial_mode(true);  // as the IK does for its trial points
   const Eigen::MatrixXd tips = model.fingertips();
   const int newton = model.newton_iterations();
   // Flexors 35 mm shorter: far more than two Newton iterations from any warm start.
-  EXPECT_FALSE(model.solve(Eigen::Vector4d(0.155, 0.155, 0.208, 0.208), {}));
+  EXPECT_FALSE(model.solve(Eigen::Vector4d(0.208, 0.208, 0.155, 0.155), {}));
   EXPECT_EQ(model.failed_solves(), 1);
   EXPECT_NE(model.last_error().find("equilibrium"), std::string::npos) << model.last_error();
   EXPECT_LE(model.newton_iterations() - newton, 2 * 2);  // the cap (and one plain retry)
@@ -242,7 +246,7 @@ TEST(FemIk, FailedSolveIsCappedAndKeepsTheRememberedEquilibria) {
   // Outside trial mode the same lengths get the full effort (the scene's iterations, then a
   // retry from rest): the box gripper has an equilibrium there.
   model.set_trial_mode(false);
-  EXPECT_TRUE(model.solve(Eigen::Vector4d(0.155, 0.155, 0.208, 0.208), {})) << model.last_error();
+  EXPECT_TRUE(model.solve(Eigen::Vector4d(0.208, 0.208, 0.155, 0.155), {})) << model.last_error();
 }
 
 TEST(FemIk, GraspPlanClosesTheFingers) {
@@ -257,7 +261,7 @@ TEST(FemIk, GraspPlanClosesTheFingers) {
   spec.final_time = 3.0;
   spec.trajectory = std::make_shared<DroneTrajectory>(DroneTrajectory::straight_line(
       Eigen::Vector3d(-2.0, 0.0, 0.2), Eigen::Vector3d(0.0, 0.0, 0.2), spec.grasp_time));
-  spec.initial_rest_lengths = Eigen::Vector4d(0.19, 0.19, 0.208, 0.208);
+  spec.initial_rest_lengths = kTautFlexors;
   spec.leading_offset = 0.5 * d.palm_width;
   const GraspPlan plan = plan_grasp(spec, model);
   ASSERT_EQ(plan.status, GraspPlanStatus::converged) << plan.approach.brief_report() << "\n"
@@ -269,7 +273,7 @@ TEST(FemIk, GraspPlanClosesTheFingers) {
     approach += (plan.approach.fingertips.row(i).transpose() - spec.target).squaredNorm();
   EXPECT_LT(plan.grasp.objective, approach);
   // The flexors shorten to close.
-  EXPECT_LT(plan.grasp.rest_lengths[0], spec.initial_rest_lengths[0]);
+  EXPECT_LT(plan.grasp.rest_lengths[2], spec.initial_rest_lengths[2]);
 }
 
 TEST(FemIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {
@@ -290,7 +294,7 @@ TEST(FemIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {
   const bool leading_higher = tips(0, 2) > tips(2, 2) + 1e-3 && tips(1, 2) > tips(3, 2) + 1e-3;
   EXPECT_TRUE(leading_higher) << "fingertips\n"
                               << tips << "\nrest lengths " << r.rest_lengths.transpose();
-  EXPECT_LT(r.rest_lengths[2], r.rest_lengths[3]);  // leading extensors shorter
+  EXPECT_LT(r.rest_lengths[0], r.rest_lengths[1]);  // leading extensors shorter
 }
 
 }  // namespace

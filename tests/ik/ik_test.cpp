@@ -21,8 +21,14 @@ FingerDesign design2() {
   return load_finger_design(SOFTDRONE_SOURCE_DIR "/geometry/design2.json");
 }
 
+// The thesis' calibrated lengths (Sec. 4.2): extensors (groups 0, 1) 190 mm, flexors 208 mm.
 Eigen::Vector4d thesis_lengths() {
   return Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
+}
+
+// A start with taut flexors (190 mm) and slack extensors (208 mm), for the grasp tests below.
+Eigen::Vector4d taut_flexors() {
+  return Eigen::Vector4d(0.208, 0.208, 0.190, 0.190);
 }
 
 IkProblem make_problem(const FingerDesign& d, IkObjective objective, const Eigen::Vector3d& o) {
@@ -82,16 +88,21 @@ TEST(Coupling, ThesisDefaultGroups) {
   const TendonCoupling c = TendonCoupling::thesis_default(4);
   ASSERT_EQ(c.num_tendons(), 16);
   ASSERT_EQ(c.num_groups(), 4);
-  // Finger 0 flexors -> 0, extensors -> 2; finger 3 flexors -> 1, extensors -> 3.
-  EXPECT_EQ(c.group(0), 0);
-  EXPECT_EQ(c.group(1), 0);
-  EXPECT_EQ(c.group(2), 2);
-  EXPECT_EQ(c.group(5), 0);
-  EXPECT_EQ(c.group(8), 1);
-  EXPECT_EQ(c.group(15), 3);
+  // The thesis' numbering (Sec. 4.2): per finger the tendons are flexor, flexor, extensor,
+  // extensor; finger 0's flexors -> 2, extensors -> 0; finger 3's flexors -> 3, extensors -> 1.
+  EXPECT_EQ(c.group(0), 2);
+  EXPECT_EQ(c.group(1), 2);
+  EXPECT_EQ(c.group(2), 0);
+  EXPECT_EQ(c.group(3), 0);
+  EXPECT_EQ(c.group(5), 2);
+  EXPECT_EQ(c.group(8), 3);
+  EXPECT_EQ(c.group(14), 1);
+  EXPECT_EQ(c.group(15), 1);
+  // Calibrated {190, 190, 208, 208} mm: extensors 190, flexors 208.
   const Eigen::VectorXd l = c.expand(thesis_lengths());
-  EXPECT_DOUBLE_EQ(l[0], 0.190);
-  EXPECT_DOUBLE_EQ(l[14], 0.208);
+  EXPECT_DOUBLE_EQ(l[0], 0.208);
+  EXPECT_DOUBLE_EQ(l[2], 0.190);
+  EXPECT_DOUBLE_EQ(l[14], 0.190);
   // reduce is the transpose of expand.
   std::mt19937 rng(3);
   std::normal_distribution<double> n;
@@ -118,11 +129,11 @@ TEST(KinematicModel, AdjointMatchesFiniteDifferenceJacobian) {
   };
   const auto check = optim::check_jacobian(tips, thesis_lengths(), 1e-6);
   EXPECT_TRUE(check.passed(1e-6)) << check.relative_error;
-  // Shortening the flexors of fingers 0, 1 closes fingers 0, 1 only.
+  // Shortening the flexors of fingers 0, 1 (group 2) closes fingers 0, 1 only.
   model.solve(thesis_lengths(), base);
   const Eigen::VectorXd before = model.bend_angles();
   Eigen::Vector4d shorter = thesis_lengths();
-  shorter[0] -= 0.005;
+  shorter[2] -= 0.005;
   model.solve(shorter, base);
   EXPECT_GT(model.bend_angles()[0], before[0]);
   EXPECT_GT(model.bend_angles()[1], before[1]);
@@ -232,8 +243,8 @@ TEST(TendonIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {
   }
 }
 
-// The stand-in without an equilibrium where a flexor group is shorter than FAIL_BELOW, as the
-// FEM gripper has none when a finger is pulled past its range (no self-contact yet).
+// The stand-in without an equilibrium where a flexor group (2, 3) is shorter than FAIL_BELOW, as
+// the FEM gripper has none when a finger is pulled past its range (no self-contact yet).
 class PartlySolvableModel : public FingertipModel {
  public:
   PartlySolvableModel(const FingerDesign& d, double fail_below)
@@ -241,7 +252,7 @@ class PartlySolvableModel : public FingertipModel {
   int num_rest_lengths() const override { return m_inner.num_rest_lengths(); }
   int num_fingertips() const override { return m_inner.num_fingertips(); }
   bool solve(const Eigen::VectorXd& l, const BaseState& base) override {
-    m_ok = l[0] >= m_fail_below && l[1] >= m_fail_below && m_inner.solve(l, base);
+    m_ok = l[2] >= m_fail_below && l[3] >= m_fail_below && m_inner.solve(l, base);
     if (!m_ok) ++m_failed;
     return m_ok;
   }
@@ -273,14 +284,15 @@ TEST(TendonIk, TrialsWithoutEquilibriumAreSteppedAround) {
   // The grasp optimum of the stand-in (flexors shortened) lies inside the solvable region; the
   // region ends between it and the lower travel bound that a long first step would reach.
   const FingerDesign d = design2();
-  const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  p.initial_rest_lengths = taut_flexors();
   KinematicGripperModel smooth(d, TendonCoupling::thesis_default(4));
   const IkResult reference = solve_tendon_ik(smooth, p, {});
   ASSERT_TRUE(reference.converged()) << reference.brief_report();
-  const double optimum_flexor = std::min(reference.rest_lengths[0], reference.rest_lengths[1]);
+  const double optimum_flexor = std::min(reference.rest_lengths[2], reference.rest_lengths[3]);
   ASSERT_LT(optimum_flexor, 0.19 - 0.005) << "the test needs the flexors to shorten";
   const double fail_below = optimum_flexor - 0.003;
-  ASSERT_GT(fail_below, p.lower[0] + 0.005);
+  ASSERT_GT(fail_below, p.lower[2] + 0.005);
   for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
     for (optim::Method m :
          {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
@@ -293,14 +305,15 @@ TEST(TendonIk, TrialsWithoutEquilibriumAreSteppedAround) {
       EXPECT_TRUE(r.converged());
       EXPECT_EQ(r.failed_trials, model.failed());
       EXPECT_NEAR(r.objective, reference.objective, 1e-3 * std::abs(reference.objective));
-      EXPECT_GE(r.rest_lengths[0], fail_below);
+      EXPECT_GE(r.rest_lengths[2], fail_below);
     }
   }
 }
 
 TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
   const FingerDesign d = design2();
-  const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  p.initial_rest_lengths = taut_flexors();
   for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
     for (optim::Method m :
          {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
@@ -311,7 +324,7 @@ TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
       const IkResult r = solve_tendon_ik(model, p, o);
       SCOPED_TRACE(r.brief_report());
       EXPECT_NE(r.status, IkStatus::equilibrium_failed);  // l* itself has an equilibrium
-      EXPECT_GE(r.rest_lengths[0], 0.187);
+      EXPECT_GE(r.rest_lengths[2], 0.187);
       EXPECT_LT(r.objective, r.initial_objective);
       EXPECT_GT(model.failed(), 0);
       ASSERT_EQ(r.fingertips.rows(), 4);
@@ -320,7 +333,7 @@ TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
         EXPECT_EQ(r.status, IkStatus::solvable_edge);
         EXPECT_FALSE(r.converged());
         EXPECT_TRUE(r.usable());
-        EXPECT_LT(r.rest_lengths[0], 0.187 + 2 * o.edge_tolerance_m);
+        EXPECT_LT(r.rest_lengths[2], 0.187 + 2 * o.edge_tolerance_m);
       }
     }
   }
@@ -328,7 +341,8 @@ TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
 
 TEST(TendonIk, NoEquilibriumAtTheStartIsReported) {
   const FingerDesign d = design2();
-  const IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  p.initial_rest_lengths = taut_flexors();
   for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
     for (optim::Method m :
          {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {

@@ -107,21 +107,23 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   ASSERT_EQ(scene.bodies.size(), 1u);
   const FemBody& body = scene.bodies[0];
   ASSERT_EQ(body.tendons.size(), 4u);
-  // Finger 2: flexors in group 1 (fingers 2, 3), extensors in group 3 (thesis Sec. 3.1).
-  EXPECT_EQ(body.tendons[0].group, 1);
-  EXPECT_EQ(body.tendons[1].group, 1);
-  EXPECT_EQ(body.tendons[2].group, 3);
-  EXPECT_EQ(body.tendons[3].group, 3);
+  // Finger 2 (trailing pair): extensors in group 1, flexors in group 3 (the thesis' numbering,
+  // Sec. 4.2); tendons 0, 1 are the flexors.
+  EXPECT_EQ(body.tendons[0].group, 3);
+  EXPECT_EQ(body.tendons[1].group, 3);
+  EXPECT_EQ(body.tendons[2].group, 1);
+  EXPECT_EQ(body.tendons[3].group, 1);
   EXPECT_FALSE(body.pins.empty());
   EXPECT_FALSE(body.fingertips.empty());
   EXPECT_EQ(scene.num_groups, 4);
   EquilibriumSolver solver(scene);
   const SolveSummary s = solver.solve(scene.rest_lengths);
   EXPECT_TRUE(s.converged()) << s.report();
-  // The taut flexors (190 mm < the 195 mm routed length) carry tension, the slack extensors none.
+  // The taut extensors (190 mm < the 195 mm routed length) carry tension, the slack flexors
+  // (208 mm) none.
   const Eigen::VectorXd t = solver.tendon_tensions();
-  EXPECT_GT(t[0], 0.0);
-  EXPECT_EQ(t[2], 0.0);
+  EXPECT_GT(t[2], 0.0);
+  EXPECT_EQ(t[0], 0.0);
   // Self-contact is on by default for a design scene: the three cutouts' faces, with pairs.
   ASSERT_EQ(body.contact_surfaces.size(), 3u);
   ASSERT_NE(solver.model(0).self_contact(), nullptr);

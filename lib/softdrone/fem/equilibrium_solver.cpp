@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <optional>
 #include <string>
@@ -67,6 +68,8 @@ EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
     m_models.push_back(std::make_unique<FemModel>(body, scene.material, scene.pin_stiffness,
                                                   scene.num_groups, scene.self_contact));
     m_solvers.push_back(std::make_unique<NewtonSolver>(*m_models.back(), scene.solver));
+    m_paths.push_back(std::make_unique<EquilibriumContinuation>(
+        *m_models.back(), *m_solvers.back(), "body " + std::to_string(m_models.size() - 1)));
     m_offsets.push_back(m_offsets.back() + m_models.back()->num_nodes());
   }
   m_body_summaries.resize(m_models.size());
@@ -87,10 +90,16 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
   const auto start = std::chrono::steady_clock::now();
   if (warm_start && (warm_start->rows() != num_nodes() || warm_start->cols() != 3))
     throw InputError("warm start: expected " + std::to_string(num_nodes()) + " by 3 positions");
+  const double limit = options().time_limit_s;
+  const auto deadline =
+      std::isfinite(limit)
+          ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(limit))
+          : std::chrono::steady_clock::time_point::max();
+  const BodyLoads loads{rest_lengths, base_pose, m_gravity - m_acceleration};
   for_each_body(num_bodies(), [&](int b) {
     FemModel& model = *m_models[static_cast<std::size_t>(b)];
     model.set_base(base_pose, m_gravity - m_acceleration);
-    model.set_rest_lengths(rest_lengths);
     Eigen::VectorXd initial;
     if (warm_start) {
       const int n = model.num_nodes();
@@ -102,7 +111,7 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
       initial = model.rest_positions();
     }
     m_body_summaries[static_cast<std::size_t>(b)] =
-        m_solvers[static_cast<std::size_t>(b)]->solve(initial);
+        m_paths[static_cast<std::size_t>(b)]->solve(loads, initial, deadline);
   });
   SolveSummary total;
   total.status = SolveStatus::converged;
@@ -114,6 +123,8 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     total.projected_iterations = std::max(total.projected_iterations, s.projected_iterations);
     total.factorizations += s.factorizations;  // the cost: summed over bodies
     total.pcg_iterations += s.pcg_iterations;
+    total.continuation_steps += s.continuation_steps;
+    total.rejected_steps += s.rejected_steps;
   }
   total.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

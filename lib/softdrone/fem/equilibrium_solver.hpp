@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "softdrone/fem/equilibrium_continuation.hpp"
 #include "softdrone/fem/fem_model.hpp"
 #include "softdrone/fem/fem_scene.hpp"
 #include "softdrone/fem/newton_solver.hpp"
@@ -34,8 +35,10 @@ class EquilibriumSolver {
 
   // Equilibrium for REST_LENGTHS (one per group, m) with the base at BASE_POSE (world from base).
   // WARM_START: assembled num_nodes() by 3 positions (e.g. a previous equilibrium); without one,
-  // the rest configuration at BASE_POSE. The summary is the worst over bodies (status, residual,
-  // iterations) with the wall time of the whole solve.
+  // the rest configuration at BASE_POSE. A body whose direct Newton solve stalls is continued
+  // from its nearest solved state (options().continuation, EquilibriumContinuation), all within
+  // options().time_limit_s. The summary is the worst over bodies (status, residual, iterations;
+  // continuation steps summed) with the wall time of the whole solve.
   SolveSummary solve(const Eigen::VectorXd& rest_lengths,
                      const Eigen::Isometry3d& base_pose = Eigen::Isometry3d::Identity(),
                      const Eigen::MatrixXd* warm_start = nullptr);
@@ -64,6 +67,7 @@ class EquilibriumSolver {
  private:
   std::vector<std::unique_ptr<FemModel>> m_models;
   std::vector<std::unique_ptr<NewtonSolver>> m_solvers;
+  std::vector<std::unique_ptr<EquilibriumContinuation>> m_paths;  // one per body
   std::vector<int> m_offsets;
   int m_num_groups;
   Eigen::Vector3d m_gravity;

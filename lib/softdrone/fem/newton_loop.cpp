@@ -64,6 +64,7 @@ bool NewtonOptions::is_valid(std::string* error) const {
     return fail("force_floor_N must be in [0, inf)");
   if (!(split_factorization_min_flops >= 0.0))
     return fail("split_factorization_min_flops must be in [0, inf]");
+  if (!(time_limit_s > 0.0)) return fail("time_limit_s must be in (0, inf]");
   return true;
 }
 
@@ -79,6 +80,10 @@ const char* to_string(SolveStatus status) {
       return "factorization_failed";
     case SolveStatus::inverted_input:
       return "inverted_input";
+    case SolveStatus::stalled:
+      return "stalled";
+    case SolveStatus::time_limit:
+      return "time_limit";
   }
   return "unknown";
 }
@@ -89,6 +94,8 @@ std::string SolveSummary::report() const {
     << projected_iterations << " projected, " << factorizations << " factorisations, "
     << pcg_iterations << " CG), residual " << residual << " of load scale " << load_scale << " N, "
     << solve_seconds << " s";
+  if (continued())
+    s << ", continued in " << continuation_steps << " steps (" << rejected_steps << " retried)";
   return s.str();
 }
 
@@ -276,6 +283,9 @@ SolveSummary NewtonLoop::solve(const Eigen::VectorXd& initial) {
     s.load_scale = load_scale(m_y);
     s.residual = m_g.norm() / s.load_scale;
     if (s.residual <= m_options.tolerance) return finish(SolveStatus::converged);
+    if (s.iterations > 0 && m_monitor)
+      if (const std::optional<SolveStatus> stop = m_monitor(s.iterations, s.residual))
+        return finish(*stop);
     if (s.iterations >= m_options.max_iterations) return finish(SolveStatus::max_iterations);
     ++s.iterations;
     assemble_hessian(false);

@@ -10,7 +10,9 @@
 // (the largest load at the iterate), at least force_floor, or the reference force if neither.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,12 @@ struct NewtonOptions {
   // halves and a separator on two threads (SchurSplitSolver), smaller ones by one CHOLMOD
   // factor (SparseCholeskySolver). inf: never.
   double split_factorization_min_flops = 5e8;
+  // s: an equilibrium solve (EquilibriumSolver: the direct attempt and any continuation) still
+  // unconverged after this long ends with status time_limit. inf: no limit.
+  double time_limit_s = 120.0;
+  // When the direct Newton solve of a body stalls, EquilibriumSolver continues in the rest
+  // lengths and the loads from the nearest solved state (fem/equilibrium_continuation.hpp).
+  bool continuation = true;
   bool is_valid(std::string* error = nullptr) const;
 };
 
@@ -53,6 +61,8 @@ enum class SolveStatus {
   line_search_failed,    // no step along the Newton direction lowers the energy
   factorization_failed,  // the Hessian stayed singular after projection and diagonal shifts
   inverted_input,        // the start is inadmissible
+  stalled,               // the residual stopped contracting (and continuation, if on, stalled too)
+  time_limit,            // not converged within time_limit_s
 };
 const char* to_string(SolveStatus status);
 
@@ -65,9 +75,17 @@ struct SolveSummary {
   int factorizations = 0;        // numeric factorisations (the dominant cost)
   int pcg_iterations = 0;        // conjugate-gradient iterations with a lagged factor
   double solve_seconds = 0.0;
+  // How it got there: 0 continuation steps = the direct Newton solve from the start given.
+  int continuation_steps = 0;  // accepted steps of the homotopy (EquilibriumSolver)
+  int rejected_steps = 0;      // continuation steps retried with a shorter step
   bool converged() const { return status == SolveStatus::converged; }
+  bool continued() const { return continuation_steps > 0; }
   std::string report() const;  // one line
 };
+
+// Called after every Newton iteration with the iteration count and the residual: the status to
+// stop with (stalled, time_limit), or nothing to go on.
+using NewtonMonitor = std::function<std::optional<SolveStatus>(int iteration, double residual)>;
 
 class NewtonLoop {
  public:
@@ -89,6 +107,8 @@ class NewtonLoop {
   // The pattern factorised: K's (with low-rank terms split off) or the full Hessian's.
   bool factorizes_low_rank() const { return m_low_rank; }
   const LinearSolver& linear_solver() const { return m_solver->k_solver(); }
+  // Watches every later solve() (empty: none).
+  void set_monitor(NewtonMonitor monitor) { m_monitor = std::move(monitor); }
 
   // H^-1 RHS (n by k) with H the exact Hessian at the last converged solve: CG with the lagged
   // factor to 1e-12, or a factorisation of H (which also proves H positive definite). Throws
@@ -125,6 +145,7 @@ class NewtonLoop {
   const NewtonProblem& m_problem;
   NewtonOptions m_options;
   LinearSolverFactory m_make_solver;
+  NewtonMonitor m_monitor;
   std::unique_ptr<LowRankUpdateSolver> m_solver;
   LowRankHessian m_h;            // k: the lower triangle on the analysed pattern
   Eigen::MatrixXd m_v;           // U D^1/2 of m_h

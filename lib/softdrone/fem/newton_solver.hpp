@@ -3,6 +3,7 @@
 // loop (NewtonLoop) on the model's FemNewtonProblem, and its sensitivities to the rest lengths
 // (6.20)-(6.21). The loads (base, rest lengths) are set on the model by the caller.
 #include <Eigen/Core>
+#include <utility>
 
 #include "softdrone/fem/fem_model.hpp"
 #include "softdrone/fem/fem_newton_problem.hpp"
@@ -24,6 +25,7 @@ class NewtonSolver {
   const SolveSummary& summary() const { return m_loop.summary(); }
   const NewtonOptions& options() const { return m_loop.options(); }
   void set_options(const NewtonOptions& options) { m_loop.set_options(options); }
+  void set_monitor(NewtonMonitor monitor) { m_loop.set_monitor(std::move(monitor)); }
   // The pattern factorised: K's (low_rank_tendons, with tendons) or the full Hessian's.
   bool factorizes_low_rank() const { return m_loop.factorizes_low_rank(); }
   const LinearSolver& linear_solver() const { return m_loop.linear_solver(); }

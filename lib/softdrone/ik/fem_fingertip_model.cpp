@@ -93,8 +93,15 @@ const FemFingertipModel::Equilibrium& FemFingertipModel::current() const {
 SolveSummary FemFingertipModel::newton(const Eigen::VectorXd& l, const BaseState& base,
                                        const Eigen::MatrixXd* warm, int max_iterations) {
   NewtonOptions o = m_scene_newton;
-  if (max_iterations > 0) o.max_iterations = std::min(o.max_iterations, max_iterations);
-  if (o.max_iterations != m_solver.options().max_iterations) m_solver.set_options(o);
+  // A capped (trial) solve is to fail fast where there is no nearby equilibrium: no
+  // continuation; uncapped solves continue like any other equilibrium solve.
+  if (max_iterations > 0) {
+    o.max_iterations = std::min(o.max_iterations, max_iterations);
+    o.continuation = false;
+  }
+  if (o.max_iterations != m_solver.options().max_iterations ||
+      o.continuation != m_solver.options().continuation)
+    m_solver.set_options(o);
   m_solver.set_body_acceleration(base.acceleration);
   m_solver_at = -1;
   const SolveSummary s = m_solver.solve(l, base.pose, warm);

@@ -13,10 +13,10 @@ TendonCoupling TendonCoupling::thesis_default(int finger_count) {
   std::vector<int> groups;
   for (int finger = 0; finger < finger_count; ++finger) {
     const int pair = finger / 2;
-    groups.push_back(pair);          // flexor, y < 0
-    groups.push_back(pair);          // flexor, y > 0
-    groups.push_back(pairs + pair);  // extensor, y < 0
-    groups.push_back(pairs + pair);  // extensor, y > 0
+    groups.push_back(pairs + pair);  // flexor, y < 0
+    groups.push_back(pairs + pair);  // flexor, y > 0
+    groups.push_back(pair);          // extensor, y < 0
+    groups.push_back(pair);          // extensor, y > 0
   }
   return from_groups(groups);
 }

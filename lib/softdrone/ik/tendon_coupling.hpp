@@ -4,9 +4,10 @@
 // finger are coupled (no twist), and so are those on the same side of each pair of fingers
 // facing the same way (planarity). With FingerDesign's numbering (fingers 0, 1 on the +x palm
 // edge, 2, 3 on the -x edge; per finger flexor y<0, flexor y>0, extensor y<0, extensor y>0)
-// the default groups are
-//   0: flexors of fingers 0, 1     1: flexors of fingers 2, 3
-//   2: extensors of fingers 0, 1   3: extensors of fingers 2, 3
+// the default groups follow the thesis' own numbering (its Sec. 4.2 lengths: calibrated
+// {190, 190, 208, 208} mm, approach {162, 190, 233, 208}, grasp {225, 225, 190, 190})
+//   0: extensors of fingers 0, 1 (leading pair, +x)   1: extensors of fingers 2, 3
+//   2: flexors of fingers 0, 1                         3: flexors of fingers 2, 3
 // which is also the "group" numbering of geometry/design2_scene.json.
 #include <Eigen/Core>
 #include <string>

@@ -228,11 +228,11 @@ void read_material(JsonReader& scene, Material& material) {
 }
 
 // {"routing": "design", stiffness, smoothing, rest_lengths: one per group, groups}: the tendon
-// nodes marked by the mesher or the mesh file. Default coupling (thesis Sec. 3.1): flexors of
-// each pair of fingers facing the same way share a group, and so do their extensors: for 4
-// fingers, 0: flexors of fingers 0, 1; 1: flexors of 2, 3; 2: extensors of 0, 1; 3: extensors of
-// 2, 3. One body: flexors 0, extensors 1. The same numbering as
-// lib/softdrone/ik/tendon_coupling.hpp.
+// nodes marked by the mesher or the mesh file. Default coupling (thesis Sec. 3.1 and the
+// numbering of its Sec. 4.2 lengths): extensors of each pair of fingers facing the same way
+// share a group, and so do their flexors: for 4 fingers, 0: extensors of fingers 0, 1 (the
+// leading pair, +x); 1: extensors of 2, 3; 2: flexors of 0, 1; 3: flexors of 2, 3. One body:
+// extensors 0, flexors 1. The same numbering as lib/softdrone/ik/tendon_coupling.hpp.
 void read_design_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene& out,
                          std::map<int, double>& group_length) {
   JsonReader t = scene.object("tendons");
@@ -260,7 +260,7 @@ void read_design_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene&
       tendon.nodes = mt.nodes;
       tendon.stiffness = stiffness;
       tendon.smoothing = smoothing;
-      const int side = mt.side == TendonSide::flexor ? 0 : 1;
+      const int side = mt.side == TendonSide::extensor ? 0 : 1;
       tendon.group = explicit_groups ? groups[static_cast<std::size_t>(k)]
                                      : side * pairs + meshes.bodies[b].finger / 2;
       ++k;
@@ -349,6 +349,8 @@ void read_solver(JsonReader& scene, NewtonOptions& solver) {
       s->integer_or("max_line_search_steps", solver.max_line_search_steps, 1, 200);
   solver.reuse_factorization = s->boolean_or("reuse_factorization", solver.reuse_factorization);
   solver.force_floor = s->number_or("force_floor_N", solver.force_floor, Range::non_negative());
+  solver.time_limit_s = s->number_or("time_limit_s", solver.time_limit_s, Range::positive());
+  solver.continuation = s->boolean_or("continuation", solver.continuation);
   s->finish();
 }
 

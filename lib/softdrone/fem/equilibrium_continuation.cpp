@@ -1,0 +1,255 @@
+#include "softdrone/fem/equilibrium_continuation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "softdrone/io/log.hpp"
+
+namespace softdrone {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Newton budget of one continuation step: a step that needs more is too long.
+constexpr int kStepIterations = 12;
+// Intermediate states of the path need not be exact: relative residual of a step's solve.
+constexpr double kStepTolerance = 1e-6;
+// First step: this much rest-length change (m), or a quarter of the path for loads alone.
+constexpr double kFirstStepLength = 0.005;
+// Progress lines at most this often (s).
+constexpr double kProgressInterval = 5.0;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Steps this short that fail mark a fold: the path is left by a jump of kJumpStep.
+constexpr double kFoldStep = 1.0 / 128.0;
+constexpr double kJumpStep = 0.05;
+
+// Positions of the node-major vector Y mapped point by point by T.
+Eigen::VectorXd transformed(const Eigen::Isometry3d& t, const Eigen::VectorXd& y) {
+  Eigen::VectorXd out(y.size());
+  for (Eigen::Index i = 0; i < y.size() / 3; ++i) out.segment<3>(3 * i) = t * y.segment<3>(3 * i);
+  return out;
+}
+
+}  // namespace
+
+// Newton has stopped contracting: after AFTER iterations, the residual is still above 1e-6 and
+// has not fallen by FACTOR over the last WINDOW.
+struct EquilibriumContinuation::StallRule {
+  std::size_t after, window;
+  double factor;
+  bool operator()(const std::vector<double>& residuals) const {
+    const std::size_t k = residuals.size();
+    return k >= after && residuals[k - 1] > 1e-6 &&
+           residuals[k - 1] > factor * residuals[k - 1 - window];
+  }
+};
+// A direct solve or a continuation step: a converging (damped) Newton gains an order of
+// magnitude within five iterations; the PSD-projected crawl of a far start gains a few percent
+// per iteration.
+constexpr EquilibriumContinuation::StallRule kStepStall{10, 5, 0.1};
+// A jump past a fold of the path (a snap-through): the descent to the other branch may crawl
+// for a while before Newton takes over.
+constexpr EquilibriumContinuation::StallRule kJumpStall{30, 10, 0.5};
+EquilibriumContinuation::EquilibriumContinuation(FemModel& model, NewtonSolver& solver,
+                                                 std::string name)
+    : m_model(model),
+      m_solver(solver),
+      m_name(std::move(name)),
+      m_slack_lengths(Eigen::VectorXd::Zero(model.num_groups())) {
+  // A tendon is slack (zero force, (6.12)) when its rest length is at least its routed length
+  // plus epsilon; 0 marks a group with no tendon on this body.
+  const Eigen::MatrixXd& x = model.body().mesh.nodes;
+  for (const Tendon& tendon : model.body().tendons) {
+    double length = tendon.smoothing;
+    for (std::size_t k = 0; k + 1 < tendon.nodes.size(); ++k)
+      length += (x.row(tendon.nodes[k + 1]) - x.row(tendon.nodes[k])).norm();
+    m_slack_lengths[tendon.group] = std::max(m_slack_lengths[tendon.group], length);
+  }
+}
+
+EquilibriumContinuation::Anchor EquilibriumContinuation::rest_anchor(
+    const Eigen::VectorXd& target_lengths) const {
+  Anchor a;
+  const Eigen::MatrixXd& x = m_model.body().mesh.nodes;
+  a.positions.resize(x.size());
+  for (Eigen::Index i = 0; i < x.rows(); ++i) a.positions.segment<3>(3 * i) = x.row(i).transpose();
+  a.rest_lengths = target_lengths.cwiseMax(m_slack_lengths);
+  return a;  // no gravity
+}
+
+double EquilibriumContinuation::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  double d = 0.0;
+  for (Eigen::Index g = 0; g < a.size(); ++g)
+    if (m_slack_lengths[g] > 0.0)
+      d = std::max(
+          d, std::abs(std::min(a[g], m_slack_lengths[g]) - std::min(b[g], m_slack_lengths[g])));
+  return d;
+}
+
+void EquilibriumContinuation::set_loads(const Anchor& from, const BodyLoads& to, double t) {
+  const Eigen::Matrix3d r = to.base_pose.linear();
+  const Eigen::Vector3d target_gravity = r.transpose() * to.effective_gravity;
+  m_model.set_base(to.base_pose, r * (from.gravity + t * (target_gravity - from.gravity)));
+  m_model.set_rest_lengths(from.rest_lengths + t * (to.rest_lengths - from.rest_lengths));
+}
+
+SolveSummary EquilibriumContinuation::newton(const Eigen::VectorXd& y, int max_iterations,
+                                             double tolerance, const StallRule& stall,
+                                             Clock::time_point deadline, SolveSummary& total) {
+  NewtonOptions options = m_options;
+  options.max_iterations = max_iterations;
+  options.tolerance = tolerance;
+  m_solver.set_options(options);
+  std::vector<double> residuals;
+  m_solver.set_monitor([&](int iteration, double residual) -> std::optional<SolveStatus> {
+    if (Clock::now() > deadline) return SolveStatus::time_limit;
+    if (seconds_since(m_last_progress) > kProgressInterval) {
+      std::ostringstream line;
+      line << m_name << ": Newton iteration " << iteration << ", residual " << residual << ", "
+           << seconds_since(m_start) << " s";
+      log_info(line.str());
+      m_last_progress = Clock::now();
+    }
+    residuals.push_back(residual);
+    if (m_options.continuation && stall(residuals)) return SolveStatus::stalled;
+    return std::nullopt;
+  });
+  const SolveSummary s = m_solver.solve(y);
+  m_solver.set_monitor({});
+  total.iterations += s.iterations;
+  total.projected_iterations += s.projected_iterations;
+  total.factorizations += s.factorizations;
+  total.pcg_iterations += s.pcg_iterations;
+  total.residual = s.residual;
+  total.load_scale = s.load_scale;
+  return s;
+}
+
+SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const BodyLoads& loads,
+                                                   Clock::time_point deadline,
+                                                   SolveSummary& total) {
+  const double length = distance(from.rest_lengths, loads.rest_lengths);
+  double h = length > 0.0 ? std::min(1.0, kFirstStepLength / length) : 0.25;
+  double t = 0.0, t_previous = 0.0;
+  Eigen::VectorXd y = transformed(loads.base_pose, from.positions), y_previous;
+  while (t < 1.0) {
+    const double t_next = t + 1.2 * h >= 1.0 ? 1.0 : t + h;
+    set_loads(from, loads, t_next);
+    const bool last = t_next == 1.0;
+    const int budget = last ? std::max(kStepIterations, 20) : kStepIterations;
+    const double tolerance =
+        last ? m_options.tolerance : std::max(m_options.tolerance, kStepTolerance);
+    // Secant predictor along the path; an inadmissible prediction is retried from Y itself.
+    SolveSummary s;
+    if (y_previous.size() > 0) {
+      const Eigen::VectorXd predicted = y + ((t_next - t) / (t - t_previous)) * (y - y_previous);
+      s = newton(predicted, budget, tolerance, kStepStall, deadline, total);
+    }
+    if (y_previous.size() == 0 || s.status == SolveStatus::inverted_input)
+      s = newton(y, budget, tolerance, kStepStall, deadline, total);
+    if (!s.converged() && s.status != SolveStatus::time_limit && h < kFoldStep) {
+      // A fold: no equilibrium near Y past t. Jump ahead and let Newton descend (from Y) to the
+      // branch the body snaps to; the path goes on from there without a secant.
+      const double t_jump = std::min(1.0, t + kJumpStep);
+      set_loads(from, loads, t_jump);
+      s = newton(y, m_options.max_iterations, t_jump == 1.0 ? m_options.tolerance : tolerance,
+                 kJumpStall, deadline, total);
+      if (s.converged()) {
+        log_info(m_name + ": snapped past a fold of the path at t = " + std::to_string(t));
+        y_previous.resize(0);
+        y = m_solver.positions();
+        t = t_jump;
+        ++total.continuation_steps;
+        h = kFirstStepLength / std::max(length, kFirstStepLength);
+        continue;
+      }
+    }
+    if (s.status == SolveStatus::time_limit) return SolveStatus::time_limit;
+    if (s.converged()) {
+      y_previous = std::move(y);
+      y = m_solver.positions();
+      t_previous = t;
+      t = t_next;
+      ++total.continuation_steps;
+      h *= s.iterations <= 3 ? 2.0 : s.iterations <= 6 ? 1.5 : s.iterations <= 9 ? 1.0 : 0.7;
+    } else {
+      ++total.rejected_steps;
+      if (h < kFoldStep) return SolveStatus::stalled;  // the jump failed too
+      h *= 0.35;
+    }
+    if (seconds_since(m_last_progress) > kProgressInterval || t == 1.0) {
+      std::ostringstream line;
+      line << m_name << ": continuation at t = " << t << " (" << total.continuation_steps
+           << " steps, " << total.rejected_steps << " retried), " << seconds_since(m_start) << " s";
+      log_info(line.str());
+      m_last_progress = Clock::now();
+    }
+  }
+  return SolveStatus::converged;
+}
+
+void EquilibriumContinuation::remember(const BodyLoads& loads) {
+  m_solved.positions = transformed(loads.base_pose.inverse(), m_solver.positions());
+  m_solved.rest_lengths = loads.rest_lengths;
+  m_solved.gravity = loads.base_pose.linear().transpose() * loads.effective_gravity;
+}
+
+SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen::VectorXd& initial,
+                                            Clock::time_point deadline) {
+  m_start = m_last_progress = Clock::now();
+  m_options = m_solver.options();
+  SolveSummary total;
+  auto finish = [&](SolveStatus status) {
+    m_solver.set_options(m_options);
+    total.status = status;
+    total.solve_seconds = seconds_since(m_start);
+    if (total.converged()) remember(loads);
+    return total;
+  };
+  m_model.set_base(loads.base_pose, loads.effective_gravity);
+  m_model.set_rest_lengths(loads.rest_lengths);
+  const SolveSummary direct =
+      newton(initial, m_options.max_iterations, m_options.tolerance, kStepStall, deadline, total);
+  // A direct solve that got within the path's own tolerance is at its round-off floor: no
+  // path would end any closer.
+  if (direct.converged() || !m_options.continuation || direct.status == SolveStatus::time_limit ||
+      direct.residual <= kStepTolerance)
+    return finish(direct.status);
+
+  // From the nearest solved state first (the last equilibrium on a tie), then the other.
+  std::vector<Anchor> anchors{rest_anchor(loads.rest_lengths)};
+  if (m_solved.valid()) {
+    const bool nearer = distance(m_solved.rest_lengths, loads.rest_lengths) <=
+                        distance(anchors.front().rest_lengths, loads.rest_lengths);
+    anchors.insert(nearer ? anchors.begin() : anchors.end(), m_solved);
+  }
+  {
+    std::ostringstream line;
+    line << m_name << ": direct Newton " << to_string(direct.status) << " at residual "
+         << direct.residual << " after " << direct.iterations
+         << " iterations; continuing in the rest lengths and loads";
+    log_info(line.str());
+    m_last_progress = Clock::now();
+  }
+  SolveStatus status = SolveStatus::stalled;
+  for (const Anchor& anchor : anchors) {
+    status = continue_from(anchor, loads, deadline, total);
+    if (status != SolveStatus::stalled) break;
+  }
+  if (status != SolveStatus::converged) {
+    // The model carries the target loads whatever happened; the positions are the path's last.
+    m_model.set_base(loads.base_pose, loads.effective_gravity);
+    m_model.set_rest_lengths(loads.rest_lengths);
+  }
+  return finish(status);
+}
+
+}  // namespace softdrone

@@ -1,0 +1,78 @@
+#pragma once
+// One body's equilibrium for given rest lengths and loads, found even where Newton's method from
+// the given start stalls (a finger pulled hard from rest, a far jump of the rest lengths). First
+// the direct Newton solve; if its residual stops contracting, natural-parameter continuation
+// (homotopy) from the nearest solved state: the rest lengths and the effective gravity move
+// linearly from that state's to the target's, t = 0 .. 1, each step a Newton solve from a secant
+// prediction, the step length grown or cut by how fast Newton contracted. The solved states are
+// the body's last converged equilibrium and its rest state (every tendon slack, no gravity: an
+// exact equilibrium, so a path from it always starts). A solve ends converged, stalled (no step
+// of the shortest length converges) or time_limit (NewtonOptions::time_limit_s); the summary
+// counts the continuation steps, and progress goes to stderr when it takes long.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <chrono>
+#include <string>
+
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/newton_solver.hpp"
+
+namespace softdrone {
+
+// The parameters of one equilibrium problem of a body: rest lengths (one per group), the base
+// pose (world from base) and the effective gravity g - a (world).
+struct BodyLoads {
+  Eigen::VectorXd rest_lengths;
+  Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d effective_gravity = Eigen::Vector3d::Zero();
+};
+
+class EquilibriumContinuation {
+ public:
+  // MODEL and SOLVER (of MODEL) must outlive this; NAME labels the progress lines ("body 2").
+  EquilibriumContinuation(FemModel& model, NewtonSolver& solver, std::string name);
+
+  // The equilibrium for LOADS from INITIAL (3N), by the scene's NewtonOptions (solver.options():
+  // tolerance, iterations, continuation, time_limit_s) until DEADLINE. The solver holds the
+  // result (positions()) and the model the target loads afterwards, whatever the status.
+  SolveSummary solve(const BodyLoads& loads, const Eigen::VectorXd& initial,
+                     std::chrono::steady_clock::time_point deadline);
+
+  // When a Newton solve is given up as stalled (with continuation on; defined in the .cpp).
+  struct StallRule;
+
+  // Forgets the last converged state (the rest state stays).
+  void forget() { m_solved = {}; }
+
+ private:
+  // A solved state in the base frame: positions, rest lengths and effective gravity.
+  struct Anchor {
+    Eigen::VectorXd positions;  // 3N, base frame
+    Eigen::VectorXd rest_lengths;
+    Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // base frame
+    bool valid() const { return positions.size() > 0; }
+  };
+  Anchor rest_anchor(const Eigen::VectorXd& target_lengths) const;
+  // max_g |l_g - m_g| with every length above its group's slack length counted as slack.
+  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+  void set_loads(const Anchor& from, const BodyLoads& to, double t);
+  // Newton from Y (world frame) with at most MAX_ITERATIONS to TOLERANCE; stops on STALL or at
+  // DEADLINE. Adds the iteration counts into TOTAL.
+  SolveSummary newton(const Eigen::VectorXd& y, int max_iterations, double tolerance,
+                      const StallRule& stall, std::chrono::steady_clock::time_point deadline,
+                      SolveSummary& total);
+  // The homotopy from FROM to LOADS; converged, stalled or time_limit.
+  SolveStatus continue_from(const Anchor& from, const BodyLoads& loads,
+                            std::chrono::steady_clock::time_point deadline, SolveSummary& total);
+  void remember(const BodyLoads& loads);
+
+  FemModel& m_model;
+  NewtonSolver& m_solver;
+  std::string m_name;
+  NewtonOptions m_options;          // the scene's, restored after each solve
+  Eigen::VectorXd m_slack_lengths;  // per group: every tendon of the group slack at rest
+  Anchor m_solved;
+  std::chrono::steady_clock::time_point m_start, m_last_progress;
+};
+
+}  // namespace softdrone

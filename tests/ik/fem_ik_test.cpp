@@ -250,8 +250,9 @@ TEST(FemIk, FailedSolveIsCappedAndKeepsTheRememberedEquilibria) {
 }
 
 TEST(FemIk, GraspPlanClosesTheFingers) {
-  // plan-grasp on the box gripper: the grasp IK from the initial lengths closes the fingers
-  // (fingertips nearer the target than at the start and than at the approach).
+  // plan-grasp on the box gripper from the thesis' calibrated lengths (taut extensors, flexors
+  // 8 mm slack): the grasp IK takes up the flexors' slack (else dY/dl = 0 in their groups) and
+  // closes the fingers (fingertips nearer the target than at the start and at the approach).
   const FingerDesign d = design2();
   FemFingertipModel model(box_gripper(d, 6));
   GraspPlanSpec spec;
@@ -261,19 +262,26 @@ TEST(FemIk, GraspPlanClosesTheFingers) {
   spec.final_time = 3.0;
   spec.trajectory = std::make_shared<DroneTrajectory>(DroneTrajectory::straight_line(
       Eigen::Vector3d(-2.0, 0.0, 0.2), Eigen::Vector3d(0.0, 0.0, 0.2), spec.grasp_time));
-  spec.initial_rest_lengths = kTautFlexors;
+  spec.initial_rest_lengths = Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
   spec.leading_offset = 0.5 * d.palm_width;
   const GraspPlan plan = plan_grasp(spec, model);
   ASSERT_EQ(plan.status, GraspPlanStatus::converged) << plan.approach.brief_report() << "\n"
                                                      << plan.grasp.brief_report();
-  EXPECT_EQ(plan.grasp.initial_rest_lengths, spec.initial_rest_lengths);
+  // Slack taken up: the taut extensors keep their lengths, the flexors start just taut (the box
+  // tendons are routed 0.2 m long at rest, a little shorter in the calibrated equilibrium).
+  EXPECT_EQ(plan.grasp.initial_rest_lengths.head<2>(), spec.initial_rest_lengths.head<2>());
+  for (int g : {2, 3}) {
+    EXPECT_LT(plan.grasp.initial_rest_lengths[g], 0.2005);
+    EXPECT_GT(plan.grasp.initial_rest_lengths[g], 0.19);
+  }
   EXPECT_LT(plan.grasp.objective, 0.9 * plan.grasp.initial_objective);
   double approach = 0.0;
   for (int i = 0; i < 4; ++i)
     approach += (plan.approach.fingertips.row(i).transpose() - spec.target).squaredNorm();
   EXPECT_LT(plan.grasp.objective, approach);
   // The flexors shorten to close.
-  EXPECT_LT(plan.grasp.rest_lengths[2], spec.initial_rest_lengths[2]);
+  EXPECT_LT(plan.grasp.rest_lengths[2], plan.grasp.initial_rest_lengths[2] - 1e-3);
+  EXPECT_LT(plan.grasp.rest_lengths[3], plan.grasp.initial_rest_lengths[3] - 1e-3);
 }
 
 TEST(FemIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {

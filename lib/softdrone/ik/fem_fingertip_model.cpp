@@ -234,6 +234,23 @@ bool FemFingertipModel::solve(const Eigen::VectorXd& rest_lengths, const BaseSta
   return true;
 }
 
+Eigen::VectorXd FemFingertipModel::taut_lengths() const {
+  const Equilibrium& e = current();
+  Eigen::VectorXd taut =
+      Eigen::VectorXd::Constant(num_rest_lengths(), std::numeric_limits<double>::infinity());
+  for (int b = 0; b < m_solver.num_bodies(); ++b) {
+    const int offset = m_solver.body_offsets()[static_cast<std::size_t>(b)];
+    for (const Tendon& t : m_solver.model(b).body().tendons) {
+      double length = t.smoothing;
+      for (std::size_t k = 0; k + 1 < t.nodes.size(); ++k)
+        length += (e.positions.row(offset + t.nodes[k + 1]) - e.positions.row(offset + t.nodes[k]))
+                      .norm();
+      taut[t.group] = std::min(taut[t.group], length);
+    }
+  }
+  return taut;
+}
+
 Eigen::MatrixXd FemFingertipModel::fingertips() const {
   const Equilibrium& e = current();
   Eigen::MatrixXd tips = Eigen::MatrixXd::Zero(num_fingertips(), 3);

@@ -47,6 +47,7 @@ class FemFingertipModel : public FingertipModel {
   explicit FemFingertipModel(const FemScene& scene, const FemFingertipOptions& options = {});
 
   int num_rest_lengths() const override { return m_solver.num_groups(); }
+  Eigen::VectorXd taut_lengths() const override;
   int num_fingertips() const override { return static_cast<int>(m_tip_nodes.size()); }
   // A call with the rest lengths, pose and acceleration of a remembered equilibrium returns it
   // at once (no solve is counted). A failed solve leaves no current equilibrium (fingertips()

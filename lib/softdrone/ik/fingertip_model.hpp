@@ -39,6 +39,10 @@ class FingertipModel {
   // While on, solve() calls are an optimizer's trial points: a model may give up on them early
   // (a trial without equilibrium is just a rejected step). Off (the default): full effort.
   virtual void set_trial_mode(bool /*on*/) {}
+  // Per rest-length group, at the last successful solve: the rest length below which the
+  // group's tendons start to pull (the shortest of their routed lengths, plus the smoothing
+  // epsilon of (6.12)). Empty for a model without slack tendons (the kinematic stand-in).
+  virtual Eigen::VectorXd taut_lengths() const { return {}; }
   // Equilibrium solves done so far (each solve() call that computed one).
   virtual int equilibrium_solves() const = 0;
   virtual std::string last_error() const { return {}; }

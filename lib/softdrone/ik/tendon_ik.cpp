@@ -385,7 +385,21 @@ IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
 
   // The objective's scale, for a tolerance that means the same for every objective and target.
   double scale_length = 0.01;
-  const bool start_ok = model.solve(p.x0, problem.base);
+  bool start_ok = model.solve(p.x0, problem.base);
+  if (start_ok && options.take_up_slack) {
+    const Eigen::VectorXd taut = model.taut_lengths();
+    if (taut.size() == n) {
+      constexpr double kPreStretch = 1e-6;  // m
+      Eigen::VectorXd x = p.x0;
+      for (int g = 0; g < n; ++g)
+        if (std::isfinite(taut[g]) && x[g] > taut[g])
+          x[g] = std::clamp(taut[g] - kPreStretch, p.lower[g], p.upper[g]);
+      if (x != p.x0) {
+        p.x0 = x;
+        start_ok = model.solve(p.x0, problem.base);
+      }
+    }
+  }
   if (start_ok) {
     const Eigen::MatrixXd tips = model.fingertips();
     for (Eigen::Index i = 0; i < tips.rows(); ++i) {

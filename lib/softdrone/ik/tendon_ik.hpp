@@ -70,6 +70,12 @@ struct IkOptions {
   double learning_rate = std::numeric_limits<double>::quiet_NaN();
   double min_step_m = 0.01;
   double max_step_m = 0.1;
+  // Take up slack before optimizing: a group whose tendons are all slack at l0 (dY/dl = 0 there,
+  // (6.20): no gradient, no method would ever shorten it) starts instead just taut, 1 um below
+  // the length at which it starts to pull (FingertipModel::taut_lengths), which changes the
+  // equilibrium by a 1 um pre-stretch. The calibrated {190, 190, 208, 208} mm of Design 2 leave
+  // the flexors 13 mm slack.
+  bool take_up_slack = true;
 
   // False (with a reason in ERROR) for non-positive tolerances, radii or iteration limits.
   bool is_valid(std::string* error) const;
@@ -90,7 +96,7 @@ struct IkResult {
   optim::Summary summary;
   IkStatus status = IkStatus::optimizer;
   IkStrategy strategy = IkStrategy::trust_region;
-  Eigen::VectorXd initial_rest_lengths;  // l0 as used (clamped into the travel)
+  Eigen::VectorXd initial_rest_lengths;  // l0 as used (clamped into the travel, slack taken up)
   Eigen::VectorXd rest_lengths;          // l* (m), inside [lower, upper]
   Eigen::MatrixXd fingertips;            // F by 3 at l* (world, m)
   double objective = std::numeric_limits<double>::quiet_NaN();

@@ -339,6 +339,46 @@ TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
   }
 }
 
+// A stand-in whose capped trial solves give up where the flexors (groups 2, 3) are below
+// TRIAL_LIMIT, as FEM trial solves without continuation do far from a known equilibrium; a solve
+// with full effort (trial mode off) succeeds everywhere.
+class TrialFragileModel : public PartlySolvableModel {
+ public:
+  TrialFragileModel(const FingerDesign& d, double trial_limit)
+      : PartlySolvableModel(d, 0.0), m_limit(trial_limit) {}
+  void set_trial_mode(bool on) override { m_trial = on; }
+  bool solve(const Eigen::VectorXd& l, const BaseState& base) override {
+    if (m_trial && (l[2] < m_limit || l[3] < m_limit)) {
+      ++m_gave_up;
+      return PartlySolvableModel::solve(Eigen::Vector4d::Constant(-1.0), base);  // fails
+    }
+    return PartlySolvableModel::solve(l, base);
+  }
+  int gave_up() const { return m_gave_up; }
+
+ private:
+  double m_limit;
+  bool m_trial = false;
+  int m_gave_up = 0;
+};
+
+TEST(TendonIk, ATrialGivenUpNearTheOptimumIsSolvedInFullBeforeAnEdgeIsDeclared) {
+  const FingerDesign d = design2();
+  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  p.initial_rest_lengths = taut_flexors();
+  KinematicGripperModel smooth(d, TendonCoupling::thesis_default(4));
+  const IkResult reference = solve_tendon_ik(smooth, p, {});
+  ASSERT_TRUE(reference.converged()) << reference.brief_report();
+  const double optimum_flexor = std::min(reference.rest_lengths[2], reference.rest_lengths[3]);
+  TrialFragileModel model(d, optimum_flexor + 0.003);
+  const IkResult r = solve_tendon_ik(model, p, {});
+  SCOPED_TRACE(r.brief_report());
+  EXPECT_GT(model.gave_up(), 0);                 // the trials did give up there
+  EXPECT_NE(r.status, IkStatus::solvable_edge);  // but the full solves found the equilibria
+  EXPECT_TRUE(r.converged());
+  EXPECT_NEAR(r.objective, reference.objective, 1e-3 * std::abs(reference.objective));
+}
+
 TEST(TendonIk, NoEquilibriumAtTheStartIsReported) {
   const FingerDesign d = design2();
   IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <sstream>
 #include <utility>
 #include <vector>
 
+#include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 
 namespace softdrone {
@@ -30,6 +32,10 @@ double seconds_since(Clock::time_point t) {
 // Steps this short that fail mark a fold: the path is left by a jump of kJumpStep.
 constexpr double kFoldStep = 1.0 / 128.0;
 constexpr double kJumpStep = 0.05;
+// Inverse iterations for the softest mode of a fold, and its amplitude (m) at the node it moves
+// most.
+constexpr int kModeIterations = 12;
+constexpr double kModeAmplitude = 1e-3;
 
 // Positions of the node-major vector Y mapped point by point by T.
 Eigen::VectorXd transformed(const Eigen::Isometry3d& t, const Eigen::VectorXd& y) {
@@ -156,12 +162,25 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
     if (y_previous.size() == 0 || s.status == SolveStatus::inverted_input)
       s = newton(y, budget, tolerance, kStepStall, deadline, total);
     if (!s.converged() && s.status != SolveStatus::time_limit && h < kFoldStep) {
-      // A fold: no equilibrium near Y past t. Jump ahead and let Newton descend (from Y) to the
-      // branch the body snaps to; the path goes on from there without a secant.
+      // A fold or a bifurcation (a column pulled at both sides buckles): no equilibrium near Y
+      // past t, or only an unstable one. Jump ahead and let Newton descend to the branch the
+      // body snaps to, from Y and, failing that, from Y pushed along its softest mode (a
+      // symmetric descent never leaves a symmetric saddle); the path goes on from there.
       const double t_jump = std::min(1.0, t + kJumpStep);
-      set_loads(from, loads, t_jump);
-      s = newton(y, m_options.max_iterations, t_jump == 1.0 ? m_options.tolerance : tolerance,
-                 kJumpStall, deadline, total);
+      const double jump_tolerance = t_jump == 1.0 ? m_options.tolerance : tolerance;
+      std::vector<Eigen::VectorXd> starts{y};
+      for (int attempt = 0; attempt < 3 && !s.converged(); ++attempt) {
+        if (attempt == 1) {
+          const Eigen::VectorXd mode = softest_mode(from, loads, t, y, deadline, total);
+          if (mode.size() == 0) break;
+          starts.push_back(y + mode);
+          starts.push_back(y - mode);
+        }
+        set_loads(from, loads, t_jump);
+        s = newton(starts[static_cast<std::size_t>(attempt)], m_options.max_iterations,
+                   jump_tolerance, kJumpStall, deadline, total);
+        if (s.status == SolveStatus::time_limit) return SolveStatus::time_limit;
+      }
       if (s.converged()) {
         log_info(m_name + ": snapped past a fold of the path at t = " + std::to_string(t));
         y_previous.resize(0);
@@ -194,6 +213,38 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
     }
   }
   return SolveStatus::converged;
+}
+
+Eigen::VectorXd EquilibriumContinuation::softest_mode(const Anchor& from, const BodyLoads& loads,
+                                                      double t, const Eigen::VectorXd& y,
+                                                      Clock::time_point deadline,
+                                                      SolveSummary& total) {
+  // Y is an equilibrium at t: solved again (no iteration) so that the solver holds its Hessian.
+  set_loads(from, loads, t);
+  const SolveSummary s = newton(y, kStepIterations, std::max(m_options.tolerance, kStepTolerance),
+                                kStepStall, deadline, total);
+  if (!s.converged()) return {};
+  // Inverse iteration v <- H^-1 v: the eigenvector of H's smallest eigenvalue, from a fixed
+  // pseudo-random start (deterministic), scaled to kModeAmplitude at its largest node.
+  Eigen::VectorXd v(y.size());
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    v[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+  }
+  try {
+    for (int k = 0; k < kModeIterations; ++k) {
+      v = m_solver.solve_at_solution(v);
+      v /= v.norm();
+    }
+  } catch (const ComputationError&) {
+    return {};
+  }
+  double largest = 0.0;
+  for (Eigen::Index i = 0; i < v.size() / 3; ++i)
+    largest = std::max(largest, v.segment<3>(3 * i).norm());
+  if (!(largest > 0.0)) return {};
+  return (kModeAmplitude / largest) * v;
 }
 
 void EquilibriumContinuation::remember(const BodyLoads& loads) {

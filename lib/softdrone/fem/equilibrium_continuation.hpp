@@ -64,6 +64,11 @@ class EquilibriumContinuation {
   // The homotopy from FROM to LOADS; converged, stalled or time_limit.
   SolveStatus continue_from(const Anchor& from, const BodyLoads& loads,
                             std::chrono::steady_clock::time_point deadline, SolveSummary& total);
+  // The eigenvector of the Hessian's smallest eigenvalue at the equilibrium Y of the path at T
+  // (inverse iteration), scaled to 1 mm at its largest node; empty if it cannot be had.
+  Eigen::VectorXd softest_mode(const Anchor& from, const BodyLoads& loads, double t,
+                               const Eigen::VectorXd& y,
+                               std::chrono::steady_clock::time_point deadline, SolveSummary& total);
   void remember(const BodyLoads& loads);
 
   FemModel& m_model;

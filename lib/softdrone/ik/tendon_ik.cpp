@@ -61,6 +61,14 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
     jacobian = model.fingertip_jacobian();
     g = jacobian.transpose() * flatten(dc_dtips);  // dC/dl = (dy/dl)^T dC/dy
   };
+  // A trial point the (capped) trial solve gave up on, solved once more with full effort (the
+  // scene's Newton budget and continuation) before it is taken to have no equilibrium.
+  auto solve_in_full = [&](const Eigen::VectorXd& l) {
+    model.set_trial_mode(false);
+    const bool ok = model.solve(l, problem.base);
+    model.set_trial_mode(true);
+    return ok;
+  };
   s.function_evaluations = 1;
   if (!model.solve(x, problem.base)) {
     r.status = IkStatus::equilibrium_failed;
@@ -143,7 +151,9 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
     ++s.function_evaluations;
     double ratio = -std::numeric_limits<double>::infinity();
     double f_trial = std::numeric_limits<double>::quiet_NaN();
-    if (model.solve(trial, problem.base)) {
+    bool solved = model.solve(trial, problem.base);
+    if (!solved && length <= options.edge_tolerance_m) solved = solve_in_full(trial);
+    if (solved) {
       f_trial = fingertip_objective(problem.objective, model.fingertips(), problem.target, nullptr);
       ratio = (f - f_trial) / predicted;
     } else {
@@ -176,7 +186,11 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
       if (unsolved.size() > 0) {
         const double gap = (unsolved - x).lpNorm<Eigen::Infinity>();
         radius = std::min(radius, 0.5 * gap);
-        if (gap <= options.edge_tolerance_m && projected_gradient(x, g, lower, upper) > tolerance) {
+        const bool at_edge =
+            gap <= options.edge_tolerance_m && projected_gradient(x, g, lower, upper) > tolerance;
+        if (at_edge && solve_in_full(unsolved)) {
+          unsolved.resize(0);  // it has one after all: no edge there
+        } else if (at_edge) {
           r.status = IkStatus::solvable_edge;
           s.status = optim::Status::parameter_tolerance;
           s.message = "no equilibrium " + scientific(gap) + " m from l* in the descent direction";
@@ -190,8 +204,8 @@ IkResult solve_trust_region(FingertipModel& model, const IkProblem& problem,
       radius = 0.5 * length;
     }
   }
-  // Leave the model at l* (a remembered point: no solve).
-  if (!model.solve(x, problem.base)) {
+  // Leave the model at l* (a remembered point: no solve; else in full, as it was accepted).
+  if (!model.solve(x, problem.base) && !solve_in_full(x)) {
     r.status = IkStatus::equilibrium_failed;
     s.status = optim::Status::failed;
   }

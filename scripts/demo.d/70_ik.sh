@@ -2,8 +2,8 @@
 # Tendon IK and grasp plan (docs/ik.md). Always: the open-loop grasp plan on the kinematic
 # stand-in (schedule CSV/HDF5, serial byte stream, plots, VTU series). With
 # SOFTDRONE_DEMO_FEM_IK=1 also an approach and a grasp IK and the plan on the Design 2 FEM
-# scene (slow at the default resolution: about half a minute per IK on a loaded machine, see
-# BENCHMARKS.md; the grasp ends at the FEM's solvable edge, docs/ik.md).
+# scene (slow at the default resolution: about a minute per IK on a loaded machine, see
+# BENCHMARKS.md and docs/ik.md).
 set -euo pipefail
 cli="$1"
 out=results/ik

@@ -1,4 +1,5 @@
 // softdrone mesh DESIGN.json --out DIR [--edge-length M] [--facet-distance M] [--no-optimize]
+// [--sliver-bound-deg A] [--lloyd] [--odt]
 // [--json]: meshes one finger of a design with CGAL (tendon via points at mesh nodes, pins and
 // fingertips marked) and writes finger.stl, mesh.vtu, mesh.msh, mesh.mesh, mesh.h5, gripper.vtu.
 // Given a mesh file (.msh or .mesh) instead of a design, it checks it, reports its quality and
@@ -33,6 +34,9 @@ struct MeshArgs {
   double edge_length = kDefaultEdgeLength;
   double facet_distance = kDefaultFacetDistance;
   bool no_optimize = false;
+  double sliver_bound_deg = kDefaultSliverBoundDeg;
+  bool lloyd = false;
+  bool odt = false;
   bool json = false;
 };
 
@@ -43,11 +47,15 @@ nlohmann::json quality_json(const MeshQuality& q) {
           {"min_dihedral_deg", q.min_dihedral_deg},
           {"max_dihedral_deg", q.max_dihedral_deg},
           {"max_radius_edge_ratio", q.max_radius_edge_ratio},
-          {"min_tet_volume_m3", q.min_tet_volume}};
+          {"min_tet_volume_m3", q.min_tet_volume},
+          {"dihedral_histogram_10deg", q.dihedral_histogram},
+          {"tets_below_10_deg", q.tets_below_10_deg}};
 }
 
 void write_common(const fs::path& dir, const FingerMesh& mesh) {
-  write_vtu(dir / "mesh.vtu", finger_mesh_grid(mesh));
+  VtuGrid grid = finger_mesh_grid(mesh);
+  grid.cell_data["min_dihedral_deg"] = tet_min_dihedral_deg(mesh.mesh);  // where the slivers are
+  write_vtu(dir / "mesh.vtu", grid);
   write_msh(dir / "mesh.msh", mesh);
   write_medit(dir / "mesh.mesh", mesh);
   write_finger_mesh_h5(dir / "mesh.h5", mesh);
@@ -92,6 +100,11 @@ int run(const MeshArgs& args) {
                          " m is outside the allowed range (0, " + std::to_string(kMaxEdgeLength) +
                          "]");
   }
+  if (!(args.sliver_bound_deg >= 0.0 && args.sliver_bound_deg < 70.0)) {
+    throw InputError("", "--sliver-bound-deg",
+                     "value " + std::to_string(args.sliver_bound_deg) +
+                         " degrees is outside the allowed range [0, 70)");
+  }
   const fs::path input(args.design);
   if (input.extension() == ".msh" || input.extension() == ".mesh") return convert(args);
   const FingerDesign design = load_finger_design(args.design);
@@ -99,12 +112,18 @@ int run(const MeshArgs& args) {
   options.edge_length = args.edge_length;
   options.facet_distance = args.facet_distance;
   options.optimize = !args.no_optimize;
+  options.sliver_bound_deg = args.sliver_bound_deg;
+  options.lloyd = args.lloyd;
+  options.odt = args.odt;
   options.validate();
 
   nlohmann::json out = {{"design", design.name},
                         {"edge_length_m", options.edge_length},
                         {"facet_distance_m", options.facet_distance},
-                        {"optimize", options.optimize}};
+                        {"optimize", options.optimize},
+                        {"sliver_bound_deg", options.sliver_bound_deg},
+                        {"lloyd", options.lloyd},
+                        {"odt", options.odt}};
   const auto start = std::chrono::steady_clock::now();
   FingerMesh mesh;
   try {
@@ -176,6 +195,12 @@ Action setup(CLI::App& app) {
                  "Largest distance of boundary facets from the surface in m (default " +
                      std::to_string(kDefaultFacetDistance) + ")");
   app.add_flag("--no-optimize", args->no_optimize, "Skip sliver perturbation and exudation");
+  app.add_option("--sliver-bound-deg", args->sliver_bound_deg,
+                 "Dihedral angle the sliver perturbation and exudation aim above, degrees "
+                 "[0, 70) (default " +
+                     std::to_string(kDefaultSliverBoundDeg) + ")");
+  app.add_flag("--lloyd", args->lloyd, "Lloyd smoothing before the sliver optimisers (slow)");
+  app.add_flag("--odt", args->odt, "ODT smoothing before the sliver optimisers (slow)");
   app.add_flag("--json", args->json, "Print one JSON object on stdout");
   return [args]() { return run(*args); };
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -200,6 +201,30 @@ TEST(MeshQualityReport, RegularTetHasTheClosedFormAngles) {
   EXPECT_NEAR(q.max_dihedral_deg, dihedral, 1e-9);
   EXPECT_NEAR(q.max_radius_edge_ratio, std::sqrt(6.0) / 4.0, 1e-12);
   EXPECT_NEAR(q.volume, 8.0 / 3.0, 1e-12);  // edge 2 sqrt(2): volume a^3 / (6 sqrt 2)
+  // All six angles (70.5 degrees) in the [70, 80) bin; no sliver.
+  std::array<int, 18> expected{};
+  expected[7] = 6;
+  EXPECT_EQ(q.dihedral_histogram, expected);
+  EXPECT_EQ(q.tets_below_10_deg, 0);
+}
+
+TEST(MeshQualityReport, ASliverIsCountedAndBinned) {
+  // A flattened tet: the regular one squashed to 5 % of its height along z.
+  TetMesh t;
+  t.nodes.resize(4, 3);
+  t.nodes << 1, 1, 0.05, 1, -1, -0.05, -1, 1, -0.05, -1, -1, 0.05;
+  t.tets.resize(1, 4);
+  t.tets << 0, 1, 2, 3;
+  if (tet_signed_volume6(t, 0) < 0) std::swap(t.tets(0, 2), t.tets(0, 3));
+  const MeshQuality q = mesh_quality(t);
+  const auto angles = tet_dihedral_angles(t, 0);
+  std::array<int, 18> expected{};
+  for (const double a : angles) ++expected[static_cast<std::size_t>(a * 18.0 / std::numbers::pi)];
+  EXPECT_EQ(q.dihedral_histogram, expected);
+  EXPECT_LT(q.min_dihedral_deg, 10.0);
+  EXPECT_GT(q.max_dihedral_deg, 170.0);
+  EXPECT_EQ(q.tets_below_10_deg, 1);
+  EXPECT_NEAR(tet_min_dihedral_deg(t)[0], q.min_dihedral_deg, 1e-12);
 }
 
 TEST(MeshQualityReport, RightCornerTetAngles) {

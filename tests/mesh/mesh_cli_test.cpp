@@ -26,6 +26,12 @@ TEST(MeshCli, WritesAllOutputsAndReportsQuality) {
   EXPECT_NEAR(j.at("volume_m3").get<double>(), test::design2().volume(),
               0.005 * test::design2().volume());
   EXPECT_GT(j.at("min_dihedral_deg").get<double>(), 0.0);
+  // The histogram holds all six angles of every tet; the slivers are counted.
+  int angles = 0;
+  for (const auto& bin : j.at("dihedral_histogram_10deg")) angles += bin.get<int>();
+  EXPECT_EQ(angles, 6 * j.at("tets").get<int>());
+  EXPECT_EQ(j.at("tets_below_10_deg").get<int>() > 0,
+            j.at("min_dihedral_deg").get<double>() < 10.0);
   EXPECT_TRUE(j.contains("max_dihedral_deg"));
   EXPECT_TRUE(j.contains("max_radius_edge_ratio"));
   for (const char* f :
@@ -108,6 +114,15 @@ TEST(MeshCli, UnreadableFile) {
   const auto r = run_cli("mesh " + missing + " --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+TEST(MeshCli, BadSliverBoundOption) {
+  const test::TempDir tmp("softdrone_mesh_cli");
+  const fs::path out = tmp / "sliver";
+  const auto r = run_cli("mesh '" + (test::kGeometry / "design2.json").string() + "' --out '" +
+                         out.string() + "' --sliver-bound-deg 75");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--sliver-bound-deg"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 TEST(MeshCli, BadEdgeLengthOption) {

@@ -48,6 +48,13 @@ double tet_radius_edge_ratio(const TetMesh& mesh, int t) {
   return centre.norm() / shortest;
 }
 
+Eigen::VectorXd tet_min_dihedral_deg(const TetMesh& mesh) {
+  Eigen::VectorXd out(mesh.tets.rows());
+  for (Eigen::Index t = 0; t < out.size(); ++t)
+    out[t] = tet_dihedral_angles(mesh, static_cast<int>(t)).minCoeff() * 180.0 / std::numbers::pi;
+  return out;
+}
+
 MeshQuality mesh_quality(const TetMesh& mesh) {
   MeshQuality q;
   q.nodes = static_cast<int>(mesh.nodes.rows());
@@ -59,6 +66,11 @@ MeshQuality mesh_quality(const TetMesh& mesh) {
     const auto angles = tet_dihedral_angles(mesh, t);
     min_angle = std::min(min_angle, angles.minCoeff());
     max_angle = std::max(max_angle, angles.maxCoeff());
+    for (const double a : angles) {
+      const int bin = static_cast<int>(a * 18.0 / std::numbers::pi);
+      ++q.dihedral_histogram[static_cast<std::size_t>(std::clamp(bin, 0, 17))];
+    }
+    if (angles.minCoeff() < 10.0 * std::numbers::pi / 180.0) ++q.tets_below_10_deg;
     q.max_radius_edge_ratio = std::max(q.max_radius_edge_ratio, tet_radius_edge_ratio(mesh, t));
     const double v = tet_signed_volume6(mesh, t) / 6.0;
     q.volume += v;

@@ -188,13 +188,20 @@ TEST(MeshGripper, FourPlacedCopiesWithRenumberedMarkers) {
   }
 }
 
-TEST(MeshQualityReport, RegularTetHasTheClosedFormAngles) {
+// One positively oriented tet on the corners (rows of X).
+TetMesh single_tet(const Eigen::Matrix<double, 4, 3>& x) {
   TetMesh t;
-  t.nodes.resize(4, 3);
-  t.nodes << 1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1;
+  t.nodes = x;
   t.tets.resize(1, 4);
   t.tets << 0, 1, 2, 3;
   if (tet_signed_volume6(t, 0) < 0) std::swap(t.tets(0, 2), t.tets(0, 3));
+  return t;
+}
+
+TEST(MeshQualityReport, RegularTetHasTheClosedFormAngles) {
+  Eigen::Matrix<double, 4, 3> x;
+  x << 1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1;
+  const TetMesh t = single_tet(x);
   const MeshQuality q = mesh_quality(t);
   const double dihedral = std::acos(1.0 / 3.0) * 180.0 / std::numbers::pi;
   EXPECT_NEAR(q.min_dihedral_deg, dihedral, 1e-9);
@@ -210,12 +217,9 @@ TEST(MeshQualityReport, RegularTetHasTheClosedFormAngles) {
 
 TEST(MeshQualityReport, ASliverIsCountedAndBinned) {
   // A flattened tet: the regular one squashed to 5 % of its height along z.
-  TetMesh t;
-  t.nodes.resize(4, 3);
-  t.nodes << 1, 1, 0.05, 1, -1, -0.05, -1, 1, -0.05, -1, -1, 0.05;
-  t.tets.resize(1, 4);
-  t.tets << 0, 1, 2, 3;
-  if (tet_signed_volume6(t, 0) < 0) std::swap(t.tets(0, 2), t.tets(0, 3));
+  Eigen::Matrix<double, 4, 3> x;
+  x << 1, 1, 0.05, 1, -1, -0.05, -1, 1, -0.05, -1, -1, 0.05;
+  const TetMesh t = single_tet(x);
   const MeshQuality q = mesh_quality(t);
   const auto angles = tet_dihedral_angles(t, 0);
   std::array<int, 18> expected{};

@@ -116,23 +116,21 @@ TEST(MeshCli, UnreadableFile) {
   EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
-TEST(MeshCli, BadSliverBoundOption) {
+// Meshing Design 2 with OPTION set to VALUE is refused (exit 2, naming the option, no output).
+void expect_option_rejected(const std::string& option, const std::string& value) {
   const test::TempDir tmp("softdrone_mesh_cli");
-  const fs::path out = tmp / "sliver";
+  const fs::path out = tmp / "out";
   const auto r = run_cli("mesh '" + (test::kGeometry / "design2.json").string() + "' --out '" +
-                         out.string() + "' --sliver-bound-deg 75");
+                         out.string() + "' " + option + " " + value);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--sliver-bound-deg"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
+TEST(MeshCli, BadSliverBoundOption) {
+  expect_option_rejected("--sliver-bound-deg", "75");
+}
 TEST(MeshCli, BadEdgeLengthOption) {
-  const test::TempDir tmp("softdrone_mesh_cli");
-  const fs::path out = tmp / "edge";
-  const auto r = run_cli("mesh '" + (test::kGeometry / "design2.json").string() + "' --out '" +
-                         out.string() + "' --edge-length -1");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--edge-length"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
+  expect_option_rejected("--edge-length", "-1");
 }
 
 void expect_mesh_rejected(const std::string& file, const std::string& line,

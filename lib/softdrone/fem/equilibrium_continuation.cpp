@@ -46,14 +46,14 @@ Eigen::VectorXd transformed(const Eigen::Isometry3d& t, const Eigen::VectorXd& y
 
 }  // namespace
 
-// Newton has stopped contracting: after AFTER iterations, the residual is still above 1e-6 and
-// has not fallen by FACTOR over the last WINDOW.
+// Newton has stopped contracting: after AFTER iterations, the residual is still above the path's
+// tolerance and has not fallen by FACTOR over the last WINDOW.
 struct EquilibriumContinuation::StallRule {
   std::size_t after, window;
   double factor;
   bool operator()(const std::vector<double>& residuals) const {
     const std::size_t k = residuals.size();
-    return k >= after && residuals[k - 1] > 1e-6 &&
+    return k >= after && residuals[k - 1] > kStepTolerance &&
            residuals[k - 1] > factor * residuals[k - 1 - window];
   }
 };
@@ -72,13 +72,9 @@ EquilibriumContinuation::EquilibriumContinuation(FemModel& model, NewtonSolver& 
       m_slack_lengths(Eigen::VectorXd::Zero(model.num_groups())) {
   // A tendon is slack (zero force, (6.12)) when its rest length is at least its routed length
   // plus epsilon; 0 marks a group with no tendon on this body.
-  const Eigen::MatrixXd& x = model.body().mesh.nodes;
-  for (const Tendon& tendon : model.body().tendons) {
-    double length = tendon.smoothing;
-    for (std::size_t k = 0; k + 1 < tendon.nodes.size(); ++k)
-      length += (x.row(tendon.nodes[k + 1]) - x.row(tendon.nodes[k])).norm();
-    m_slack_lengths[tendon.group] = std::max(m_slack_lengths[tendon.group], length);
-  }
+  for (const Tendon& tendon : model.body().tendons)
+    m_slack_lengths[tendon.group] =
+        std::max(m_slack_lengths[tendon.group], slack_length(tendon, model.body().mesh.nodes));
 }
 
 EquilibriumContinuation::Anchor EquilibriumContinuation::rest_anchor(
@@ -119,10 +115,8 @@ SolveSummary EquilibriumContinuation::newton(const Eigen::VectorXd& y, int max_i
     if (Clock::now() > deadline) return SolveStatus::time_limit;
     if (seconds_since(m_last_progress) > kProgressInterval) {
       std::ostringstream line;
-      line << m_name << ": Newton iteration " << iteration << ", residual " << residual << ", "
-           << seconds_since(m_start) << " s";
-      log_info(line.str());
-      m_last_progress = Clock::now();
+      line << "Newton iteration " << iteration << ", residual " << residual;
+      progress(line.str());
     }
     residuals.push_back(residual);
     if (m_options.continuation && stall(residuals)) return SolveStatus::stalled;
@@ -182,7 +176,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
         if (s.status == SolveStatus::time_limit) return SolveStatus::time_limit;
       }
       if (s.converged()) {
-        log_info(m_name + ": snapped past a fold of the path at t = " + std::to_string(t));
+        progress("snapped past a fold of the path at t = " + std::to_string(t));
         y_previous.resize(0);
         y = m_solver.positions();
         t = t_jump;
@@ -206,10 +200,9 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
     }
     if (seconds_since(m_last_progress) > kProgressInterval || t == 1.0) {
       std::ostringstream line;
-      line << m_name << ": continuation at t = " << t << " (" << total.continuation_steps
-           << " steps, " << total.rejected_steps << " retried), " << seconds_since(m_start) << " s";
-      log_info(line.str());
-      m_last_progress = Clock::now();
+      line << "continuation at t = " << t << " (" << total.continuation_steps << " steps, "
+           << total.rejected_steps << " retried)";
+      progress(line.str());
     }
   }
   return SolveStatus::converged;
@@ -247,6 +240,18 @@ Eigen::VectorXd EquilibriumContinuation::softest_mode(const Anchor& from, const 
   return (kModeAmplitude / largest) * v;
 }
 
+void EquilibriumContinuation::progress(const std::string& what) {
+  std::ostringstream line;
+  line << m_name << ": " << what << ", " << seconds_since(m_start) << " s";
+  log_info(line.str());
+  m_last_progress = Clock::now();
+}
+
+void EquilibriumContinuation::set_target_loads(const BodyLoads& loads) {
+  m_model.set_base(loads.base_pose, loads.effective_gravity);
+  m_model.set_rest_lengths(loads.rest_lengths);
+}
+
 void EquilibriumContinuation::remember(const BodyLoads& loads) {
   m_solved.positions = transformed(loads.base_pose.inverse(), m_solver.positions());
   m_solved.rest_lengths = loads.rest_lengths;
@@ -265,8 +270,7 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
     if (total.converged()) remember(loads);
     return total;
   };
-  m_model.set_base(loads.base_pose, loads.effective_gravity);
-  m_model.set_rest_lengths(loads.rest_lengths);
+  set_target_loads(loads);
   const SolveSummary direct =
       newton(initial, m_options.max_iterations, m_options.tolerance, kStepStall, deadline, total);
   // A direct solve that got within the path's own tolerance is at its round-off floor: no
@@ -284,22 +288,18 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
   }
   {
     std::ostringstream line;
-    line << m_name << ": direct Newton " << to_string(direct.status) << " at residual "
-         << direct.residual << " after " << direct.iterations
+    line << "direct Newton " << to_string(direct.status) << " at residual " << direct.residual
+         << " after " << direct.iterations
          << " iterations; continuing in the rest lengths and loads";
-    log_info(line.str());
-    m_last_progress = Clock::now();
+    progress(line.str());
   }
   SolveStatus status = SolveStatus::stalled;
   for (const Anchor& anchor : anchors) {
     status = continue_from(anchor, loads, deadline, total);
     if (status != SolveStatus::stalled) break;
   }
-  if (status != SolveStatus::converged) {
-    // The model carries the target loads whatever happened; the positions are the path's last.
-    m_model.set_base(loads.base_pose, loads.effective_gravity);
-    m_model.set_rest_lengths(loads.rest_lengths);
-  }
+  // The model carries the target loads whatever happened; the positions are the path's last.
+  if (status != SolveStatus::converged) set_target_loads(loads);
   return finish(status);
 }
 

@@ -69,6 +69,9 @@ class EquilibriumContinuation {
   Eigen::VectorXd softest_mode(const Anchor& from, const BodyLoads& loads, double t,
                                const Eigen::VectorXd& y,
                                std::chrono::steady_clock::time_point deadline, SolveSummary& total);
+  // "NAME: WHAT, ELAPSED s" on stderr; restarts the progress interval.
+  void progress(const std::string& what);
+  void set_target_loads(const BodyLoads& loads);
   void remember(const BodyLoads& loads);
 
   FemModel& m_model;

@@ -42,6 +42,14 @@ void TendonEnergy::set_rest_lengths(const Eigen::VectorXd& rest_lengths) {
   m_rest_lengths = rest_lengths;
 }
 
+double slack_length(const Tendon& tendon, const Eigen::MatrixXd& nodes, int first_row) {
+  double length = tendon.smoothing;
+  for (std::size_t k = 0; k + 1 < tendon.nodes.size(); ++k)
+    length += (nodes.row(first_row + tendon.nodes[k + 1]) - nodes.row(first_row + tendon.nodes[k]))
+                  .norm();
+  return length;
+}
+
 double TendonEnergy::routed_length(int e, const double* x) const {
   const auto n = static_cast<int>(m_tendons[static_cast<std::size_t>(e)].nodes.size());
   double length = 0.0;

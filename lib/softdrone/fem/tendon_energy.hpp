@@ -20,6 +20,11 @@ struct Tendon {
   int group = 0;           // actuator (rest-length) index this tendon is coupled to
 };
 
+// The rest length at and above which TENDON is slack at the positions NODES (rows: nodes, its
+// node k at row FIRST_ROW + nodes[k]): its routed length sum_k |y_{k+1} - y_k| (6.11) plus the
+// smoothing epsilon of (6.12).
+double slack_length(const Tendon& tendon, const Eigen::MatrixXd& nodes, int first_row = 0);
+
 // E(gamma) of (6.12) with its first two derivatives (sigma and dsigma/dgamma).
 struct TendonLaw {
   double energy = 0.0;

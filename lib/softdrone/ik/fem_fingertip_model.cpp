@@ -240,13 +240,8 @@ Eigen::VectorXd FemFingertipModel::taut_lengths() const {
       Eigen::VectorXd::Constant(num_rest_lengths(), std::numeric_limits<double>::infinity());
   for (int b = 0; b < m_solver.num_bodies(); ++b) {
     const int offset = m_solver.body_offsets()[static_cast<std::size_t>(b)];
-    for (const Tendon& t : m_solver.model(b).body().tendons) {
-      double length = t.smoothing;
-      for (std::size_t k = 0; k + 1 < t.nodes.size(); ++k)
-        length += (e.positions.row(offset + t.nodes[k + 1]) - e.positions.row(offset + t.nodes[k]))
-                      .norm();
-      taut[t.group] = std::min(taut[t.group], length);
-    }
+    for (const Tendon& t : m_solver.model(b).body().tendons)
+      taut[t.group] = std::min(taut[t.group], slack_length(t, e.positions, offset));
   }
   return taut;
 }

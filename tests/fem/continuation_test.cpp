@@ -24,19 +24,7 @@ FemScene pulled_box(int max_iterations, bool continuation) {
 
 const Eigen::VectorXd kPulled = Eigen::VectorXd::Constant(1, 0.085);
 
-Eigen::VectorXd flat(const Eigen::MatrixXd& y) {
-  return Eigen::Map<const Eigen::VectorXd>(Eigen::MatrixXd(y.transpose()).data(), y.size());
-}
-
-// |grad E| / load scale at the solver's answer, recomputed here.
-double residual_of(const EquilibriumSolver& solver) {
-  const FemModel& model = solver.model(0);
-  Eigen::VectorXd g;
-  const Eigen::VectorXd y = flat(solver.positions());
-  model.gradient(y, g);
-  const ForceScales f = model.force_scales(y);
-  return g.norm() / std::max({f.external, f.tendon, f.pin});
-}
+using test::flat;
 
 TEST(Continuation, AStalledDirectSolveIsContinuedToTheDirectSolvesEquilibrium) {
   EquilibriumSolver reference(pulled_box(100, false));
@@ -52,7 +40,7 @@ TEST(Continuation, AStalledDirectSolveIsContinuedToTheDirectSolvesEquilibrium) {
   ASSERT_TRUE(s.converged()) << s.report();
   EXPECT_TRUE(s.continued());
   EXPECT_GT(s.continuation_steps, 1);
-  EXPECT_LE(residual_of(solver), 1e-9);
+  EXPECT_LE(test::residual_of(solver, 0), 1e-9);
   EXPECT_LT((solver.positions() - reference.positions()).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_GT(solver.model(0).min_volume_ratio(flat(solver.positions())), 0.0);
   EXPECT_NE(s.report().find("continued in"), std::string::npos) << s.report();
@@ -77,7 +65,7 @@ TEST(Continuation, ContinuesFromTheLastEquilibriumWhenItIsNearer) {
   ASSERT_TRUE(s.converged()) << s.report();
   EXPECT_TRUE(s.continued());
   EXPECT_LE(s.continuation_steps, 2) << s.report();
-  EXPECT_LE(residual_of(solver), 1e-9);
+  EXPECT_LE(test::residual_of(solver, 0), 1e-9);
   EquilibriumSolver reference(pulled_box(100, false));
   ASSERT_TRUE(reference.solve(kPulled).converged());
   EXPECT_LT((solver.positions() - reference.positions()).cwiseAbs().maxCoeff(), 1e-8);
@@ -92,7 +80,7 @@ TEST(Continuation, GravityAndABaseRotationAreContinuedToo) {
   solver.set_body_acceleration(Eigen::Vector3d(0, 0, 30.0));  // g - a = -39.81 z
   const SolveSummary s = solver.solve(kPulled, pose);
   ASSERT_TRUE(s.converged()) << s.report();
-  EXPECT_LE(residual_of(solver), 1e-9);
+  EXPECT_LE(test::residual_of(solver, 0), 1e-9);
   scene.solver.max_iterations = 100;
   scene.solver.continuation = false;
   EquilibriumSolver reference(scene);

@@ -34,11 +34,7 @@ TetMesh one_tet() {
   return m;
 }
 
-Eigen::VectorXd flat(const Eigen::MatrixXd& nodes) {
-  Eigen::VectorXd x(3 * nodes.rows());
-  for (Eigen::Index i = 0; i < nodes.rows(); ++i) x.segment<3>(3 * i) = nodes.row(i).transpose();
-  return x;
-}
+using test::flat;
 
 TEST(DerivativeChecker, AcceptsExactDerivativesOfAQuadraticAndRejectsAWrongOne) {
   const Eigen::Matrix3d a = (Eigen::Matrix3d() << 3, 1, 0, 1, 2, 0.5, 0, 0.5, 4).finished();

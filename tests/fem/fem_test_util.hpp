@@ -3,10 +3,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <random>
 #include <vector>
 
 #include "softdrone/fem/derivative_checker.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/fem/fem_model.hpp"
 #include "softdrone/fem/fem_scene.hpp"
 #include "softdrone/mesh/structured_box_mesh.hpp"
@@ -84,6 +86,25 @@ inline Eigen::SparseMatrix<double> stretched_box_hessian() {
 // The symmetric matrix whose lower triangle is LOWER, dense.
 inline Eigen::MatrixXd dense_symmetric(const Eigen::SparseMatrix<double>& lower) {
   return Eigen::MatrixXd(lower).selfadjointView<Eigen::Lower>();
+}
+
+// NODES (rows) as one node-major vector x0 y0 z0 x1 ...
+inline Eigen::VectorXd flat(const Eigen::MatrixXd& nodes) {
+  Eigen::VectorXd x(3 * nodes.rows());
+  for (Eigen::Index i = 0; i < nodes.rows(); ++i) x.segment<3>(3 * i) = nodes.row(i).transpose();
+  return x;
+}
+
+// |grad E| / load scale of body BODY at the solver's answer, recomputed independently of the
+// solver.
+inline double residual_of(const EquilibriumSolver& solver, int body) {
+  const FemModel& model = solver.model(body);
+  const int offset = solver.body_offsets()[static_cast<std::size_t>(body)];
+  const Eigen::VectorXd v = flat(solver.positions().middleRows(offset, model.num_nodes()));
+  Eigen::VectorXd g;
+  model.gradient(v, g);
+  const ForceScales f = model.force_scales(v);
+  return g.norm() / std::max({f.external, f.tendon, f.pin});
 }
 
 }  // namespace softdrone::test

@@ -14,19 +14,7 @@
 namespace softdrone {
 namespace {
 
-// Recomputes |grad E| / load scale at the solver's answer, independently of the solver.
-double residual_of(const EquilibriumSolver& solver, int body) {
-  const FemModel& model = solver.model(body);
-  const Eigen::MatrixXd y = solver.positions();
-  Eigen::VectorXd v(model.num_dofs());
-  for (int i = 0; i < model.num_nodes(); ++i)
-    v.segment<3>(3 * i) =
-        y.row(solver.body_offsets()[static_cast<std::size_t>(body)] + i).transpose();
-  Eigen::VectorXd g;
-  model.gradient(v, g);
-  const ForceScales f = model.force_scales(v);
-  return g.norm() / std::max({f.external, f.tendon, f.pin});
-}
+using test::residual_of;
 
 TEST(Newton, ClampedCantileverUnderSmallGravityMatchesBeamTheory) {
   // The benchmark beam: 0.2 x 0.02 x 0.025 m, 40 x 4 x 5 cells, six tets per cell, Dragon
@@ -62,9 +50,7 @@ TEST(Newton, ClampedCantileverUnderSmallGravityMatchesBeamTheory) {
   const SolveSummary s2 = full.solve(Eigen::VectorXd());
   ASSERT_TRUE(s2.converged()) << s2.report();
   EXPECT_LE(residual_of(full, 0), 1e-9);
-  EXPECT_GT(full.model(0).min_volume_ratio(Eigen::Map<const Eigen::VectorXd>(
-                Eigen::MatrixXd(full.positions().transpose()).data(), 3 * full.num_nodes())),
-            0.0);
+  EXPECT_GT(full.model(0).min_volume_ratio(test::flat(full.positions())), 0.0);
 }
 
 TEST(Newton, StatusesAreHonest) {
@@ -93,8 +79,7 @@ TEST(Newton, StrongTendonPullConvergesWithoutInvertingAndWarmStartsHelp) {
   ASSERT_TRUE(cold.converged()) << cold.report();
   EXPECT_LE(residual_of(solver, 0), 1e-9);
   const Eigen::MatrixXd y = solver.positions();
-  Eigen::VectorXd v =
-      Eigen::Map<const Eigen::VectorXd>(Eigen::MatrixXd(y.transpose()).data(), y.size());
+  Eigen::VectorXd v = test::flat(y);
   EXPECT_GT(solver.model(0).min_volume_ratio(v), 0.0);
   EXPECT_GT(solver.tendon_tensions()[0], 0.0);
   // The finger curls towards the tendon side (z = 0): the tip moves down.

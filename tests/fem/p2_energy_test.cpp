@@ -31,11 +31,7 @@ QuadraticTetMesh one_p2_tet() {
   return quadratic_tet_mesh(m);
 }
 
-Eigen::VectorXd flat(const Eigen::MatrixXd& nodes) {
-  Eigen::VectorXd x(3 * nodes.rows());
-  for (Eigen::Index i = 0; i < nodes.rows(); ++i) x.segment<3>(3 * i) = nodes.row(i).transpose();
-  return x;
-}
+using test::flat;
 
 Eigen::VectorXd apply(const Eigen::MatrixXd& nodes, const Eigen::Matrix3d& a,
                       const Eigen::Vector3d& t) {

@@ -53,11 +53,7 @@ Plates plates(double gap) {
   return p;
 }
 
-Eigen::VectorXd flat(const Eigen::MatrixXd& nodes) {
-  Eigen::VectorXd x(3 * nodes.rows());
-  for (Eigen::Index i = 0; i < nodes.rows(); ++i) x.segment<3>(3 * i) = nodes.row(i).transpose();
-  return x;
-}
+using test::flat;
 
 // Local coordinates of element E at global positions Y.
 Vector12d local(const SelfContactEnergy& energy, int e, const Eigen::VectorXd& y) {

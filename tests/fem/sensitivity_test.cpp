@@ -8,9 +8,7 @@
 namespace softdrone {
 namespace {
 
-Eigen::VectorXd flat(const Eigen::MatrixXd& y) {
-  return Eigen::Map<const Eigen::VectorXd>(Eigen::MatrixXd(y.transpose()).data(), y.size());
-}
+using test::flat;
 
 FemScene two_tendon_scene() {
   // Two tendons (bottom and top rows) in two groups, under gravity: both taut.

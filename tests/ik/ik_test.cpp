@@ -26,11 +26,6 @@ Eigen::Vector4d thesis_lengths() {
   return Eigen::Vector4d(0.190, 0.190, 0.208, 0.208);
 }
 
-// A start with taut flexors (190 mm) and slack extensors (208 mm), for the grasp tests below.
-Eigen::Vector4d taut_flexors() {
-  return Eigen::Vector4d(0.208, 0.208, 0.190, 0.190);
-}
-
 IkProblem make_problem(const FingerDesign& d, IkObjective objective, const Eigen::Vector3d& o) {
   IkProblem p;
   p.objective = objective;
@@ -243,6 +238,20 @@ TEST(TendonIk, C2OpensTheLeadingPairMoreThanTheTrailingPair) {
   }
 }
 
+// The stand-in tests' grasp: the target below the palm, from taut flexors (190 mm) and slack
+// extensors (208 mm).
+IkProblem flexor_grasp_problem(const FingerDesign& d) {
+  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
+  p.initial_rest_lengths = Eigen::Vector4d(0.208, 0.208, 0.190, 0.190);
+  return p;
+}
+
+// P's optimum on the smooth stand-in (an equilibrium everywhere).
+IkResult smooth_optimum(const FingerDesign& d, const IkProblem& p) {
+  KinematicGripperModel smooth(d, TendonCoupling::thesis_default(4));
+  return solve_tendon_ik(smooth, p, {});
+}
+
 // The stand-in without an equilibrium where a flexor group (2, 3) is shorter than FAIL_BELOW, as
 // the FEM gripper has none when a finger is pulled past its range (no self-contact yet).
 class PartlySolvableModel : public FingertipModel {
@@ -284,10 +293,8 @@ TEST(TendonIk, TrialsWithoutEquilibriumAreSteppedAround) {
   // The grasp optimum of the stand-in (flexors shortened) lies inside the solvable region; the
   // region ends between it and the lower travel bound that a long first step would reach.
   const FingerDesign d = design2();
-  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
-  p.initial_rest_lengths = taut_flexors();
-  KinematicGripperModel smooth(d, TendonCoupling::thesis_default(4));
-  const IkResult reference = solve_tendon_ik(smooth, p, {});
+  const IkProblem p = flexor_grasp_problem(d);
+  const IkResult reference = smooth_optimum(d, p);
   ASSERT_TRUE(reference.converged()) << reference.brief_report();
   const double optimum_flexor = std::min(reference.rest_lengths[2], reference.rest_lengths[3]);
   ASSERT_LT(optimum_flexor, 0.19 - 0.005) << "the test needs the flexors to shorten";
@@ -312,8 +319,7 @@ TEST(TendonIk, TrialsWithoutEquilibriumAreSteppedAround) {
 
 TEST(TendonIk, OptimumBeyondTheSolvableRegionStopsAtItsEdgeHonestly) {
   const FingerDesign d = design2();
-  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
-  p.initial_rest_lengths = taut_flexors();
+  const IkProblem p = flexor_grasp_problem(d);
   for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
     for (optim::Method m :
          {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {
@@ -364,10 +370,8 @@ class TrialFragileModel : public PartlySolvableModel {
 
 TEST(TendonIk, ATrialGivenUpNearTheOptimumIsSolvedInFullBeforeAnEdgeIsDeclared) {
   const FingerDesign d = design2();
-  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
-  p.initial_rest_lengths = taut_flexors();
-  KinematicGripperModel smooth(d, TendonCoupling::thesis_default(4));
-  const IkResult reference = solve_tendon_ik(smooth, p, {});
+  const IkProblem p = flexor_grasp_problem(d);
+  const IkResult reference = smooth_optimum(d, p);
   ASSERT_TRUE(reference.converged()) << reference.brief_report();
   const double optimum_flexor = std::min(reference.rest_lengths[2], reference.rest_lengths[3]);
   TrialFragileModel model(d, optimum_flexor + 0.003);
@@ -381,8 +385,7 @@ TEST(TendonIk, ATrialGivenUpNearTheOptimumIsSolvedInFullBeforeAnEdgeIsDeclared) 
 
 TEST(TendonIk, NoEquilibriumAtTheStartIsReported) {
   const FingerDesign d = design2();
-  IkProblem p = make_problem(d, IkObjective::grasp, Eigen::Vector3d(0.0, 0.0, -0.12));
-  p.initial_rest_lengths = taut_flexors();
+  const IkProblem p = flexor_grasp_problem(d);
   for (IkStrategy strategy : {IkStrategy::trust_region, IkStrategy::direct}) {
     for (optim::Method m :
          {optim::Method::ipopt, optim::Method::nlopt_lbfgs, optim::Method::gradient_descent}) {

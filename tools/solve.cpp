@@ -58,6 +58,14 @@ Action setup(CLI::App& app) {
         {"fingertips", matrix_rows(solver.fingertip_positions())},
         {"tendon_tension_N", std::vector<double>(tension.data(), tension.data() + tension.size())},
         {"out", *out}};
+    if (solver.has_body_contact()) {
+      const BodyContactState c = solver.contact_state();
+      result["finger_contact"] = {{"solved_together", solver.solved_in_contact()},
+                                  {"active_pairs", c.active_pairs},
+                                  {"min_distance_m", c.min_distance},
+                                  {"margin_m", c.margin},
+                                  {"penetrating_nodes", c.penetrating_nodes}};
+    }
     if (*json) {
       print_json(result);
     } else {

@@ -254,7 +254,7 @@ TEST(SelfContact, PairsTooCloseAtRestAreLeftOutAndOptionsAreValidated) {
   const Plates near = plates(1.5 * margin);
   const SelfContactEnergy energy(near.nodes, near.surfaces, 1e6);
   EXPECT_EQ(energy.num_elements(), 0);
-  SelfContactOptions bad;
+  ContactOptions bad;
   bad.margin_scale = 1.5;
   EXPECT_THROW(SelfContactEnergy(far.nodes, far.surfaces, 1e6, bad), InputError);
   bad = {};
@@ -326,7 +326,7 @@ TEST(SelfContact, AssembledModelDerivativesMatchFiniteDifferencesWhileInContact)
   const DerivativeCheckResult r = check_derivatives(f, y, options);
   EXPECT_TRUE(r.ok) << r.report();
   // The contact energy is part of the model's: with contact disabled the energy drops by it.
-  SelfContactOptions off;
+  ContactOptions off;
   off.enabled = false;
   FemModel without(body, Material{}, 1e6, 0, off);
   EXPECT_EQ(without.self_contact(), nullptr);
@@ -350,7 +350,7 @@ TEST(SelfContact, NewtonStopsAStretchedBlockAtTheOtherInsteadOfPassingThrough) {
   ASSERT_GE(centre, 0);
   const Eigen::Vector3d gravity(-2.25e4, 0.0, 0.0);
   for (const bool contact : {true, false}) {
-    SelfContactOptions options;
+    ContactOptions options;
     options.enabled = contact;
     FemModel model(body, Material{}, 1e6, 0, options);
     model.set_base(Eigen::Isometry3d::Identity(), gravity);

@@ -79,6 +79,10 @@ TEST(FemScene, BadInputNamesTheKey) {
        "self_contact.margin_scale"},
       {"\"gravity\"", "\"self_contact\": {\"enabled\": false, \"stiffnes\": 1}, \"gravity\"",
        "self_contact.stiffnes"},
+      // Contact between bodies takes the same form, in any scene.
+      {"\"gravity\"", "\"finger_contact\": \"yes\", \"gravity\"", "finger_contact"},
+      {"\"gravity\"", "\"finger_contact\": {\"stiffness_scale\": -1}, \"gravity\"",
+       "finger_contact.stiffness_scale"},
   };
   for (const Case& c : cases) {
     const std::string message = error_of("bad", c.from, c.to);
@@ -128,7 +132,7 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   ASSERT_EQ(body.contact_surfaces.size(), 3u);
   ASSERT_NE(solver.model(0).self_contact(), nullptr);
   EXPECT_GT(solver.model(0).self_contact()->num_elements(), 0);
-  EXPECT_EQ(scene.self_contact.stiffness_scale, SelfContactOptions{}.stiffness_scale);
+  EXPECT_EQ(scene.self_contact.stiffness_scale, ContactOptions{}.stiffness_scale);
   // ... and the scene key sets or disables it.
   std::string tuned = text;
   tuned.replace(tuned.find("\"pins\""), 6,
@@ -142,6 +146,14 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   const FemScene off_scene = load_fem_scene(write_scene("design_off", off));
   EXPECT_FALSE(off_scene.self_contact.enabled);
   EXPECT_EQ(EquilibriumSolver(off_scene).model(0).self_contact(), nullptr);
+  // Contact between fingers is on by default and the scene key tunes or disables it.
+  EXPECT_TRUE(scene.finger_contact.enabled);
+  std::string apart = text;
+  apart.replace(apart.find("\"pins\""), 6,
+                "\"finger_contact\": {\"enabled\": false, \"margin_scale\": 0.3}, \"pins\"");
+  const FemScene apart_scene = load_fem_scene(write_scene("design_apart", apart));
+  EXPECT_FALSE(apart_scene.finger_contact.enabled);
+  EXPECT_EQ(apart_scene.finger_contact.margin_scale, 0.3);
   // A design scene refuses per-node pins (node indices are per finger).
   std::string bad = text;
   bad.replace(bad.find("\"mount\""), 7, "{\"nodes\": [0]}");

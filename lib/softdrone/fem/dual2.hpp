@@ -4,6 +4,7 @@
 // Used for the small geometric kernels (self-contact) whose hand-written Hessians would be long
 // and error-prone; every use is still checked against finite differences in tests/fem.
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 namespace softdrone {
 
@@ -73,6 +74,22 @@ Dual2<N> chain(const Dual2<N>& a, double f, double f1, double f2) {
   r.g = f1 * a.g;
   r.h = f1 * a.h + f2 * a.g * a.g.transpose();
   return r;
+}
+
+// Writes A's gradient (N) and symmetrised Hessian (N by N, column-major) where non-null; with
+// PROJECT_PSD the Hessian's negative eigenvalues are clamped to zero.
+template <int N>
+void store_derivatives(const Dual2<N>& a, double* gradient, double* hessian, bool project_psd) {
+  using Matrix = typename Dual2<N>::Matrix;
+  if (gradient) Eigen::Map<typename Dual2<N>::Vector>{gradient} = a.g;
+  if (!hessian) return;
+  Eigen::Map<Matrix> h{hessian};
+  h = 0.5 * (a.h + a.h.transpose());
+  if (project_psd) {
+    const Eigen::SelfAdjointEigenSolver<Matrix> eig(h);
+    h = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+        eig.eigenvectors().transpose();
+  }
 }
 
 }  // namespace softdrone

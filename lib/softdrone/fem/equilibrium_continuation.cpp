@@ -64,25 +64,34 @@ constexpr EquilibriumContinuation::StallRule kStepStall{10, 5, 0.1};
 // A jump past a fold of the path (a snap-through): the descent to the other branch may crawl
 // for a while before Newton takes over.
 constexpr EquilibriumContinuation::StallRule kJumpStall{30, 10, 0.5};
-EquilibriumContinuation::EquilibriumContinuation(FemModel& model, NewtonSolver& solver,
-                                                 std::string name)
-    : m_model(model),
-      m_solver(solver),
-      m_name(std::move(name)),
-      m_slack_lengths(Eigen::VectorXd::Zero(model.num_groups())) {
+Eigen::VectorXd ModelLoads::slack_lengths() const {
   // A tendon is slack (zero force, (6.12)) when its rest length is at least its routed length
   // plus epsilon; 0 marks a group with no tendon on this body.
-  for (const Tendon& tendon : model.body().tendons)
-    m_slack_lengths[tendon.group] =
-        std::max(m_slack_lengths[tendon.group], slack_length(tendon, model.body().mesh.nodes));
+  Eigen::VectorXd slack = Eigen::VectorXd::Zero(m_model.num_groups());
+  for (const Tendon& tendon : m_model.body().tendons)
+    slack[tendon.group] =
+        std::max(slack[tendon.group], slack_length(tendon, m_model.body().mesh.nodes));
+  return slack;
 }
+
+Eigen::VectorXd ModelLoads::base_rest_positions() const {
+  const Eigen::MatrixXd& x = m_model.body().mesh.nodes;
+  Eigen::VectorXd y(x.size());
+  for (Eigen::Index i = 0; i < x.rows(); ++i) y.segment<3>(3 * i) = x.row(i).transpose();
+  return y;
+}
+
+EquilibriumContinuation::EquilibriumContinuation(LoadedProblem& problem, NewtonLoop& loop,
+                                                 std::string name)
+    : m_problem(problem),
+      m_loop(loop),
+      m_name(std::move(name)),
+      m_slack_lengths(problem.slack_lengths()) {}
 
 EquilibriumContinuation::Anchor EquilibriumContinuation::rest_anchor(
     const Eigen::VectorXd& target_lengths) const {
   Anchor a;
-  const Eigen::MatrixXd& x = m_model.body().mesh.nodes;
-  a.positions.resize(x.size());
-  for (Eigen::Index i = 0; i < x.rows(); ++i) a.positions.segment<3>(3 * i) = x.row(i).transpose();
+  a.positions = m_problem.base_rest_positions();
   a.rest_lengths = target_lengths.cwiseMax(m_slack_lengths);
   return a;  // no gravity
 }
@@ -99,8 +108,8 @@ double EquilibriumContinuation::distance(const Eigen::VectorXd& a, const Eigen::
 void EquilibriumContinuation::set_loads(const Anchor& from, const BodyLoads& to, double t) {
   const Eigen::Matrix3d r = to.base_pose.linear();
   const Eigen::Vector3d target_gravity = r.transpose() * to.effective_gravity;
-  m_model.set_base(to.base_pose, r * (from.gravity + t * (target_gravity - from.gravity)));
-  m_model.set_rest_lengths(from.rest_lengths + t * (to.rest_lengths - from.rest_lengths));
+  m_problem.set_loads(to.base_pose, r * (from.gravity + t * (target_gravity - from.gravity)),
+                      from.rest_lengths + t * (to.rest_lengths - from.rest_lengths));
 }
 
 SolveSummary EquilibriumContinuation::newton(const Eigen::VectorXd& y, int max_iterations,
@@ -109,9 +118,9 @@ SolveSummary EquilibriumContinuation::newton(const Eigen::VectorXd& y, int max_i
   NewtonOptions options = m_options;
   options.max_iterations = max_iterations;
   options.tolerance = tolerance;
-  m_solver.set_options(options);
+  m_loop.set_options(options);
   std::vector<double> residuals;
-  m_solver.set_monitor([&](int iteration, double residual) -> std::optional<SolveStatus> {
+  m_loop.set_monitor([&](int iteration, double residual) -> std::optional<SolveStatus> {
     if (Clock::now() > deadline) return SolveStatus::time_limit;
     if (seconds_since(m_last_progress) > kProgressInterval) {
       std::ostringstream line;
@@ -122,8 +131,8 @@ SolveSummary EquilibriumContinuation::newton(const Eigen::VectorXd& y, int max_i
     if (m_options.continuation && stall(residuals)) return SolveStatus::stalled;
     return std::nullopt;
   });
-  const SolveSummary s = m_solver.solve(y);
-  m_solver.set_monitor({});
+  const SolveSummary s = m_loop.solve(y);
+  m_loop.set_monitor({});
   total.iterations += s.iterations;
   total.projected_iterations += s.projected_iterations;
   total.factorizations += s.factorizations;
@@ -178,7 +187,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
       if (s.converged()) {
         progress("snapped past a fold of the path at t = " + std::to_string(t));
         y_previous.resize(0);
-        y = m_solver.positions();
+        y = m_loop.positions();
         t = t_jump;
         ++total.continuation_steps;
         h = kFirstStepLength / std::max(length, kFirstStepLength);
@@ -188,7 +197,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
     if (s.status == SolveStatus::time_limit) return SolveStatus::time_limit;
     if (s.converged()) {
       y_previous = std::move(y);
-      y = m_solver.positions();
+      y = m_loop.positions();
       t_previous = t;
       t = t_next;
       ++total.continuation_steps;
@@ -227,7 +236,7 @@ Eigen::VectorXd EquilibriumContinuation::softest_mode(const Anchor& from, const 
   }
   try {
     for (int k = 0; k < kModeIterations; ++k) {
-      v = m_solver.solve_at_solution(v);
+      v = m_loop.solve_at_solution(v);
       v /= v.norm();
     }
   } catch (const ComputationError&) {
@@ -248,12 +257,11 @@ void EquilibriumContinuation::progress(const std::string& what) {
 }
 
 void EquilibriumContinuation::set_target_loads(const BodyLoads& loads) {
-  m_model.set_base(loads.base_pose, loads.effective_gravity);
-  m_model.set_rest_lengths(loads.rest_lengths);
+  m_problem.set_loads(loads.base_pose, loads.effective_gravity, loads.rest_lengths);
 }
 
 void EquilibriumContinuation::remember(const BodyLoads& loads) {
-  m_solved.positions = transformed(loads.base_pose.inverse(), m_solver.positions());
+  m_solved.positions = transformed(loads.base_pose.inverse(), m_loop.positions());
   m_solved.rest_lengths = loads.rest_lengths;
   m_solved.gravity = loads.base_pose.linear().transpose() * loads.effective_gravity;
 }
@@ -261,10 +269,10 @@ void EquilibriumContinuation::remember(const BodyLoads& loads) {
 SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen::VectorXd& initial,
                                             Clock::time_point deadline) {
   m_start = m_last_progress = Clock::now();
-  m_options = m_solver.options();
+  m_options = m_loop.options();
   SolveSummary total;
   auto finish = [&](SolveStatus status) {
-    m_solver.set_options(m_options);
+    m_loop.set_options(m_options);
     total.status = status;
     total.solve_seconds = seconds_since(m_start);
     if (total.converged()) remember(loads);

@@ -27,14 +27,48 @@ struct BodyLoads {
   Eigen::Vector3d effective_gravity = Eigen::Vector3d::Zero();
 };
 
+// What a path moves: a problem whose loads can be set, with its rest state (one body's FemModel,
+// or several bodies solved together when they touch).
+class LoadedProblem {
+ public:
+  virtual ~LoadedProblem() = default;
+  virtual int num_groups() const = 0;
+  // Per group, a rest length at which every tendon of the group is slack at rest, i.e. the
+  // longest routed length plus epsilon (0 for a group with no tendon here).
+  virtual Eigen::VectorXd slack_lengths() const = 0;
+  // The stress-free positions in the base frame (3N).
+  virtual Eigen::VectorXd base_rest_positions() const = 0;
+  virtual void set_loads(const Eigen::Isometry3d& base_pose,
+                         const Eigen::Vector3d& effective_gravity,
+                         const Eigen::VectorXd& rest_lengths) = 0;
+};
+
+// One body's FemModel as a LoadedProblem.
+class ModelLoads final : public LoadedProblem {
+ public:
+  explicit ModelLoads(FemModel& model) : m_model(model) {}
+  int num_groups() const override { return m_model.num_groups(); }
+  Eigen::VectorXd slack_lengths() const override;
+  Eigen::VectorXd base_rest_positions() const override;
+  void set_loads(const Eigen::Isometry3d& base_pose, const Eigen::Vector3d& effective_gravity,
+                 const Eigen::VectorXd& rest_lengths) override {
+    m_model.set_base(base_pose, effective_gravity);
+    m_model.set_rest_lengths(rest_lengths);
+  }
+
+ private:
+  FemModel& m_model;
+};
+
 class EquilibriumContinuation {
  public:
-  // MODEL and SOLVER (of MODEL) must outlive this; NAME labels the progress lines ("body 2").
-  EquilibriumContinuation(FemModel& model, NewtonSolver& solver, std::string name);
+  // PROBLEM and LOOP (minimising PROBLEM's energy) must outlive this; NAME labels the progress
+  // lines ("body 2").
+  EquilibriumContinuation(LoadedProblem& problem, NewtonLoop& loop, std::string name);
 
-  // The equilibrium for LOADS from INITIAL (3N), by the scene's NewtonOptions (solver.options():
-  // tolerance, iterations, continuation, time_limit_s) until DEADLINE. The solver holds the
-  // result (positions()) and the model the target loads afterwards, whatever the status.
+  // The equilibrium for LOADS from INITIAL (3N), by the scene's NewtonOptions (loop.options():
+  // tolerance, iterations, continuation, time_limit_s) until DEADLINE. The loop holds the result
+  // (positions()) and the problem the target loads afterwards, whatever the status.
   SolveSummary solve(const BodyLoads& loads, const Eigen::VectorXd& initial,
                      std::chrono::steady_clock::time_point deadline);
 
@@ -74,8 +108,8 @@ class EquilibriumContinuation {
   void set_target_loads(const BodyLoads& loads);
   void remember(const BodyLoads& loads);
 
-  FemModel& m_model;
-  NewtonSolver& m_solver;
+  LoadedProblem& m_problem;
+  NewtonLoop& m_loop;
   std::string m_name;
   NewtonOptions m_options;          // the scene's, restored after each solve
   Eigen::VectorXd m_slack_lengths;  // per group: every tendon of the group slack at rest

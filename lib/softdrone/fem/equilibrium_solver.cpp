@@ -13,6 +13,7 @@
 
 #include "softdrone/fem/serial_openmp_scope.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
 
 namespace softdrone {
 namespace {
@@ -68,11 +69,34 @@ EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
     m_models.push_back(std::make_unique<FemModel>(body, scene.material, scene.pin_stiffness,
                                                   scene.num_groups, scene.self_contact));
     m_solvers.push_back(std::make_unique<NewtonSolver>(*m_models.back(), scene.solver));
+    m_loads.push_back(std::make_unique<ModelLoads>(*m_models.back()));
     m_paths.push_back(std::make_unique<EquilibriumContinuation>(
-        *m_models.back(), *m_solvers.back(), "body " + std::to_string(m_models.size() - 1)));
+        *m_loads.back(), m_solvers.back()->loop(), "body " + std::to_string(m_models.size() - 1)));
     m_offsets.push_back(m_offsets.back() + m_models.back()->num_nodes());
   }
   m_body_summaries.resize(m_models.size());
+  if (scene.finger_contact.enabled && m_models.size() > 1) {
+    std::vector<TetMesh> meshes;
+    std::vector<int> offsets{0};
+    for (const auto& model : m_models) {
+      meshes.push_back(model->body().mesh);
+      offsets.push_back(offsets.back() + model->num_nodes());
+    }
+    m_contact_options = scene.finger_contact;
+    m_youngs_modulus = scene.material.youngs_modulus;
+    m_contact_test = std::make_unique<BodyContactEnergy>(std::move(meshes), std::move(offsets),
+                                                         m_youngs_modulus, m_contact_options);
+    // Bodies that overlap or touch at rest (copies of one mesh side by side in a test scene)
+    // cannot be told apart from contact: no contact between them.
+    Eigen::VectorXd rest(3 * num_nodes());
+    for (int b = 0; b < num_bodies(); ++b)
+      rest.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
+          ModelLoads(*m_models[static_cast<std::size_t>(b)]).base_rest_positions();
+    if (m_contact_test->touching(rest)) {
+      log_info("finger contact off: the bodies touch or overlap at rest");
+      m_contact_test.reset();
+    }
+  }
 }
 
 void EquilibriumSolver::set_options(const NewtonOptions& options) {
@@ -114,6 +138,14 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
         m_paths[static_cast<std::size_t>(b)]->solve(loads, initial, deadline);
   });
   SolveSummary total;
+  m_in_contact = false;
+  if (m_contact_test && m_contact_test->touching(assembled_positions())) {
+    total = solve_in_contact(loads, warm_start, deadline);
+    total.solve_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    m_summary = total;
+    return total;
+  }
   total.status = SolveStatus::converged;
   for (const SolveSummary& s : m_body_summaries) {
     if (!s.converged() && total.converged()) total.status = s.status;
@@ -132,13 +164,83 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
   return total;
 }
 
-Eigen::MatrixXd EquilibriumSolver::positions() const {
-  Eigen::MatrixXd y(num_nodes(), 3);
-  for (int b = 0; b < num_bodies(); ++b) {
-    const Eigen::VectorXd& p = m_solvers[static_cast<std::size_t>(b)]->positions();
-    for (Eigen::Index i = 0; i < p.size() / 3; ++i)
-      y.row(m_offsets[static_cast<std::size_t>(b)] + i) = p.segment<3>(3 * i).transpose();
+SolveSummary EquilibriumSolver::solve_in_contact(const BodyLoads& loads,
+                                                 const Eigen::MatrixXd* warm_start,
+                                                 std::chrono::steady_clock::time_point deadline) {
+  if (!m_coupled) {
+    std::vector<FemModel*> models;
+    for (auto& m : m_models) models.push_back(m.get());
+    m_coupled = std::make_unique<CoupledBodiesProblem>(std::move(models), m_youngs_modulus,
+                                                       m_contact_options);
+    m_coupled_loop = std::make_unique<NewtonLoop>(*m_coupled, options());
+    m_coupled_path = std::make_unique<EquilibriumContinuation>(*m_coupled, *m_coupled_loop,
+                                                               "fingers in contact");
   }
+  m_coupled_loop->set_options(options());
+  log_info("the fingers touch: solving them together with the contact between them");
+  // From the independent results if they only touch; from the warm start if that is clear of
+  // penetration; otherwise the start is inadmissible and the path starts from a solved state.
+  Eigen::VectorXd initial = assembled_positions();
+  if (m_contact_test->penetrating_nodes(initial) > 0 && warm_start) {
+    Eigen::VectorXd w(3 * num_nodes());
+    for (Eigen::Index i = 0; i < warm_start->rows(); ++i)
+      w.segment<3>(3 * i) = warm_start->row(i).transpose();
+    if (m_contact_test->penetrating_nodes(w) == 0) initial = std::move(w);
+  }
+  SolveSummary s = m_coupled_path->solve(loads, initial, deadline);
+  // The candidates were gathered near each start: gathered again at the answer, a new pair
+  // means the answer may have missed a contact; solve once more from it.
+  for (int round = 0; round < 2 && s.converged(); ++round) {
+    const int version = m_coupled->pattern_version();
+    m_coupled->prepare(m_coupled_loop->positions());
+    if (m_coupled->pattern_version() == version) break;
+    const SolveSummary again = m_coupled_path->solve(loads, m_coupled_loop->positions(), deadline);
+    s.status = again.status;
+    s.residual = again.residual;
+    s.iterations += again.iterations;
+    s.factorizations += again.factorizations;
+    s.pcg_iterations += again.pcg_iterations;
+    s.continuation_steps += again.continuation_steps;
+    s.rejected_steps += again.rejected_steps;
+  }
+  m_in_contact = true;
+  for (SolveSummary& b : m_body_summaries) b = s;
+  return s;
+}
+
+BodyContactState EquilibriumSolver::contact_state() const {
+  if (m_in_contact) return m_coupled->contact().state(m_coupled_loop->positions());
+  BodyContactState s;
+  if (m_contact_test) s.min_distance = s.margin = m_contact_test->margin();
+  return s;
+}
+
+Eigen::VectorXd EquilibriumSolver::body_positions(int b) const {
+  if (m_in_contact) return m_coupled->body_part(m_coupled_loop->positions(), b);
+  return m_solvers[static_cast<std::size_t>(b)]->positions();
+}
+
+Eigen::VectorXd EquilibriumSolver::assembled_positions() const {
+  if (m_in_contact) return m_coupled_loop->positions();
+  Eigen::VectorXd y(3 * num_nodes());
+  for (int b = 0; b < num_bodies(); ++b)
+    y.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
+        m_solvers[static_cast<std::size_t>(b)]->positions();
+  return y;
+}
+
+Eigen::MatrixXd EquilibriumSolver::mixed_derivative() const {
+  Eigen::MatrixXd b(3 * num_nodes(), m_num_groups);
+  for (int k = 0; k < num_bodies(); ++k)
+    b.middleRows(3 * m_offsets[static_cast<std::size_t>(k)], model(k).num_dofs()) =
+        model(k).rest_length_mixed_derivative(body_positions(k));
+  return b;
+}
+
+Eigen::MatrixXd EquilibriumSolver::positions() const {
+  const Eigen::VectorXd p = assembled_positions();
+  Eigen::MatrixXd y(num_nodes(), 3);
+  for (Eigen::Index i = 0; i < y.rows(); ++i) y.row(i) = p.segment<3>(3 * i).transpose();
   return y;
 }
 
@@ -153,8 +255,7 @@ Eigen::MatrixXd EquilibriumSolver::rest_positions() const {
 Eigen::VectorXd EquilibriumSolver::tendon_tensions() const {
   std::vector<double> all;
   for (int b = 0; b < num_bodies(); ++b) {
-    const Eigen::VectorXd t =
-        model(b).tendon_tensions(m_solvers[static_cast<std::size_t>(b)]->positions());
+    const Eigen::VectorXd t = model(b).tendon_tensions(body_positions(b));
     all.insert(all.end(), t.data(), t.data() + t.size());
   }
   return Eigen::Map<const Eigen::VectorXd>(all.data(), static_cast<Eigen::Index>(all.size()));
@@ -178,6 +279,7 @@ Eigen::MatrixXd EquilibriumSolver::fingertip_positions() const {
 }
 
 Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
+  if (m_in_contact) return -m_coupled_loop->solve_at_solution(mixed_derivative());  // (6.20)
   Eigen::MatrixXd j(3 * num_nodes(), m_num_groups);
   for_each_body(num_bodies(), [&](int b) {
     j.middleRows(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
@@ -192,6 +294,12 @@ Eigen::MatrixXd EquilibriumSolver::solve_hessian(int body, const Eigen::MatrixXd
   if (rhs.rows() != model(body).num_dofs())
     throw InputError("Hessian solve: expected " + std::to_string(model(body).num_dofs()) +
                      " rows, got " + std::to_string(rhs.rows()));
+  if (m_in_contact) {
+    const int first = 3 * m_offsets[static_cast<std::size_t>(body)];
+    Eigen::MatrixXd padded = Eigen::MatrixXd::Zero(3 * num_nodes(), rhs.cols());
+    padded.middleRows(first, rhs.rows()) = rhs;
+    return m_coupled_loop->solve_at_solution(padded).middleRows(first, rhs.rows());
+  }
   return m_solvers[static_cast<std::size_t>(body)]->solve_at_solution(rhs);
 }
 
@@ -199,6 +307,8 @@ Eigen::VectorXd EquilibriumSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy
   if (dc_dy.size() != 3 * num_nodes())
     throw InputError("dC/dY: expected " + std::to_string(3 * num_nodes()) + " entries, got " +
                      std::to_string(dc_dy.size()));
+  if (m_in_contact)
+    return -mixed_derivative().transpose() * m_coupled_loop->solve_at_solution(dc_dy);
   std::vector<Eigen::VectorXd> per_body(m_models.size());
   for_each_body(num_bodies(), [&](int b) {
     per_body[static_cast<std::size_t>(b)] =

@@ -1,14 +1,20 @@
 #pragma once
 // The forward kinematics l -> Y(l, X) of a scene (thesis Sec. 2.2.3) and its sensitivities, for
-// the IK and everyone else. Bodies (fingers) interact only through the rigid base, so each is
-// an independent Newton problem; they are solved in parallel and reported as one assembled
-// configuration: nodes of body 0, then body 1, ... ("assembled" indices below).
+// the IK and everyone else. Bodies (fingers) interact through the rigid base and, when they
+// touch, through contact: each is first solved as an independent Newton problem, in parallel;
+// if the results touch or pass through each other (FemScene::finger_contact on), all bodies are
+// solved again as one problem with the contact between them (CoupledBodiesProblem), continued
+// from the nearest solved state. They are reported as one assembled configuration: nodes of
+// body 0, then body 1, ... ("assembled" indices below).
 // Vectorised Y is node-major (x0 y0 z0 x1 ...), 3 * num_nodes() long.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <chrono>
 #include <memory>
 #include <vector>
 
+#include "softdrone/fem/body_contact_energy.hpp"
+#include "softdrone/fem/coupled_bodies_problem.hpp"
 #include "softdrone/fem/equilibrium_continuation.hpp"
 #include "softdrone/fem/fem_model.hpp"
 #include "softdrone/fem/fem_scene.hpp"
@@ -43,6 +49,13 @@ class EquilibriumSolver {
                      const Eigen::Isometry3d& base_pose = Eigen::Isometry3d::Identity(),
                      const Eigen::MatrixXd* warm_start = nullptr);
   const SolveSummary& summary() const { return m_summary; }
+  // Whether the scene has contact between its bodies (finger_contact on, several bodies that
+  // are apart at rest).
+  bool has_body_contact() const { return m_contact_test != nullptr; }
+  // Whether the last solve needed the bodies together (they touch), and the contact then (no
+  // active pair otherwise).
+  bool solved_in_contact() const { return m_in_contact; }
+  BodyContactState contact_state() const;
   const std::vector<SolveSummary>& body_summaries() const { return m_body_summaries; }
 
   // num_nodes() by 3 positions of the last solve (m), assembled.
@@ -61,12 +74,23 @@ class EquilibriumSolver {
   // dC/dl for the objective gradient DC_DY (3 num_nodes()), one extra solve per body.
   Eigen::VectorXd adjoint_gradient(const Eigen::VectorXd& dc_dy);
   // H_b^-1 RHS for body B's exact Hessian at the last solve (RHS: 3 model(b).num_dofs() by k);
-  // throws ComputationError unless that body converged to a strict minimum.
+  // throws ComputationError unless that body converged to a strict minimum. With the bodies in
+  // contact, the body's rows of the coupled H^-1 applied to RHS on its rows.
   Eigen::MatrixXd solve_hessian(int body, const Eigen::MatrixXd& rhs);
 
  private:
+  // Body B's positions of the last solve (3 model(b).num_nodes()).
+  Eigen::VectorXd body_positions(int b) const;
+  Eigen::VectorXd assembled_positions() const;
+  // The bodies solved together from the independent results (the last solve's), for LOADS.
+  SolveSummary solve_in_contact(const BodyLoads& loads, const Eigen::MatrixXd* warm_start,
+                                std::chrono::steady_clock::time_point deadline);
+  // d2E/dY dl of every body at the last solve, assembled (3 num_nodes() by num_groups()).
+  Eigen::MatrixXd mixed_derivative() const;
+
   std::vector<std::unique_ptr<FemModel>> m_models;
   std::vector<std::unique_ptr<NewtonSolver>> m_solvers;
+  std::vector<std::unique_ptr<ModelLoads>> m_loads;               // one per body
   std::vector<std::unique_ptr<EquilibriumContinuation>> m_paths;  // one per body
   std::vector<int> m_offsets;
   int m_num_groups;
@@ -74,6 +98,15 @@ class EquilibriumSolver {
   Eigen::Vector3d m_acceleration;
   SolveSummary m_summary;
   std::vector<SolveSummary> m_body_summaries;
+  // Contact between the bodies: the test of the independent results, and (made at the first
+  // touch) the coupled problem, its Newton loop and its path.
+  std::unique_ptr<BodyContactEnergy> m_contact_test;
+  ContactOptions m_contact_options;
+  double m_youngs_modulus = 0.0;
+  std::unique_ptr<CoupledBodiesProblem> m_coupled;
+  std::unique_ptr<NewtonLoop> m_coupled_loop;
+  std::unique_ptr<EquilibriumContinuation> m_coupled_path;
+  bool m_in_contact = false;
 };
 
 }  // namespace softdrone

@@ -13,7 +13,7 @@
 namespace softdrone {
 
 FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups,
-                   const SelfContactOptions& contact)
+                   const ContactOptions& contact)
     : m_body(std::move(body)), m_num_groups(num_groups) {
   std::string error;
   if (!material.is_valid(&error)) throw InputError("material: " + error);

@@ -33,7 +33,7 @@ struct FemBody {
   // mesh.tets its corner tets; empty for linear tets.
   Eigen::MatrixXi quadratic_tets;
   // Surfaces that may touch each other (a finger's cutout faces, find_cutout_faces); they get
-  // the self-contact energy unless the model's SelfContactOptions disable it. With 10-node tets
+  // the self-contact energy unless the model's ContactOptions disable it. With 10-node tets
   // only the corner nodes and corner triangles take part.
   std::vector<FacingSurfaces> contact_surfaces;
 };
@@ -62,7 +62,7 @@ class FemModel {
   // Validates indices (InputError); NUM_GROUPS is the number of rest lengths of the scene.
   // CONTACT: the self-contact of body.contact_surfaces (none if disabled or no surfaces).
   FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups,
-           const SelfContactOptions& contact = {});
+           const ContactOptions& contact = {});
   FemModel(const FemModel&) = delete;
   FemModel& operator=(const FemModel&) = delete;
 

@@ -23,7 +23,10 @@ struct FemScene {
   Eigen::VectorXd rest_lengths;                                 // one per group (m)
   NewtonOptions solver;
   // Self-contact of the bodies' contact_surfaces (a design scene's cutout faces; on by default).
-  SelfContactOptions self_contact;
+  ContactOptions self_contact;
+  // Contact between different bodies (the fingers of a gripper meet at full closure; on by
+  // default; fem/body_contact_energy.hpp).
+  ContactOptions finger_contact;
 };
 
 }  // namespace softdrone

@@ -111,6 +111,7 @@ void NewtonLoop::set_options(const NewtonOptions& options) {
 
 void NewtonLoop::analyse(bool low_rank) {
   m_low_rank = low_rank;
+  m_pattern_version = m_problem.pattern_version();
   m_factor = FactorState::none;
   m_h_at_solution = false;
   m_h.k = m_problem.hessian_pattern(low_rank);
@@ -254,7 +255,9 @@ bool NewtonLoop::line_search(const Eigen::VectorXd& step, double& energy,
 
 SolveSummary NewtonLoop::solve(const Eigen::VectorXd& initial) {
   const auto start = std::chrono::steady_clock::now();
-  if (wants_low_rank() != m_low_rank) analyse(wants_low_rank());
+  m_problem.prepare(initial);
+  if (wants_low_rank() != m_low_rank || m_problem.pattern_version() != m_pattern_version)
+    analyse(wants_low_rank());
   if (m_factor == FactorState::exact_at_solution) m_factor = FactorState::lagged;
   m_h_at_solution = false;
   SolveSummary s;

@@ -151,6 +151,7 @@ class NewtonLoop {
   Eigen::MatrixXd m_v;           // U D^1/2 of m_h
   std::vector<int> m_diagonal;   // position of each diagonal entry in m_h.k's values, or -1
   bool m_low_rank = false;       // m_h.k is K on hessian_pattern(true)
+  int m_pattern_version = 0;     // the problem's pattern_version() at the last analysis
   bool m_h_at_solution = false;  // m_h is the exact Hessian at m_y
   FactorState m_factor = FactorState::none;
   int m_pcg_budget = 0;  // CG iterations worth about one factorisation

@@ -35,6 +35,11 @@ class NewtonProblem {
   virtual double load_scale(const Eigen::VectorXd& y) const = 0;
   // The force unit (N) used when no load acts.
   virtual double reference_force() const = 0;
+  // Called by the Newton loop before each solve from INITIAL: a problem whose couplings depend on
+  // the configuration (contact between bodies) may widen its Hessian pattern here and bump
+  // pattern_version(), after which the loop analyses the new pattern.
+  virtual void prepare(const Eigen::VectorXd& /*initial*/) const {}
+  virtual int pattern_version() const { return 0; }
 };
 
 }  // namespace softdrone

@@ -26,6 +26,7 @@ class NewtonSolver {
   const NewtonOptions& options() const { return m_loop.options(); }
   void set_options(const NewtonOptions& options) { m_loop.set_options(options); }
   void set_monitor(NewtonMonitor monitor) { m_loop.set_monitor(std::move(monitor)); }
+  NewtonLoop& loop() { return m_loop; }
   // The pattern factorised: K's (low_rank_tendons, with tendons) or the full Hessian's.
   bool factorizes_low_rank() const { return m_loop.factorizes_low_rank(); }
   const LinearSolver& linear_solver() const { return m_loop.linear_solver(); }

@@ -1,6 +1,5 @@
 #include "softdrone/fem/self_contact_energy.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -16,8 +15,6 @@ namespace {
 
 using D = Dual2<12>;
 using V3 = std::array<D, 3>;
-using Matrix12d = Eigen::Matrix<double, 12, 12>;
-using Vector12d = Eigen::Matrix<double, 12, 1>;
 
 // Signed distance of the node from the triangle's plane and the barycentric coordinates of its
 // projection, in plain doubles (the cheap test of whether a pair is active).
@@ -70,20 +67,9 @@ double blend_value(double l, double beta) {
 
 }  // namespace
 
-bool SelfContactOptions::is_valid(std::string* error) const {
-  auto fail = [&](const char* message) {
-    if (error) *error = message;
-    return false;
-  };
-  if (!(stiffness_scale > 0.0 && std::isfinite(stiffness_scale)))
-    return fail("stiffness_scale must be in (0, inf)");
-  if (!(margin_scale > 0.0 && margin_scale < 1.0)) return fail("margin_scale must be in (0, 1)");
-  return true;
-}
-
 SelfContactEnergy::SelfContactEnergy(const Eigen::MatrixXd& rest_nodes,
                                      const std::vector<FacingSurfaces>& surfaces,
-                                     double youngs_modulus, const SelfContactOptions& options) {
+                                     double youngs_modulus, const ContactOptions& options) {
   std::string error;
   if (!options.is_valid(&error)) throw InputError("self_contact: " + error);
   if (!(youngs_modulus > 0.0)) throw InputError("self_contact: Young's modulus must be > 0 Pa");
@@ -170,16 +156,7 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
   const D penalty =
       chain(distance, m_stiffness / 3.0 * u * u * u, -m_stiffness * u * u, 2.0 * m_stiffness * u);
   const D energy = penalty * (blend(l0, beta) * blend(l1, beta) * blend(l2, beta));
-  if (gradient) Eigen::Map<Vector12d>{gradient} = energy.g;
-  if (hessian) {
-    Eigen::Map<Matrix12d> h{hessian};
-    h = 0.5 * (energy.h + energy.h.transpose());
-    if (project_psd) {
-      const Eigen::SelfAdjointEigenSolver<Matrix12d> eig(h);
-      const Vector12d clamped = eig.eigenvalues().cwiseMax(0.0);
-      h = eig.eigenvectors() * clamped.asDiagonal() * eig.eigenvectors().transpose();
-    }
-  }
+  store_derivatives(energy, gradient, hessian, project_psd);
   return energy.v;
 }
 

@@ -18,27 +18,18 @@
 // itself is fixed (so the Hessian pattern is), so any node of a face can meet any triangle of
 // the facing one.
 //
-// Scales: margin = margin_scale h and k = stiffness_scale E / margin_scale (Pa), with h the mean
-// edge length of the contact triangles and E Young's modulus. The penalty force on a node at an
-// overlap delta = margin - d is k delta^2 and its stiffness 2 k delta: at an overlap of one
-// margin, 2 stiffness_scale E h, i.e. stiffness_scale times twice the stiffness E h of a cube of
-// material with the mesh's edge length (independent of the mesh size).
+// Scales: ContactOptions (contact_options.hpp), with h the mean edge length of the contact
+// triangles.
 #include <Eigen/Core>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "softdrone/fem/contact_options.hpp"
 #include "softdrone/fem/element_energy.hpp"
 #include "softdrone/mesh/cutout_faces.hpp"
 
 namespace softdrone {
-
-struct SelfContactOptions {
-  bool enabled = true;            // design scenes (fingers) have self-contact unless disabled
-  double stiffness_scale = 10.0;  // dimensionless, see above; > 0
-  double margin_scale = 0.125;    // margin / mean contact edge length; in (0, 1)
-  bool is_valid(std::string* error = nullptr) const;
-};
 
 // What the contact does at a configuration (for reports and tests).
 struct SelfContactState {
@@ -55,7 +46,7 @@ class SelfContactEnergy final : public ElementEnergy {
   // meet in the material) are left out, so the energy is zero at rest. InputError for invalid
   // options or node indices.
   SelfContactEnergy(const Eigen::MatrixXd& rest_nodes, const std::vector<FacingSurfaces>& surfaces,
-                    double youngs_modulus, const SelfContactOptions& options = {});
+                    double youngs_modulus, const ContactOptions& options = {});
 
   int num_elements() const override { return static_cast<int>(m_pairs.size() / 4); }
   // (node, triangle vertex 0, 1, 2)

@@ -51,7 +51,7 @@ struct FemReachOptions {
   // Self-contact of the cutout faces (lib/softdrone/fem/self_contact_energy.hpp): with it the
   // joints close onto their faces; without it the sweep stops when a cutout's faces meet
   // ("joint_limit").
-  SelfContactOptions self_contact;
+  ContactOptions self_contact;
   bool verbose = false;  // log each step to stderr
   // Continuation predictor: start each step's Newton solve from the linearisation
   // Y(l) + dY/dl dl (thesis (6.20)-(6.21), EquilibriumSolver::actuator_jacobian) instead of the

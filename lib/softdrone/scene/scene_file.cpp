@@ -191,25 +191,30 @@ std::vector<int> read_pins(JsonReader& scene, const SceneBody& body, bool from_d
   return pins;
 }
 
-// "self_contact": true / false, or {"enabled", "stiffness_scale", "margin_scale"}. Only a design
-// scene knows its cutout faces; elsewhere the key may only say false.
-void read_self_contact(JsonReader& scene, bool from_design, SelfContactOptions& options) {
-  options.enabled = from_design;
-  if (!scene.has("self_contact")) return;
-  const nlohmann::json& value = scene.raw("self_contact");
+// KEY: true / false, or {"enabled", "stiffness_scale", "margin_scale"} (a contact penalty's
+// ContactOptions); nothing if the key is absent.
+void read_contact(JsonReader& scene, const char* key, ContactOptions& options) {
+  if (!scene.has(key)) return;
+  const nlohmann::json& value = scene.raw(key);
   if (value.is_boolean()) {
     options.enabled = value.get<bool>();
   } else if (value.is_object()) {
-    JsonReader c = scene.nested(value, scene.field("self_contact"));
+    JsonReader c = scene.nested(value, scene.field(key));
     options.enabled = c.boolean_or("enabled", true);
     options.stiffness_scale =
         c.number_or("stiffness_scale", options.stiffness_scale, Range::positive());
     options.margin_scale = c.number_or("margin_scale", options.margin_scale, Range::open(0.0, 1.0));
     c.finish();
   } else {
-    scene.fail("self_contact",
-               "expected true, false or {\"enabled\", \"stiffness_scale\", \"margin_scale\"}");
+    scene.fail(key, "expected true, false or {\"enabled\", \"stiffness_scale\", \"margin_scale\"}");
   }
+}
+
+// "self_contact" (read_contact). Only a design scene knows its cutout faces; elsewhere the key
+// may only say false.
+void read_self_contact(JsonReader& scene, bool from_design, ContactOptions& options) {
+  options.enabled = from_design;
+  read_contact(scene, "self_contact", options);
   if (options.enabled && !from_design)
     scene.fail("self_contact",
                "only a design scene ({\"mesh\": {\"design\": ...}}) knows its cutout faces; "
@@ -370,6 +375,7 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     out.bodies.push_back(std::move(body));
   }
   read_self_contact(scene, meshes.from_design, out.self_contact);
+  read_contact(scene, "finger_contact", out.finger_contact);
   out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());
   read_tendons(scene, meshes, out);
   read_fingertips(scene, meshes, out);

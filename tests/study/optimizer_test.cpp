@@ -9,7 +9,6 @@
 #include "softdrone/metrics/kinematic_reach.hpp"
 #include "softdrone/optim/gradient_check.hpp"
 #include "softdrone/study/design_optimizer.hpp"
-#include "softdrone/study/design_writer.hpp"
 #include "softdrone/study/fem_study_model.hpp"
 #include "support/temp_dir.hpp"
 
@@ -195,20 +194,6 @@ TEST(DesignOptimizer, RefineFemWithoutAFemRefinementBlockKeepsTheKinematicConstr
   KinematicDesignProblem(spec).constraints(x, g, nullptr);
   EXPECT_LE(g.maxCoeff(), 1e-6) << r.fem.dump();
   EXPECT_LE(x[0], 0.1508 + 1e-6) << r.fem.dump();
-}
-
-TEST(DesignWriter, RoundTripsADesign) {
-  const FingerDesign d2 = load_finger_design(kSource / "geometry" / "design2.json");
-  const fs::path p = scratch("roundtrip.json");
-  write_finger_design(p, d2, "round trip");
-  const FingerDesign back = load_finger_design(p);
-  EXPECT_EQ(back.name, d2.name);
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_NEAR(back.joints[i].position, d2.joints[i].position, 1e-15);
-    EXPECT_NEAR(back.joints[i].wedge_angle, d2.joints[i].wedge_angle, 1e-15);
-  }
-  EXPECT_EQ(back.segment_ratios, d2.segment_ratios);
-  EXPECT_NEAR(back.volume(), d2.volume(), 1e-18);
 }
 
 }  // namespace

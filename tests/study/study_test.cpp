@@ -10,12 +10,12 @@
 #include <set>
 #include <thread>
 
+#include "softdrone/geometry/design_parameter_registry.hpp"
+#include "softdrone/geometry/design_writer.hpp"
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/metrics/kinematic_reach.hpp"
-#include "softdrone/study/design_parameter_registry.hpp"
 #include "softdrone/study/design_parameters.hpp"
-#include "softdrone/study/design_writer.hpp"
 #include "softdrone/study/sampling.hpp"
 #include "softdrone/study/study_evaluator.hpp"
 #include "softdrone/study/study_runner.hpp"

@@ -4,9 +4,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
-#include "softdrone/io/units.hpp"
 
 namespace softdrone {
 namespace {
@@ -37,6 +37,11 @@ std::array<double, 4> segment_lengths_from_ratios(double length, double palm_wid
 
 std::array<double, 4> FingerDesign::ratio_segment_lengths() const {
   return segment_lengths_from_ratios(length, palm_width, segment_ratios);
+}
+
+std::array<double, 3> FingerDesign::ratio_joint_positions() const {
+  const auto s = ratio_segment_lengths();
+  return {s[0], s[0] + s[1], s[0] + s[1] + s[2]};
 }
 
 double CutoutInequality::value(const std::array<double, 4>& s, const std::array<double, 3>& h,
@@ -246,32 +251,19 @@ void validate_finger_design(const FingerDesign& d, const std::filesystem::path& 
 
 FingerDesign load_finger_design(const std::filesystem::path& path) {
   JsonReader root = JsonReader::from_file(path);
-  FingerDesign d;
+  StudyDesign design;  // the registry reads and writes a StudyDesign; the material stays default
+  FingerDesign& d = design.finger;
   d.source = path;
   d.name = root.string_or("name", path.stem().string());
   (void)root.string_or("description", "");
 
-  JsonReader finger = root.object("finger");
-  d.length = finger.number("length_m", Range::positive());
-  d.width = finger.number("width_m", Range::positive());
-  d.thickness = finger.number("thickness_m", Range::positive());
-  finger.finish();
-
-  JsonReader palm = root.object("palm");
-  d.palm_width = palm.number("width_m", Range::positive());
-  d.mount_angle = palm.number_or("mount_angle_deg", 45.0, kMountAngleDegRange) * kDeg;
-  palm.finish();
-
-  JsonReader ratios = root.object("segment_ratios");
-  const char* names[4] = {"metacarpal", "proximal", "medial", "distal"};
-  for (std::size_t i = 0; i < 4; ++i)
-    d.segment_ratios[i] = ratios.number(names[i], Range::positive());
-  ratios.finish();
-
-  const auto boundaries = [&] {
-    const auto s = d.ratio_segment_lengths();
-    return std::array<double, 3>{s[0], s[0] + s[1], s[0] + s[1] + s[2]};
-  }();
+  // The registry's parameters, section by section in file order; each section is then
+  // finished (its unknown keys are errors).
+  for (const char* name : {"finger", "palm", "segment_ratios"}) {
+    JsonReader section = root.object(name);
+    read_file_parameters(section, std::string("/") + name, design);
+    section.finish();
+  }
   auto joints = root.objects("joints");
   if (joints.size() != 3) {
     root.fail("joints",
@@ -279,20 +271,12 @@ FingerDesign load_finger_design(const std::filesystem::path& path) {
               "medial-distal), got " +
                   std::to_string(joints.size()));
   }
+  const auto boundaries = d.ratio_joint_positions();
   for (std::size_t i = 0; i < 3; ++i) {
-    auto& j = joints[i];
-    auto& cut = d.joints[i];
-    cut.wedge_angle = j.number("wedge_angle_deg", kWedgeAngleDegRange) * kDeg;
-    if (j.has("depth_m") == j.has("bridge_m")) {
-      j.fail("", "give exactly one of depth_m (cutout depth) or bridge_m (remaining thickness)");
-    }
-    if (j.has("depth_m")) {
-      cut.depth = j.number("depth_m", Range::open(0.0, d.thickness));
-    } else {
-      cut.depth = d.thickness - j.number("bridge_m", Range::open(0.0, d.thickness));
-    }
-    cut.position = j.number_or("position_m", boundaries[i], Range::open(0.0, d.length));
-    j.finish();
+    read_file_parameters(joints[i], "/joints/" + std::to_string(i), design);
+    d.joints[i].position =
+        joints[i].number_or("position_m", boundaries[i], Range::open(0.0, d.length));
+    joints[i].finish();
   }
 
   JsonReader tendons = root.object("tendons");

@@ -19,10 +19,6 @@
 
 namespace softdrone {
 
-// Bounds of single design values, shared by the design file reader and the study parameters.
-inline const Range kMountAngleDegRange = Range::open(0.0, 90.0);   // palm.mount_angle_deg
-inline const Range kWedgeAngleDegRange = Range::open(0.0, 180.0);  // joints[i].wedge_angle_deg
-
 // The segment lengths the ratios imply (thesis Fig. 3-2): the chain from the palm middle to the
 // tip, palm/2 + length, is split by the ratios, unit = (length + palm/2) / sum(ratios), and the
 // first segment is the metacarpal's share minus half the palm. No positivity checks.
@@ -86,6 +82,9 @@ struct FingerDesign {
   std::array<double, 4> segment_lengths() const;
   // The segment lengths implied by the ratios alone (joint centres at segment boundaries).
   std::array<double, 4> ratio_segment_lengths() const;
+  // The joint centres at those boundaries (m from the base): where a design file's joints sit
+  // unless it gives position_m, and where studies move them when the ratios change.
+  std::array<double, 3> ratio_joint_positions() const;
 
   // Volume of the solid finger with its cutouts (m^3), in closed form.
   double volume() const;
@@ -121,8 +120,10 @@ struct CutoutInequality {
 // overlapping, and the tendon attachment on the distal segment beyond the last cutout.
 const std::vector<CutoutInequality>& cutout_inequalities();
 
-// Reads and validates a design file. Throws InputError naming the file, field and allowed
-// range for any invalid value, unknown key or wrong type.
+// Reads and validates a design file (README.md, "Design file"); the values that are design
+// parameters are read through their registry entries (design_parameter_registry.hpp). Throws
+// InputError naming the file, field and allowed range for any invalid value, unknown key or
+// wrong type.
 FingerDesign load_finger_design(const std::filesystem::path& path);
 
 // Checks the cross-field constraints (cutouts inside their segments and not overlapping,

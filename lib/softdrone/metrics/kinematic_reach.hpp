@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/geometry/ratio_parameters.hpp"
 
 namespace softdrone {
 
@@ -75,20 +76,7 @@ struct RatioFingerParameters {
   std::array<double, 4> ratios{};        // metacarpal, proximal, medial, distal (> 0)
   std::array<double, 3> joint_ranges{};  // rad
 };
-// Coordinates of the ratio parameterization, for the chain rule.
-enum RatioParameter : int {
-  kRatioLength = 0,
-  kRatioPalmWidth,
-  kRatioMountAngle,
-  kRatioMetacarpal,
-  kRatioProximal,
-  kRatioMedial,
-  kRatioDistal,
-  kRatioJoint1Range,
-  kRatioJoint2Range,
-  kRatioJoint3Range,
-  kRatioParameterCount
-};
+// The coordinates of the ratio parameterization: RatioParameter of geometry/ratio_parameters.hpp.
 using RatioJacobian = Eigen::Matrix<double, kKinematicParameterCount, kRatioParameterCount>;
 // Builds the kinematic finger; JACOBIAN (optional) receives d(kinematic parameters) /
 // d(ratio parameters), so that a metric gradient g (KinematicVector) becomes g^T J.

@@ -5,7 +5,7 @@
 #include <mutex>
 
 #include "softdrone/io/input_error.hpp"
-#include "softdrone/study/design_writer.hpp"
+#include "softdrone/geometry/design_writer.hpp"
 #include "softdrone/study/fem_study_model.hpp"
 
 namespace softdrone {

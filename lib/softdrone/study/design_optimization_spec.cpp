@@ -3,7 +3,7 @@
 
 #include "softdrone/io/json_reader.hpp"
 #include "softdrone/study/design_optimizer.hpp"
-#include "softdrone/study/design_parameter_registry.hpp"
+#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/study/fem_study_model.hpp"
 
 namespace softdrone {

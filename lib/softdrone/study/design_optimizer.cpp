@@ -10,7 +10,7 @@
 #include "softdrone/io/log.hpp"
 #include "softdrone/optim/gradient_check.hpp"
 #include "softdrone/study/design_fem_refinement.hpp"
-#include "softdrone/study/design_writer.hpp"
+#include "softdrone/geometry/design_writer.hpp"
 #include "softdrone/study/sampling.hpp"
 
 namespace softdrone {

@@ -4,8 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/io/input_error.hpp"
-#include "softdrone/study/design_parameter_registry.hpp"
 
 namespace softdrone {
 
@@ -58,10 +58,8 @@ StudyDesign apply_parameters(const StudyDesign& base, const std::vector<std::str
     throw InputError(file, "segment_split", msg.str());
   }
   if (moved) {  // the joints sit at the segment boundaries the ratios imply (Fig. 3-2)
-    const auto s = d.ratio_segment_lengths();
-    d.joints[0].position = s[0];
-    d.joints[1].position = s[0] + s[1];
-    d.joints[2].position = s[0] + s[1] + s[2];
+    const auto positions = d.ratio_joint_positions();
+    for (std::size_t i = 0; i < 3; ++i) d.joints[i].position = positions[i];
   }
   validate_finger_design(d, file);
   return out;

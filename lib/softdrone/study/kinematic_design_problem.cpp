@@ -8,7 +8,7 @@
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/units.hpp"
 #include "softdrone/study/design_optimizer.hpp"
-#include "softdrone/study/design_parameter_registry.hpp"
+#include "softdrone/geometry/design_parameter_registry.hpp"
 
 namespace softdrone {
 namespace {

@@ -9,8 +9,9 @@
 
 namespace softdrone {
 
-// The design file content of DESIGN. Joint positions are written only where they differ from
-// the segment-ratio boundaries (which load_finger_design uses by default).
+// The design file content of DESIGN: the registry's parameters at their file keys
+// (design_parameter_registry.hpp), then the joint positions (only where they differ from the
+// segment-ratio boundaries, which load_finger_design uses by default), tendons and placement.
 nlohmann::json design_to_json(const FingerDesign& design, const std::string& description = "");
 
 // Writes the design file atomically.

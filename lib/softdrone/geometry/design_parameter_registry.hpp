@@ -1,21 +1,21 @@
 #pragma once
-// The one list of design parameters that studies and the optimizer vary and the design writer
-// writes (issue #16): each entry has its name, unit, bounds, a getter and a setter on a
-// StudyDesign and, where the kinematic optimizer varies it, its derivative in the ratio
-// parameterization of lib/softdrone/metrics (thesis Fig. 3-2). The joint entries are generated for
-// i = 0, 1, 2.
+// The one list of design parameters (issue #16): the design file reader (load_finger_design)
+// and writer (design_to_json), studies and the optimizer name, bound, read and write a design's
+// values through it. Each entry has its name, unit, bounds, a getter and a setter on a
+// StudyDesign, its design file key and how it is read there, and, where the kinematic optimizer
+// varies it, its derivative in the ratio parameterization (thesis Fig. 3-2). The joint entries
+// are generated for i = 0, 1, 2.
+#include <array>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "softdrone/geometry/ratio_parameters.hpp"
+#include "softdrone/geometry/study_design.hpp"
 #include "softdrone/io/json_reader.hpp"
-#include "softdrone/metrics/kinematic_reach.hpp"
-#include "softdrone/study/design_parameters.hpp"
 
 namespace softdrone {
-
-// d(ratio parameters) / d(parameter value), in the coordinates of RatioParameter.
-using RatioColumn = Eigen::Matrix<double, kRatioParameterCount, 1>;
 
 struct DesignParameter {
   enum class Kind {
@@ -29,10 +29,15 @@ struct DesignParameter {
   Range range;       // the value's own bounds; cross-field ones are validate_finger_design's
   Kind kind = Kind::value;
   bool moves_joints = false;  // a length, ratio or the palm: the joints follow the ratios
-  // The design file key ("/finger/length_m", in the parameter's unit); empty for the material.
+  // The design file key (a JSON pointer, "/finger/length_m", in the parameter's unit); empty for
+  // the segment splits and the material, which design files do not hold.
   std::string file_key;
   std::function<double(const StudyDesign&)> get;
   std::function<void(StudyDesign&, double)> set;  // Kind::value only
+  // The value in the design file (entries with a file key): from SECTION, the object holding
+  // the key, after the entries before this one were set in DESIGN. Checks RANGE; throws
+  // InputError naming the file, the field and the range.
+  std::function<double(JsonReader& section, const StudyDesign& design)> read;
   // For the kinematic optimizer's chain rule, at the base design; empty where it does not vary
   // the parameter (lengths at fixed total length, depths, material).
   std::function<RatioColumn(const FingerDesign&)> ratio_derivative;
@@ -49,5 +54,12 @@ const DesignParameter* find_design_parameter(const std::string& name);
 // SPLIT (optional) receives the proximal and distal fractions written, NaN without a split.
 bool write_parameters(StudyDesign& design, const std::vector<const DesignParameter*>& parameters,
                       const std::vector<double>& values, std::array<double, 2>* split = nullptr);
+
+// Reads into DESIGN every entry whose file key lies in SECTION, the object at SECTION_POINTER of
+// a design file ("/finger", "/joints/1"), in registry order (DesignParameter::read).
+void read_file_parameters(JsonReader& section, const std::string& section_pointer,
+                          StudyDesign& design);
+// Writes every entry with a file key into FILE at that key, in the entry's unit.
+void write_file_parameters(const StudyDesign& design, nlohmann::json& file);
 
 }  // namespace softdrone

@@ -1,4 +1,4 @@
-#include "softdrone/study/design_parameter_registry.hpp"
+#include "softdrone/geometry/design_parameter_registry.hpp"
 
 #include <cmath>
 #include <limits>
@@ -9,6 +9,9 @@
 
 namespace softdrone {
 namespace {
+// Bounds of single design values.
+const Range kMountAngleDegRange = Range::open(0.0, 90.0);   // palm.mount_angle_deg
+const Range kWedgeAngleDegRange = Range::open(0.0, 180.0);  // joints[i].wedge_angle_deg
 const char* const kSegments[4] = {"metacarpal", "proximal", "medial", "distal"};
 
 double phalanx_sum(const FingerDesign& d) {
@@ -33,7 +36,21 @@ DesignParameter field(std::string name, std::string unit, Range range, std::stri
   p.file_key = std::move(file_key);
   p.get = [ref, scale](const StudyDesign& d) { return ref(d) / scale; };
   p.set = [ref, scale](StudyDesign& d, double v) { ref(d) = v * scale; };
+  if (!p.file_key.empty()) {
+    p.read = [key = nlohmann::json::json_pointer(p.file_key).back(), range](
+                 JsonReader& section, const StudyDesign&) { return section.number(key, range); };
+  }
   return p;
+}
+
+// joints[i].depth_m, or the remaining thickness bridge_m instead (README.md, "Design file").
+double read_cutout_depth(JsonReader& joint, const StudyDesign& design) {
+  if (joint.has("depth_m") == joint.has("bridge_m")) {
+    joint.fail("", "give exactly one of depth_m (cutout depth) or bridge_m (remaining thickness)");
+  }
+  if (joint.has("depth_m")) return joint.number("depth_m", Range::positive());
+  const double thickness = design.finger.thickness;
+  return thickness - joint.number("bridge_m", Range::open(0.0, thickness));
 }
 
 std::vector<DesignParameter> make_registry() {
@@ -58,6 +75,9 @@ std::vector<DesignParameter> make_registry() {
   };
   list.push_back(field("mount_angle_deg", "deg", kMountAngleDegRange, "/palm/mount_angle_deg",
                        finger(&FingerDesign::mount_angle), kDeg));
+  list.back().read = [](JsonReader& palm, const StudyDesign&) {  // 45 degrees unless given
+    return palm.number_or("mount_angle_deg", 45.0, kMountAngleDegRange);
+  };
   list.back().ratio_derivative = [](const FingerDesign&) {
     return unit_column(kRatioMountAngle, kDeg);
   };
@@ -108,6 +128,7 @@ std::vector<DesignParameter> make_registry() {
     list.push_back(field(
         name + "depth_m", "m", Range::positive(),
         key + "depth_m", [ui](auto& d) -> auto& { return d.finger.joints[ui].depth; }));
+    list.back().read = read_cutout_depth;
   }
   list.push_back(field(
       "material.youngs_modulus", "Pa", Range::positive(), "",
@@ -162,6 +183,23 @@ bool write_parameters(StudyDesign& design, const std::vector<const DesignParamet
   r[3] = q * sum;
   if (split != nullptr) *split = {p, q};
   return moved;
+}
+
+void read_file_parameters(JsonReader& section, const std::string& section_pointer,
+                          StudyDesign& design) {
+  const nlohmann::json::json_pointer here(section_pointer);
+  for (const auto& p : design_parameters()) {
+    if (p.file_key.empty() || nlohmann::json::json_pointer(p.file_key).parent_pointer() != here) {
+      continue;
+    }
+    p.set(design, p.read(section, design));
+  }
+}
+
+void write_file_parameters(const StudyDesign& design, nlohmann::json& file) {
+  for (const auto& p : design_parameters()) {
+    if (!p.file_key.empty()) file[nlohmann::json::json_pointer(p.file_key)] = p.get(design);
+  }
 }
 
 }  // namespace softdrone

@@ -1,9 +1,9 @@
-#include "softdrone/study/design_writer.hpp"
+#include "softdrone/geometry/design_writer.hpp"
 
 #include <cmath>
 
+#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/io/atomic_file.hpp"
-#include "softdrone/study/design_parameter_registry.hpp"
 
 namespace softdrone {
 
@@ -11,14 +11,8 @@ nlohmann::json design_to_json(const FingerDesign& d, const std::string& descript
   nlohmann::json j;
   j["name"] = d.name;
   if (!description.empty()) j["description"] = description;
-  // Every registry parameter with a design file key, in its unit (the joints array grows in
-  // order: joints/0 first).
-  const StudyDesign design{d, {}};
-  for (const auto& p : design_parameters()) {
-    if (!p.file_key.empty()) j[nlohmann::json::json_pointer(p.file_key)] = p.get(design);
-  }
-  const auto s = d.ratio_segment_lengths();
-  const double boundaries[3] = {s[0], s[0] + s[1], s[0] + s[1] + s[2]};
+  write_file_parameters(StudyDesign{d, {}}, j);  // the joints array grows in order: joints/0 first
+  const auto boundaries = d.ratio_joint_positions();
   for (std::size_t i = 0; i < 3; ++i) {
     const double position = d.joints[i].position;
     if (std::abs(position - boundaries[i]) > 1e-12) j["joints"][i]["position_m"] = position;

@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "softdrone/io/input_error.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -75,20 +75,18 @@ TEST(SimulationSpec, CliRunsAndRejectsBadInputWithExitTwo) {
   const auto good = write_file(
       "hover.json",
       R"({"duration": 1.0, "reference": {"type": "setpoint", "position": [0.2, 0, 0]}})");
-  const std::string cli = SOFTDRONE_CLI;
   const auto out = dir / "out";
-  EXPECT_EQ(std::system((cli + " simulate " + good.string() + " --out " + out.string() +
-                         " --no-plots --json > /dev/null 2>&1")
-                            .c_str()),
-            0);
+  EXPECT_EQ(
+      test::run_cli("simulate " + good.string() + " --out " + out.string() + " --no-plots --json")
+          .exit_code,
+      0);
   EXPECT_TRUE(std::filesystem::exists(out / "history.h5"));
   EXPECT_TRUE(std::filesystem::exists(out / "drone.pvd"));
   const auto bad =
       write_file("bad_rate.json", R"({"control_rate_hz": -5, "reference": {"type": "setpoint"}})");
-  const int status = std::system((cli + " simulate " + bad.string() + " --out " +
-                                  (dir / "never").string() + " > /dev/null 2>&1")
-                                     .c_str());
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(
+      test::run_cli("simulate " + bad.string() + " --out " + (dir / "never").string()).exit_code,
+      2);
   EXPECT_FALSE(std::filesystem::exists(dir / "never"));
 }
 
@@ -101,19 +99,15 @@ TEST(SimulationSpec, CliReportsFemLoadSolvesAndFailsOnNonConvergedOnes) {
   write_file("fem_ok.json", scene_head + R"("solver": {"tolerance": 1e-8}})");
   write_file("fem_stuck.json",
              scene_head + R"("solver": {"max_iterations": 0, "continuation": false}})");
-  const std::string cli = SOFTDRONE_CLI;
   auto run = [&](const std::string& scene, nlohmann::json& out) {
     const auto sim = write_file("fem_sim.json", R"({"duration": 0.2, "body": {"drag": 0.3},
           "reference": {"type": "setpoint", "position": [0.2, 0, 0]},
           "load": {"type": "fem", "force_scale_N": 0, "scene": ")" +
                                                     scene + R"("}})");
-    const auto json = dir / "fem_sim_out.json";
-    const int status =
-        std::system((cli + " simulate " + sim.string() + " --out " + (dir / "fem_out").string() +
-                     " --no-plots --json > " + json.string() + " 2>/dev/null")
-                        .c_str());
-    out = nlohmann::json::parse(std::ifstream(json));
-    return WEXITSTATUS(status);
+    const test::CliResult r = test::run_cli("simulate " + sim.string() + " --out " +
+                                            (dir / "fem_out").string() + " --no-plots --json");
+    out = nlohmann::json::parse(r.out);
+    return r.exit_code;
   };
   nlohmann::json j;
   EXPECT_EQ(run("fem_ok.json", j), 0);

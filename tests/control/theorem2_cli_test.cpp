@@ -1,8 +1,6 @@
 // The `softdrone stability` command line: JSON keys, exit codes, and the study runner.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,30 +9,19 @@
 
 #include "softdrone/control/theorem2_study.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string command = std::string(SOFTDRONE_CLI) + " stability " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) r.out += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+// `softdrone stability ARGS`.
+test::CliResult run_cli(const std::string& args) {
+  return test::run_cli("stability " + args);
 }
 
 TEST(Theorem2Cli, JsonHasTheIssueKeys) {
-  const CliRun r = run_cli(
+  const test::CliResult r = run_cli(
       "--kv 5.6 --kr 8.81 --kw 2.54 --mass 1 --inertia 0.08 --mL 0.02 "
       "--load soft:0.5 --theta-d 0.4 --theta0 -0.2 --duration 4 --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -54,7 +41,7 @@ TEST(Theorem2Cli, JsonHasTheIssueKeys) {
 }
 
 TEST(Theorem2Cli, RigidLoadSitsOnTheLowerBound) {
-  const CliRun r = run_cli("--load rigid --mL 0.1 --theta-d -0.5 --duration 2 --json");
+  const test::CliResult r = run_cli("--load rigid --mL 0.1 --theta-d -0.5 --duration 2 --json");
   ASSERT_EQ(r.exit_code, 0);
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(std::abs(j["theta_eq"].get<double>()), j["theta_eq_lower"].get<double>(), 1e-14);
@@ -67,7 +54,7 @@ TEST(Theorem2Cli, BadParametersExitTwo) {
            "--kv 0", "--kr -1", "--kw 0", "--mass -2", "--inertia 0", "--mL -0.1",
            "--theta-d 1.5708", "--theta-d -2", "--theta0 1.6", "--duration 0", "--load soft:-1",
            "--load bogus", "--load table:no.json", "--config /nonexistent.json", out}) {
-    const CliRun r = run_cli(args + " --json");
+    const test::CliResult r = run_cli(args + " --json");
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_TRUE(r.out.empty()) << args;  // nothing on stdout when the input is rejected
   }

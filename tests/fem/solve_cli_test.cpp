@@ -1,8 +1,6 @@
 // softdrone solve: JSON contract, HDF5 layout, exit codes (0 converged, 1 not, 2 bad input).
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -10,6 +8,7 @@
 #include <string>
 
 #include "softdrone/io/hdf5_file.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -17,27 +16,13 @@ namespace {
 
 const std::filesystem::path kData = std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "tests/data/fem";
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string command = std::string(SOFTDRONE_CLI) + " " + args + " 2>/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
 TEST(SolveCli, WritesTheResultLayoutAndPrintsOneJsonObject) {
   const test::TempDir dir("softdrone_solve_cli");
   const auto h5 = dir / "beam.h5", vtu = dir / "beam.vtu";
-  const CliRun r = run_cli("solve " + (kData / "beam_tendon.json").string() + " --out " +
-                           h5.string() + " --vtu " + vtu.string() + " --json");
-  ASSERT_EQ(r.code, 0) << r.out;
+  const test::CliResult r =
+      test::run_cli("solve " + (kData / "beam_tendon.json").string() + " --out " + h5.string() +
+                    " --vtu " + vtu.string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "converged");
   EXPECT_LE(j["residual"].get<double>(), 1e-9);
@@ -70,9 +55,9 @@ TEST(SolveCli, NotConvergedIsExitOneWithStatusAndBadInputIsExitTwo) {
   // One direct iteration is not enough; the continuation gets there and says so.
   const auto continued = dir / "continued.json";
   std::ofstream(continued) << text;
-  const CliRun c =
-      run_cli("solve " + continued.string() + " --out " + (dir / "c.h5").string() + " --json");
-  EXPECT_EQ(c.code, 0) << c.out;
+  const test::CliResult c = test::run_cli("solve " + continued.string() + " --out " +
+                                          (dir / "c.h5").string() + " --json");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
   const nlohmann::json cj = nlohmann::json::parse(c.out);
   EXPECT_EQ(cj["status"], "converged");
   EXPECT_EQ(cj["continued"], true);
@@ -83,15 +68,15 @@ TEST(SolveCli, NotConvergedIsExitOneWithStatusAndBadInputIsExitTwo) {
   text.replace(text.find(solver), solver.size(), solver + "\"continuation\": false, ");
   const auto scene = dir / "one_iteration.json";
   std::ofstream(scene) << text;
-  const CliRun r =
-      run_cli("solve " + scene.string() + " --out " + (dir / "one.h5").string() + " --json");
-  EXPECT_EQ(r.code, 1);
+  const test::CliResult r =
+      test::run_cli("solve " + scene.string() + " --out " + (dir / "one.h5").string() + " --json");
+  EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "max_iterations");
   const auto bad = dir / "bad.json";
   std::ofstream(bad) << "{\"mesh\": \"nowhere.msh\", \"pins\": \"mount\"}";
   const auto none = dir / "none.h5";
   std::filesystem::remove(none);
-  EXPECT_EQ(run_cli("solve " + bad.string() + " --out " + none.string()).code, 2);
+  EXPECT_EQ(test::run_cli("solve " + bad.string() + " --out " + none.string()).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(none));  // nothing written for rejected input
 }
 

@@ -10,6 +10,7 @@
 #include "softdrone/optim/gradient_check.hpp"
 #include "softdrone/study/design_optimizer.hpp"
 #include "softdrone/study/fem_study_model.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -164,10 +165,9 @@ TEST(DesignOptimizer, BadOptimizationFilesNameTheField) {
     EXPECT_NE(std::string(e.what()).find("variables[0].name"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("total length is fixed"), std::string::npos) << e.what();
   }
-  const std::string command = std::string(SOFTDRONE_CLI) + " optimize " + p.string() + " --out " +
-                              scratch("bad_out").string() + " >/dev/null 2>&1";
-  const int rc = std::system(command.c_str());
-  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_EQ(
+      test::run_cli("optimize " + p.string() + " --out " + scratch("bad_out").string()).exit_code,
+      2);
   EXPECT_FALSE(fs::exists(scratch("bad_out")));
 }
 

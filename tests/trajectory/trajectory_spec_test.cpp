@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <fstream>
 
 #include "softdrone/io/input_error.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -64,14 +64,13 @@ TEST(TrajectorySpec, BadSpecsNameFileAndField) {
 TEST(TrajectorySpec, CliWritesOutputsAndExitsTwoOnBadInput) {
   // Its own folder: this test once relied on another test having created the spec folder.
   const test::TempDir dir("softdrone_trajectory_cli");
-  const std::string cli = SOFTDRONE_CLI;
   const std::string good =
       (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "studies/trajectory_grasp.json").string();
   const auto h5 = dir / "t.h5", csv = dir / "t.csv";
-  const std::string cmd = cli + " trajectory " + good + " --out " + h5.string() + " --csv " +
-                          csv.string() + " --json > " + (dir / "out.json").string() +
-                          " 2>/dev/null";
-  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(test::run_cli("trajectory " + good + " --out " + h5.string() + " --csv " +
+                          csv.string() + " --json")
+                .exit_code,
+            0);
   EXPECT_TRUE(std::filesystem::exists(h5));
   std::ifstream in(csv);
   std::string header;
@@ -80,10 +79,8 @@ TEST(TrajectorySpec, CliWritesOutputsAndExitsTwoOnBadInput) {
   const auto bad = write_spec("repeated.json",
                               R"({"waypoints": [{"t": 0, "p": [0,0,0]}, {"t": 0, "p": [0,0,0]}]})");
   const auto bad_out = dir / "never.h5";
-  const std::string bad_cmd =
-      cli + " trajectory " + bad.string() + " --out " + bad_out.string() + " 2>/dev/null";
-  const int status = std::system(bad_cmd.c_str());
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(test::run_cli("trajectory " + bad.string() + " --out " + bad_out.string()).exit_code,
+            2);
   EXPECT_FALSE(std::filesystem::exists(bad_out));  // nothing written on rejected input
 }
 

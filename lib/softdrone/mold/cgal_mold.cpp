@@ -162,6 +162,71 @@ Channel key_channel(const Eigen::Vector3d& base, double base_radius, double tip_
           base_radius + slope * depth, tip_radius};
 }
 
+// Cutters pass this far beyond the faces they cut (m).
+constexpr double kOver = 0.001;
+
+// The top half: the box above the parting plane minus the finger's bounding box (a pocket open
+// at z = 0), minus the tube holes in its end walls, spout, vents, pilot hole and key sockets.
+ExactMesh top_half(const MoldLayout& layout, int sides) {
+  const Eigen::Vector3d lo = layout.outer_box.min(), hi = layout.outer_box.max();
+  const Eigen::Vector3d flo = layout.finger_box.min(), fhi = layout.finger_box.max();
+  ExactMesh top = to_cgal<ExactMesh>(box_surface({Eigen::Vector3d(lo.x(), lo.y(), 0.0), hi}));
+  ExactMesh pocket =
+      to_cgal<ExactMesh>(box_surface({Eigen::Vector3d(flo.x(), flo.y(), -kOver), fhi}));
+  top = exact_boolean(top, pocket, BooleanOperation::difference_of, "top pocket");
+  std::vector<Channel> top_cutters = layout.tendon_holes;
+  top_cutters.push_back(layout.spout);
+  for (const auto& v : layout.vents) top_cutters.push_back(v);
+  if (layout.pilot) top_cutters.push_back(*layout.pilot);
+  for (const auto& key : layout.keys) {
+    top_cutters.push_back(key_channel(key.base_center, key.socket_base_radius,
+                                      key.socket_tip_radius, key.socket_height, kOver));
+    top_cutters.back().name = "key socket";
+  }
+  for (const auto& group : grouped(top_cutters, sides)) {
+    top = exact_boolean(top, group, BooleanOperation::difference_of, "top holes and sockets");
+  }
+  return top;
+}
+
+// The bottom half: the plate below z = 0 and a slab over the finger's footprint up to slab_top
+// (above every cutout apex) minus the FINGER: the plate with the cutout wedges. Then the keys,
+// and the tube holes through the wedges.
+ExactMesh bottom_half(const MoldLayout& layout, const TriMesh& finger, int sides) {
+  const Eigen::Vector3d lo = layout.outer_box.min(), hi = layout.outer_box.max();
+  const Eigen::Vector3d flo = layout.finger_box.min(), fhi = layout.finger_box.max();
+  ExactMesh bottom = to_cgal<ExactMesh>(box_surface({lo, Eigen::Vector3d(hi.x(), hi.y(), 0.0)}));
+  ExactMesh slab =
+      to_cgal<ExactMesh>(box_surface({Eigen::Vector3d(flo.x(), flo.y(), -kOver),
+                                      Eigen::Vector3d(fhi.x(), fhi.y(), layout.slab_top)}));
+  bottom = exact_boolean(bottom, slab, BooleanOperation::union_of, "bottom slab");
+  std::vector<Channel> keys;
+  for (const auto& key : layout.keys) {
+    keys.push_back(
+        key_channel(key.base_center, key.base_radius, key.tip_radius, key.height, kOver));
+  }
+  for (const auto& group : grouped(keys, sides)) {
+    bottom = exact_boolean(bottom, group, BooleanOperation::union_of, "bottom keys");
+  }
+  bottom = exact_boolean(bottom, to_cgal<ExactMesh>(finger), BooleanOperation::difference_of,
+                         "bottom minus finger");
+  for (const auto& group : grouped(layout.tendon_holes, sides)) {
+    bottom = exact_boolean(bottom, group, BooleanOperation::difference_of, "bottom tube holes");
+  }
+  return bottom;
+}
+
+// No overlap: the union's volume is the sum of the volumes (exact meshes), for the two parts
+// and for the parts with the finger (the cavity).
+void measure_overlaps(Mold& mold, const ExactMesh& top, const ExactMesh& bottom) {
+  const double v_top = exact_volume(top), v_bottom = exact_volume(bottom);
+  const ExactMesh parts = exact_boolean(top, bottom, BooleanOperation::union_of, "overlap check");
+  mold.part_overlap_volume = v_top + v_bottom - exact_volume(parts);
+  const ExactMesh all = exact_boolean(parts, to_cgal<ExactMesh>(mold.finger),
+                                      BooleanOperation::union_of, "finger overlap check");
+  mold.finger_overlap_volume = v_top + v_bottom + mold.cavity_volume - exact_volume(all);
+}
+
 // The part's print pose and its float32 millimetre mesh, checked as it will be written.
 void finish_part(MoldPart& part) {
   const FlatFace face = largest_flat_face(part.assembled, 1e-9);
@@ -174,6 +239,38 @@ void finish_part(MoldPart& part) {
   }
   part.check = check_cgal(to_cgal<InexactMesh>(part.print));
   part.check.volume *= 1e-9;  // mm^3 -> m^3
+}
+
+// The parts as they will be written, each checked (mold.valid, mold.status), then the overlaps
+// against a tolerance of 1e-3 mm^3, far below any printable feature.
+void add_checked_parts(Mold& mold, const ExactMesh& top, const ExactMesh& bottom) {
+  std::vector<std::pair<std::string, const ExactMesh*>> named = {{"top", &top},
+                                                                 {"bottom", &bottom}};
+  mold.valid = true;
+  mold.status = "ok";
+  for (const auto& [name, mesh] : named) {
+    // Checked as written (float32 mm, re-read into an Epick mesh): what the printer gets.
+    MoldPart part;
+    part.name = name;
+    part.assembled = to_plain(*mesh);
+    finish_part(part);
+    if (!part.check.ok()) {
+      mold.valid = false;
+      mold.status = "part " + name + " failed its checks: " + part.check.failures();
+    }
+    mold.parts.push_back(std::move(part));
+  }
+  const double tolerance = 1e-12;
+  if (mold.valid && std::abs(mold.part_overlap_volume) > tolerance) {
+    mold.valid = false;
+    mold.status =
+        "the parts overlap by " + std::to_string(mold.part_overlap_volume * 1e9) + " mm^3";
+  }
+  if (mold.valid && std::abs(mold.finger_overlap_volume) > tolerance) {
+    mold.valid = false;
+    mold.status = "the parts overlap the cavity by " +
+                  std::to_string(mold.finger_overlap_volume * 1e9) + " mm^3";
+  }
 }
 
 }  // namespace
@@ -212,89 +309,11 @@ Mold make_mold(const FingerDesign& design, const MoldOptions& options) {
   mold.silicone_volume = mold.cavity_volume - mold.tube_volume;
   mold.silicone_mass = mold.silicone_volume * kDragonSkin30Density;
 
-  const MoldLayout& layout = mold.layout;
-  const int sides = options.circle_segments;
-  const double over = 0.001;  // cutters pass this far beyond the faces they cut
-  const Eigen::Vector3d lo = layout.outer_box.min(), hi = layout.outer_box.max();
-  const Eigen::Vector3d flo = layout.finger_box.min(), fhi = layout.finger_box.max();
   try {
-    // Top: the box above the parting plane minus the finger's bounding box (a pocket open at
-    // z = 0), minus the tube holes in its end walls, spout, vents, pilot hole and key sockets.
-    ExactMesh top = to_cgal<ExactMesh>(box_surface({Eigen::Vector3d(lo.x(), lo.y(), 0.0), hi}));
-    ExactMesh pocket =
-        to_cgal<ExactMesh>(box_surface({Eigen::Vector3d(flo.x(), flo.y(), -over), fhi}));
-    top = exact_boolean(top, pocket, BooleanOperation::difference_of, "top pocket");
-    std::vector<Channel> top_cutters = layout.tendon_holes;
-    top_cutters.push_back(layout.spout);
-    for (const auto& v : layout.vents) top_cutters.push_back(v);
-    if (layout.pilot) top_cutters.push_back(*layout.pilot);
-    for (const auto& key : layout.keys) {
-      top_cutters.push_back(key_channel(key.base_center, key.socket_base_radius,
-                                        key.socket_tip_radius, key.socket_height, over));
-      top_cutters.back().name = "key socket";
-    }
-    for (const auto& group : grouped(top_cutters, sides)) {
-      top = exact_boolean(top, group, BooleanOperation::difference_of, "top holes and sockets");
-    }
-
-    // Bottom: the plate below z = 0 and a slab over the finger's footprint up to slab_top
-    // (above every cutout apex) minus the finger: the plate with the cutout wedges. Then the
-    // keys, and the tube holes through the wedges.
-    ExactMesh bottom = to_cgal<ExactMesh>(box_surface({lo, Eigen::Vector3d(hi.x(), hi.y(), 0.0)}));
-    ExactMesh slab =
-        to_cgal<ExactMesh>(box_surface({Eigen::Vector3d(flo.x(), flo.y(), -over),
-                                        Eigen::Vector3d(fhi.x(), fhi.y(), layout.slab_top)}));
-    bottom = exact_boolean(bottom, slab, BooleanOperation::union_of, "bottom slab");
-    std::vector<Channel> keys;
-    for (const auto& key : layout.keys) {
-      keys.push_back(
-          key_channel(key.base_center, key.base_radius, key.tip_radius, key.height, over));
-    }
-    for (const auto& group : grouped(keys, sides)) {
-      bottom = exact_boolean(bottom, group, BooleanOperation::union_of, "bottom keys");
-    }
-    bottom = exact_boolean(bottom, to_cgal<ExactMesh>(mold.finger), BooleanOperation::difference_of,
-                           "bottom minus finger");
-    for (const auto& group : grouped(layout.tendon_holes, sides)) {
-      bottom = exact_boolean(bottom, group, BooleanOperation::difference_of, "bottom tube holes");
-    }
-
-    // No overlap: the union's volume is the sum of the volumes (exact meshes).
-    const double v_top = exact_volume(top), v_bottom = exact_volume(bottom);
-    const ExactMesh parts = exact_boolean(top, bottom, BooleanOperation::union_of, "overlap check");
-    mold.part_overlap_volume = v_top + v_bottom - exact_volume(parts);
-    const ExactMesh all = exact_boolean(parts, to_cgal<ExactMesh>(mold.finger),
-                                        BooleanOperation::union_of, "finger overlap check");
-    mold.finger_overlap_volume = v_top + v_bottom + mold.cavity_volume - exact_volume(all);
-
-    std::vector<std::pair<std::string, const ExactMesh*>> named = {{"top", &top},
-                                                                   {"bottom", &bottom}};
-    mold.valid = true;
-    mold.status = "ok";
-    for (const auto& [name, mesh] : named) {
-      // Checked as written (float32 mm, re-read into an Epick mesh): what the printer gets.
-      MoldPart part;
-      part.name = name;
-      part.assembled = to_plain(*mesh);
-      finish_part(part);
-      if (!part.check.ok()) {
-        mold.valid = false;
-        mold.status = "part " + name + " failed its checks: " + part.check.failures();
-      }
-      mold.parts.push_back(std::move(part));
-    }
-    // Overlap tolerance: 1e-3 mm^3, far below any printable feature.
-    const double tolerance = 1e-12;
-    if (mold.valid && std::abs(mold.part_overlap_volume) > tolerance) {
-      mold.valid = false;
-      mold.status =
-          "the parts overlap by " + std::to_string(mold.part_overlap_volume * 1e9) + " mm^3";
-    }
-    if (mold.valid && std::abs(mold.finger_overlap_volume) > tolerance) {
-      mold.valid = false;
-      mold.status = "the parts overlap the cavity by " +
-                    std::to_string(mold.finger_overlap_volume * 1e9) + " mm^3";
-    }
+    const ExactMesh top = top_half(mold.layout, options.circle_segments);
+    const ExactMesh bottom = bottom_half(mold.layout, mold.finger, options.circle_segments);
+    measure_overlaps(mold, top, bottom);
+    add_checked_parts(mold, top, bottom);
   } catch (const ComputationError& e) {
     mold.valid = false;
     mold.status = e.what();

@@ -15,14 +15,6 @@
 namespace softdrone {
 namespace {
 
-Eigen::VectorXd apply(const Eigen::MatrixXd& nodes, const Eigen::Matrix3d& a,
-                      const Eigen::Vector3d& t) {
-  Eigen::VectorXd y(3 * nodes.rows());
-  for (Eigen::Index i = 0; i < nodes.rows(); ++i)
-    y.segment<3>(3 * i) = a * nodes.row(i).transpose() + t;
-  return y;
-}
-
 TEST(EnergyProperties, ZeroEnergyAndForceAtRestWithoutLoads) {
   const TetMesh mesh = structured_box_mesh({0.05, 0.02, 0.01}, {5, 2, 2});
   const NeoHookeanEnergy energy(mesh, Material{});
@@ -30,7 +22,7 @@ TEST(EnergyProperties, ZeroEnergyAndForceAtRestWithoutLoads) {
   // At rest, and at the rest shape moved rigidly.
   for (unsigned seed : {0u, 7u}) {
     const Eigen::Matrix3d r = seed ? test::random_rotation(seed) : Eigen::Matrix3d::Identity();
-    const Eigen::VectorXd y = apply(mesh.nodes, r, Eigen::Vector3d(seed * 0.1, 0.5, -0.2));
+    const Eigen::VectorXd y = test::affine(mesh.nodes, r, Eigen::Vector3d(seed * 0.1, 0.5, -0.2));
     Eigen::VectorXd g;
     const double e = assembler.gradient(y, g);
     // Round-off scale: mu V for the energy, mu * (cross-section) for forces.
@@ -51,23 +43,8 @@ TEST(EnergyProperties, InvariantToRigidMotions) {
   const TetMesh mesh = structured_box_mesh({0.05, 0.02, 0.01}, {5, 2, 2});
   const NeoHookeanEnergy energy(mesh, Material{});
   const SparseAssembler assembler(static_cast<int>(mesh.nodes.rows()), {&energy});
-  const Eigen::VectorXd deformed =
-      test::perturbed(apply(mesh.nodes, Eigen::Matrix3d::Identity(), {0, 0, 0}), 4e-4, 3);
-  Eigen::VectorXd g0, g1;
-  const double e0 = assembler.gradient(deformed, g0);
-  ASSERT_GT(e0, 0.0);
-  for (unsigned seed = 1; seed <= 3; ++seed) {
-    const Eigen::Matrix3d r = test::random_rotation(seed);
-    Eigen::VectorXd moved(deformed.size());
-    for (Eigen::Index i = 0; i < deformed.size() / 3; ++i)
-      moved.segment<3>(3 * i) = r * deformed.segment<3>(3 * i) + Eigen::Vector3d(1.0, -2.0, 0.5);
-    const double e1 = assembler.gradient(moved, g1);
-    EXPECT_NEAR(e1, e0, 1e-9 * e0);
-    double worst = 0.0;
-    for (Eigen::Index i = 0; i < deformed.size() / 3; ++i)
-      worst = std::max(worst, (g1.segment<3>(3 * i) - r * g0.segment<3>(3 * i)).norm());
-    EXPECT_LT(worst, 1e-8 * g0.cwiseAbs().maxCoeff());
-  }
+  const Eigen::VectorXd deformed = test::perturbed(test::flat(mesh.nodes), 4e-4, 3);
+  test::expect_invariant_to_rigid_motions(assembler, deformed);
 }
 
 TEST(EnergyProperties, HomogeneousStretchPatchTestMatchesClosedForm) {
@@ -78,7 +55,7 @@ TEST(EnergyProperties, HomogeneousStretchPatchTestMatchesClosedForm) {
   const SparseAssembler assembler(static_cast<int>(mesh.nodes.rows()), {&energy});
   Eigen::Matrix3d f;
   f << 1.10, 0.04, 0.00, 0.02, 0.95, 0.03, -0.01, 0.00, 1.05;
-  const Eigen::VectorXd y = apply(mesh.nodes, f, {0.01, 0.02, 0.03});
+  const Eigen::VectorXd y = test::affine(mesh.nodes, f, {0.01, 0.02, 0.03});
   Eigen::VectorXd g;
   const double e = assembler.gradient(y, g);
   const double volume = size.prod();

@@ -1,9 +1,13 @@
 #pragma once
-// Shared fixtures for the FEM tests: small structured boxes, beams and seeded perturbations.
+// Shared fixtures for the FEM tests: small structured boxes, beams, seeded perturbations and
+// the rigid-motion invariance check of an energy.
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -11,6 +15,7 @@
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/fem/fem_model.hpp"
 #include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/fem/sparse_assembler.hpp"
 #include "softdrone/mesh/structured_box_mesh.hpp"
 
 namespace softdrone::test {
@@ -70,6 +75,37 @@ inline Eigen::Matrix3d random_rotation(unsigned seed) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
   return q.normalized().toRotationMatrix();
+}
+
+// NODES (rows) mapped by x -> A x + T, as one node-major vector x0 y0 z0 x1 ...
+inline Eigen::VectorXd affine(const Eigen::MatrixXd& nodes, const Eigen::Matrix3d& a,
+                              const Eigen::Vector3d& t) {
+  Eigen::VectorXd y(3 * nodes.rows());
+  for (Eigen::Index i = 0; i < nodes.rows(); ++i)
+    y.segment<3>(3 * i) = a * nodes.row(i).transpose() + t;
+  return y;
+}
+
+// Frame indifference: ASSEMBLER's energy at DEFORMED (> 0) is unchanged by three seeded rigid
+// motions, and its gradient turns with the rotation.
+inline void expect_invariant_to_rigid_motions(const SparseAssembler& assembler,
+                                              const Eigen::VectorXd& deformed) {
+  Eigen::VectorXd g0, g1;
+  const double e0 = assembler.gradient(deformed, g0);
+  ASSERT_GT(e0, 0.0);
+  ASSERT_TRUE(std::isfinite(e0));
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const Eigen::Matrix3d r = test::random_rotation(seed);
+    Eigen::VectorXd moved(deformed.size());
+    for (Eigen::Index i = 0; i < deformed.size() / 3; ++i)
+      moved.segment<3>(3 * i) = r * deformed.segment<3>(3 * i) + Eigen::Vector3d(1.0, -2.0, 0.5);
+    const double e1 = assembler.gradient(moved, g1);
+    EXPECT_NEAR(e1, e0, 1e-9 * e0);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < deformed.size() / 3; ++i)
+      worst = std::max(worst, (g1.segment<3>(3 * i) - r * g0.segment<3>(3 * i)).norm());
+    EXPECT_LT(worst, 1e-8 * g0.cwiseAbs().maxCoeff());
+  }
 }
 
 // The lower triangle of a box Hessian (20 x 2 x 3 cells, 1 % stretched: positive definite).

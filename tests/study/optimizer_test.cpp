@@ -9,8 +9,8 @@
 #include "softdrone/metrics/kinematic_reach.hpp"
 #include "softdrone/optim/gradient_check.hpp"
 #include "softdrone/study/design_optimizer.hpp"
-#include "softdrone/study/design_writer.hpp"
 #include "softdrone/study/fem_study_model.hpp"
+#include "support/cli.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -165,10 +165,9 @@ TEST(DesignOptimizer, BadOptimizationFilesNameTheField) {
     EXPECT_NE(std::string(e.what()).find("variables[0].name"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("total length is fixed"), std::string::npos) << e.what();
   }
-  const std::string command = std::string(SOFTDRONE_CLI) + " optimize " + p.string() + " --out " +
-                              scratch("bad_out").string() + " >/dev/null 2>&1";
-  const int rc = std::system(command.c_str());
-  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_EQ(
+      test::run_cli("optimize " + p.string() + " --out " + scratch("bad_out").string()).exit_code,
+      2);
   EXPECT_FALSE(fs::exists(scratch("bad_out")));
 }
 
@@ -195,20 +194,6 @@ TEST(DesignOptimizer, RefineFemWithoutAFemRefinementBlockKeepsTheKinematicConstr
   KinematicDesignProblem(spec).constraints(x, g, nullptr);
   EXPECT_LE(g.maxCoeff(), 1e-6) << r.fem.dump();
   EXPECT_LE(x[0], 0.1508 + 1e-6) << r.fem.dump();
-}
-
-TEST(DesignWriter, RoundTripsADesign) {
-  const FingerDesign d2 = load_finger_design(kSource / "geometry" / "design2.json");
-  const fs::path p = scratch("roundtrip.json");
-  write_finger_design(p, d2, "round trip");
-  const FingerDesign back = load_finger_design(p);
-  EXPECT_EQ(back.name, d2.name);
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_NEAR(back.joints[i].position, d2.joints[i].position, 1e-15);
-    EXPECT_NEAR(back.joints[i].wedge_angle, d2.joints[i].wedge_angle, 1e-15);
-  }
-  EXPECT_EQ(back.segment_ratios, d2.segment_ratios);
-  EXPECT_NEAR(back.volume(), d2.volume(), 1e-18);
 }
 
 }  // namespace

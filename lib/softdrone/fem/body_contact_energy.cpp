@@ -135,14 +135,28 @@ void BodyContactEnergy::active_elements(const Eigen::VectorXd& y, std::vector<in
   }
 }
 
-bool BodyContactEnergy::touching(const Eigen::VectorXd& y) const {
-  for (const std::vector<int>& near : near_pairs(y, m_margin))
-    if (!near.empty()) return true;
-  return penetrating_nodes(y) > 0;
+std::vector<std::pair<int, int>> BodyContactEnergy::touching_bodies(
+    const Eigen::VectorXd& y) const {
+  std::set<std::pair<int, int>> pairs;
+  auto add = [&](int a, int b) { pairs.insert({std::min(a, b), std::max(a, b)}); };
+  const std::vector<std::vector<int>> near = near_pairs(y, m_margin);
+  for (std::size_t i = 0; i < near.size(); ++i)
+    for (int t : near[i]) add(m_node_body[i], m_triangles[static_cast<std::size_t>(t)].body);
+  const std::vector<int> inside = penetrated_bodies(y);
+  for (std::size_t i = 0; i < inside.size(); ++i)
+    if (inside[i] >= 0) add(m_node_body[i], inside[i]);
+  return {pairs.begin(), pairs.end()};
 }
 
 int BodyContactEnergy::penetrating_nodes(const Eigen::VectorXd& y) const {
-  if (m_meshes.size() < 2) return 0;
+  const std::vector<int> inside = penetrated_bodies(y);
+  return static_cast<int>(
+      std::count_if(inside.begin(), inside.end(), [](int b) { return b >= 0; }));
+}
+
+std::vector<int> BodyContactEnergy::penetrated_bodies(const Eigen::VectorXd& y) const {
+  std::vector<int> inside(m_nodes.size(), -1);
+  if (m_meshes.size() < 2) return inside;
   // Tets of every body in a grid of about their size; each boundary node is tested against the
   // tets of the other bodies in its cell.
   struct TetRef {
@@ -153,7 +167,7 @@ int BodyContactEnergy::penetrating_nodes(const Eigen::VectorXd& y) const {
   for (std::size_t b = 0; b < m_meshes.size(); ++b)
     for (Eigen::Index t = 0; t < m_meshes[b].tets.rows(); ++t)
       tets.push_back({static_cast<int>(b), static_cast<int>(t)});
-  if (tets.empty()) return 0;
+  if (tets.empty()) return inside;
   auto corner = [&](const TetRef& r, int k) {
     return node(y, m_offsets[static_cast<std::size_t>(r.body)] +
                        m_meshes[static_cast<std::size_t>(r.body)].tets(r.tet, k));
@@ -169,7 +183,6 @@ int BodyContactEnergy::penetrating_nodes(const Eigen::VectorXd& y) const {
   }
   AabbGrid grid(size / static_cast<double>(tets.size()));
   for (std::size_t i = 0; i < tets.size(); ++i) grid.insert(static_cast<int>(i), low[i], high[i]);
-  int count = 0;
   for (std::size_t i = 0; i < m_nodes.size(); ++i) {
     const Eigen::Vector3d p = node(y, m_nodes[i]);
     for (int t : grid.candidates(p)) {
@@ -178,12 +191,12 @@ int BodyContactEnergy::penetrating_nodes(const Eigen::VectorXd& y) const {
       const auto ti = static_cast<std::size_t>(t);
       if ((p.array() < low[ti].array()).any() || (p.array() > high[ti].array()).any()) continue;
       if (inside_tet(p, corner(r, 0), corner(r, 1), corner(r, 2), corner(r, 3))) {
-        ++count;
+        inside[i] = r.body;
         break;
       }
     }
   }
-  return count;
+  return inside;
 }
 
 BodyContactState BodyContactEnergy::state(const Eigen::VectorXd& y) const {

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "softdrone/fem/contact_options.hpp"
@@ -61,9 +62,11 @@ class BodyContactEnergy final : public ElementEnergy {
   void clear_candidates();
   // The candidates closer than the margin at Y, in element order, into ACTIVE.
   void active_elements(const Eigen::VectorXd& y, std::vector<int>& active) const;
-  // Whether some pair of different bodies (candidate or not) is closer than the margin at Y, or
-  // a node has passed into another body: then the bodies' equilibria are coupled.
-  bool touching(const Eigen::VectorXd& y) const;
+  // The pairs of bodies (a < b) of which a boundary node of one is closer than the margin to a
+  // boundary triangle of the other at Y (candidate or not), or inside one of its tets: their
+  // equilibria are coupled. Sorted.
+  std::vector<std::pair<int, int>> touching_bodies(const Eigen::VectorXd& y) const;
+  bool touching(const Eigen::VectorXd& y) const { return !touching_bodies(y).empty(); }
   // Boundary nodes inside a tet of another body at Y (0 for an admissible state).
   int penetrating_nodes(const Eigen::VectorXd& y) const;
   BodyContactState state(const Eigen::VectorXd& y) const;
@@ -76,6 +79,8 @@ class BodyContactEnergy final : public ElementEnergy {
   // (node, triangle) pairs of different bodies closer than RADIUS at Y, as triangle indices per
   // boundary node (m_nodes order).
   std::vector<std::vector<int>> near_pairs(const Eigen::VectorXd& y, double radius) const;
+  // For each boundary node (m_nodes order) the first other body it is inside at Y, or -1.
+  std::vector<int> penetrated_bodies(const Eigen::VectorXd& y) const;
 
   std::vector<TetMesh> m_meshes;
   std::vector<int> m_offsets;

@@ -137,15 +137,25 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     m_body_summaries[static_cast<std::size_t>(b)] =
         m_paths[static_cast<std::size_t>(b)]->solve(loads, initial, deadline);
   });
-  SolveSummary total;
   m_in_contact = false;
-  if (m_contact_test && m_contact_test->touching(assembled_positions())) {
-    total = solve_in_contact(loads, warm_start, deadline);
-    total.solve_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    m_summary = total;
-    return total;
+  m_group_of.assign(m_models.size(), nullptr);
+  if (m_contact_test) {
+    // Bodies that touch are solved again together, each group on a worker of its own.
+    const std::vector<std::vector<int>> groups = touching_groups();
+    std::vector<SolveSummary> summaries(groups.size());
+    for (const std::vector<int>& bodies : groups) m_groups[bodies];  // made before the threads
+    for_each_body(static_cast<int>(groups.size()), [&](int g) {
+      summaries[static_cast<std::size_t>(g)] =
+          solve_group(groups[static_cast<std::size_t>(g)], loads, warm_start, deadline);
+    });
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (int b : groups[g]) {
+        m_group_of[static_cast<std::size_t>(b)] = &m_groups.at(groups[g]);
+        m_body_summaries[static_cast<std::size_t>(b)] = summaries[g];
+      }
+    m_in_contact = !groups.empty();
   }
+  SolveSummary total;
   total.status = SolveStatus::converged;
   for (const SolveSummary& s : m_body_summaries) {
     if (!s.converged() && total.converged()) total.status = s.status;
@@ -164,37 +174,78 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
   return total;
 }
 
-SolveSummary EquilibriumSolver::solve_in_contact(const BodyLoads& loads,
-                                                 const Eigen::MatrixXd* warm_start,
-                                                 std::chrono::steady_clock::time_point deadline) {
-  if (!m_coupled) {
-    std::vector<FemModel*> models;
-    for (auto& m : m_models) models.push_back(m.get());
-    m_coupled = std::make_unique<CoupledBodiesProblem>(std::move(models), m_youngs_modulus,
-                                                       m_contact_options);
-    m_coupled_loop = std::make_unique<NewtonLoop>(*m_coupled, options());
-    m_coupled_path = std::make_unique<EquilibriumContinuation>(*m_coupled, *m_coupled_loop,
-                                                               "fingers in contact");
+std::vector<std::vector<int>> EquilibriumSolver::touching_groups() const {
+  // Connected components of the touching pairs (union-find over the bodies).
+  std::vector<int> root(m_models.size());
+  for (std::size_t b = 0; b < root.size(); ++b) root[b] = static_cast<int>(b);
+  auto find = [&](int b) {
+    while (root[static_cast<std::size_t>(b)] != b) b = root[static_cast<std::size_t>(b)];
+    return b;
+  };
+  for (const auto& [a, b] : m_contact_test->touching_bodies(assembled_positions()))
+    root[static_cast<std::size_t>(std::max(find(a), find(b)))] = std::min(find(a), find(b));
+  std::map<int, std::vector<int>> components;
+  for (int b = 0; b < num_bodies(); ++b) components[find(b)].push_back(b);
+  std::vector<std::vector<int>> groups;
+  for (auto& [r, bodies] : components)
+    if (bodies.size() > 1) groups.push_back(std::move(bodies));
+  return groups;
+}
+
+Eigen::VectorXd EquilibriumSolver::gather(const std::vector<int>& bodies,
+                                          const Eigen::VectorXd& y) const {
+  Eigen::Index size = 0;
+  for (int b : bodies) size += model(b).num_dofs();
+  Eigen::VectorXd out(size);
+  Eigen::Index at = 0;
+  for (int b : bodies) {
+    out.segment(at, model(b).num_dofs()) =
+        y.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs());
+    at += model(b).num_dofs();
   }
-  m_coupled_loop->set_options(options());
-  log_info("the fingers touch: solving them together with the contact between them");
+  return out;
+}
+
+SolveSummary EquilibriumSolver::solve_group(const std::vector<int>& bodies, const BodyLoads& loads,
+                                            const Eigen::MatrixXd* warm_start,
+                                            std::chrono::steady_clock::time_point deadline) {
+  ContactGroup& group = m_groups.at(bodies);
+  std::string name = "bodies";
+  for (int b : bodies) name += " " + std::to_string(b);
+  if (!group.problem) {
+    std::vector<FemModel*> models;
+    for (int b : bodies) models.push_back(m_models[static_cast<std::size_t>(b)].get());
+    group.bodies = bodies;
+    group.problem = std::make_unique<CoupledBodiesProblem>(std::move(models), m_youngs_modulus,
+                                                           m_contact_options);
+    group.loop = std::make_unique<NewtonLoop>(*group.problem, options());
+    group.path = std::make_unique<EquilibriumContinuation>(*group.problem, *group.loop,
+                                                           name + " in contact");
+  }
+  group.loop->set_options(options());
+  log_info(name + " touch: solving them together with the contact between them");
   // From the independent results if they only touch; from the warm start if that is clear of
   // penetration; otherwise the start is inadmissible and the path starts from a solved state.
-  Eigen::VectorXd initial = assembled_positions();
-  if (m_contact_test->penetrating_nodes(initial) > 0 && warm_start) {
+  Eigen::VectorXd all(3 * num_nodes());
+  for (int b = 0; b < num_bodies(); ++b)
+    all.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
+        m_solvers[static_cast<std::size_t>(b)]->positions();
+  Eigen::VectorXd initial = gather(bodies, all);
+  if (warm_start && !group.problem->admissible(initial)) {
     Eigen::VectorXd w(3 * num_nodes());
     for (Eigen::Index i = 0; i < warm_start->rows(); ++i)
       w.segment<3>(3 * i) = warm_start->row(i).transpose();
-    if (m_contact_test->penetrating_nodes(w) == 0) initial = std::move(w);
+    w = gather(bodies, w);
+    if (group.problem->admissible(w)) initial = std::move(w);
   }
-  SolveSummary s = m_coupled_path->solve(loads, initial, deadline);
+  SolveSummary s = group.path->solve(loads, initial, deadline);
   // The candidates were gathered near each start: gathered again at the answer, a new pair
   // means the answer may have missed a contact; solve once more from it.
   for (int round = 0; round < 2 && s.converged(); ++round) {
-    const int version = m_coupled->pattern_version();
-    m_coupled->prepare(m_coupled_loop->positions());
-    if (m_coupled->pattern_version() == version) break;
-    const SolveSummary again = m_coupled_path->solve(loads, m_coupled_loop->positions(), deadline);
+    const int version = group.problem->pattern_version();
+    group.problem->prepare(group.loop->positions());
+    if (group.problem->pattern_version() == version) break;
+    const SolveSummary again = group.path->solve(loads, group.loop->positions(), deadline);
     s.status = again.status;
     s.residual = again.residual;
     s.iterations += again.iterations;
@@ -203,38 +254,56 @@ SolveSummary EquilibriumSolver::solve_in_contact(const BodyLoads& loads,
     s.continuation_steps += again.continuation_steps;
     s.rejected_steps += again.rejected_steps;
   }
-  m_in_contact = true;
-  for (SolveSummary& b : m_body_summaries) b = s;
   return s;
+}
+
+EquilibriumSolver::ContactGroup* EquilibriumSolver::group_of(int b) const {
+  return m_group_of.empty() ? nullptr : m_group_of[static_cast<std::size_t>(b)];
 }
 
 BodyContactState EquilibriumSolver::contact_state() const {
-  if (m_in_contact) return m_coupled->contact().state(m_coupled_loop->positions());
-  BodyContactState s;
-  if (m_contact_test) s.min_distance = s.margin = m_contact_test->margin();
-  return s;
+  BodyContactState total;
+  if (m_contact_test) total.min_distance = total.margin = m_contact_test->margin();
+  std::vector<const ContactGroup*> seen;
+  for (int b = 0; b < num_bodies(); ++b) {
+    const ContactGroup* g = group_of(b);
+    if (!g || std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
+    seen.push_back(g);
+    const BodyContactState s = g->problem->contact().state(g->loop->positions());
+    total.active_pairs += s.active_pairs;
+    total.energy += s.energy;
+    total.penetrating_nodes += s.penetrating_nodes;
+    total.min_distance = std::min(total.min_distance, s.min_distance);
+  }
+  return total;
 }
 
 Eigen::VectorXd EquilibriumSolver::body_positions(int b) const {
-  if (m_in_contact) return m_coupled->body_part(m_coupled_loop->positions(), b);
+  if (const ContactGroup* g = group_of(b)) {
+    const auto at = std::find(g->bodies.begin(), g->bodies.end(), b) - g->bodies.begin();
+    return g->problem->body_part(g->loop->positions(), static_cast<int>(at));
+  }
   return m_solvers[static_cast<std::size_t>(b)]->positions();
 }
 
 Eigen::VectorXd EquilibriumSolver::assembled_positions() const {
-  if (m_in_contact) return m_coupled_loop->positions();
   Eigen::VectorXd y(3 * num_nodes());
   for (int b = 0; b < num_bodies(); ++b)
-    y.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
-        m_solvers[static_cast<std::size_t>(b)]->positions();
+    y.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) = body_positions(b);
   return y;
 }
 
-Eigen::MatrixXd EquilibriumSolver::mixed_derivative() const {
-  Eigen::MatrixXd b(3 * num_nodes(), m_num_groups);
-  for (int k = 0; k < num_bodies(); ++k)
-    b.middleRows(3 * m_offsets[static_cast<std::size_t>(k)], model(k).num_dofs()) =
-        model(k).rest_length_mixed_derivative(body_positions(k));
-  return b;
+Eigen::MatrixXd EquilibriumSolver::mixed_derivative(const std::vector<int>& bodies) const {
+  Eigen::Index rows = 0;
+  for (int b : bodies) rows += model(b).num_dofs();
+  Eigen::MatrixXd d(rows, m_num_groups);
+  Eigen::Index at = 0;
+  for (int b : bodies) {
+    d.middleRows(at, model(b).num_dofs()) =
+        model(b).rest_length_mixed_derivative(body_positions(b));
+    at += model(b).num_dofs();
+  }
+  return d;
 }
 
 Eigen::MatrixXd EquilibriumSolver::positions() const {
@@ -279,11 +348,23 @@ Eigen::MatrixXd EquilibriumSolver::fingertip_positions() const {
 }
 
 Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
-  if (m_in_contact) return -m_coupled_loop->solve_at_solution(mixed_derivative());  // (6.20)
   Eigen::MatrixXd j(3 * num_nodes(), m_num_groups);
+  // A body alone, or a group of touching bodies for its first body (the coupled Hessian).
   for_each_body(num_bodies(), [&](int b) {
-    j.middleRows(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
-        m_solvers[static_cast<std::size_t>(b)]->actuator_jacobian();
+    const ContactGroup* g = group_of(b);
+    if (!g) {
+      j.middleRows(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
+          m_solvers[static_cast<std::size_t>(b)]->actuator_jacobian();
+      return;
+    }
+    if (g->bodies.front() != b) return;
+    const Eigen::MatrixXd jg = -g->loop->solve_at_solution(mixed_derivative(g->bodies));  // (6.20)
+    Eigen::Index at = 0;
+    for (int k : g->bodies) {
+      j.middleRows(3 * m_offsets[static_cast<std::size_t>(k)], model(k).num_dofs()) =
+          jg.middleRows(at, model(k).num_dofs());
+      at += model(k).num_dofs();
+    }
   });
   return j;
 }
@@ -294,11 +375,15 @@ Eigen::MatrixXd EquilibriumSolver::solve_hessian(int body, const Eigen::MatrixXd
   if (rhs.rows() != model(body).num_dofs())
     throw InputError("Hessian solve: expected " + std::to_string(model(body).num_dofs()) +
                      " rows, got " + std::to_string(rhs.rows()));
-  if (m_in_contact) {
-    const int first = 3 * m_offsets[static_cast<std::size_t>(body)];
-    Eigen::MatrixXd padded = Eigen::MatrixXd::Zero(3 * num_nodes(), rhs.cols());
+  if (const ContactGroup* g = group_of(body)) {
+    Eigen::Index first = 0;
+    for (int k : g->bodies) {
+      if (k == body) break;
+      first += model(k).num_dofs();
+    }
+    Eigen::MatrixXd padded = Eigen::MatrixXd::Zero(g->problem->num_dofs(), rhs.cols());
     padded.middleRows(first, rhs.rows()) = rhs;
-    return m_coupled_loop->solve_at_solution(padded).middleRows(first, rhs.rows());
+    return g->loop->solve_at_solution(padded).middleRows(first, rhs.rows());
   }
   return m_solvers[static_cast<std::size_t>(body)]->solve_at_solution(rhs);
 }
@@ -307,13 +392,17 @@ Eigen::VectorXd EquilibriumSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy
   if (dc_dy.size() != 3 * num_nodes())
     throw InputError("dC/dY: expected " + std::to_string(3 * num_nodes()) + " entries, got " +
                      std::to_string(dc_dy.size()));
-  if (m_in_contact)
-    return -mixed_derivative().transpose() * m_coupled_loop->solve_at_solution(dc_dy);
-  std::vector<Eigen::VectorXd> per_body(m_models.size());
+  std::vector<Eigen::VectorXd> per_body(m_models.size(), Eigen::VectorXd::Zero(m_num_groups));
   for_each_body(num_bodies(), [&](int b) {
-    per_body[static_cast<std::size_t>(b)] =
-        m_solvers[static_cast<std::size_t>(b)]->adjoint_gradient(
-            dc_dy.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()));
+    const ContactGroup* g = group_of(b);
+    if (!g) {
+      per_body[static_cast<std::size_t>(b)] =
+          m_solvers[static_cast<std::size_t>(b)]->adjoint_gradient(
+              dc_dy.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()));
+    } else if (g->bodies.front() == b) {
+      const Eigen::VectorXd adjoint = g->loop->solve_at_solution(gather(g->bodies, dc_dy));
+      per_body[static_cast<std::size_t>(b)] = -mixed_derivative(g->bodies).transpose() * adjoint;
+    }
   });
   Eigen::VectorXd g = Eigen::VectorXd::Zero(m_num_groups);
   for (const Eigen::VectorXd& gb : per_body) g += gb;  // fixed order

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -82,11 +83,27 @@ class EquilibriumSolver {
   // Body B's positions of the last solve (3 model(b).num_nodes()).
   Eigen::VectorXd body_positions(int b) const;
   Eigen::VectorXd assembled_positions() const;
-  // The bodies solved together from the independent results (the last solve's), for LOADS.
-  SolveSummary solve_in_contact(const BodyLoads& loads, const Eigen::MatrixXd* warm_start,
-                                std::chrono::steady_clock::time_point deadline);
-  // d2E/dY dl of every body at the last solve, assembled (3 num_nodes() by num_groups()).
-  Eigen::MatrixXd mixed_derivative() const;
+  // Bodies that touch, solved as one problem: the coupled problem, its Newton loop and path.
+  struct ContactGroup {
+    std::vector<int> bodies;  // ascending
+    std::unique_ptr<CoupledBodiesProblem> problem;
+    std::unique_ptr<NewtonLoop> loop;
+    std::unique_ptr<EquilibriumContinuation> path;
+  };
+  // The sets of bodies that touch at the independent results (connected by contact), each of
+  // two or more bodies.
+  std::vector<std::vector<int>> touching_groups() const;
+  // The group of BODIES (made at its first use), solved from the independent results (or the
+  // warm start where those pass into each other) for LOADS.
+  SolveSummary solve_group(const std::vector<int>& bodies, const BodyLoads& loads,
+                           const Eigen::MatrixXd* warm_start,
+                           std::chrono::steady_clock::time_point deadline);
+  // The group body B was solved in by the last solve, or nullptr if alone.
+  ContactGroup* group_of(int b) const;
+  // BODIES' parts of Y (assembled) one after the other (the group's numbering).
+  Eigen::VectorXd gather(const std::vector<int>& bodies, const Eigen::VectorXd& y) const;
+  // d2E/dY dl of BODIES at the last solve (the group's rows, num_groups() columns).
+  Eigen::MatrixXd mixed_derivative(const std::vector<int>& bodies) const;
 
   std::vector<std::unique_ptr<FemModel>> m_models;
   std::vector<std::unique_ptr<NewtonSolver>> m_solvers;
@@ -103,9 +120,8 @@ class EquilibriumSolver {
   std::unique_ptr<BodyContactEnergy> m_contact_test;
   ContactOptions m_contact_options;
   double m_youngs_modulus = 0.0;
-  std::unique_ptr<CoupledBodiesProblem> m_coupled;
-  std::unique_ptr<NewtonLoop> m_coupled_loop;
-  std::unique_ptr<EquilibriumContinuation> m_coupled_path;
+  std::map<std::vector<int>, ContactGroup> m_groups;
+  std::vector<ContactGroup*> m_group_of;  // per body, for the last solve
   bool m_in_contact = false;
 };
 

@@ -2,9 +2,9 @@
 // The forward kinematics l -> Y(l, X) of a scene (thesis Sec. 2.2.3) and its sensitivities, for
 // the IK and everyone else. Bodies (fingers) interact through the rigid base and, when they
 // touch, through contact: each is first solved as an independent Newton problem, in parallel;
-// if the results touch or pass through each other (FemScene::finger_contact on), all bodies are
-// solved again as one problem with the contact between them (CoupledBodiesProblem), continued
-// from the nearest solved state. They are reported as one assembled configuration: nodes of
+// the bodies whose results touch or pass through each other (FemScene::finger_contact on) are
+// solved again, each connected group as one problem with the contact between them
+// (CoupledBodiesProblem), continued from its nearest solved state. They are reported as one assembled configuration: nodes of
 // body 0, then body 1, ... ("assembled" indices below).
 // Vectorised Y is node-major (x0 y0 z0 x1 ...), 3 * num_nodes() long.
 #include <Eigen/Core>

@@ -1,0 +1,57 @@
+// Two facing Design 2 fingers (0 and 2, across x; linear tets) closed hard with the flexors:
+// solved alone they would pass through each other at the gripper's axis; with the contact
+// between fingers they stop at each other, and the answer is a coupled equilibrium.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "support/temp_dir.hpp"
+
+namespace softdrone {
+namespace {
+
+FemScene facing_fingers() {
+  const test::TempDir dir("softdrone_finger_contact");
+  const auto path = dir / "scene.json";
+  std::ofstream(path)
+      << R"({
+    "mesh": {"design": ")" +
+             (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string() +
+             R"(", "fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002},
+    "element_order": 1,
+    "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
+    "pins": "mount", "pin_stiffness": 1.0e6,
+    "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [0.255, 0.255, 0.153, 0.153]}
+  })";
+  return load_fem_scene(path);
+}
+
+TEST(FingerContact, FacingFingertipsStopAtEachOther) {
+  const FemScene scene = facing_fingers();
+  ASSERT_EQ(scene.bodies.size(), 2u);
+  EquilibriumSolver solver(scene);
+  ASSERT_TRUE(solver.has_body_contact());
+  const SolveSummary s = solver.solve(scene.rest_lengths);
+  ASSERT_TRUE(s.converged()) << s.report();
+  ASSERT_TRUE(solver.solved_in_contact());
+  const BodyContactState c = solver.contact_state();
+  EXPECT_GT(c.active_pairs, 0);
+  EXPECT_EQ(c.penetrating_nodes, 0);
+  EXPECT_GT(c.min_distance, 0.0);
+  EXPECT_LT(c.min_distance, c.margin);
+  // The tips meet near the axis without crossing it: finger 0's stays at +x, finger 2's at -x.
+  const Eigen::MatrixXd tips = solver.fingertip_positions();
+  EXPECT_GT(tips(0, 0), 0.0) << tips;
+  EXPECT_LT(tips(1, 0), 0.0) << tips;
+  EXPECT_LT(tips(0, 0) - tips(1, 0), 0.02) << tips;
+  // Both fingers pulled equally, and both taut flexors carry load.
+  const Eigen::VectorXd t = solver.tendon_tensions();
+  EXPECT_GT(t.minCoeff(), -1e-12);
+  EXPECT_GT(t.maxCoeff(), 1.0);
+}
+
+}  // namespace
+}  // namespace softdrone

@@ -1,11 +1,14 @@
 // softdrone solve SCENE.json --out RESULT.h5 [--vtu FILE] [--json]: the quasi-static
 // equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method; exit 1 if it did not converge.
 #include <iostream>
+#include <numbers>
 
 #include "softdrone/fem/equilibrium_output.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/vtu_writer.hpp"
+#include "softdrone/metrics/fem_reach.hpp"
 #include "softdrone/scene/scene_file.hpp"
 #include "subcommand.hpp"
 
@@ -20,6 +23,30 @@ nlohmann::json matrix_rows(const Eigen::MatrixXd& m) {
     rows.push_back(row);
   }
   return rows;
+}
+
+// Equivalent joint angles (deg, closing positive) of every finger of a design scene at the
+// solver's answer: each finger's rest and deformed nodes in its own frame.
+nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& solver) {
+  const FingerDesign design = load_finger_design(scene.design);
+  const Eigen::MatrixXd y = solver.positions();
+  nlohmann::json fingers = nlohmann::json::array();
+  for (int b = 0; b < solver.num_bodies(); ++b) {
+    const FemBody& body = solver.model(b).body();
+    const Eigen::Isometry3d to_finger = (scene.base_pose * body.frame).inverse();
+    const Eigen::Isometry3d rest_to_finger = body.frame.inverse();
+    const Eigen::MatrixXd& rest = body.mesh.nodes;
+    Eigen::MatrixXd rest_f(rest.rows(), 3), deformed_f(rest.rows(), 3);
+    for (Eigen::Index i = 0; i < rest.rows(); ++i) {
+      rest_f.row(i) = (rest_to_finger * Eigen::Vector3d(rest.row(i).transpose())).transpose();
+      const Eigen::Vector3d p = y.row(solver.body_offsets()[static_cast<std::size_t>(b)] + i);
+      deformed_f.row(i) = (to_finger * p).transpose();
+    }
+    const Eigen::Vector3d a =
+        equivalent_joint_angles(design, rest_f, deformed_f) * 180.0 / std::numbers::pi;
+    fingers.push_back({a[0], a[1], a[2]});
+  }
+  return fingers;
 }
 
 Action setup(CLI::App& app) {
@@ -58,6 +85,7 @@ Action setup(CLI::App& app) {
         {"fingertips", matrix_rows(solver.fingertip_positions())},
         {"tendon_tension_N", std::vector<double>(tension.data(), tension.data() + tension.size())},
         {"out", *out}};
+    if (!scene.design.empty()) result["joint_angles_deg"] = joint_angles_deg(scene, solver);
     if (solver.has_body_contact()) {
       const BodyContactState c = solver.contact_state();
       result["finger_contact"] = {{"solved_together", solver.solved_in_contact()},

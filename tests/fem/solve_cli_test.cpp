@@ -80,5 +80,37 @@ TEST(SolveCli, NotConvergedIsExitOneWithStatusAndBadInputIsExitTwo) {
   EXPECT_FALSE(std::filesystem::exists(none));  // nothing written for rejected input
 }
 
+// A design scene reports each finger's equivalent joint angles: the thesis' grasp lengths close
+// every joint of one Design 2 finger (linear tets) against the calibrated state, and a box scene
+// has none.
+TEST(SolveCli, DesignScenesReportJointAngles) {
+  const test::TempDir dir("softdrone_solve_joints");
+  auto angles = [&](const std::string& lengths) {
+    const auto scene = dir / "finger.json";
+    std::ofstream(scene)
+        << R"({"mesh": {"design": ")" +
+               (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string() +
+               R"(", "fingers": [0]}, "element_order": 1, "pins": "mount",
+      "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
+      "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [)" +
+               lengths + "]}}";
+    const test::CliResult r =
+        test::run_cli("solve " + scene.string() + " --out " + (dir / "r.h5").string() + " --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["joint_angles_deg"].size(), 1u);
+    return j["joint_angles_deg"][0].get<std::vector<double>>();
+  };
+  const std::vector<double> calibrated = angles("0.19, 0.19, 0.208, 0.208");
+  const std::vector<double> grasp = angles("0.225, 0.225, 0.19, 0.19");
+  ASSERT_EQ(calibrated.size(), 3u);
+  ASSERT_EQ(grasp.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(grasp[k], calibrated[k] + 1.0) << "joint " << k + 1;
+  EXPECT_GT(grasp[0], 5.0);
+  const test::CliResult box = test::run_cli("solve " + (kData / "beam_tendon.json").string() +
+                                            " --out " + (dir / "b.h5").string() + " --json");
+  EXPECT_FALSE(nlohmann::json::parse(box.out).contains("joint_angles_deg"));
+}
+
 }  // namespace
 }  // namespace softdrone

@@ -36,6 +36,9 @@ struct FemBody {
   // the self-contact energy unless the model's ContactOptions disable it. With 10-node tets
   // only the corner nodes and corner triangles take part.
   std::vector<FacingSurfaces> contact_surfaces;
+  // The body's own frame in the base frame: a designed finger's placement on the palm (its
+  // finger-frame rest positions are frame^-1 mesh.nodes); the identity for other meshes.
+  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
 };
 
 // The Hessian split as H = K + U D U^T for the Newton solver (thesis (6.15)-(6.17)). A taut

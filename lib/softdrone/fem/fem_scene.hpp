@@ -4,6 +4,7 @@
 // (docs/fem.md, "Scene file").
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <vector>
 
 #include "softdrone/fem/fem_model.hpp"
@@ -27,6 +28,8 @@ struct FemScene {
   // Contact between different bodies (the fingers of a gripper meet at full closure; on by
   // default; fem/body_contact_energy.hpp).
   ContactOptions finger_contact;
+  // The design file a design scene's fingers were meshed from (empty for other meshes).
+  std::filesystem::path design;
 };
 
 }  // namespace softdrone

@@ -23,6 +23,7 @@ struct SceneBody {
   FingerMesh mesh;
   int finger = 0;                                // finger index on the palm (0 for plain meshes)
   std::vector<FacingSurfaces> contact_surfaces;  // the cutout faces of a design's finger
+  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();  // base from finger frame
 };
 
 // Nodes on the mounting face: the smallest x of the mesh (within a relative 1e-9).
@@ -55,6 +56,7 @@ int farthest_from_pins(const TetMesh& mesh, const std::vector<int>& pins) {
 struct SceneMeshes {
   std::vector<SceneBody> bodies;
   bool from_design = false;
+  std::filesystem::path design;  // the design file of a design scene
   int finger_count = 1;
   bool multi_body() const { return bodies.size() > 1 || from_design; }
 };
@@ -87,6 +89,7 @@ SceneMeshes read_mesh(JsonReader& scene) {
       mesh.fail("design", "design file " + path.string() + " does not exist");
     const FingerDesign design = load_finger_design(path);
     out.finger_count = design.finger_count;
+    out.design = path;
     const MeshingOptions options = read_meshing_options(mesh);
     std::vector<int> fingers(static_cast<std::size_t>(design.finger_count));
     for (int f = 0; f < design.finger_count; ++f) fingers[static_cast<std::size_t>(f)] = f;
@@ -96,8 +99,8 @@ SceneMeshes read_mesh(JsonReader& scene) {
     const std::vector<FacingSurfaces> cutouts = find_cutout_faces(design, finger.mesh);
     const auto placements = design.finger_placements();
     for (int f : fingers) {
-      SceneBody body{finger, f, cutouts};
       const Eigen::Isometry3d& p = placements[static_cast<std::size_t>(f)];
+      SceneBody body{finger, f, cutouts, p};
       body.mesh.mesh.nodes =
           (finger.mesh.nodes * p.linear().transpose()).rowwise() + p.translation().transpose();
       bodies.push_back(std::move(body));
@@ -372,8 +375,10 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     body.mesh = b.mesh.mesh;
     body.pins = read_pins(scene, b, meshes.from_design, k, meshes.bodies.size());
     body.contact_surfaces = b.contact_surfaces;
+    body.frame = b.frame;
     out.bodies.push_back(std::move(body));
   }
+  out.design = meshes.design;
   read_self_contact(scene, meshes.from_design, out.self_contact);
   read_contact(scene, "finger_contact", out.finger_contact);
   out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());

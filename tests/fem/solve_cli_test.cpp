@@ -9,6 +9,7 @@
 
 #include "softdrone/io/hdf5_file.hpp"
 #include "support/cli.hpp"
+#include "support/design_scene.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -86,14 +87,7 @@ TEST(SolveCli, NotConvergedIsExitOneWithStatusAndBadInputIsExitTwo) {
 TEST(SolveCli, DesignScenesReportJointAngles) {
   const test::TempDir dir("softdrone_solve_joints");
   auto angles = [&](const std::string& lengths) {
-    const auto scene = dir / "finger.json";
-    std::ofstream(scene)
-        << R"({"mesh": {"design": ")" +
-               (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string() +
-               R"(", "fingers": [0]}, "element_order": 1, "pins": "mount",
-      "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
-      "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [)" +
-               lengths + "]}}";
+    const auto scene = test::write_design2_scene(dir, R"("fingers": [0])", 1, lengths);
     const test::CliResult r =
         test::run_cli("solve " + scene.string() + " --out " + (dir / "r.h5").string() + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -3,30 +3,18 @@
 // between fingers they stop at each other, and the answer is a coupled equilibrium.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <string>
-
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/scene/scene_file.hpp"
-#include "support/temp_dir.hpp"
+#include "support/design_scene.hpp"
 
 namespace softdrone {
 namespace {
 
 FemScene facing_fingers() {
   const test::TempDir dir("softdrone_finger_contact");
-  const auto path = dir / "scene.json";
-  std::ofstream(path)
-      << R"({
-    "mesh": {"design": ")" +
-             (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string() +
-             R"(", "fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002},
-    "element_order": 1,
-    "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
-    "pins": "mount", "pin_stiffness": 1.0e6,
-    "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [0.255, 0.255, 0.153, 0.153]}
-  })";
-  return load_fem_scene(path);
+  return load_fem_scene(test::write_design2_scene(
+      dir, R"("fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
+      "0.255, 0.255, 0.153, 0.153"));
 }
 
 TEST(FingerContact, FacingFingertipsStopAtEachOther) {

@@ -4,30 +4,17 @@
 // (fingers 0, 1 on the +x palm edge) opens. Each state is solved from rest (continued as needed).
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <string>
-
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/scene/scene_file.hpp"
-#include "support/temp_dir.hpp"
+#include "support/design_scene.hpp"
 
 namespace softdrone {
 namespace {
 
 FemScene leading_and_trailing_finger() {
   const test::TempDir dir("softdrone_thesis_lengths");
-  const auto path = dir / "scene.json";
-  std::ofstream(path)
-      << R"({
-    "mesh": {"design": ")" +
-             (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string() +
-             R"(", "fingers": [0, 2]},
-    "element_order": 1,
-    "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
-    "pins": "mount", "pin_stiffness": 1.0e6,
-    "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [0.19, 0.19, 0.208, 0.208]}
-  })";
-  return load_fem_scene(path);
+  return load_fem_scene(
+      test::write_design2_scene(dir, R"("fingers": [0, 2])", 1, "0.19, 0.19, 0.208, 0.208"));
 }
 
 // Fingertips (2 by 3, m) at REST_LENGTHS (mm), solved from rest.

@@ -5,6 +5,7 @@
 // and error-prone; every use is still checked against finite differences in tests/fem.
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <array>
 
 namespace softdrone {
 
@@ -90,6 +91,32 @@ void store_derivatives(const Dual2<N>& a, double* gradient, double* hessian, boo
     h = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
         eig.eigenvectors().transpose();
   }
+}
+
+// A point of dual numbers, and the vector algebra of the geometric kernels on it.
+template <int N>
+using DualPoint = std::array<Dual2<N>, 3>;
+
+template <int N>
+DualPoint<N> sub(const DualPoint<N>& u, const DualPoint<N>& v) {
+  return {u[0] - v[0], u[1] - v[1], u[2] - v[2]};
+}
+template <int N>
+DualPoint<N> cross(const DualPoint<N>& u, const DualPoint<N>& v) {
+  return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+}
+template <int N>
+Dual2<N> dot(const DualPoint<N>& u, const DualPoint<N>& v) {
+  return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+}
+// The N / 3 points of X (N coordinates, point-major) as the N variables of Dual2<N>.
+template <int N>
+std::array<DualPoint<N>, N / 3> dual_points(const double* x) {
+  std::array<DualPoint<N>, N / 3> points;
+  for (int i = 0; i < N; ++i)
+    points[static_cast<std::size_t>(i / 3)][static_cast<std::size_t>(i % 3)] =
+        Dual2<N>::variable(x[i], i);
+  return points;
 }
 
 }  // namespace softdrone

@@ -10,17 +10,8 @@ namespace softdrone {
 namespace {
 
 using D = Dual2<12>;
-using V3 = std::array<D, 3>;
+using V3 = DualPoint<12>;
 
-V3 sub(const V3& u, const V3& v) {
-  return {u[0] - v[0], u[1] - v[1], u[2] - v[2]};
-}
-V3 cross(const V3& u, const V3& v) {
-  return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-}
-D dot(const V3& u, const V3& v) {
-  return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-}
 D inverse(const D& a) {
   return chain(a, 1.0 / a.v, -1.0 / (a.v * a.v), 2.0 / (a.v * a.v * a.v));
 }
@@ -105,13 +96,7 @@ double point_triangle_penalty(const double* x, double margin, double stiffness, 
   if (!gradient && !hessian) return value;
   // The squared distance to the closest feature by second-order forward differentiation, then
   // d = sqrt(s) and P(d) by the chain rule.
-  V3 p, a, b, c;
-  for (int k = 0; k < 3; ++k) {
-    p[static_cast<std::size_t>(k)] = D::variable(x[k], k);
-    a[static_cast<std::size_t>(k)] = D::variable(x[3 + k], 3 + k);
-    b[static_cast<std::size_t>(k)] = D::variable(x[6 + k], 6 + k);
-    c[static_cast<std::size_t>(k)] = D::variable(x[9 + k], 9 + k);
-  }
+  const auto [p, a, b, c] = dual_points<12>(x);
   D squared;
   switch (closest_triangle_feature(x)) {
     case TriangleFeature::vertex_a:

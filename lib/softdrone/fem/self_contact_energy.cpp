@@ -14,7 +14,7 @@ namespace softdrone {
 namespace {
 
 using D = Dual2<12>;
-using V3 = std::array<D, 3>;
+using V3 = DualPoint<12>;
 
 // Signed distance of the node from the triangle's plane and the barycentric coordinates of its
 // projection, in plain doubles (the cheap test of whether a pair is active).
@@ -36,16 +36,6 @@ PairGeometry pair_geometry(const double* x) {
   g.lambda[1] = n.dot((c - p).cross(a - p)) / nn;
   g.lambda[2] = 1.0 - g.lambda[0] - g.lambda[1];
   return g;
-}
-
-V3 sub(const V3& u, const V3& v) {
-  return {u[0] - v[0], u[1] - v[1], u[2] - v[2]};
-}
-V3 cross(const V3& u, const V3& v) {
-  return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-}
-D dot(const V3& u, const V3& v) {
-  return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
 }
 
 // C2 smoothstep of the barycentric blend: 0 for l <= -beta, 1 for l >= beta.
@@ -135,13 +125,7 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
     return m_stiffness / 3.0 * overlap * overlap * overlap * w;
   }
   // Value, gradient and Hessian by second-order forward differentiation of the same formulas.
-  V3 p, a, b, c;
-  for (int k = 0; k < 3; ++k) {
-    p[static_cast<std::size_t>(k)] = D::variable(x[k], k);
-    a[static_cast<std::size_t>(k)] = D::variable(x[3 + k], 3 + k);
-    b[static_cast<std::size_t>(k)] = D::variable(x[6 + k], 6 + k);
-    c[static_cast<std::size_t>(k)] = D::variable(x[9 + k], 9 + k);
-  }
+  const auto [p, a, b, c] = dual_points<12>(x);
   const V3 normal = cross(sub(b, a), sub(c, a));
   const D nn = dot(normal, normal);
   const D inv_nn = chain(nn, 1.0 / nn.v, -1.0 / (nn.v * nn.v), 2.0 / (nn.v * nn.v * nn.v));

@@ -225,6 +225,13 @@ TEST(FacingBeams, PassThroughEachOtherWithoutContactAndMeetWithIt) {
   const Eigen::MatrixXd tips = solver.fingertip_positions();
   EXPECT_GT(tips(1, 2) - tips(0, 2), 0.02 - 0.002) << tips;
   EXPECT_EQ(test.penetrating_nodes(flat(solver.positions())), 0);
+  // The per-node gaps (the VTU's finger_contact_gap): the margin away from the contact, the
+  // closest pair's distance at it.
+  const Eigen::VectorXd gaps = solver.contact_gaps();
+  ASSERT_EQ(gaps.size(), solver.num_nodes());
+  EXPECT_DOUBLE_EQ(gaps.minCoeff(), c.min_distance);
+  EXPECT_DOUBLE_EQ(gaps.maxCoeff(), c.margin);
+  EXPECT_EQ(free_solver.contact_gaps().size(), 0);  // no body contact in that scene
   // The beams press on each other: equal and opposite contact forces, pushing them apart
   // (the lower down, the upper up), and every body in equilibrium with them.
   const Eigen::Vector3d f0 = contact_force_on(solver, 0), f1 = contact_force_on(solver, 1);

@@ -199,6 +199,19 @@ std::vector<int> BodyContactEnergy::penetrated_bodies(const Eigen::VectorXd& y) 
   return inside;
 }
 
+Eigen::VectorXd BodyContactEnergy::contact_gaps(const Eigen::VectorXd& y) const {
+  Eigen::VectorXd gaps = Eigen::VectorXd::Constant(y.size() / 3, m_margin);
+  std::vector<int> active;
+  active_elements(y, active);
+  double x[12];
+  for (int e : active) {
+    const int* n = m_pairs.data() + 4 * static_cast<std::size_t>(e);
+    gather(y, n[0], {n[1], n[2], n[3]}, x);
+    gaps[n[0]] = std::min(gaps[n[0]], point_triangle_distance(x));
+  }
+  return gaps;
+}
+
 BodyContactState BodyContactEnergy::state(const Eigen::VectorXd& y) const {
   BodyContactState s;
   s.min_distance = m_margin;

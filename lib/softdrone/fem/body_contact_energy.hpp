@@ -70,6 +70,9 @@ class BodyContactEnergy final : public ElementEnergy {
   // Boundary nodes inside a tet of another body at Y (0 for an admissible state).
   int penetrating_nodes(const Eigen::VectorXd& y) const;
   BodyContactState state(const Eigen::VectorXd& y) const;
+  // Per assembled node, its smallest distance to a boundary triangle of another body where that
+  // is below the margin (active candidates), the margin elsewhere (m).
+  Eigen::VectorXd contact_gaps(const Eigen::VectorXd& y) const;
 
  private:
   struct Triangle {

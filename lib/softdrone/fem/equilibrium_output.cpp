@@ -67,6 +67,11 @@ void write_equilibrium_hdf5(const std::filesystem::path& path, const Equilibrium
                std::vector<double>(tension.data(), tension.data() + tension.size()));
     file.write("solution/rest_lengths",
                std::vector<double>(rest_lengths.data(), rest_lengths.data() + rest_lengths.size()));
+    if (solver.has_body_contact()) {
+      const Eigen::VectorXd gaps = solver.contact_gaps();
+      file.write("solution/finger_contact_gap",
+                 std::vector<double>(gaps.data(), gaps.data() + gaps.size()));
+    }
     const SolveSummary& s = solver.summary();
     file.write_attribute("/", "status", std::string(to_string(s.status)));
     file.write_attribute("/", "iterations", static_cast<long long>(s.iterations));
@@ -93,6 +98,7 @@ VtuGrid equilibrium_vtu(const EquilibriumSolver& solver) {
       ratio(row++, 0) = model.element_volume_ratio(t, v);
   }
   grid.cell_data["volume_ratio"] = ratio;
+  if (solver.has_body_contact()) grid.point_data["finger_contact_gap"] = solver.contact_gaps();
   return grid;
 }
 

@@ -278,6 +278,25 @@ BodyContactState EquilibriumSolver::contact_state() const {
   return total;
 }
 
+Eigen::VectorXd EquilibriumSolver::contact_gaps() const {
+  if (!m_contact_test) return {};
+  Eigen::VectorXd gaps = Eigen::VectorXd::Constant(num_nodes(), m_contact_test->margin());
+  std::vector<const ContactGroup*> seen;
+  for (int b = 0; b < num_bodies(); ++b) {
+    const ContactGroup* g = group_of(b);
+    if (!g || std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
+    seen.push_back(g);
+    const Eigen::VectorXd local = g->problem->contact().contact_gaps(g->loop->positions());
+    Eigen::Index at = 0;
+    for (int k : g->bodies) {
+      gaps.segment(m_offsets[static_cast<std::size_t>(k)], model(k).num_nodes()) =
+          local.segment(at, model(k).num_nodes());
+      at += model(k).num_nodes();
+    }
+  }
+  return gaps;
+}
+
 Eigen::VectorXd EquilibriumSolver::body_positions(int b) const {
   if (const ContactGroup* g = group_of(b)) {
     const auto at = std::find(g->bodies.begin(), g->bodies.end(), b) - g->bodies.begin();

@@ -4,8 +4,8 @@
 // touch, through contact: each is first solved as an independent Newton problem, in parallel;
 // the bodies whose results touch or pass through each other (FemScene::finger_contact on) are
 // solved again, each connected group as one problem with the contact between them
-// (CoupledBodiesProblem), continued from its nearest solved state. They are reported as one assembled configuration: nodes of
-// body 0, then body 1, ... ("assembled" indices below).
+// (CoupledBodiesProblem), continued from its nearest solved state. They are reported as one
+// assembled configuration: nodes of body 0, then body 1, ... ("assembled" indices below).
 // Vectorised Y is node-major (x0 y0 z0 x1 ...), 3 * num_nodes() long.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -57,6 +57,9 @@ class EquilibriumSolver {
   // active pair otherwise).
   bool solved_in_contact() const { return m_in_contact; }
   BodyContactState contact_state() const;
+  // Per assembled node (num_nodes()), its distance to the nearest boundary triangle of another
+  // body where below the contact margin, else the margin (m); empty without body contact.
+  Eigen::VectorXd contact_gaps() const;
   const std::vector<SolveSummary>& body_summaries() const { return m_body_summaries; }
 
   // num_nodes() by 3 positions of the last solve (m), assembled.

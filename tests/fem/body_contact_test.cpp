@@ -250,9 +250,13 @@ TEST(FacingBeams, ActuatorJacobianInContactMatchesFiniteDifferences) {
   ASSERT_TRUE(solver.solved_in_contact());
   const Eigen::MatrixXd start = solver.positions();
   const Eigen::VectorXd j = solver.actuator_jacobian().col(0);
-  ASSERT_TRUE(
-      solver.solve(Eigen::VectorXd::Constant(1, l + h), Eigen::Isometry3d::Identity(), &start)
-          .converged());
+  // Warm-started from the coupled equilibrium, the touching pair is solved together at once
+  // (not first alone into each other): a direct Newton solve, still in contact.
+  const SolveSummary near =
+      solver.solve(Eigen::VectorXd::Constant(1, l + h), Eigen::Isometry3d::Identity(), &start);
+  ASSERT_TRUE(near.converged()) << near.report();
+  EXPECT_EQ(near.continuation_steps, 0);
+  EXPECT_TRUE(solver.solved_in_contact());
   const Eigen::VectorXd plus = flat(solver.positions());
   ASSERT_TRUE(
       solver.solve(Eigen::VectorXd::Constant(1, l - h), Eigen::Isometry3d::Identity(), &start)

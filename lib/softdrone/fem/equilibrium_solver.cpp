@@ -121,7 +121,34 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
                         std::chrono::duration<double>(limit))
           : std::chrono::steady_clock::time_point::max();
   const BodyLoads loads{rest_lengths, base_pose, m_gravity - m_acceleration};
-  for_each_body(num_bodies(), [&](int b) {
+  // Groups that touched in the last solve and whose warm start (their coupled equilibrium, in
+  // an IK or a sweep) is clear of penetration are solved together at once: solved alone, their
+  // bodies would only pass into each other again.
+  std::vector<std::vector<int>> kept;
+  std::vector<char> in_kept(m_models.size(), 0);
+  if (m_contact_test && warm_start && m_in_contact) {
+    Eigen::VectorXd w(3 * num_nodes());
+    for (Eigen::Index i = 0; i < warm_start->rows(); ++i)
+      w.segment<3>(3 * i) = warm_start->row(i).transpose();
+    for (int b = 0; b < num_bodies(); ++b) {
+      const ContactGroup* g = group_of(b);
+      if (!g || g->bodies.front() != b || !g->problem->admissible(gather(g->bodies, w))) continue;
+      kept.push_back(g->bodies);
+      for (int k : g->bodies) in_kept[static_cast<std::size_t>(k)] = 1;
+    }
+  }
+  m_in_contact = false;
+  m_group_of.assign(m_models.size(), nullptr);
+  std::vector<SolveSummary> kept_summaries(kept.size());
+  const int alone = num_bodies();
+  for_each_body(alone + static_cast<int>(kept.size()), [&](int unit) {
+    if (unit >= alone) {
+      const auto g = static_cast<std::size_t>(unit - alone);
+      kept_summaries[g] = solve_group(kept[g], loads, Eigen::VectorXd(), warm_start, deadline);
+      return;
+    }
+    const int b = unit;
+    if (in_kept[static_cast<std::size_t>(b)]) return;
     FemModel& model = *m_models[static_cast<std::size_t>(b)];
     model.set_base(base_pose, m_gravity - m_acceleration);
     Eigen::VectorXd initial;
@@ -137,23 +164,31 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     m_body_summaries[static_cast<std::size_t>(b)] =
         m_paths[static_cast<std::size_t>(b)]->solve(loads, initial, deadline);
   });
-  m_in_contact = false;
-  m_group_of.assign(m_models.size(), nullptr);
+  for (std::size_t g = 0; g < kept.size(); ++g)
+    for (int b : kept[g]) {
+      m_group_of[static_cast<std::size_t>(b)] = &m_groups.at(kept[g]);
+      m_body_summaries[static_cast<std::size_t>(b)] = kept_summaries[g];
+    }
   if (m_contact_test) {
-    // Bodies that touch are solved again together, each group on a worker of its own.
-    const std::vector<std::vector<int>> groups = touching_groups();
+    // Bodies that touch (and are not a kept group already) are solved again together, each
+    // group on a worker of its own, from the results so far.
+    std::vector<std::vector<int>> groups = touching_groups();
+    std::erase_if(groups, [&](const std::vector<int>& g) {
+      return std::find(kept.begin(), kept.end(), g) != kept.end();
+    });
+    const Eigen::VectorXd so_far = assembled_positions();
     std::vector<SolveSummary> summaries(groups.size());
     for (const std::vector<int>& bodies : groups) m_groups[bodies];  // made before the threads
     for_each_body(static_cast<int>(groups.size()), [&](int g) {
       summaries[static_cast<std::size_t>(g)] =
-          solve_group(groups[static_cast<std::size_t>(g)], loads, warm_start, deadline);
+          solve_group(groups[static_cast<std::size_t>(g)], loads, so_far, warm_start, deadline);
     });
     for (std::size_t g = 0; g < groups.size(); ++g)
       for (int b : groups[g]) {
         m_group_of[static_cast<std::size_t>(b)] = &m_groups.at(groups[g]);
         m_body_summaries[static_cast<std::size_t>(b)] = summaries[g];
       }
-    m_in_contact = !groups.empty();
+    m_in_contact = !groups.empty() || !kept.empty();
   }
   SolveSummary total;
   total.status = SolveStatus::converged;
@@ -207,6 +242,7 @@ Eigen::VectorXd EquilibriumSolver::gather(const std::vector<int>& bodies,
 }
 
 SolveSummary EquilibriumSolver::solve_group(const std::vector<int>& bodies, const BodyLoads& loads,
+                                            const Eigen::VectorXd& start,
                                             const Eigen::MatrixXd* warm_start,
                                             std::chrono::steady_clock::time_point deadline) {
   ContactGroup& group = m_groups.at(bodies);
@@ -224,19 +260,15 @@ SolveSummary EquilibriumSolver::solve_group(const std::vector<int>& bodies, cons
   }
   group.loop->set_options(options());
   log_info(name + " touch: solving them together with the contact between them");
-  // From the independent results if they only touch; from the warm start if that is clear of
+  // From the results so far if they only touch; from the warm start if that is clear of
   // penetration; otherwise the start is inadmissible and the path starts from a solved state.
-  Eigen::VectorXd all(3 * num_nodes());
-  for (int b = 0; b < num_bodies(); ++b)
-    all.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
-        m_solvers[static_cast<std::size_t>(b)]->positions();
-  Eigen::VectorXd initial = gather(bodies, all);
-  if (warm_start && !group.problem->admissible(initial)) {
+  Eigen::VectorXd initial = start.size() > 0 ? gather(bodies, start) : Eigen::VectorXd();
+  if (warm_start && (initial.size() == 0 || !group.problem->admissible(initial))) {
     Eigen::VectorXd w(3 * num_nodes());
     for (Eigen::Index i = 0; i < warm_start->rows(); ++i)
       w.segment<3>(3 * i) = warm_start->row(i).transpose();
     w = gather(bodies, w);
-    if (group.problem->admissible(w)) initial = std::move(w);
+    if (initial.size() == 0 || group.problem->admissible(w)) initial = std::move(w);
   }
   SolveSummary s = group.path->solve(loads, initial, deadline);
   // The candidates were gathered near each start: gathered again at the answer, a new pair

@@ -96,10 +96,11 @@ class EquilibriumSolver {
   // The sets of bodies that touch at the independent results (connected by contact), each of
   // two or more bodies.
   std::vector<std::vector<int>> touching_groups() const;
-  // The group of BODIES (made at its first use), solved from the independent results (or the
-  // warm start where those pass into each other) for LOADS.
+  // The group of BODIES (made at its first use) for LOADS, solved from START (assembled, the
+  // results so far; empty: none) or, where that passes into another body, from the warm start;
+  // failing both, by continuation from the group's nearest solved state.
   SolveSummary solve_group(const std::vector<int>& bodies, const BodyLoads& loads,
-                           const Eigen::MatrixXd* warm_start,
+                           const Eigen::VectorXd& start, const Eigen::MatrixXd* warm_start,
                            std::chrono::steady_clock::time_point deadline);
   // The group body B was solved in by the last solve, or nullptr if alone.
   ContactGroup* group_of(int b) const;

@@ -142,6 +142,191 @@ std::string deg(double rad) {
   return out.str();
 }
 
+// Where the motion stops, s*, and its derivative ds*/dp by the finger's parameters.
+struct MotionEnd {
+  double s = 1.0;
+  KinematicVector d_s = KinematicVector::Zero();
+};
+
+// Step 1 of kinematic_reach: the end before contact, the joint limits (s = 1) or joint-1 cap.
+MotionEnd end_before_contact(const KinematicFinger& f, const KinematicReachOptions& options,
+                             KinematicReachResult& out) {
+  MotionEnd end;
+  out.stop_reason = ReachStop::joint_limit;
+  if (options.joint1_max < f.joint_ranges[0]) {
+    end.s = options.joint1_max / f.joint_ranges[0];
+    out.stop_reason = ReachStop::joint1_max;
+    end.d_s[kJoint1Range] = -options.joint1_max / (f.joint_ranges[0] * f.joint_ranges[0]);
+  }
+  return end;
+}
+
+// Step 2a of kinematic_reach: whether a vertex touches when straight (the motion is empty).
+bool stop_if_touching_when_straight(const KinematicFinger& f, const std::array<double, 4>& rates,
+                                    const KinematicReachOptions& options, KinematicReachResult& out,
+                                    MotionEnd& end) {
+  for (int k = 2; k <= 4; ++k) {
+    if (contact_gap(f, rates, 0.0, k, options.contact_clearance) <= 0.0) {
+      // Already touching when straight (an extreme design): the motion is empty.
+      out.stop_reason = ReachStop::contact;
+      out.contact_vertex = k;
+      end.s = 0.0;
+      end.d_s.setZero();
+      return true;
+    }
+  }
+  return false;
+}
+
+// Step 2b of kinematic_reach: the scan of (0, end.s] for the first crossing of a contact gap.
+void scan_for_contact(const KinematicFinger& f, const std::array<double, 4>& rates,
+                      const KinematicReachOptions& options, KinematicReachResult& out,
+                      MotionEnd& end) {
+  // Coarse scan with the angles mount + c_m s advanced by angle addition (cheap), then the
+  // crossing vertices are refined with the exact gap function.
+  const auto& L = f.segment_lengths;
+  const int steps = options.contact_search_steps;
+  const double h_scan = end.s / steps;
+  std::array<double, 4> ca{}, sa{}, dc{}, dsn{};
+  for (std::size_t m = 0; m < 4; ++m) {
+    ca[m] = std::cos(f.mount_angle);
+    sa[m] = std::sin(f.mount_angle);
+    dc[m] = std::cos(rates[m] * h_scan);
+    dsn[m] = std::sin(rates[m] * h_scan);
+  }
+  const double x0 = 0.5 * f.palm_width - options.contact_clearance;
+  double prev = 0.0;
+  for (int step = 1; step <= steps; ++step) {
+    const double s = end.s * step / steps;
+    for (std::size_t m = 0; m < 4; ++m) {
+      const double c = ca[m] * dc[m] - sa[m] * dsn[m];
+      sa[m] = sa[m] * dc[m] + ca[m] * dsn[m];
+      ca[m] = c;
+    }
+    double best = s;
+    int best_k = -1;
+    double x = x0 + L[0] * ca[0];
+    for (int k = 2; k <= 4; ++k) {
+      x += L[static_cast<std::size_t>(k - 1)] * ca[static_cast<std::size_t>(k - 1)];
+      // A small margin so that rounding in the recurrence cannot skip a crossing the exact
+      // function sees; refine_contact then needs g(prev) > 0 >= g(s) exactly.
+      if (x > 1e-9) continue;
+      if (contact_gap(f, rates, s, k, options.contact_clearance) > 0.0) continue;
+      const double root = refine_contact(f, rates, prev, s, k, options.contact_clearance);
+      if (best_k < 0 || root < best) {
+        best = root;
+        best_k = k;
+      }
+    }
+    if (best_k >= 0) {
+      end.s = best;
+      out.stop_reason = ReachStop::contact;
+      out.contact_vertex = best_k;
+      // Implicit function theorem on g_k(s*, p) = 0: ds*/dp = -g_p / g_s.
+      const double g_s = contact_gap_d_ds(f, rates, end.s, best_k);
+      end.d_s = g_s != 0.0 ? KinematicVector(-contact_gap_gradient(f, rates, end.s, best_k) / g_s)
+                           : KinematicVector::Zero();
+      return;
+    }
+    prev = s;
+  }
+}
+
+// Step 2 of kinematic_reach: contact with the mirror finger moves the end forward.
+void stop_at_first_contact(const KinematicFinger& f, const std::array<double, 4>& rates,
+                           const KinematicReachOptions& options, KinematicReachResult& out,
+                           MotionEnd& end) {
+  // The first zero of min_k g_k(s), k = 2..4 (joint 1 is fixed).
+  if (stop_if_touching_when_straight(f, rates, options, out, end)) return;
+  scan_for_contact(f, rates, options, out, end);
+}
+
+// Step 3 of kinematic_reach: the curves (s, joint 1, reach, tip path, d reach) on [0, end.s].
+void sample_curves(const KinematicFinger& f, const std::array<double, 4>& rates,
+                   const KinematicReachOptions& options, const MotionEnd& end,
+                   KinematicReachResult& out) {
+  // Rotations advanced by a fixed increment per sample (angle addition), so a sample costs a few
+  // multiply-adds instead of four sin/cos pairs.
+  const auto& L = f.segment_lengths;
+  const bool grad = options.gradients;
+  const double s_end = end.s;
+  const int n = options.samples;
+  const double h = s_end / (n - 1);
+  const double cm = std::cos(f.mount_angle), sm = std::sin(f.mount_angle);
+  const Eigen::Vector2d base(0.5 * f.palm_width, 0.0);
+  std::array<double, 4> step_c{}, step_s{};
+  Trig t;
+  for (std::size_t k = 0; k < 4; ++k) {
+    step_c[k] = std::cos(rates[k] * h);
+    step_s[k] = std::sin(rates[k] * h);
+    t.c[k] = 1.0;
+    t.s[k] = 0.0;
+  }
+  out.s.resize(static_cast<std::size_t>(n));
+  out.joint1.resize(static_cast<std::size_t>(n));
+  out.reach.resize(static_cast<std::size_t>(n));
+  out.tip_path.resize(static_cast<std::size_t>(n));
+  if (grad) out.d_reach.resize(n, kKinematicParameterCount);
+  for (int i = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    const double s = i == n - 1 ? s_end : h * i;
+    if (i == n - 1) t = trig_at(rates, s_end);  // land exactly on the stop
+    double tu = 0.0, tv = 0.0, du = 0.0, dv = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      tu += L[k] * t.c[k];
+      tv += L[k] * t.s[k];
+      du -= rates[k] * L[k] * t.s[k];
+      dv += rates[k] * L[k] * t.c[k];
+    }
+    out.s[ii] = s;
+    out.joint1[ii] = s * f.joint_ranges[0];
+    out.reach[ii] = std::hypot(tu, tv);
+    out.tip_path[ii] = base + Eigen::Vector2d(tu * cm - tv * sm, -tu * sm - tv * cm);
+    if (tu * dv - tv * du < -1e-12 * (tu * tu + tv * tv)) out.polar_monotone = false;
+    if (grad) {
+      KinematicVector g;
+      double d_ds = 0.0;
+      reach_from_trig(f, rates, s, t, &g, &d_ds);
+      const double frac = n > 1 ? static_cast<double>(i) / (n - 1) : 0.0;
+      out.d_reach.row(i) = (g + d_ds * frac * end.d_s).transpose();
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double c = t.c[k] * step_c[k] - t.s[k] * step_s[k];
+      t.s[k] = t.s[k] * step_c[k] + t.c[k] * step_s[k];
+      t.c[k] = c;
+    }
+  }
+}
+
+// Step 4 of kinematic_reach: the scalar metrics at the stop and, with GRAD, their gradients.
+void summarise_at_stop(const KinematicFinger& f, const MotionEnd& end, bool grad,
+                       KinematicReachResult& out) {
+  const auto& L = f.segment_lengths;
+  const double s_end = end.s;
+  const KinematicVector& d_stop_s = end.d_s;
+  out.longest_rigid_segment = std::max({L[1], L[2], L[3]});
+  out.metacarpal_length = 0.5 * f.palm_width + L[0];
+  if (grad) {
+    KinematicVector g_r, g_a;
+    double r_s = 0.0, a_s = 0.0;
+    out.reach_at_stop = reach_at(f, s_end, &g_r, &r_s);
+    out.workspace = swept_area(f, s_end, &g_a, &a_s);
+    out.d_reach_at_stop = g_r + r_s * d_stop_s;
+    out.d_workspace = g_a + a_s * d_stop_s;
+    out.d_stop_joint1 = f.joint_ranges[0] * d_stop_s;
+    out.d_stop_joint1[kJoint1Range] += s_end;
+    const int longest = L[1] >= L[2] && L[1] >= L[3] ? 1 : (L[2] >= L[3] ? 2 : 3);
+    out.d_longest_rigid_segment.setZero();
+    out.d_longest_rigid_segment[longest] = 1.0;
+    out.d_metacarpal_length.setZero();
+    out.d_metacarpal_length[kFirstLength] = 1.0;
+    out.d_metacarpal_length[kPalmWidth] = 0.5;
+  } else {
+    out.reach_at_stop = out.reach.back();
+    out.workspace = swept_area(f, s_end);
+  }
+}
+
 }  // namespace
 
 double KinematicFinger::length() const {
@@ -357,155 +542,14 @@ KinematicReachResult kinematic_reach(const KinematicFinger& f,
   std::string error;
   if (!options.is_valid(&error)) throw InputError("", "reach options", error);
   const auto rates = cumulative_rates(f);
-  const auto& L = f.segment_lengths;
-  const bool grad = options.gradients;
 
   KinematicReachResult out;
-  // The end of the motion before contact: the joint limits (s = 1) or the joint-1 cap.
-  double s_end = 1.0;
-  out.stop_reason = ReachStop::joint_limit;
-  KinematicVector d_stop_s = KinematicVector::Zero();
-  if (options.joint1_max < f.joint_ranges[0]) {
-    s_end = options.joint1_max / f.joint_ranges[0];
-    out.stop_reason = ReachStop::joint1_max;
-    d_stop_s[kJoint1Range] = -options.joint1_max / (f.joint_ranges[0] * f.joint_ranges[0]);
-  }
-
-  // Contact with the mirror finger: first zero of min_k g_k(s), k = 2..4 (joint 1 is fixed).
-  if (options.stop_at_contact) {
-    const int steps = options.contact_search_steps;
-    double prev = 0.0;
-    bool found = false;
-    for (int k = 2; k <= 4 && !found; ++k) {
-      if (contact_gap(f, rates, 0.0, k, options.contact_clearance) <= 0.0) {
-        // Already touching when straight (an extreme design): the motion is empty.
-        out.stop_reason = ReachStop::contact;
-        out.contact_vertex = k;
-        s_end = 0.0;
-        d_stop_s.setZero();
-        found = true;
-      }
-    }
-    // Coarse scan with the angles mount + c_m s advanced by angle addition (cheap), then the
-    // crossing vertices are refined with the exact gap function.
-    const double h_scan = s_end / steps;
-    std::array<double, 4> ca{}, sa{}, dc{}, dsn{};
-    for (std::size_t m = 0; m < 4; ++m) {
-      ca[m] = std::cos(f.mount_angle);
-      sa[m] = std::sin(f.mount_angle);
-      dc[m] = std::cos(rates[m] * h_scan);
-      dsn[m] = std::sin(rates[m] * h_scan);
-    }
-    const double x0 = 0.5 * f.palm_width - options.contact_clearance;
-    for (int step = 1; step <= steps && !found; ++step) {
-      const double s = s_end * step / steps;
-      for (std::size_t m = 0; m < 4; ++m) {
-        const double c = ca[m] * dc[m] - sa[m] * dsn[m];
-        sa[m] = sa[m] * dc[m] + ca[m] * dsn[m];
-        ca[m] = c;
-      }
-      double best = s;
-      int best_k = -1;
-      double x = x0 + L[0] * ca[0];
-      for (int k = 2; k <= 4; ++k) {
-        x += L[static_cast<std::size_t>(k - 1)] * ca[static_cast<std::size_t>(k - 1)];
-        // A small margin so that rounding in the recurrence cannot skip a crossing the exact
-        // function sees; refine_contact then needs g(prev) > 0 >= g(s) exactly.
-        if (x > 1e-9) continue;
-        if (contact_gap(f, rates, s, k, options.contact_clearance) > 0.0) continue;
-        const double root = refine_contact(f, rates, prev, s, k, options.contact_clearance);
-        if (best_k < 0 || root < best) {
-          best = root;
-          best_k = k;
-        }
-      }
-      if (best_k >= 0) {
-        found = true;
-        s_end = best;
-        out.stop_reason = ReachStop::contact;
-        out.contact_vertex = best_k;
-        // Implicit function theorem on g_k(s*, p) = 0: ds*/dp = -g_p / g_s.
-        const double g_s = contact_gap_d_ds(f, rates, s_end, best_k);
-        d_stop_s = g_s != 0.0
-                       ? KinematicVector(-contact_gap_gradient(f, rates, s_end, best_k) / g_s)
-                       : KinematicVector::Zero();
-      }
-      prev = s;
-    }
-  }
-  out.stop_s = s_end;
-  out.stop_joint1 = s_end * f.joint_ranges[0];
-
-  // Curves: rotations advanced by a fixed increment per sample (angle addition), so a sample
-  // costs a few multiply-adds instead of four sin/cos pairs.
-  const int n = options.samples;
-  const double h = s_end / (n - 1);
-  const double cm = std::cos(f.mount_angle), sm = std::sin(f.mount_angle);
-  const Eigen::Vector2d base(0.5 * f.palm_width, 0.0);
-  std::array<double, 4> step_c{}, step_s{};
-  Trig t;
-  for (std::size_t k = 0; k < 4; ++k) {
-    step_c[k] = std::cos(rates[k] * h);
-    step_s[k] = std::sin(rates[k] * h);
-    t.c[k] = 1.0;
-    t.s[k] = 0.0;
-  }
-  out.s.resize(static_cast<std::size_t>(n));
-  out.joint1.resize(static_cast<std::size_t>(n));
-  out.reach.resize(static_cast<std::size_t>(n));
-  out.tip_path.resize(static_cast<std::size_t>(n));
-  if (grad) out.d_reach.resize(n, kKinematicParameterCount);
-  for (int i = 0; i < n; ++i) {
-    const auto ii = static_cast<std::size_t>(i);
-    const double s = i == n - 1 ? s_end : h * i;
-    if (i == n - 1) t = trig_at(rates, s_end);  // land exactly on the stop
-    double tu = 0.0, tv = 0.0, du = 0.0, dv = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) {
-      tu += L[k] * t.c[k];
-      tv += L[k] * t.s[k];
-      du -= rates[k] * L[k] * t.s[k];
-      dv += rates[k] * L[k] * t.c[k];
-    }
-    out.s[ii] = s;
-    out.joint1[ii] = s * f.joint_ranges[0];
-    out.reach[ii] = std::hypot(tu, tv);
-    out.tip_path[ii] = base + Eigen::Vector2d(tu * cm - tv * sm, -tu * sm - tv * cm);
-    if (tu * dv - tv * du < -1e-12 * (tu * tu + tv * tv)) out.polar_monotone = false;
-    if (grad) {
-      KinematicVector g;
-      double d_ds = 0.0;
-      reach_from_trig(f, rates, s, t, &g, &d_ds);
-      const double frac = n > 1 ? static_cast<double>(i) / (n - 1) : 0.0;
-      out.d_reach.row(i) = (g + d_ds * frac * d_stop_s).transpose();
-    }
-    for (std::size_t k = 0; k < 4; ++k) {
-      const double c = t.c[k] * step_c[k] - t.s[k] * step_s[k];
-      t.s[k] = t.s[k] * step_c[k] + t.c[k] * step_s[k];
-      t.c[k] = c;
-    }
-  }
-
-  out.longest_rigid_segment = std::max({L[1], L[2], L[3]});
-  out.metacarpal_length = 0.5 * f.palm_width + L[0];
-  if (grad) {
-    KinematicVector g_r, g_a;
-    double r_s = 0.0, a_s = 0.0;
-    out.reach_at_stop = reach_at(f, s_end, &g_r, &r_s);
-    out.workspace = swept_area(f, s_end, &g_a, &a_s);
-    out.d_reach_at_stop = g_r + r_s * d_stop_s;
-    out.d_workspace = g_a + a_s * d_stop_s;
-    out.d_stop_joint1 = f.joint_ranges[0] * d_stop_s;
-    out.d_stop_joint1[kJoint1Range] += s_end;
-    const int longest = L[1] >= L[2] && L[1] >= L[3] ? 1 : (L[2] >= L[3] ? 2 : 3);
-    out.d_longest_rigid_segment.setZero();
-    out.d_longest_rigid_segment[longest] = 1.0;
-    out.d_metacarpal_length.setZero();
-    out.d_metacarpal_length[kFirstLength] = 1.0;
-    out.d_metacarpal_length[kPalmWidth] = 0.5;
-  } else {
-    out.reach_at_stop = out.reach.back();
-    out.workspace = swept_area(f, s_end);
-  }
+  MotionEnd end = end_before_contact(f, options, out);
+  if (options.stop_at_contact) stop_at_first_contact(f, rates, options, out, end);
+  out.stop_s = end.s;
+  out.stop_joint1 = end.s * f.joint_ranges[0];
+  sample_curves(f, rates, options, end, out);
+  summarise_at_stop(f, end, options.gradients, out);
   return out;
 }
 

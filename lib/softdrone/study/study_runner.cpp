@@ -86,6 +86,158 @@ void count_status(const StudyRow& row, StudyRunSummary& s) {
       break;
   }
 }
+
+// What a run starts from: the rows of the table it keeps, and the shard's samples without one.
+struct ResumePoint {
+  std::vector<StudyRow> rows;
+  std::vector<long long> pending;
+};
+
+// Step 1 of run_study: the rows already in the table to keep, the samples still to evaluate.
+ResumePoint resume_point(const StudySpec& spec, const std::filesystem::path& out,
+                         const StudyRunOptions& options, const StudyTableWriter& writer,
+                         StudyRunSummary& summary) {
+  ResumePoint resume;
+  std::unordered_set<long long> done;
+  for (const auto& row : writer.existing_rows()) {
+    // Rows of other shards or duplicates cannot come from this runner; ignore them loudly.
+    if (row.index < 0 || row.index >= spec.sample_count || !options.shard.owns(row.index) ||
+        !done.insert(row.index).second) {
+      log_info("warning: ignoring unexpected row " + std::to_string(row.index) + " in " +
+               out.string());
+      continue;
+    }
+    resume.rows.push_back(row);
+  }
+  for (long long i = 0; i < spec.sample_count; ++i) {
+    if (!options.shard.owns(i)) continue;
+    ++summary.shard_samples;
+    if (!done.count(i)) resume.pending.push_back(i);
+  }
+  summary.existing = summary.shard_samples - static_cast<long long>(resume.pending.size());
+  if (summary.existing > 0) {
+    log_info("resuming " + out.string() + ": " + std::to_string(summary.existing) + " of " +
+             std::to_string(summary.shard_samples) + " rows present");
+  }
+  return resume;
+}
+
+// Step 2 of run_study: one sample evaluated into its row (parameters, then metrics).
+StudyRow evaluate_row(const StudySpec& spec, long long index) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Evaluation e = evaluate_sample(spec, index, Deadline::after(spec.time_limit_s));
+  StudyRow row;
+  row.index = index;
+  row.status = e.status;
+  row.reason = e.reason.substr(0, kReasonBytes - 1);
+  row.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.values = spec.samples[static_cast<std::size_t>(index)];
+  row.values.insert(row.values.end(), e.metrics.begin(), e.metrics.end());
+  return row;
+}
+
+// Step 3 of run_study: the buffer through which completed rows reach the table.
+// Completed rows go to a buffer; whichever thread finds the writer free appends the whole
+// buffer and flushes it. At low rates that is one row per flush; when rows complete faster
+// than a flush takes, they are written in small batches instead of queueing on a lock.
+class BufferedRowWriter {
+ public:
+  // Appends to WRITER and, once written, to ROWS; ABORT_AFTER_ROWS as in StudyRunOptions.
+  BufferedRowWriter(StudyTableWriter& writer, std::vector<StudyRow>& rows,
+                    long long abort_after_rows)
+      : writer_(writer), rows_(rows), abort_after_rows_(abort_after_rows) {}
+
+  // Adds a completed row to the buffer (thread-safe).
+  void push(StudyRow row) {
+    std::lock_guard<std::mutex> lock(buffer_mutex_);
+    buffer_.push_back(std::move(row));
+  }
+
+  // Writes the buffer unless another thread is writing (that thread will pick our rows up).
+  void drain() {
+    while (true) {
+      std::unique_lock<std::mutex> writing(write_mutex_, std::try_to_lock);
+      if (!writing.owns_lock()) return;  // the writing thread will pick our rows up
+      while (true) {
+        std::vector<StudyRow> batch;
+        if (!take_batch(batch)) break;
+        if (write_error_.empty() && !batch.empty()) {
+          try {
+            writer_.append(batch);
+            rows_.insert(rows_.end(), batch.begin(), batch.end());
+            appended_ += static_cast<long long>(batch.size());
+          } catch (const std::exception& ex) {
+            write_error_ = ex.what();
+          }
+        }
+        if (abort_after_rows_ >= 0 && appended_ >= abort_after_rows_) {
+          std::_Exit(137);  // simulated kill: no close, no destructors
+        }
+      }
+      writing.unlock();
+      // A row pushed while we held the writer but after our last look must not be stranded.
+      std::lock_guard<std::mutex> lock(buffer_mutex_);
+      if (buffer_.empty()) return;
+    }
+  }
+
+  long long appended() const { return appended_; }
+  const std::string& write_error() const { return write_error_; }
+
+ private:
+  // Moves the rows to write next out of the buffer into BATCH; false when the buffer is empty.
+  bool take_batch(std::vector<StudyRow>& batch) {
+    std::lock_guard<std::mutex> lock(buffer_mutex_);
+    if (buffer_.empty()) return false;
+    if (abort_after_rows_ >= 0) {
+      // The kill simulation stops at exactly abort_after_rows rows.
+      const auto take = static_cast<std::size_t>(std::min<long long>(
+          static_cast<long long>(buffer_.size()), std::max(0LL, abort_after_rows_ - appended_)));
+      batch.assign(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(take));
+      buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(take));
+    } else {
+      batch.swap(buffer_);
+    }
+    return true;
+  }
+
+  StudyTableWriter& writer_;
+  std::vector<StudyRow>& rows_;
+  const long long abort_after_rows_;
+  std::mutex buffer_mutex_, write_mutex_;
+  std::vector<StudyRow> buffer_;
+  long long appended_ = 0;
+  std::string write_error_;
+};
+
+// Step 4 of run_study: the pending samples evaluated in parallel and appended as they complete.
+void evaluate_pending(const StudySpec& spec, const std::vector<long long>& pending,
+                      const StudyRunOptions& options, BufferedRowWriter& sink) {
+  std::optional<ProgressBar> progress;
+  if (options.progress) progress.emplace(pending.size(), "study " + spec.name);
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  const auto count = static_cast<long long>(pending.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long long k = 0; k < count; ++k) {
+    sink.push(evaluate_row(spec, pending[static_cast<std::size_t>(k)]));
+    sink.drain();
+    if (progress) progress->advance();
+  }
+  sink.drain();
+  if (progress) progress->finish();
+}
+
+// Step 5 of run_study: the status counts and, when the shard is complete, the final table.
+void finish_table(const std::filesystem::path& out, const StudyTableHeader& header,
+                  const std::vector<StudyRow>& rows, StudyRunSummary& summary) {
+  for (const auto& row : rows) count_status(row, summary);
+  summary.complete = static_cast<long long>(rows.size()) == summary.shard_samples;
+  if (summary.complete) {
+    StudyTable table{header, rows};
+    table.header.complete = true;
+    write_study_table(out, table);  // sorted by index: the final file is deterministic
+  }
+}
 }  // namespace
 
 StudyRunSummary run_study(const StudySpec& spec, const std::filesystem::path& out,
@@ -95,116 +247,19 @@ StudyRunSummary run_study(const StudySpec& spec, const std::filesystem::path& ou
   StudyRunSummary summary;
 
   std::vector<StudyRow> rows;
-  std::vector<long long> pending;
   {
     StudyTableWriter writer(out, header);
-    std::unordered_set<long long> done;
-    for (const auto& row : writer.existing_rows()) {
-      // Rows of other shards or duplicates cannot come from this runner; ignore them loudly.
-      if (row.index < 0 || row.index >= spec.sample_count || !options.shard.owns(row.index) ||
-          !done.insert(row.index).second) {
-        log_info("warning: ignoring unexpected row " + std::to_string(row.index) + " in " +
-                 out.string());
-        continue;
-      }
-      rows.push_back(row);
-    }
-    for (long long i = 0; i < spec.sample_count; ++i) {
-      if (!options.shard.owns(i)) continue;
-      ++summary.shard_samples;
-      if (!done.count(i)) pending.push_back(i);
-    }
-    summary.existing = summary.shard_samples - static_cast<long long>(pending.size());
-    if (summary.existing > 0) {
-      log_info("resuming " + out.string() + ": " + std::to_string(summary.existing) + " of " +
-               std::to_string(summary.shard_samples) + " rows present");
-    }
-
-    const std::vector<std::string> names = spec.parameter_names();
-    std::optional<ProgressBar> progress;
-    if (options.progress) progress.emplace(pending.size(), "study " + spec.name);
-    // Completed rows go to a buffer; whichever thread finds the writer free appends the whole
-    // buffer and flushes it. At low rates that is one row per flush; when rows complete faster
-    // than a flush takes, they are written in small batches instead of queueing on a lock.
-    std::mutex buffer_mutex, write_mutex;
-    std::vector<StudyRow> buffer;
-    long long appended = 0;
-    std::string write_error;
-    auto drain = [&] {
-      while (true) {
-        std::unique_lock<std::mutex> writing(write_mutex, std::try_to_lock);
-        if (!writing.owns_lock()) return;  // the writing thread will pick our rows up
-        while (true) {
-          std::vector<StudyRow> batch;
-          {
-            std::lock_guard<std::mutex> lock(buffer_mutex);
-            if (buffer.empty()) break;
-            if (options.abort_after_rows >= 0) {
-              // The kill simulation stops at exactly abort_after_rows rows.
-              const auto take = static_cast<std::size_t>(
-                  std::min<long long>(static_cast<long long>(buffer.size()),
-                                      std::max(0LL, options.abort_after_rows - appended)));
-              batch.assign(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(take));
-              buffer.erase(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(take));
-            } else {
-              batch.swap(buffer);
-            }
-          }
-          if (write_error.empty() && !batch.empty()) {
-            try {
-              writer.append(batch);
-              rows.insert(rows.end(), batch.begin(), batch.end());
-              appended += static_cast<long long>(batch.size());
-            } catch (const std::exception& ex) {
-              write_error = ex.what();
-            }
-          }
-          if (options.abort_after_rows >= 0 && appended >= options.abort_after_rows) {
-            std::_Exit(137);  // simulated kill: no close, no destructors
-          }
-        }
-        writing.unlock();
-        // A row pushed while we held the writer but after our last look must not be stranded.
-        std::lock_guard<std::mutex> lock(buffer_mutex);
-        if (buffer.empty()) return;
-      }
-    };
-    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-    const auto count = static_cast<long long>(pending.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (long long k = 0; k < count; ++k) {
-      const long long index = pending[static_cast<std::size_t>(k)];
-      const auto t0 = std::chrono::steady_clock::now();
-      const Evaluation e = evaluate_sample(spec, index, Deadline::after(spec.time_limit_s));
-      StudyRow row;
-      row.index = index;
-      row.status = e.status;
-      row.reason = e.reason.substr(0, kReasonBytes - 1);
-      row.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      row.values = spec.samples[static_cast<std::size_t>(index)];
-      row.values.insert(row.values.end(), e.metrics.begin(), e.metrics.end());
-      {
-        std::lock_guard<std::mutex> lock(buffer_mutex);
-        buffer.push_back(std::move(row));
-      }
-      drain();
-      if (progress) progress->advance();
-    }
-    drain();
-    if (progress) progress->finish();
-    if (!write_error.empty())
-      throw ComputationError("writing " + out.string() + ": " + write_error);
-    summary.evaluated = appended;
+    ResumePoint resume = resume_point(spec, out, options, writer, summary);
+    rows = std::move(resume.rows);
+    BufferedRowWriter sink(writer, rows, options.abort_after_rows);
+    evaluate_pending(spec, resume.pending, options, sink);
+    if (!sink.write_error().empty())
+      throw ComputationError("writing " + out.string() + ": " + sink.write_error());
+    summary.evaluated = sink.appended();
     writer.close();
   }
 
-  for (const auto& row : rows) count_status(row, summary);
-  summary.complete = static_cast<long long>(rows.size()) == summary.shard_samples;
-  if (summary.complete) {
-    StudyTable table{header, rows};
-    table.header.complete = true;
-    write_study_table(out, table);  // sorted by index: the final file is deterministic
-  }
+  finish_table(out, header, rows, summary);
   summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -390,6 +390,148 @@ IkResult solve_direct(const IkOptions& options, Setup setup) {
   return r;
 }
 
+// Step 1 of solve_tendon_ik: the sizes and bounds of the problem and the options are valid.
+void check_inputs(const FingertipModel& model, const IkProblem& problem, const IkOptions& options) {
+  const int n = model.num_rest_lengths();
+  if (problem.initial_rest_lengths.size() != n || problem.lower.size() != n ||
+      problem.upper.size() != n) {
+    throw std::invalid_argument("tendon IK: the model has " + std::to_string(n) +
+                                " rest lengths; initial, lower and upper must match");
+  }
+  if ((problem.lower.array() > problem.upper.array()).any()) {
+    throw std::invalid_argument("tendon IK: lower rest-length bound exceeds upper");
+  }
+  std::string why;
+  if (!options.is_valid(&why)) throw std::invalid_argument("tendon IK options: " + why);
+}
+
+// Step 2 of solve_tendon_ik: the true objective on the travel, counting FAILED_EVALUATIONS.
+optim::Problem true_problem(FingertipModel& model, const IkProblem& problem,
+                            int& failed_evaluations) {
+  optim::Problem p;
+  p.x0 = problem.initial_rest_lengths.cwiseMax(problem.lower).cwiseMin(problem.upper);
+  p.lower = problem.lower;
+  p.upper = problem.upper;
+  p.objective = [&model, &problem, &failed_evaluations](const Eigen::VectorXd& l,
+                                                        Eigen::VectorXd* g) {
+    const double c = ik_objective(model, problem, l, g);
+    if (!std::isfinite(c)) ++failed_evaluations;  // reported to the backend as non-finite
+    return c;
+  };
+  return p;
+}
+
+// Step 3 of solve_tendon_ik: the equilibrium at the start X0, with slack taken up if asked.
+bool solve_start(FingertipModel& model, const IkProblem& problem, const IkOptions& options,
+                 Eigen::VectorXd& x0) {
+  const int n = model.num_rest_lengths();
+  bool start_ok = model.solve(x0, problem.base);
+  if (start_ok && options.take_up_slack) {
+    const Eigen::VectorXd taut = model.taut_lengths();
+    if (taut.size() == n) {
+      constexpr double kPreStretch = 1e-6;  // m
+      Eigen::VectorXd x = x0;
+      for (int g = 0; g < n; ++g)
+        if (std::isfinite(taut[g]) && x[g] > taut[g])
+          x[g] = std::clamp(taut[g] - kPreStretch, problem.lower[g], problem.upper[g]);
+      if (x != x0) {
+        x0 = x;
+        start_ok = model.solve(x0, problem.base);
+      }
+    }
+  }
+  return start_ok;
+}
+
+// Step 4 of solve_tendon_ik: the objective's scale at the start (the model's last solve).
+double objective_scale(const FingertipModel& model, const IkProblem& problem, bool start_ok) {
+  // The objective's scale, for a tolerance that means the same for every objective and target.
+  double scale_length = 0.01;
+  if (start_ok) {
+    const Eigen::MatrixXd tips = model.fingertips();
+    for (Eigen::Index i = 0; i < tips.rows(); ++i) {
+      scale_length = std::max(scale_length, (tips.row(i).transpose() - problem.target).norm());
+    }
+  }
+  return problem.objective == IkObjective::approach_c2 ? std::pow(scale_length, 4)
+                                                       : std::pow(scale_length, 2);
+}
+
+// Step 5 of solve_tendon_ik: the backend's settings, the gradient tolerance times SCALE.
+optim::Options backend_options(const IkProblem& problem, const IkOptions& options, double scale) {
+  optim::Options o;
+  o.method = options.method;
+  o.gradient_tolerance = options.gradient_tolerance * scale;
+  o.max_iterations = options.max_iterations;
+  o.time_limit_s = options.time_limit_s;
+  o.gradient_descent.learning_rate = std::isnan(options.learning_rate)
+                                         ? (is_approach(problem.objective) ? 2.5 : 0.25)
+                                         : options.learning_rate;
+  o.gradient_descent.min_step_norm = options.min_step_m;
+  o.gradient_descent.max_step_norm = options.max_step_m;
+  o.gradient_descent.armijo_alpha = 0.5;
+  o.gradient_descent.armijo_beta = 0.1;
+  return o;
+}
+
+// Step 6 of solve_tendon_ik: the model's solves are trial points while this lives.
+class TrialMode {
+ public:
+  explicit TrialMode(FingertipModel& model) : model_(model) { model_.set_trial_mode(true); }
+  ~TrialMode() { model_.set_trial_mode(false); }
+  TrialMode(const TrialMode&) = delete;
+  TrialMode& operator=(const TrialMode&) = delete;
+
+ private:
+  FingertipModel& model_;
+};
+
+// Step 6a of solve_tendon_ik: the result when the start X0 has no equilibrium.
+IkResult no_equilibrium_at_start(const FingertipModel& model, const IkOptions& options,
+                                 const Eigen::VectorXd& x0) {
+  IkResult result;
+  result.summary.method = options.method;
+  result.summary.status = optim::Status::failed;
+  result.summary.x = x0;
+  result.summary.message = "no equilibrium at the initial rest lengths: " + model.last_error();
+  result.status = IkStatus::equilibrium_failed;
+  return result;
+}
+
+// Step 6b of solve_tendon_ik: the result of IkStrategy::direct reported at l* itself.
+void report_direct_result(FingertipModel& model, const IkProblem& problem, int failed_evaluations,
+                          IkResult& result) {
+  result.failed_trials = failed_evaluations;
+  result.status = IkStatus::optimizer;
+  if (result.summary.x.size() == model.num_rest_lengths()) {
+    // Report the fingertips of l* itself (the model may have last solved a rejected trial).
+    if (!model.solve(result.summary.x, problem.base)) {
+      result.status = IkStatus::equilibrium_failed;
+      result.summary.message += (result.summary.message.empty() ? "" : "; ") + model.last_error();
+    }
+  }
+  if (failed_evaluations > 0) {
+    result.summary.message += (result.summary.message.empty() ? "" : "; ") +
+                              std::to_string(failed_evaluations) +
+                              " evaluations without equilibrium";
+  }
+}
+
+// Step 7 of solve_tendon_ik: the result's fields from its summary and the model at l*.
+void complete_result(const FingertipModel& model, const IkOptions& options, const Setup& setup,
+                     int solves_before, IkResult& result) {
+  result.strategy = options.strategy;
+  result.initial_rest_lengths = setup.problem.x0;
+  result.gradient_tolerance = setup.options.gradient_tolerance;
+  result.rest_lengths = result.summary.x;
+  result.objective = result.summary.objective;
+  result.initial_objective = result.summary.initial_objective;
+  result.kkt_error = result.summary.kkt_error;
+  result.iterations = result.summary.iterations;
+  if (result.status != IkStatus::equilibrium_failed) result.fingertips = model.fingertips();
+  result.solves = model.equilibrium_solves() - solves_before;
+}
+
 }  // namespace
 
 std::string to_string(IkStrategy strategy) {
@@ -464,115 +606,31 @@ std::string IkResult::brief_report() const {
 IkResult solve_tendon_ik(FingertipModel& model, const IkProblem& problem,
                          const IkOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const int n = model.num_rest_lengths();
-  if (problem.initial_rest_lengths.size() != n || problem.lower.size() != n ||
-      problem.upper.size() != n) {
-    throw std::invalid_argument("tendon IK: the model has " + std::to_string(n) +
-                                " rest lengths; initial, lower and upper must match");
-  }
-  if ((problem.lower.array() > problem.upper.array()).any()) {
-    throw std::invalid_argument("tendon IK: lower rest-length bound exceeds upper");
-  }
-  std::string why;
-  if (!options.is_valid(&why)) throw std::invalid_argument("tendon IK options: " + why);
+  check_inputs(model, problem, options);
   const int solves_before = model.equilibrium_solves();
 
   Setup setup;
-  optim::Problem& p = setup.problem;
-  p.x0 = problem.initial_rest_lengths.cwiseMax(problem.lower).cwiseMin(problem.upper);
-  p.lower = problem.lower;
-  p.upper = problem.upper;
   int failed_evaluations = 0;
-  p.objective = [&](const Eigen::VectorXd& l, Eigen::VectorXd* g) {
-    const double c = ik_objective(model, problem, l, g);
-    if (!std::isfinite(c)) ++failed_evaluations;  // reported to the backend as non-finite
-    return c;
-  };
-
-  // The objective's scale, for a tolerance that means the same for every objective and target.
-  double scale_length = 0.01;
-  bool start_ok = model.solve(p.x0, problem.base);
-  if (start_ok && options.take_up_slack) {
-    const Eigen::VectorXd taut = model.taut_lengths();
-    if (taut.size() == n) {
-      constexpr double kPreStretch = 1e-6;  // m
-      Eigen::VectorXd x = p.x0;
-      for (int g = 0; g < n; ++g)
-        if (std::isfinite(taut[g]) && x[g] > taut[g])
-          x[g] = std::clamp(taut[g] - kPreStretch, p.lower[g], p.upper[g]);
-      if (x != p.x0) {
-        p.x0 = x;
-        start_ok = model.solve(p.x0, problem.base);
-      }
-    }
-  }
-  if (start_ok) {
-    const Eigen::MatrixXd tips = model.fingertips();
-    for (Eigen::Index i = 0; i < tips.rows(); ++i) {
-      scale_length = std::max(scale_length, (tips.row(i).transpose() - problem.target).norm());
-    }
-  }
-  const double scale = problem.objective == IkObjective::approach_c2 ? std::pow(scale_length, 4)
-                                                                     : std::pow(scale_length, 2);
-  optim::Options& o = setup.options;
-  o.method = options.method;
-  o.gradient_tolerance = options.gradient_tolerance * scale;
-  o.max_iterations = options.max_iterations;
-  o.time_limit_s = options.time_limit_s;
-  o.gradient_descent.learning_rate = std::isnan(options.learning_rate)
-                                         ? (is_approach(problem.objective) ? 2.5 : 0.25)
-                                         : options.learning_rate;
-  o.gradient_descent.min_step_norm = options.min_step_m;
-  o.gradient_descent.max_step_norm = options.max_step_m;
-  o.gradient_descent.armijo_alpha = 0.5;
-  o.gradient_descent.armijo_beta = 0.1;
+  setup.problem = true_problem(model, problem, failed_evaluations);
+  const bool start_ok = solve_start(model, problem, options, setup.problem.x0);
+  setup.options = backend_options(problem, options, objective_scale(model, problem, start_ok));
 
   IkResult result;
-  // From here on the model's solves are trial points (the start has been solved in full).
-  struct TrialMode {
-    FingertipModel& model;
-    explicit TrialMode(FingertipModel& m) : model(m) { model.set_trial_mode(true); }
-    ~TrialMode() { model.set_trial_mode(false); }
-    TrialMode(const TrialMode&) = delete;
-    TrialMode& operator=(const TrialMode&) = delete;
-  } trial_mode(model);
-  if (!start_ok) {
-    result.summary.method = options.method;
-    result.summary.status = optim::Status::failed;
-    result.summary.x = p.x0;
-    result.summary.message = "no equilibrium at the initial rest lengths: " + model.last_error();
-    result.status = IkStatus::equilibrium_failed;
-  } else if (options.strategy == IkStrategy::trust_region) {
-    result = solve_trust_region(model, problem, options, setup);
-  } else {
-    result = solve_direct(options, setup);
-    result.failed_trials = failed_evaluations;
-    result.status = IkStatus::optimizer;
-    if (result.summary.x.size() == n) {
-      // Report the fingertips of l* itself (the model may have last solved a rejected trial).
-      if (!model.solve(result.summary.x, problem.base)) {
-        result.status = IkStatus::equilibrium_failed;
-        result.summary.message += (result.summary.message.empty() ? "" : "; ") + model.last_error();
-      }
+  {
+    // From here on the model's solves are trial points (the start has been solved in full).
+    const TrialMode trial_mode(model);
+    if (!start_ok) {
+      result = no_equilibrium_at_start(model, options, setup.problem.x0);
+    } else if (options.strategy == IkStrategy::trust_region) {
+      result = solve_trust_region(model, problem, options, setup);
+    } else {
+      result = solve_direct(options, setup);
+      report_direct_result(model, problem, failed_evaluations, result);
     }
-    if (failed_evaluations > 0) {
-      result.summary.message += (result.summary.message.empty() ? "" : "; ") +
-                                std::to_string(failed_evaluations) +
-                                " evaluations without equilibrium";
-    }
+    complete_result(model, options, setup, solves_before, result);
+    result.time_s = seconds_since(start);
+    result.summary.time_s = result.time_s;
   }
-  result.strategy = options.strategy;
-  result.initial_rest_lengths = p.x0;
-  result.gradient_tolerance = o.gradient_tolerance;
-  result.rest_lengths = result.summary.x;
-  result.objective = result.summary.objective;
-  result.initial_objective = result.summary.initial_objective;
-  result.kkt_error = result.summary.kkt_error;
-  result.iterations = result.summary.iterations;
-  if (result.status != IkStatus::equilibrium_failed) result.fingertips = model.fingertips();
-  result.solves = model.equilibrium_solves() - solves_before;
-  result.time_s = seconds_since(start);
-  result.summary.time_s = result.time_s;
   return result;
 }
 

@@ -4,8 +4,8 @@
 #include <limits>
 #include <mutex>
 
-#include "softdrone/io/input_error.hpp"
 #include "softdrone/geometry/design_writer.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "softdrone/study/fem_study_model.hpp"
 
 namespace softdrone {

@@ -1,9 +1,9 @@
 // The optimization file reader (load_design_optimization): one step per top-level object.
 #include <limits>
 
+#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/io/json_reader.hpp"
 #include "softdrone/study/design_optimizer.hpp"
-#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/study/fem_study_model.hpp"
 
 namespace softdrone {

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <limits>
 
+#include "softdrone/geometry/design_writer.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/optim/gradient_check.hpp"
 #include "softdrone/study/design_fem_refinement.hpp"
-#include "softdrone/geometry/design_writer.hpp"
 #include "softdrone/study/sampling.hpp"
 
 namespace softdrone {

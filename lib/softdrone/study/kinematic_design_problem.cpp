@@ -5,10 +5,10 @@
 #include <limits>
 #include <numbers>
 
+#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/units.hpp"
 #include "softdrone/study/design_optimizer.hpp"
-#include "softdrone/geometry/design_parameter_registry.hpp"
 
 namespace softdrone {
 namespace {

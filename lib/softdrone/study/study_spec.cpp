@@ -6,9 +6,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
-#include "softdrone/geometry/design_parameter_registry.hpp"
 #include "softdrone/study/sampling.hpp"
 
 namespace softdrone {

@@ -77,6 +77,11 @@ BodyContactEnergy::BodyContactEnergy(std::vector<TetMesh> meshes, std::vector<in
   m_radius = std::max(4.0 * m_margin, 0.5 * edge);
 }
 
+void BodyContactEnergy::pair_coordinates(const Eigen::VectorXd& y, int e, double* x) const {
+  const int* n = m_pairs.data() + 4 * static_cast<std::size_t>(e);
+  gather(y, n[0], {n[1], n[2], n[3]}, x);
+}
+
 double BodyContactEnergy::element_eval(int /*e*/, const double* x, double* gradient,
                                        double* hessian, bool project_psd) const {
   return point_triangle_penalty(x, m_margin, m_stiffness, gradient, hessian, project_psd);
@@ -129,8 +134,7 @@ void BodyContactEnergy::active_elements(const Eigen::VectorXd& y, std::vector<in
   active.clear();
   double x[12];
   for (int e = 0; e < num_elements(); ++e) {
-    const int* n = m_pairs.data() + 4 * static_cast<std::size_t>(e);
-    gather(y, n[0], {n[1], n[2], n[3]}, x);
+    pair_coordinates(y, e, x);
     if (point_triangle_distance(x) < m_margin) active.push_back(e);
   }
 }
@@ -205,9 +209,9 @@ Eigen::VectorXd BodyContactEnergy::contact_gaps(const Eigen::VectorXd& y) const 
   active_elements(y, active);
   double x[12];
   for (int e : active) {
-    const int* n = m_pairs.data() + 4 * static_cast<std::size_t>(e);
-    gather(y, n[0], {n[1], n[2], n[3]}, x);
-    gaps[n[0]] = std::min(gaps[n[0]], point_triangle_distance(x));
+    pair_coordinates(y, e, x);
+    const int node = element_nodes(e)[0];
+    gaps[node] = std::min(gaps[node], point_triangle_distance(x));
   }
   return gaps;
 }
@@ -219,8 +223,7 @@ BodyContactState BodyContactEnergy::state(const Eigen::VectorXd& y) const {
   active_elements(y, active);
   double x[12];
   for (int e : active) {
-    const int* n = m_pairs.data() + 4 * static_cast<std::size_t>(e);
-    gather(y, n[0], {n[1], n[2], n[3]}, x);
+    pair_coordinates(y, e, x);
     ++s.active_pairs;
     s.energy += element_eval(e, x, nullptr, nullptr, false);
     s.min_distance = std::min(s.min_distance, point_triangle_distance(x));

@@ -82,6 +82,8 @@ class BodyContactEnergy final : public ElementEnergy {
   // (node, triangle) pairs of different bodies closer than RADIUS at Y, as triangle indices per
   // boundary node (m_nodes order).
   std::vector<std::vector<int>> near_pairs(const Eigen::VectorXd& y, double radius) const;
+  // Candidate E's 12 coordinates (node, triangle) at Y into X.
+  void pair_coordinates(const Eigen::VectorXd& y, int e, double* x) const;
   // For each boundary node (m_nodes order) the first other body it is inside at Y, or -1.
   std::vector<int> penetrated_bodies(const Eigen::VectorXd& y) const;
 

@@ -9,21 +9,29 @@
 
 namespace softdrone {
 
+std::unique_ptr<BodyContactEnergy> contact_between(const std::vector<const FemModel*>& models,
+                                                   double youngs_modulus,
+                                                   const ContactOptions& options) {
+  std::vector<TetMesh> meshes;
+  std::vector<int> offsets{0};
+  for (const FemModel* model : models) {
+    meshes.push_back(model->body().mesh);
+    offsets.push_back(offsets.back() + model->num_nodes());
+  }
+  return std::make_unique<BodyContactEnergy>(std::move(meshes), std::move(offsets), youngs_modulus,
+                                             options);
+}
+
 CoupledBodiesProblem::CoupledBodiesProblem(std::vector<FemModel*> models, double youngs_modulus,
                                            const ContactOptions& contact)
     : m_models(std::move(models)) {
   if (m_models.empty()) throw InputError("coupled bodies: no bodies");
-  std::vector<TetMesh> meshes;
-  std::vector<int> offsets{0};
   m_dof_offsets.push_back(0);
   for (FemModel* model : m_models) {
     m_problems.push_back(std::make_unique<FemNewtonProblem>(*model));
-    meshes.push_back(model->body().mesh);
-    offsets.push_back(offsets.back() + model->num_nodes());
     m_dof_offsets.push_back(m_dof_offsets.back() + model->num_dofs());
   }
-  m_contact = std::make_unique<BodyContactEnergy>(std::move(meshes), std::move(offsets),
-                                                  youngs_modulus, contact);
+  m_contact = contact_between({m_models.begin(), m_models.end()}, youngs_modulus, contact);
   m_body_h.resize(m_models.size());
   build_pattern(false, m_full);
   build_pattern(true, m_low_rank);
@@ -60,14 +68,6 @@ void CoupledBodiesProblem::build_pattern(bool low_rank, Assembled& out) const {
 
 void CoupledBodiesProblem::prepare(const Eigen::VectorXd& initial) const {
   if (!m_contact->add_candidates(initial, m_contact->candidate_radius())) return;
-  build_pattern(false, m_full);
-  build_pattern(true, m_low_rank);
-  ++m_version;
-}
-
-void CoupledBodiesProblem::reset_candidates() const {
-  if (m_contact->num_elements() == 0) return;
-  m_contact->clear_candidates();
   build_pattern(false, m_full);
   build_pattern(true, m_low_rank);
   ++m_version;

@@ -19,6 +19,11 @@
 
 namespace softdrone {
 
+// The contact between the meshes of MODELS, numbered as their positions assembled in that order.
+std::unique_ptr<BodyContactEnergy> contact_between(const std::vector<const FemModel*>& models,
+                                                   double youngs_modulus,
+                                                   const ContactOptions& options);
+
 class CoupledBodiesProblem final : public NewtonProblem, public LoadedProblem {
  public:
   // MODELS must outlive the problem; CONTACT the scales of the penalty between them.
@@ -60,9 +65,6 @@ class CoupledBodiesProblem final : public NewtonProblem, public LoadedProblem {
   Eigen::VectorXd base_rest_positions() const override;
   void set_loads(const Eigen::Isometry3d& base_pose, const Eigen::Vector3d& effective_gravity,
                  const Eigen::VectorXd& rest_lengths) override;
-
-  // Forgets the contact candidates (the next prepare() gathers them afresh).
-  void reset_candidates() const;
 
  private:
   // The block-diagonal pattern of the bodies' patterns (LOW_RANK: K's) with the couplings of

@@ -76,16 +76,11 @@ EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
   }
   m_body_summaries.resize(m_models.size());
   if (scene.finger_contact.enabled && m_models.size() > 1) {
-    std::vector<TetMesh> meshes;
-    std::vector<int> offsets{0};
-    for (const auto& model : m_models) {
-      meshes.push_back(model->body().mesh);
-      offsets.push_back(offsets.back() + model->num_nodes());
-    }
+    std::vector<const FemModel*> models;
+    for (const auto& model : m_models) models.push_back(model.get());
     m_contact_options = scene.finger_contact;
     m_youngs_modulus = scene.material.youngs_modulus;
-    m_contact_test = std::make_unique<BodyContactEnergy>(std::move(meshes), std::move(offsets),
-                                                         m_youngs_modulus, m_contact_options);
+    m_contact_test = contact_between(models, m_youngs_modulus, m_contact_options);
     // Bodies that overlap or touch at rest (copies of one mesh side by side in a test scene)
     // cannot be told apart from contact: no contact between them.
     Eigen::VectorXd rest(3 * num_nodes());
@@ -121,18 +116,20 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
                         std::chrono::duration<double>(limit))
           : std::chrono::steady_clock::time_point::max();
   const BodyLoads loads{rest_lengths, base_pose, m_gravity - m_acceleration};
+  Eigen::VectorXd warm;  // the warm start, assembled and node-major (empty: none)
+  if (warm_start) {
+    warm.resize(3 * num_nodes());
+    for (Eigen::Index i = 0; i < warm_start->rows(); ++i)
+      warm.segment<3>(3 * i) = warm_start->row(i).transpose();
+  }
   // Groups that touched in the last solve and whose warm start (their coupled equilibrium, in
   // an IK or a sweep) is clear of penetration are solved together at once: solved alone, their
   // bodies would only pass into each other again.
   std::vector<std::vector<int>> kept;
   std::vector<char> in_kept(m_models.size(), 0);
   if (m_contact_test && warm_start && m_in_contact) {
-    Eigen::VectorXd w(3 * num_nodes());
-    for (Eigen::Index i = 0; i < warm_start->rows(); ++i)
-      w.segment<3>(3 * i) = warm_start->row(i).transpose();
-    for (int b = 0; b < num_bodies(); ++b) {
-      const ContactGroup* g = group_of(b);
-      if (!g || g->bodies.front() != b || !g->problem->admissible(gather(g->bodies, w))) continue;
+    for (const ContactGroup* g : solved_groups()) {
+      if (!g->problem->admissible(gather(g->bodies, warm))) continue;
       kept.push_back(g->bodies);
       for (int k : g->bodies) in_kept[static_cast<std::size_t>(k)] = 1;
     }
@@ -144,23 +141,17 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
   for_each_body(alone + static_cast<int>(kept.size()), [&](int unit) {
     if (unit >= alone) {
       const auto g = static_cast<std::size_t>(unit - alone);
-      kept_summaries[g] = solve_group(kept[g], loads, Eigen::VectorXd(), warm_start, deadline);
+      kept_summaries[g] = solve_group(kept[g], loads, Eigen::VectorXd(), warm, deadline);
       return;
     }
     const int b = unit;
     if (in_kept[static_cast<std::size_t>(b)]) return;
     FemModel& model = *m_models[static_cast<std::size_t>(b)];
     model.set_base(base_pose, m_gravity - m_acceleration);
-    Eigen::VectorXd initial;
-    if (warm_start) {
-      const int n = model.num_nodes();
-      initial.resize(3 * n);
-      for (int i = 0; i < n; ++i)
-        initial.segment<3>(3 * i) =
-            warm_start->row(m_offsets[static_cast<std::size_t>(b)] + i).transpose();
-    } else {
-      initial = model.rest_positions();
-    }
+    const Eigen::VectorXd initial =
+        warm_start ? Eigen::VectorXd(
+                         warm.segment(3 * m_offsets[static_cast<std::size_t>(b)], model.num_dofs()))
+                   : model.rest_positions();
     m_body_summaries[static_cast<std::size_t>(b)] =
         m_paths[static_cast<std::size_t>(b)]->solve(loads, initial, deadline);
   });
@@ -181,7 +172,7 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     for (const std::vector<int>& bodies : groups) m_groups[bodies];  // made before the threads
     for_each_body(static_cast<int>(groups.size()), [&](int g) {
       summaries[static_cast<std::size_t>(g)] =
-          solve_group(groups[static_cast<std::size_t>(g)], loads, so_far, warm_start, deadline);
+          solve_group(groups[static_cast<std::size_t>(g)], loads, so_far, warm, deadline);
     });
     for (std::size_t g = 0; g < groups.size(); ++g)
       for (int b : groups[g]) {
@@ -243,7 +234,7 @@ Eigen::VectorXd EquilibriumSolver::gather(const std::vector<int>& bodies,
 
 SolveSummary EquilibriumSolver::solve_group(const std::vector<int>& bodies, const BodyLoads& loads,
                                             const Eigen::VectorXd& start,
-                                            const Eigen::MatrixXd* warm_start,
+                                            const Eigen::VectorXd& warm,
                                             std::chrono::steady_clock::time_point deadline) {
   ContactGroup& group = m_groups.at(bodies);
   std::string name = "bodies";
@@ -263,11 +254,8 @@ SolveSummary EquilibriumSolver::solve_group(const std::vector<int>& bodies, cons
   // From the results so far if they only touch; from the warm start if that is clear of
   // penetration; otherwise the start is inadmissible and the path starts from a solved state.
   Eigen::VectorXd initial = start.size() > 0 ? gather(bodies, start) : Eigen::VectorXd();
-  if (warm_start && (initial.size() == 0 || !group.problem->admissible(initial))) {
-    Eigen::VectorXd w(3 * num_nodes());
-    for (Eigen::Index i = 0; i < warm_start->rows(); ++i)
-      w.segment<3>(3 * i) = warm_start->row(i).transpose();
-    w = gather(bodies, w);
+  if (warm.size() > 0 && (initial.size() == 0 || !group.problem->admissible(initial))) {
+    Eigen::VectorXd w = gather(bodies, warm);
     if (initial.size() == 0 || group.problem->admissible(w)) initial = std::move(w);
   }
   SolveSummary s = group.path->solve(loads, initial, deadline);
@@ -293,14 +281,22 @@ EquilibriumSolver::ContactGroup* EquilibriumSolver::group_of(int b) const {
   return m_group_of.empty() ? nullptr : m_group_of[static_cast<std::size_t>(b)];
 }
 
+std::vector<const EquilibriumSolver::ContactGroup*> EquilibriumSolver::solved_groups() const {
+  std::vector<const ContactGroup*> groups;
+  for (int b = 0; b < num_bodies(); ++b)
+    if (const ContactGroup* g = group_of(b); g && g->bodies.front() == b) groups.push_back(g);
+  return groups;
+}
+
+Eigen::Index EquilibriumSolver::ContactGroup::first_dof(int body) const {
+  const auto at = std::find(bodies.begin(), bodies.end(), body) - bodies.begin();
+  return problem->dof_offsets()[static_cast<std::size_t>(at)];
+}
+
 BodyContactState EquilibriumSolver::contact_state() const {
   BodyContactState total;
   if (m_contact_test) total.min_distance = total.margin = m_contact_test->margin();
-  std::vector<const ContactGroup*> seen;
-  for (int b = 0; b < num_bodies(); ++b) {
-    const ContactGroup* g = group_of(b);
-    if (!g || std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
-    seen.push_back(g);
+  for (const ContactGroup* g : solved_groups()) {
     const BodyContactState s = g->problem->contact().state(g->loop->positions());
     total.active_pairs += s.active_pairs;
     total.energy += s.energy;
@@ -313,27 +309,18 @@ BodyContactState EquilibriumSolver::contact_state() const {
 Eigen::VectorXd EquilibriumSolver::contact_gaps() const {
   if (!m_contact_test) return {};
   Eigen::VectorXd gaps = Eigen::VectorXd::Constant(num_nodes(), m_contact_test->margin());
-  std::vector<const ContactGroup*> seen;
-  for (int b = 0; b < num_bodies(); ++b) {
-    const ContactGroup* g = group_of(b);
-    if (!g || std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
-    seen.push_back(g);
+  for (const ContactGroup* g : solved_groups()) {
     const Eigen::VectorXd local = g->problem->contact().contact_gaps(g->loop->positions());
-    Eigen::Index at = 0;
-    for (int k : g->bodies) {
+    for (int k : g->bodies)
       gaps.segment(m_offsets[static_cast<std::size_t>(k)], model(k).num_nodes()) =
-          local.segment(at, model(k).num_nodes());
-      at += model(k).num_nodes();
-    }
+          local.segment(g->first_dof(k) / 3, model(k).num_nodes());
   }
   return gaps;
 }
 
 Eigen::VectorXd EquilibriumSolver::body_positions(int b) const {
-  if (const ContactGroup* g = group_of(b)) {
-    const auto at = std::find(g->bodies.begin(), g->bodies.end(), b) - g->bodies.begin();
-    return g->problem->body_part(g->loop->positions(), static_cast<int>(at));
-  }
+  if (const ContactGroup* g = group_of(b))
+    return g->loop->positions().segment(g->first_dof(b), model(b).num_dofs());
   return m_solvers[static_cast<std::size_t>(b)]->positions();
 }
 
@@ -410,12 +397,9 @@ Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
     }
     if (g->bodies.front() != b) return;
     const Eigen::MatrixXd jg = -g->loop->solve_at_solution(mixed_derivative(g->bodies));  // (6.20)
-    Eigen::Index at = 0;
-    for (int k : g->bodies) {
+    for (int k : g->bodies)
       j.middleRows(3 * m_offsets[static_cast<std::size_t>(k)], model(k).num_dofs()) =
-          jg.middleRows(at, model(k).num_dofs());
-      at += model(k).num_dofs();
-    }
+          jg.middleRows(g->first_dof(k), model(k).num_dofs());
   });
   return j;
 }
@@ -427,11 +411,7 @@ Eigen::MatrixXd EquilibriumSolver::solve_hessian(int body, const Eigen::MatrixXd
     throw InputError("Hessian solve: expected " + std::to_string(model(body).num_dofs()) +
                      " rows, got " + std::to_string(rhs.rows()));
   if (const ContactGroup* g = group_of(body)) {
-    Eigen::Index first = 0;
-    for (int k : g->bodies) {
-      if (k == body) break;
-      first += model(k).num_dofs();
-    }
+    const Eigen::Index first = g->first_dof(body);
     Eigen::MatrixXd padded = Eigen::MatrixXd::Zero(g->problem->num_dofs(), rhs.cols());
     padded.middleRows(first, rhs.rows()) = rhs;
     return g->loop->solve_at_solution(padded).middleRows(first, rhs.rows());

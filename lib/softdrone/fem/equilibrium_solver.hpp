@@ -92,18 +92,23 @@ class EquilibriumSolver {
     std::unique_ptr<CoupledBodiesProblem> problem;
     std::unique_ptr<NewtonLoop> loop;
     std::unique_ptr<EquilibriumContinuation> path;
+    // The first dof of BODY (one of BODIES) in the group's numbering.
+    Eigen::Index first_dof(int body) const;
   };
   // The sets of bodies that touch at the independent results (connected by contact), each of
   // two or more bodies.
   std::vector<std::vector<int>> touching_groups() const;
   // The group of BODIES (made at its first use) for LOADS, solved from START (assembled, the
-  // results so far; empty: none) or, where that passes into another body, from the warm start;
-  // failing both, by continuation from the group's nearest solved state.
+  // results so far; empty: none) or, where that passes into another body, from WARM (the warm
+  // start, assembled; empty: none); failing both, by continuation from the group's nearest
+  // solved state.
   SolveSummary solve_group(const std::vector<int>& bodies, const BodyLoads& loads,
-                           const Eigen::VectorXd& start, const Eigen::MatrixXd* warm_start,
+                           const Eigen::VectorXd& start, const Eigen::VectorXd& warm,
                            std::chrono::steady_clock::time_point deadline);
   // The group body B was solved in by the last solve, or nullptr if alone.
   ContactGroup* group_of(int b) const;
+  // The groups of the last solve, each once (in the order of their first bodies).
+  std::vector<const ContactGroup*> solved_groups() const;
   // BODIES' parts of Y (assembled) one after the other (the group's numbering).
   Eigen::VectorXd gather(const std::vector<int>& bodies, const Eigen::VectorXd& y) const;
   // d2E/dY dl of BODIES at the last solve (the group's rows, num_groups() columns).

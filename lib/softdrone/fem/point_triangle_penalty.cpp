@@ -56,14 +56,17 @@ TriangleFeature closest_triangle_feature(const double* x) {
   return TriangleFeature::face;
 }
 
-double point_triangle_distance(const double* x) {
+namespace {
+
+// The distance from p to FEATURE of the triangle (the closest one at X).
+double distance_to_feature(const double* x, TriangleFeature feature) {
   const Eigen::Map<const Eigen::Vector3d> p(x), a(x + 3), b(x + 6), c(x + 9);
   auto to_segment = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
     const Eigen::Vector3d e = v - u;
     const double s = std::clamp((p - u).dot(e) / e.squaredNorm(), 0.0, 1.0);
     return (p - (u + s * e)).norm();
   };
-  switch (closest_triangle_feature(x)) {
+  switch (feature) {
     case TriangleFeature::vertex_a:
       return (p - a).norm();
     case TriangleFeature::vertex_b:
@@ -83,9 +86,16 @@ double point_triangle_distance(const double* x) {
   return std::abs((p - a).dot(n)) / n.norm();
 }
 
+}  // namespace
+
+double point_triangle_distance(const double* x) {
+  return distance_to_feature(x, closest_triangle_feature(x));
+}
+
 double point_triangle_penalty(const double* x, double margin, double stiffness, double* gradient,
                               double* hessian, bool project_psd) {
-  const double distance = point_triangle_distance(x);
+  const TriangleFeature feature = closest_triangle_feature(x);
+  const double distance = distance_to_feature(x, feature);
   if (!(distance < margin)) {
     if (gradient) std::fill(gradient, gradient + 12, 0.0);
     if (hessian) std::fill(hessian, hessian + 144, 0.0);
@@ -98,7 +108,7 @@ double point_triangle_penalty(const double* x, double margin, double stiffness, 
   // d = sqrt(s) and P(d) by the chain rule.
   const auto [p, a, b, c] = dual_points<12>(x);
   D squared;
-  switch (closest_triangle_feature(x)) {
+  switch (feature) {
     case TriangleFeature::vertex_a:
       squared = squared_to_point(p, a);
       break;

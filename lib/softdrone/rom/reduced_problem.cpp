@@ -21,7 +21,7 @@ RomCertificate certify(const FemModel& model, const Eigen::VectorXd& y) {
 
 ReducedProblem::ReducedProblem(const FemModel& model, Eigen::VectorXd reference,
                                Eigen::MatrixXd basis)
-    : m_model(model), m_full(model), m_reference(std::move(reference)), m_basis(std::move(basis)) {
+    : m_full(model), m_reference(std::move(reference)), m_basis(std::move(basis)) {
   if (m_reference.size() != model.num_dofs() || m_basis.rows() != model.num_dofs() ||
       m_basis.cols() < 1)
     throw InputError("reduced problem: expected a reference of " +
@@ -36,14 +36,14 @@ ReducedProblem::ReducedProblem(const FemModel& model, Eigen::VectorXd reference,
 
 double ReducedProblem::gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
   Eigen::VectorXd full;
-  const double e = m_model.gradient(reconstruct(q), full);
+  const double e = m_full.model().gradient(reconstruct(q), full);
   g = m_basis.transpose() * full;
   return e;
 }
 
 void ReducedProblem::hessian(const Eigen::VectorXd& q, bool project_psd, bool /*low_rank*/,
                              LowRankHessian& h) const {
-  m_model.hessian(reconstruct(q), project_psd, m_full_hessian);
+  m_full.model().hessian(reconstruct(q), project_psd, m_full_hessian);
   const Eigen::MatrixXd h_phi = m_full_hessian.selfadjointView<Eigen::Lower>() * m_basis;
   Eigen::MatrixXd reduced = m_basis.transpose() * h_phi;
   reduced = 0.5 * (reduced + reduced.transpose());

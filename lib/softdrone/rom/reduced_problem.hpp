@@ -57,8 +57,7 @@ class ReducedProblem final : public NewtonProblem {
   double reference_force() const override { return m_full.reference_force(); }
 
  private:
-  const FemModel& m_model;
-  FemNewtonProblem m_full;
+  FemNewtonProblem m_full;  // the full model (m_full.model())
   Eigen::VectorXd m_reference;
   Eigen::MatrixXd m_basis;
   Eigen::SparseMatrix<double> m_pattern;  // every entry of the lower triangle

@@ -133,25 +133,26 @@ TEST(FemScene, DesignSceneMeshesOneBodyPerFingerWithTheCoupledGroups) {
   ASSERT_NE(solver.model(0).self_contact(), nullptr);
   EXPECT_GT(solver.model(0).self_contact()->num_elements(), 0);
   EXPECT_EQ(scene.self_contact.stiffness_scale, ContactOptions{}.stiffness_scale);
-  // ... and the scene key sets or disables it.
-  std::string tuned = text;
-  tuned.replace(tuned.find("\"pins\""), 6,
-                "\"self_contact\": {\"stiffness_scale\": 20, \"margin_scale\": 0.2}, \"pins\"");
-  const FemScene tuned_scene = load_fem_scene(write_scene("design_tuned", tuned));
+  // ... and the scene key sets or disables it. (WITH_KEY: the scene with KEY_VALUE added.)
+  auto with_key = [&](const std::string& key_value) {
+    std::string scene_text = text;
+    scene_text.replace(scene_text.find("\"pins\""), 6, key_value + ", \"pins\"");
+    return scene_text;
+  };
+  const FemScene tuned_scene = load_fem_scene(
+      write_scene("design_tuned",
+                  with_key("\"self_contact\": {\"stiffness_scale\": 20, \"margin_scale\": 0.2}")));
   EXPECT_TRUE(tuned_scene.self_contact.enabled);
   EXPECT_EQ(tuned_scene.self_contact.stiffness_scale, 20.0);
   EXPECT_EQ(tuned_scene.self_contact.margin_scale, 0.2);
-  std::string off = text;
-  off.replace(off.find("\"pins\""), 6, "\"self_contact\": false, \"pins\"");
-  const FemScene off_scene = load_fem_scene(write_scene("design_off", off));
+  const FemScene off_scene =
+      load_fem_scene(write_scene("design_off", with_key("\"self_contact\": false")));
   EXPECT_FALSE(off_scene.self_contact.enabled);
   EXPECT_EQ(EquilibriumSolver(off_scene).model(0).self_contact(), nullptr);
   // Contact between fingers is on by default and the scene key tunes or disables it.
   EXPECT_TRUE(scene.finger_contact.enabled);
-  std::string apart = text;
-  apart.replace(apart.find("\"pins\""), 6,
-                "\"finger_contact\": {\"enabled\": false, \"margin_scale\": 0.3}, \"pins\"");
-  const FemScene apart_scene = load_fem_scene(write_scene("design_apart", apart));
+  const FemScene apart_scene = load_fem_scene(write_scene(
+      "design_apart", with_key("\"finger_contact\": {\"enabled\": false, \"margin_scale\": 0.3}")));
   EXPECT_FALSE(apart_scene.finger_contact.enabled);
   EXPECT_EQ(apart_scene.finger_contact.margin_scale, 0.3);
   // A design scene refuses per-node pins (node indices are per finger).

@@ -1,6 +1,9 @@
-// softdrone solve SCENE.json --out RESULT.h5 [--vtu FILE] [--json]: the quasi-static
-// equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method; exit 1 if it did not converge.
+// softdrone solve SCENE.json --out RESULT.h5 [--vtu FILE] [--rom ROM.h5] [--json]: the quasi-static
+// equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method, on the full FEM or, with
+// --rom ROM.h5, on a finger's reduced model with the full model's certificate; exit 1 if it did
+// not converge.
 #include <iostream>
+#include <limits>
 #include <numbers>
 
 #include "softdrone/fem/equilibrium_output.hpp"
@@ -9,6 +12,8 @@
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/vtu_writer.hpp"
 #include "softdrone/metrics/fem_reach.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
+#include "softdrone/rom/reduced_scene.hpp"
 #include "softdrone/scene/scene_file.hpp"
 #include "subcommand.hpp"
 
@@ -27,9 +32,9 @@ nlohmann::json matrix_rows(const Eigen::MatrixXd& m) {
 
 // Equivalent joint angles (deg, closing positive) of every finger of a design scene at the
 // solver's answer: each finger's rest and deformed nodes in its own frame.
-nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& solver) {
+nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& solver,
+                                const Eigen::MatrixXd& y) {
   const FingerDesign design = load_finger_design(scene.design);
-  const Eigen::MatrixXd y = solver.positions();
   nlohmann::json fingers = nlohmann::json::array();
   for (int b = 0; b < solver.num_bodies(); ++b) {
     const FemBody& body = solver.model(b).body();
@@ -49,25 +54,72 @@ nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& 
   return fingers;
 }
 
+// The fingertip rows of assembled POSITIONS.
+Eigen::MatrixXd fingertips(const EquilibriumSolver& solver, const Eigen::MatrixXd& positions) {
+  const std::vector<int> tips = solver.fingertips();
+  Eigen::MatrixXd p(static_cast<Eigen::Index>(tips.size()), 3);
+  for (std::size_t k = 0; k < tips.size(); ++k)
+    p.row(static_cast<Eigen::Index>(k)) = positions.row(tips[k]);
+  return p;
+}
+
+// The scene solved on the reduced model in ROM_PATH, with its certificate in REPORT.
+EquilibriumAnswer reduced_answer(const FemScene& scene, const std::string& rom_path,
+                                 nlohmann::json& report) {
+  ReducedModel rom = read_reduced_model(rom_path);
+  const int modes = rom.modes();
+  const auto sampled = rom.sample.elements.size();
+  ReducedScene reduced(scene, std::move(rom));
+  reduced.set_body_acceleration(scene.body_acceleration);
+  const SolveSummary s = reduced.solve(scene.rest_lengths, scene.base_pose);
+  double residual = 0.0, volume = std::numeric_limits<double>::infinity();
+  for (const RomCertificate& c : reduced.certificates()) {
+    residual = std::max(residual, c.residual);
+    volume = std::min(volume, c.min_volume_ratio);
+  }
+  if (reduced.extrapolated())
+    log_info("warning: the loads leave the reduced model's training box (extrapolated)");
+  report = {{"file", rom_path},
+            {"modes", modes},
+            {"sampled_elements", sampled},
+            {"certificate_residual", residual},
+            {"certificate_min_volume_ratio", volume},
+            {"extrapolated", reduced.extrapolated()}};
+  return {reduced.positions(), reduced.tendon_tensions(), s, false};
+}
+
 Action setup(CLI::App& app) {
   auto scene_path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto vtu = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto rom_path = std::make_shared<std::string>();
   app.add_option("SCENE", *scene_path, "Scene file (JSON, SI units; see docs/fem.md)")->required();
   app.add_option("--out", *out, "Result file (HDF5; layout: docs/architecture.md)")->required();
   app.add_option("--vtu", *vtu, "Also write the deformed mesh for ParaView (.vtu)");
+  app.add_option("--rom", *rom_path,
+                 "Solve on this reduced model (ROM file of softdrone rom train, docs/rom.md)");
   app.add_flag("--json", *json, "Print one JSON object on stdout");
   return [=]() {
     const FemScene scene = load_fem_scene(*scene_path);
     EquilibriumSolver solver(scene);
     log_info("solving " + std::to_string(solver.num_bodies()) + " bodies, " +
-             std::to_string(solver.num_nodes()) + " nodes");
-    const SolveSummary s = solver.solve(scene.rest_lengths, scene.base_pose);
+             std::to_string(solver.num_nodes()) + " nodes" +
+             (rom_path->empty() ? "" : " on the reduced model " + *rom_path));
+    EquilibriumAnswer answer;
+    nlohmann::json rom_report;
+    if (rom_path->empty()) {
+      solver.solve(scene.rest_lengths, scene.base_pose);
+      answer = {solver.positions(), solver.tendon_tensions(), solver.summary(), true};
+    } else {
+      answer = reduced_answer(scene, *rom_path, rom_report);
+    }
+    const SolveSummary& s = answer.summary;
     log_info(s.report());
-    write_equilibrium_hdf5(*out, solver, scene.rest_lengths);
-    if (!vtu->empty()) write_vtu(*vtu, equilibrium_vtu(solver));
-    const Eigen::VectorXd tension = solver.tendon_tensions();
+    write_equilibrium_hdf5(*out, solver, scene.rest_lengths, answer);
+    if (!vtu->empty()) write_vtu(*vtu, equilibrium_vtu(solver, answer.positions));
+    const Eigen::VectorXd& tension = answer.tendon_tensions;
+    const Eigen::MatrixXd tips = fingertips(solver, answer.positions);
     nlohmann::json result = {
         {"status", to_string(s.status)},
         {"iterations", s.iterations},
@@ -82,11 +134,14 @@ Action setup(CLI::App& app) {
         {"solve_s", s.solve_seconds},
         {"bodies", solver.num_bodies()},
         {"nodes", solver.num_nodes()},
-        {"fingertips", matrix_rows(solver.fingertip_positions())},
+        {"fingertips", matrix_rows(tips)},
         {"tendon_tension_N", std::vector<double>(tension.data(), tension.data() + tension.size())},
+        {"model", rom_path->empty() ? "fem" : "rom"},
         {"out", *out}};
-    if (!scene.design.empty()) result["joint_angles_deg"] = joint_angles_deg(scene, solver);
-    if (solver.has_body_contact()) {
+    if (!scene.design.empty())
+      result["joint_angles_deg"] = joint_angles_deg(scene, solver, answer.positions);
+    if (!rom_report.is_null()) result["rom"] = rom_report;
+    if (rom_path->empty() && solver.has_body_contact()) {
       const BodyContactState c = solver.contact_state();
       result["finger_contact"] = {{"solved_together", solver.solved_in_contact()},
                                   {"active_pairs", c.active_pairs},
@@ -98,7 +153,6 @@ Action setup(CLI::App& app) {
       print_json(result);
     } else {
       std::cout << "solve: " << s.report() << "\n";
-      const Eigen::MatrixXd tips = solver.fingertip_positions();
       for (Eigen::Index i = 0; i < tips.rows(); ++i)
         std::cout << "fingertip " << i << ": " << tips.row(i) << " m\n";
     }

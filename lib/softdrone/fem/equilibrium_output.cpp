@@ -38,6 +38,12 @@ Eigen::MatrixXi assembled_tets(const EquilibriumSolver& solver, bool quadratic =
 
 void write_equilibrium_hdf5(const std::filesystem::path& path, const EquilibriumSolver& solver,
                             const Eigen::VectorXd& rest_lengths) {
+  write_equilibrium_hdf5(path, solver, rest_lengths,
+                         {solver.positions(), solver.tendon_tensions(), solver.summary(), true});
+}
+
+void write_equilibrium_hdf5(const std::filesystem::path& path, const EquilibriumSolver& solver,
+                            const Eigen::VectorXd& rest_lengths, const EquilibriumAnswer& answer) {
   write_atomically(path, [&](const std::filesystem::path& temporary) {
     Hdf5File file(temporary, Hdf5File::Mode::create);
     file.write("mesh/nodes", solver.rest_positions());
@@ -61,18 +67,18 @@ void write_equilibrium_hdf5(const std::filesystem::path& path, const Equilibrium
     file.write("mesh/pins", pins);
     file.write("mesh/fingertips", solver.fingertips());
     file.write("mesh/body_offsets", offsets);
-    file.write("solution/positions", solver.positions());
-    const Eigen::VectorXd tension = solver.tendon_tensions();
+    file.write("solution/positions", answer.positions);
+    const Eigen::VectorXd& tension = answer.tendon_tensions;
     file.write("solution/tendon_tension",
                std::vector<double>(tension.data(), tension.data() + tension.size()));
     file.write("solution/rest_lengths",
                std::vector<double>(rest_lengths.data(), rest_lengths.data() + rest_lengths.size()));
-    if (solver.has_body_contact()) {
+    if (answer.contact_gaps && solver.has_body_contact()) {
       const Eigen::VectorXd gaps = solver.contact_gaps();
       file.write("solution/finger_contact_gap",
                  std::vector<double>(gaps.data(), gaps.data() + gaps.size()));
     }
-    const SolveSummary& s = solver.summary();
+    const SolveSummary& s = answer.summary;
     file.write_attribute("/", "status", std::string(to_string(s.status)));
     file.write_attribute("/", "iterations", static_cast<long long>(s.iterations));
     file.write_attribute("/", "residual", s.residual);
@@ -81,9 +87,13 @@ void write_equilibrium_hdf5(const std::filesystem::path& path, const Equilibrium
 }
 
 VtuGrid equilibrium_vtu(const EquilibriumSolver& solver) {
+  return equilibrium_vtu(solver, solver.positions());
+}
+
+VtuGrid equilibrium_vtu(const EquilibriumSolver& solver, const Eigen::MatrixXd& positions) {
   VtuGrid grid;
   const Eigen::MatrixXd rest = solver.rest_positions();
-  grid.points = solver.positions();
+  grid.points = positions;
   grid.cells = assembled_tets(solver, all_quadratic(solver));
   grid.point_data["rest_position"] = rest;
   grid.point_data["displacement"] = grid.points - rest;  // base frame rest vs world: as given

@@ -14,12 +14,26 @@
 
 namespace softdrone {
 
+// An equilibrium of SOLVER's bodies found by other means (a reduced model): assembled positions
+// (num_nodes() by 3, m), tendon tensions (N, solver order) and how it was solved.
+struct EquilibriumAnswer {
+  Eigen::MatrixXd positions;
+  Eigen::VectorXd tendon_tensions;
+  SolveSummary summary;
+  bool contact_gaps = false;  // also write SOLVER's finger_contact_gap (its own last solve)
+};
+
 // Writes the last solve of SOLVER to PATH atomically.
 void write_equilibrium_hdf5(const std::filesystem::path& path, const EquilibriumSolver& solver,
                             const Eigen::VectorXd& rest_lengths);
+// The same layout for ANSWER on SOLVER's bodies.
+void write_equilibrium_hdf5(const std::filesystem::path& path, const EquilibriumSolver& solver,
+                            const Eigen::VectorXd& rest_lengths, const EquilibriumAnswer& answer);
 // The deformed mesh with point data "displacement" and "rest_position" (m) and cell data
 // "volume_ratio" (det F; the smallest over the quadrature points of 10-node tets) for
 // ParaView. Cells are VTK_QUADRATIC_TETRA (type 24) when every body has element order 2.
 VtuGrid equilibrium_vtu(const EquilibriumSolver& solver);
+// The same with SOLVER's bodies at POSITIONS (assembled, num_nodes() by 3).
+VtuGrid equilibrium_vtu(const EquilibriumSolver& solver, const Eigen::MatrixXd& positions);
 
 }  // namespace softdrone

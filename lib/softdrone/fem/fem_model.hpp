@@ -39,6 +39,9 @@ struct FemBody {
   // The body's own frame in the base frame: a designed finger's placement on the palm (its
   // finger-frame rest positions are frame^-1 mesh.nodes); the identity for other meshes.
   Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+  // The rest positions in that frame as meshed (#nodes by 3; empty: frame^-1 mesh.nodes), so
+  // that the copies of one finger agree bit for bit in their own frames.
+  Eigen::MatrixXd frame_nodes;
 };
 
 // The Hessian split as H = K + U D U^T for the Newton solver (thesis (6.15)-(6.17)). A taut
@@ -78,6 +81,8 @@ class FemModel {
   // The elastic term, linear (NeoHookeanEnergy) or 10-node (NeoHookeanP2Energy) tets.
   const ElementEnergy& elastic_energy() const;
   const TendonEnergy& tendon_energy() const { return *m_tendons; }
+  const PinEnergy& pin_energy() const { return *m_pins; }
+  const GravityEnergy& gravity_energy() const { return *m_gravity; }
   // The self-contact term, or nullptr when the body has none.
   const SelfContactEnergy* self_contact() const { return m_contact.get(); }
 

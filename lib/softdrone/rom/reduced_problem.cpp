@@ -1,10 +1,9 @@
 #include "softdrone/rom/reduced_problem.hpp"
 
-#include <algorithm>
 #include <string>
-#include <vector>
 
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/rom/dense_lower.hpp"
 
 namespace softdrone {
 
@@ -26,12 +25,7 @@ ReducedProblem::ReducedProblem(const FemModel& model, Eigen::VectorXd reference,
       m_basis.cols() < 1)
     throw InputError("reduced problem: expected a reference of " +
                      std::to_string(model.num_dofs()) + " entries and a basis of as many rows");
-  const auto r = m_basis.cols();
-  std::vector<Eigen::Triplet<double>> lower;
-  for (Eigen::Index j = 0; j < r; ++j)
-    for (Eigen::Index i = j; i < r; ++i) lower.emplace_back(i, j, 0.0);
-  m_pattern.resize(r, r);
-  m_pattern.setFromTriplets(lower.begin(), lower.end());
+  m_pattern = dense_lower_pattern(m_basis.cols());
 }
 
 double ReducedProblem::gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
@@ -45,12 +39,7 @@ void ReducedProblem::hessian(const Eigen::VectorXd& q, bool project_psd, bool /*
                              LowRankHessian& h) const {
   m_full.model().hessian(reconstruct(q), project_psd, m_full_hessian);
   const Eigen::MatrixXd h_phi = m_full_hessian.selfadjointView<Eigen::Lower>() * m_basis;
-  Eigen::MatrixXd reduced = m_basis.transpose() * h_phi;
-  reduced = 0.5 * (reduced + reduced.transpose());
-  h.k = m_pattern;
-  for (Eigen::Index j = 0; j < h.k.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(h.k, j); it; ++it)
-      it.valueRef() = reduced(it.row(), j);
+  fill_dense_lower(m_basis.transpose() * h_phi, m_pattern, h.k);
   h.u.resize(num_dofs(), 0);
   h.d.resize(0);
 }

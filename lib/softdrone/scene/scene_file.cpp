@@ -24,6 +24,7 @@ struct SceneBody {
   int finger = 0;                                // finger index on the palm (0 for plain meshes)
   std::vector<FacingSurfaces> contact_surfaces;  // the cutout faces of a design's finger
   Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();  // base from finger frame
+  Eigen::MatrixXd frame_nodes;  // a design's finger in the finger frame, as meshed
 };
 
 // Nodes on the mounting face: the smallest x of the mesh (within a relative 1e-9).
@@ -100,7 +101,7 @@ SceneMeshes read_mesh(JsonReader& scene) {
     const auto placements = design.finger_placements();
     for (int f : fingers) {
       const Eigen::Isometry3d& p = placements[static_cast<std::size_t>(f)];
-      SceneBody body{finger, f, cutouts, p};
+      SceneBody body{finger, f, cutouts, p, finger.mesh.nodes};
       body.mesh.mesh.nodes =
           (finger.mesh.nodes * p.linear().transpose()).rowwise() + p.translation().transpose();
       bodies.push_back(std::move(body));
@@ -376,6 +377,7 @@ FemScene load_fem_scene(const std::filesystem::path& path) {
     body.pins = read_pins(scene, b, meshes.from_design, k, meshes.bodies.size());
     body.contact_surfaces = b.contact_surfaces;
     body.frame = b.frame;
+    if (meshes.from_design) body.frame_nodes = b.frame_nodes;
     out.bodies.push_back(std::move(body));
   }
   out.design = meshes.design;

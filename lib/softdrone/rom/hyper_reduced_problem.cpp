@@ -1,0 +1,204 @@
+#include "softdrone/rom/hyper_reduced_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <span>
+#include <string>
+
+#include "softdrone/fem/fem_newton_problem.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/rom/dense_lower.hpp"
+
+namespace softdrone {
+namespace {
+
+// Adds ELEMENTS of TERM (weights W, one per element; empty: all 1) at positions Y (3N, current on
+// the elements' nodes): returns the weighted energy (+inf if an element is undefined there),
+// adds w_e Phi_e^T grad E_e to G and w_e Phi_e^T H_e Phi_e to H where non-null, and the weighted
+// |E_e| to MAGNITUDE.
+double add_reduced_elements(const ElementEnergy& term, std::span<const int> elements,
+                            std::span<const double> w, const Eigen::VectorXd& y,
+                            const RowMatrixXd& basis, Eigen::VectorXd* g, Eigen::MatrixXd* h,
+                            bool project_psd, double& magnitude) {
+  const Eigen::Index r = basis.cols();
+  Eigen::VectorXd x, ge;
+  Eigen::MatrixXd he, phi, hp;
+  double total = 0.0;
+  for (std::size_t k = 0; k < elements.size(); ++k) {
+    const int e = elements[k];
+    const auto nodes = term.element_nodes(e);
+    const auto n3 = static_cast<Eigen::Index>(3 * nodes.size());
+    x.resize(n3);
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      x.segment<3>(3 * static_cast<Eigen::Index>(a)) = y.segment<3>(3 * nodes[a]);
+    if (g) ge.resize(n3);
+    if (h) he.resize(n3, n3);
+    const double v = term.element_eval(e, x.data(), g ? ge.data() : nullptr,
+                                       h ? he.data() : nullptr, project_psd);
+    if (!std::isfinite(v)) return std::numeric_limits<double>::infinity();
+    const double weight = w.empty() ? 1.0 : w[k];
+    total += weight * v;
+    magnitude += weight * std::abs(v);
+    if (!g && !h) continue;
+    phi.resize(n3, r);
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      phi.middleRows<3>(3 * static_cast<Eigen::Index>(a)) = basis.middleRows<3>(3 * nodes[a]);
+    if (g) g->noalias() += weight * (phi.transpose() * ge);
+    if (h) {  // coefficient-based products: element blocks are small
+      hp.noalias() = he.lazyProduct(phi);
+      h->noalias() += weight * phi.transpose().lazyProduct(hp);
+    }
+  }
+  return total;
+}
+
+// The tendons' Hessian (6.15)-(6.17) reduced by its structure: the rank-one term
+// sigma' (Phi_t^T dgamma)(Phi_t^T dgamma)^T and, per segment k between via points a and b,
+// (Phi_b - Phi_a)^T B_k (Phi_b - Phi_a) (no dense 3n by 3n block; Eigen would run that product
+// as a parallel GEMM for the ~100 via points of a tendon).
+void add_reduced_tendon_hessians(const TendonEnergy& tendons, const Eigen::VectorXd& y,
+                                 const RowMatrixXd& basis, Eigen::MatrixXd& h) {
+  const Eigen::Index r = basis.cols();
+  std::vector<Eigen::Matrix3d> segments;
+  Eigen::VectorXd x, dgamma;
+  Eigen::MatrixXd d(3, r);
+  for (int t = 0; t < tendons.num_elements(); ++t) {
+    const auto nodes = tendons.element_nodes(t);
+    x.resize(static_cast<Eigen::Index>(3 * nodes.size()));
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      x.segment<3>(3 * static_cast<Eigen::Index>(a)) = y.segment<3>(3 * nodes[a]);
+    dgamma.resize(x.size());
+    segments.resize(nodes.size() - 1);
+    const TendonLaw law = tendons.hessian_parts(t, x.data(), dgamma.data(), segments.data());
+    if (law.tension_derivative > 0.0) {
+      Eigen::VectorXd v = Eigen::VectorXd::Zero(r);
+      for (std::size_t a = 0; a < nodes.size(); ++a)
+        v.noalias() += basis.middleRows<3>(3 * nodes[a]).transpose() *
+                       dgamma.segment<3>(3 * static_cast<Eigen::Index>(a));
+      h.noalias() += law.tension_derivative * v * v.transpose();
+    }
+    if (law.tension == 0.0) continue;
+    for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+      d = basis.middleRows<3>(3 * nodes[k + 1]) - basis.middleRows<3>(3 * nodes[k]);
+      h.noalias() += d.transpose() * (segments[k] * d);
+    }
+  }
+}
+
+void add_nodes(const ElementEnergy& term, std::span<const int> elements, std::vector<int>& nodes) {
+  for (int e : elements)
+    for (int n : term.element_nodes(e)) nodes.push_back(n);
+}
+
+std::vector<int> all_elements(const ElementEnergy& term) {
+  std::vector<int> all(static_cast<std::size_t>(term.num_elements()));
+  std::iota(all.begin(), all.end(), 0);
+  return all;
+}
+
+}  // namespace
+
+HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::MatrixXd& basis,
+                                         ElementSample sample)
+    : m_model(model),
+      m_rest(model.rest_positions()),
+      m_basis(basis),
+      m_sample(std::move(sample)),
+      m_all_tendons(all_elements(model.tendon_energy())),
+      m_all_pins(all_elements(model.pin_energy())),
+      m_energy_noise(FemNewtonProblem(model).energy_noise()),
+      m_pattern(dense_lower_pattern(basis.cols())),
+      m_y(m_rest) {
+  if (basis.rows() != model.num_dofs() || basis.cols() < 1)
+    throw InputError("hyper-reduced problem: the basis has " + std::to_string(basis.rows()) +
+                     " rows and " + std::to_string(basis.cols()) + " columns, the model " +
+                     std::to_string(model.num_dofs()) + " dofs");
+  const ElementEnergy& elastic = model.elastic_energy();
+  if (m_sample.elements.size() != m_sample.weights.size())
+    throw InputError("hyper-reduced problem: as many sample weights as elements expected");
+  for (int e : m_sample.elements)
+    if (e < 0 || e >= elastic.num_elements())
+      throw InputError("hyper-reduced problem: sampled element " + std::to_string(e) +
+                       " outside the mesh's " + std::to_string(elastic.num_elements()));
+  add_nodes(elastic, m_sample.elements, m_nodes);
+  add_nodes(model.tendon_energy(), m_all_tendons, m_nodes);
+  add_nodes(model.pin_energy(), m_all_pins, m_nodes);
+  if (const SelfContactEnergy* contact = model.self_contact())
+    add_nodes(*contact, all_elements(*contact), m_nodes);
+  std::sort(m_nodes.begin(), m_nodes.end());
+  m_nodes.erase(std::unique(m_nodes.begin(), m_nodes.end()), m_nodes.end());
+  const Eigen::VectorXd& masses = model.gravity_energy().masses();
+  m_gravity_map = Eigen::MatrixXd::Zero(3, basis.cols());
+  for (int i = 0; i < model.num_nodes(); ++i)
+    m_gravity_map += masses[i] * m_basis.middleRows<3>(3 * i);
+}
+
+Eigen::VectorXd HyperReducedProblem::reconstruct(const Eigen::VectorXd& q) const {
+  return m_rest + m_basis * q;
+}
+
+Eigen::VectorXd HyperReducedProblem::project(const Eigen::VectorXd& y) const {
+  return m_basis.transpose() * (y - m_rest);
+}
+
+void HyperReducedProblem::update_positions(const Eigen::VectorXd& q) const {
+  for (int n : m_nodes)
+    m_y.segment<3>(3 * n) = m_rest.segment<3>(3 * n) + m_basis.middleRows<3>(3 * n) * q;
+}
+
+double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* g,
+                                     Eigen::MatrixXd* h, bool project_psd) const {
+  update_positions(q);
+  const Eigen::Index r = num_dofs();
+  if (g) *g = Eigen::VectorXd::Zero(r);
+  if (h) *h = Eigen::MatrixXd::Zero(r, r);
+  m_magnitude = 0.0;
+  double e = add_reduced_elements(m_model.elastic_energy(), m_sample.elements, m_sample.weights,
+                                  m_y, m_basis, g, h, project_psd, m_magnitude);
+  e += add_reduced_elements(m_model.tendon_energy(), m_all_tendons, {}, m_y, m_basis, g, nullptr,
+                            false, m_magnitude);
+  if (h) add_reduced_tendon_hessians(m_model.tendon_energy(), m_y, m_basis, *h);
+  e += add_reduced_elements(m_model.pin_energy(), m_all_pins, {}, m_y, m_basis, g, h, false,
+                            m_magnitude);
+  if (const SelfContactEnergy* contact = m_model.self_contact()) {
+    contact->active_elements(m_y, m_active);
+    e += add_reduced_elements(*contact, m_active, {}, m_y, m_basis, g, h, project_psd, m_magnitude);
+  }
+  // Gravity (6.19) with its reference at the rest positions x: -g^T sum_i m_i Phi_i q.
+  const Eigen::VectorXd force = m_gravity_map.transpose() * m_model.gravity_energy().gravity();
+  const double work = force.dot(q);
+  m_magnitude += std::abs(work);
+  if (g) *g -= force;
+  return e - work;
+}
+
+double HyperReducedProblem::energy(const Eigen::VectorXd& q) const {
+  return evaluate(q, nullptr, nullptr, false);
+}
+
+double HyperReducedProblem::gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
+  return evaluate(q, &g, nullptr, false);
+}
+
+void HyperReducedProblem::hessian(const Eigen::VectorXd& q, bool project_psd, bool /*low_rank*/,
+                                  LowRankHessian& h) const {
+  Eigen::MatrixXd dense;
+  evaluate(q, nullptr, &dense, project_psd);
+  fill_dense_lower(dense, m_pattern, h.k);
+  h.u.resize(num_dofs(), 0);
+  h.d.resize(0);
+}
+
+bool HyperReducedProblem::admissible(const Eigen::VectorXd& q) const {
+  return std::isfinite(energy(q));
+}
+
+double HyperReducedProblem::load_scale(const Eigen::VectorXd& q) const {
+  update_positions(q);
+  const ForceScales f = m_model.force_scales(m_y);
+  return std::max({f.external, f.tendon, f.pin});
+}
+
+}  // namespace softdrone

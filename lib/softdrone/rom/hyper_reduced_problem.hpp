@@ -1,0 +1,78 @@
+#pragma once
+// The hyper-reduced FEM of one body as a NewtonProblem of r reduced coordinates q, positions
+// y(q) = x + Phi q (x the body's rest positions at the model's base pose, Phi the POD basis):
+//   E(q) = sum_{e in S} w_e E_e(y_e(q))              elastic term on the ECSW sample (ecsw.hpp)
+//        + E_tendons(y(q)) + E_pins(y(q))            exact, on their own nodes (thesis (6.12),
+//        (6.18))
+//        + E_contact(y(q))                           exact self-contact of the cutouts
+//        - g^T M_Phi q                               gravity (6.19), linear: M_Phi = sum_i m_i
+//        Phi_i
+// with gradient sum w_e Phi_e^T grad E_e and Hessian sum w_e Phi_e^T H_e Phi_e (dense r by r).
+// Only the rows of Phi of the nodes those terms touch are ever used, so an evaluation costs the
+// sampled elements, the tendons, pins and cutout faces, not the mesh. The loads (effective
+// gravity, rest lengths) are read from the model at every evaluation; its base pose must stay
+// the one the reference was taken at (the ROM works in the finger frame, rom_model.hpp).
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/newton_problem.hpp"
+#include "softdrone/rom/ecsw.hpp"
+
+namespace softdrone {
+
+using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+class HyperReducedProblem final : public NewtonProblem {
+ public:
+  // MODEL must outlive the problem; BASIS: Phi (3N by r, r >= 1) of displacements from
+  // model.rest_positions(); SAMPLE: elements and weights of model.elastic_energy(). InputError
+  // for mismatched sizes or element indices.
+  HyperReducedProblem(const FemModel& model, const Eigen::MatrixXd& basis, ElementSample sample);
+
+  int num_dofs() const override { return static_cast<int>(m_basis.cols()); }
+  const FemModel& model() const { return m_model; }
+  // y(q) = x + Phi q over every node (3N).
+  Eigen::VectorXd reconstruct(const Eigen::VectorXd& q) const;
+  // The least-squares coordinates Phi^T (y - x) of Y (Phi orthonormal).
+  Eigen::VectorXd project(const Eigen::VectorXd& y) const;
+  // Nodes the hyper-reduced terms touch (ascending).
+  const std::vector<int>& evaluated_nodes() const { return m_nodes; }
+
+  double energy(const Eigen::VectorXd& q) const override;
+  double gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const override;
+  void hessian(const Eigen::VectorXd& q, bool project_psd, bool low_rank,
+               LowRankHessian& h) const override;
+  double last_energy_magnitude() const override { return m_magnitude; }
+  double energy_noise() const override { return m_energy_noise; }
+  bool admissible(const Eigen::VectorXd& q) const override;
+  const Eigen::SparseMatrix<double>& hessian_pattern(bool /*low_rank*/) const override {
+    return m_pattern;
+  }
+  bool has_low_rank_terms() const override { return false; }
+  double load_scale(const Eigen::VectorXd& q) const override;
+  double reference_force() const override { return m_model.reference_force(); }
+
+ private:
+  // Energy at Q, adding the reduced gradient (r) and Hessian (r by r) where non-null.
+  double evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* g, Eigen::MatrixXd* h,
+                  bool project_psd) const;
+  // m_y at m_nodes from Q.
+  void update_positions(const Eigen::VectorXd& q) const;
+
+  const FemModel& m_model;
+  Eigen::VectorXd m_rest;  // x (3N)
+  RowMatrixXd m_basis;     // Phi (3N by r), rows gathered per element
+  ElementSample m_sample;
+  std::vector<int> m_nodes;
+  Eigen::MatrixXd m_gravity_map;  // M_Phi (3 by r)
+  std::vector<int> m_all_tendons, m_all_pins;
+  double m_energy_noise = 0.0;
+  Eigen::SparseMatrix<double> m_pattern;
+  mutable Eigen::VectorXd m_y;  // 3N, current at m_nodes only
+  mutable std::vector<int> m_active;
+  mutable double m_magnitude = 0.0;
+};
+
+}  // namespace softdrone

@@ -1,0 +1,75 @@
+#include "softdrone/rom/reduced_finger.hpp"
+
+#include <limits>
+#include <string>
+
+#include "softdrone/fem/dense_cholesky_solver.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/rom/finger_frame.hpp"
+
+namespace softdrone {
+
+ReducedFinger::ReducedFinger(FemBody finger_body, const Material& material, double pin_stiffness,
+                             const ContactOptions& self_contact, ReducedModel rom,
+                             const NewtonOptions& options)
+    : m_rom(std::move(rom)) {
+  const std::string print = body_fingerprint(finger_body, material, pin_stiffness, self_contact);
+  if (print != m_rom.fingerprint)
+    throw InputError("the reduced model was trained on a finger with fingerprint " +
+                     m_rom.fingerprint + ", the scene's finger has " + print +
+                     " (mesh, material, tendons, pins or contact differ): retrain it");
+  const int groups = static_cast<int>(scene_groups(finger_body).size());
+  m_model = std::make_unique<FemModel>(std::move(finger_body), material, pin_stiffness, groups,
+                                       self_contact);
+  m_problem = std::make_unique<HyperReducedProblem>(*m_model, m_rom.basis, m_rom.sample);
+  // Plain Newton: an r by r factorisation costs less than the CG with a lagged one.
+  NewtonOptions reduced = options;
+  reduced.reuse_factorization = false;
+  m_loop = std::make_unique<NewtonLoop>(*m_problem, reduced,
+                                        [] { return std::make_unique<DenseCholeskySolver>(); });
+  m_loop->set_positions(Eigen::VectorXd::Zero(m_problem->num_dofs()));
+}
+
+Eigen::VectorXd ReducedFinger::nearest_training_state(const Eigen::VectorXd& lengths,
+                                                      const Eigen::Vector3d& g_finger) const {
+  const Eigen::VectorXd extent =
+      (m_rom.box.rest_length_max - m_rom.box.rest_length_min).cwiseMax(1e-3);
+  const double g_extent = std::max(m_rom.box.max_acceleration, 1e-3);
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Index nearest = -1;
+  for (Eigen::Index s = 0; s < m_rom.training_lengths.rows(); ++s) {
+    const double d =
+        (m_rom.training_lengths.row(s).transpose() - lengths).cwiseQuotient(extent).squaredNorm() +
+        (m_rom.training_gravity.row(s).transpose() - g_finger).squaredNorm() /
+            (g_extent * g_extent);
+    if (d < best) {
+      best = d;
+      nearest = s;
+    }
+  }
+  if (nearest < 0) return Eigen::VectorXd::Zero(m_problem->num_dofs());
+  return m_rom.training_coordinates.row(nearest).transpose();
+}
+
+SolveSummary ReducedFinger::solve(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger,
+                                  const Eigen::Vector3d& g_base, const Eigen::VectorXd* q_start) {
+  m_model->set_base(Eigen::Isometry3d::Identity(), g_finger);
+  m_model->set_rest_lengths(lengths);
+  m_extrapolated = !m_rom.box.contains(lengths, g_base);
+  const Eigen::VectorXd start = q_start ? *q_start : nearest_training_state(lengths, g_finger);
+  return m_loop->solve(start);
+}
+
+RomCertificate ReducedFinger::certificate() const {
+  return certify(*m_model, positions());
+}
+
+RomCertificate ReducedFinger::certificate(const Eigen::VectorXd& lengths,
+                                          const Eigen::Vector3d& g_finger,
+                                          const Eigen::VectorXd& y) {
+  m_model->set_base(Eigen::Isometry3d::Identity(), g_finger);
+  m_model->set_rest_lengths(lengths);
+  return certify(*m_model, y);
+}
+
+}  // namespace softdrone

@@ -1,0 +1,63 @@
+#pragma once
+// Every finger of a scene on one reduced model (reduced_finger.hpp): the bodies must be copies
+// of the finger the model was trained on. Each copy's loads are mapped into the finger frame
+// (effective gravity g_f = (X F_b)^T (g - a), its own rest lengths by its tendon groups), each
+// is solved from its previous answer (or the nearest training state), and the answers are
+// placed back by X F_b. Contact between fingers is not part of the reduced model: the full
+// EquilibriumSolver has it.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/rom/reduced_finger.hpp"
+
+namespace softdrone {
+
+class ReducedScene {
+ public:
+  // InputError naming both fingerprints if a body is not the model's finger.
+  ReducedScene(const FemScene& scene, ReducedModel rom);
+
+  int num_bodies() const { return static_cast<int>(m_bodies.size()); }
+  void set_body_acceleration(const Eigen::Vector3d& acceleration) { m_acceleration = acceleration; }
+  // Every finger at REST_LENGTHS (one per scene group) with the base at BASE_POSE; the summary
+  // is the worst over fingers (status, residual), iterations summed, the wall time of all.
+  SolveSummary solve(const Eigen::VectorXd& rest_lengths,
+                     const Eigen::Isometry3d& base_pose = Eigen::Isometry3d::Identity());
+  const SolveSummary& summary() const { return m_summary; }
+
+  // Assembled world positions of the last solve (nodes of body 0, then body 1, ...).
+  Eigen::MatrixXd positions() const;
+  Eigen::MatrixXd fingertip_positions() const;
+  Eigen::VectorXd tendon_tensions() const;  // body 0's tendons, then body 1's, ...
+  // Per finger, the full model's certificate of the last answer (computed at the first call
+  // after a solve: about one full assembly per finger, so loops certify their final answer).
+  const std::vector<RomCertificate>& certificates();
+  // Whether any finger's loads left the training box in the last solve.
+  bool extrapolated() const { return m_extrapolated; }
+  const ReducedFinger& finger() const { return *m_finger; }
+
+ private:
+  struct Body {
+    std::vector<int> groups;  // scene group of each local rest length
+    Eigen::Isometry3d frame;  // base from finger frame
+    std::vector<int> fingertips;
+    Eigen::VectorXd q;         // last answer (empty before the first)
+    Eigen::VectorXd y;         // finger-frame positions of the last answer
+    Eigen::VectorXd tensions;  // of its tendons at the last answer (N)
+    Eigen::VectorXd lengths;   // its loads at the last answer
+    Eigen::Vector3d g_finger = Eigen::Vector3d::Zero();
+    Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();  // world from finger frame
+  };
+  std::unique_ptr<ReducedFinger> m_finger;
+  std::vector<Body> m_bodies;
+  Eigen::Vector3d m_gravity;
+  Eigen::Vector3d m_acceleration;
+  SolveSummary m_summary;
+  std::vector<RomCertificate> m_certificates;
+  bool m_extrapolated = false;
+};
+
+}  // namespace softdrone

@@ -1,0 +1,38 @@
+#pragma once
+// Training a finger's reduced model from full-FEM equilibria (docs/rom.md "Training"):
+// space-filling samples of the training box (each tendon's rest length over the winch travel,
+// the effective gravity within max_acceleration of the nominal one, for every copy's frame),
+// solved one after the other by the full EquilibriumSolver, each warm-started from the nearest
+// solved sample (and continued from there when the direct solve stalls); the POD basis of their
+// displacements, the ECSW sample of the elastic term on them, and the errors of the result
+// against full solves of held-out samples.
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+
+#include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/rom/reduced_model.hpp"
+
+namespace softdrone {
+
+struct RomTrainingOptions {
+  int samples = 32;                // training equilibria: the box's corners, then Halton points
+  int validation = 8;              // held-out equilibria for the errors
+  int modes = 0;                   // > 0: exactly this many POD modes, else by energy_tolerance
+  int max_modes = 40;              // cap of the energy criterion
+  double energy_tolerance = 1e-8;  // uncaptured fraction of the snapshots' squared norm
+  double ecsw_tolerance = 1e-3;    // relative error of the sampled reduced elastic forces
+  // Per tendon of the finger (body order), m: the training box's rest lengths.
+  Eigen::VectorXd rest_length_min, rest_length_max;
+  double max_acceleration = 5.0;  // m/s^2, see RomTrainingBox
+  // One line per solved sample and stage (stderr in the CLI); empty: quiet.
+  std::function<void(const std::string&)> progress;
+  bool is_valid(int tendons, std::string* error = nullptr) const;
+};
+
+// The reduced model of SCENE's body 0 (every body must be a copy of it: same fingerprint in its
+// own frame). InputError for invalid options or bodies that are not copies; ComputationError
+// if fewer than two training samples converge.
+ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions& options);
+
+}  // namespace softdrone

@@ -1,0 +1,132 @@
+// A finger's reduced model end to end (lib/softdrone/rom): trained on a coarse Design 2 finger
+// over a narrow box of rest lengths, it answers for two facing fingers (finger 2 is finger 0
+// turned half a turn, so the loads are mapped into its frame) close to the full FEM, with the
+// full model's certificate; loads outside the box are flagged; the file round-trips; a scene
+// whose finger differs is refused with both fingerprints named.
+#include <gtest/gtest.h>
+
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/rom/finger_frame.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
+#include "softdrone/rom/reduced_scene.hpp"
+#include "softdrone/rom/rom_training.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "support/design_scene.hpp"
+
+namespace softdrone {
+namespace {
+
+FemScene coarse_fingers(const test::TempDir& dir) {
+  FemScene scene = load_fem_scene(test::write_design2_scene(
+      dir, R"("fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
+      "0.19, 0.19, 0.208, 0.208"));
+  scene.finger_contact.enabled = false;  // the reduced model has no contact between fingers
+  return scene;
+}
+
+RomTrainingOptions narrow_box() {
+  RomTrainingOptions o;
+  o.samples = 10;
+  o.validation = 2;
+  o.rest_length_min = Eigen::Vector2d(0.185, 0.195);
+  o.rest_length_max = Eigen::Vector2d(0.210, 0.220);
+  o.max_acceleration = 3.0;
+  return o;
+}
+
+// One trained model for the whole suite (training is the slow part).
+const ReducedModel& trained(const FemScene& scene) {
+  static const ReducedModel rom = train_reduced_model(scene, narrow_box());
+  return rom;
+}
+
+TEST(FingerRom, AnswersCloseToTheFullFemForBothCopiesAndIsCertified) {
+  const test::TempDir dir("softdrone_finger_rom");
+  FemScene scene = coarse_fingers(dir);
+  const ReducedModel& rom = trained(scene);
+  ASSERT_GE(rom.modes(), 2);
+  EXPECT_LT(rom.sample.elements.size(), static_cast<std::size_t>(rom.sample.num_elements));
+  EXPECT_EQ(rom.errors.training_samples, 10);
+  EXPECT_EQ(rom.errors.validation_samples, 2);
+  // Scene groups: 0, 1 extensors of the two pairs, 2, 3 flexors; finger 0 has groups 2 and 0
+  // (flexor first), finger 2 groups 3 and 1. Held-out lengths inside the box, different for
+  // the two fingers, the base tilted by 10 degrees.
+  const Eigen::Vector4d lengths(0.205, 0.214, 0.192, 0.200);
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EquilibriumSolver full(scene);
+  ASSERT_TRUE(full.solve(lengths, base).converged());
+  ReducedScene reduced(scene, rom);
+  const SolveSummary s = reduced.solve(lengths, base);
+  ASSERT_TRUE(s.converged()) << s.report();
+  EXPECT_FALSE(reduced.extrapolated());
+  const Eigen::MatrixXd tips_full = full.fingertip_positions();
+  const Eigen::MatrixXd tips_rom = reduced.fingertip_positions();
+  ASSERT_EQ(tips_full.rows(), tips_rom.rows());
+  const Eigen::MatrixXd rest = full.rest_positions();
+  double bend = 0.0;  // the largest fingertip move from rest (m)
+  for (std::size_t k = 0; k < full.fingertips().size(); ++k) {
+    const Eigen::Vector3d at_rest = base * Eigen::Vector3d(rest.row(full.fingertips()[k]));
+    bend = std::max(
+        bend, (Eigen::Vector3d(tips_full.row(static_cast<Eigen::Index>(k))) - at_rest).norm());
+  }
+  const double error = (tips_full - tips_rom).rowwise().norm().maxCoeff();
+  EXPECT_LT(error, 0.05 * bend) << "fingertip error " << error << " m of a " << bend << " m move";
+  // The certificate: no inverted element, and the full residual smaller than at the state the
+  // reduced solve started from (the nearest training state of finger 0).
+  ASSERT_EQ(reduced.certificates().size(), 2u);
+  for (const RomCertificate& c : reduced.certificates()) EXPECT_TRUE(c.admissible());
+  {
+    ReducedFinger finger(finger_frame_body(scene.bodies[0]), scene.material, scene.pin_stiffness,
+                         scene.self_contact, rom);
+    const Eigen::Vector3d g_base = base.linear().transpose() * scene.gravity;
+    const Eigen::Vector2d own(lengths[2], lengths[0]);  // finger 0: flexor group 2, extensor 0
+    const Eigen::Vector3d g_finger = scene.bodies[0].frame.linear().transpose() * g_base;
+    const Eigen::VectorXd start = finger.nearest_training_state(own, g_finger);
+    const RomCertificate at_start =
+        finger.certificate(own, g_finger, finger.problem().reconstruct(start));
+    EXPECT_LT(reduced.certificates()[0].residual, at_start.residual);
+  }
+  // Each finger's pulled tendons carry the full model's total tension (the split between the
+  // two of a pair is what a few modes get least right).
+  const Eigen::VectorXd t_full = full.tendon_tensions(), t_rom = reduced.tendon_tensions();
+  ASSERT_EQ(t_full.size(), t_rom.size());
+  for (Eigen::Index b = 0; b < 2; ++b)
+    EXPECT_NEAR(t_rom.segment(4 * b, 4).sum(), t_full.segment(4 * b, 4).sum(),
+                0.15 * t_full.segment(4 * b, 4).sum() + 1e-3);
+  // Outside the box of rest lengths: still answered, but flagged.
+  reduced.solve(Eigen::Vector4d(0.205, 0.214, 0.170, 0.200), base);
+  EXPECT_TRUE(reduced.extrapolated());
+}
+
+TEST(FingerRom, FileRoundTripsAndAnotherFingerIsRefused) {
+  const test::TempDir dir("softdrone_finger_rom_file");
+  FemScene scene = coarse_fingers(dir);
+  const ReducedModel& rom = trained(scene);
+  write_reduced_model(dir / "finger.rom.h5", rom);
+  const ReducedModel back = read_reduced_model(dir / "finger.rom.h5");
+  EXPECT_EQ(back.fingerprint, rom.fingerprint);
+  EXPECT_EQ(back.basis, rom.basis);
+  EXPECT_EQ(back.sample.elements, rom.sample.elements);
+  EXPECT_EQ(back.sample.weights, rom.sample.weights);
+  EXPECT_EQ(back.training_coordinates, rom.training_coordinates);
+  EXPECT_EQ(back.box.rest_length_max, rom.box.rest_length_max);
+  EXPECT_EQ(back.errors.validation_fingertip_error, rom.errors.validation_fingertip_error);
+  EXPECT_THROW(read_reduced_model(dir / "missing.h5"), InputError);
+  // A stiffer material is another finger.
+  scene.material.youngs_modulus *= 10.0;
+  try {
+    ReducedScene refused(scene, back);
+    ADD_FAILURE() << "a ROM of another material was accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(rom.fingerprint), std::string::npos) << message;
+    const std::string other = body_fingerprint(finger_frame_body(scene.bodies[0]), scene.material,
+                                               scene.pin_stiffness, scene.self_contact);
+    EXPECT_NE(message.find(other), std::string::npos) << message;
+  }
+}
+
+}  // namespace
+}  // namespace softdrone

@@ -1,0 +1,80 @@
+// softdrone rom train and solve --rom (tools/rom.cpp, tools/solve.cpp) on a coarse Design 2
+// gripper of two facing fingers: the trained model's JSON summary, a reduced solve whose
+// fingertips agree with the full solve's and whose report carries the certificate, a ROM of
+// another material refused with exit 2, and a missing ROM file named in the error.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+#include "support/design_scene.hpp"
+
+namespace softdrone {
+namespace {
+
+TEST(RomCli, TrainSolveAndRefuseAnotherFinger) {
+  const test::TempDir dir("softdrone_rom_cli");
+  const auto scene = test::write_design2_scene(
+      dir, R"("fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
+      "0.205, 0.214, 0.192, 0.200");
+  const auto rom = dir / "finger.rom.h5";
+  const test::CliResult train =
+      test::run_cli("rom train '" + scene.string() + "' --out '" + rom.string() +
+                    "' --samples 8 --validation 1 --rest-length-range 0.185,0.22 --json");
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  const nlohmann::json t = nlohmann::json::parse(train.out);
+  EXPECT_GE(t["modes"].get<int>(), 2);
+  EXPECT_LT(t["sampled_elements"].get<int>(), t["elements"].get<int>());
+  EXPECT_EQ(t["training_samples"].get<int>(), 8);
+  EXPECT_EQ(t["validation_samples"].get<int>(), 1);
+  EXPECT_NE(train.err.find("rom train: training sample 8/8"), std::string::npos) << train.err;
+  ASSERT_TRUE(std::filesystem::exists(rom));
+
+  const test::CliResult full = test::run_cli("solve '" + scene.string() + "' --out '" +
+                                             (dir / "full.h5").string() + "' --json");
+  const test::CliResult reduced =
+      test::run_cli("solve '" + scene.string() + "' --out '" + (dir / "rom.h5").string() +
+                    "' --rom '" + rom.string() + "' --json");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  ASSERT_EQ(reduced.exit_code, 0) << reduced.err;
+  const nlohmann::json f = nlohmann::json::parse(full.out), r = nlohmann::json::parse(reduced.out);
+  EXPECT_EQ(r["model"], "rom");
+  EXPECT_EQ(f["model"], "fem");
+  EXPECT_FALSE(r["rom"]["extrapolated"].get<bool>());
+  EXPECT_GT(r["rom"]["certificate_min_volume_ratio"].get<double>(), 0.0);
+  EXPECT_GT(r["rom"]["certificate_residual"].get<double>(), 0.0);
+  ASSERT_EQ(f["fingertips"].size(), r["fingertips"].size());
+  for (std::size_t k = 0; k < f["fingertips"].size(); ++k)
+    for (std::size_t c = 0; c < 3; ++c)
+      EXPECT_NEAR(r["fingertips"][k][c].get<double>(), f["fingertips"][k][c].get<double>(), 3e-3);
+  EXPECT_TRUE(std::filesystem::exists(dir / "rom.h5"));
+
+  // Another material: another finger.
+  std::string text;
+  {
+    std::ifstream in(scene);
+    std::stringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  const auto at = text.find("1.0e6, \"poisson_ratio\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 5, "2.0e6");
+  const auto stiffer = dir / "stiffer_scene.json";
+  std::ofstream(stiffer) << text;
+  const test::CliResult refused =
+      test::run_cli("solve '" + stiffer.string() + "' --out '" + (dir / "refused.h5").string() +
+                    "' --rom '" + rom.string() + "'");
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find(t["fingerprint"].get<std::string>()), std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "refused.h5"));
+  const test::CliResult missing =
+      test::run_cli("solve '" + scene.string() + "' --out '" + (dir / "m.h5").string() +
+                    "' --rom '" + (dir / "none.h5").string() + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("none.h5"), std::string::npos) << missing.err;
+}
+
+}  // namespace
+}  // namespace softdrone

@@ -1,0 +1,118 @@
+// softdrone rom train SCENE.json --out ROM.h5 [--modes N] [--samples N] [--validation N]
+// [--max-acceleration A] [--json]: a finger's reduced-order model trained from full-FEM
+// equilibria over the winch travel and the base loads, with its errors against held-out full
+// solves (docs/rom.md).
+#include <iostream>
+
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/rom/finger_frame.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
+#include "softdrone/rom/rom_training.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "subcommand.hpp"
+
+namespace softdrone::cli {
+namespace {
+
+struct TrainArguments {
+  std::string scene, out, length_range;
+  RomTrainingOptions options;
+  bool json = false;
+};
+
+// The training box's rest lengths: --rest-length-range, else the design's winch travel.
+void set_length_box(const FemScene& scene, const TrainArguments& a, RomTrainingOptions& o) {
+  const auto tendons = static_cast<Eigen::Index>(scene_groups(scene.bodies.front()).size());
+  double low = 0.0, high = 0.0;
+  if (!a.length_range.empty()) {
+    const auto comma = a.length_range.find(',');
+    try {
+      if (comma == std::string::npos) throw std::invalid_argument("no comma");
+      low = std::stod(a.length_range.substr(0, comma));
+      high = std::stod(a.length_range.substr(comma + 1));
+    } catch (const std::exception&) {
+      throw InputError("--rest-length-range: expected MIN,MAX in m, got \"" + a.length_range +
+                       "\"");
+    }
+  } else if (!scene.design.empty()) {
+    const FingerDesign design = load_finger_design(scene.design);
+    low = design.tendons.rest_length_min;
+    high = design.tendons.rest_length_max;
+  } else {
+    throw InputError(a.scene +
+                     ": not a design scene; give the training box's rest lengths with "
+                     "--rest-length-range MIN,MAX (m)");
+  }
+  o.rest_length_min = Eigen::VectorXd::Constant(tendons, low);
+  o.rest_length_max = Eigen::VectorXd::Constant(tendons, high);
+}
+
+nlohmann::json summary(const ReducedModel& rom, const std::string& out) {
+  const RomErrors& e = rom.errors;
+  return {{"out", out},
+          {"fingerprint", rom.fingerprint},
+          {"nodes", rom.num_nodes},
+          {"modes", rom.modes()},
+          {"sampled_elements", rom.sample.elements.size()},
+          {"elements", rom.sample.num_elements},
+          {"training_samples", e.training_samples},
+          {"validation_samples", e.validation_samples},
+          {"pod_captured", e.pod_captured},
+          {"ecsw_training_error", e.ecsw_training_error},
+          {"validation_fingertip_error_m", e.validation_fingertip_error},
+          {"validation_position_error_m", e.validation_position_error},
+          {"validation_residual", e.validation_residual},
+          {"training_s", e.training_seconds}};
+}
+
+Action setup(CLI::App& app) {
+  app.require_subcommand(1);
+  CLI::App* train = app.add_subcommand("train", "Train a finger's ROM from full-FEM equilibria");
+  auto a = std::make_shared<TrainArguments>();
+  train->add_option("SCENE", a->scene, "Scene file (a design scene, docs/fem.md)")->required();
+  train->add_option("--out", a->out, "ROM file to write (HDF5, docs/rom.md)")->required();
+  train->add_option("--modes", a->options.modes, "POD modes (default: by energy tolerance)")
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--samples", a->options.samples, "Training equilibria")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
+  train->add_option("--validation", a->options.validation, "Held-out equilibria for the errors")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  train
+      ->add_option("--max-acceleration", a->options.max_acceleration,
+                   "m/s^2: body accelerations and tilts covered (effective gravity ball)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  train
+      ->add_option("--ecsw-tolerance", a->options.ecsw_tolerance,
+                   "Relative error of the sampled elastic forces")
+      ->capture_default_str();
+  train->add_option("--rest-length-range", a->length_range,
+                    "MIN,MAX (m): rest lengths trained over (default: the design's winch travel)");
+  train->add_flag("--json", a->json, "Print one JSON object on stdout");
+  return [=]() {
+    const FemScene scene = load_fem_scene(a->scene);
+    RomTrainingOptions o = a->options;
+    set_length_box(scene, *a, o);
+    o.progress = [](const std::string& line) { log_info(line); };
+    const ReducedModel rom = train_reduced_model(scene, o);
+    write_reduced_model(a->out, rom);
+    const nlohmann::json result = summary(rom, a->out);
+    if (a->json) {
+      print_json(result);
+    } else {
+      std::cout << "rom train: " << rom.modes() << " modes, " << rom.sample.elements.size()
+                << " of " << rom.sample.num_elements << " elements sampled; validation fingertip "
+                << "error " << 1e3 * rom.errors.validation_fingertip_error << " mm; "
+                << rom.errors.training_seconds << " s -> " << a->out << "\n";
+    }
+    return 0;
+  };
+}
+
+const Registrar registrar("rom", "Reduced-order model of a finger: train (docs/rom.md)", setup);
+}  // namespace
+}  // namespace softdrone::cli

@@ -38,6 +38,15 @@ PairGeometry pair_geometry(const double* x) {
   return g;
 }
 
+// Whether the node of pair X lies at least MARGIN on the outward side of the triangle's plane
+// (an inactive pair), without a square root: (p - a) . n >= margin |n|.
+bool beyond_margin(const double* x, double margin) {
+  const Eigen::Map<const Eigen::Vector3d> p(x), a(x + 3), b(x + 6), c(x + 9);
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double s = (p - a).dot(n);
+  return s > 0.0 && s * s >= margin * margin * n.squaredNorm();
+}
+
 // C2 smoothstep of the barycentric blend: 0 for l <= -beta, 1 for l >= beta.
 D blend(const D& l, double beta) {
   const double w = 2.0 * beta;
@@ -151,6 +160,7 @@ void SelfContactEnergy::active_elements(const Eigen::VectorXd& y, std::vector<in
     const int* nodes = m_pairs.data() + 4 * static_cast<std::size_t>(e);
     for (int a = 0; a < 4; ++a)
       for (int c = 0; c < 3; ++c) x[3 * a + c] = y[3 * nodes[a] + c];
+    if (beyond_margin(x, m_margin)) continue;  // most pairs: no barycentrics needed
     const PairGeometry g = pair_geometry(x);
     if (g.distance<m_margin&& * std::min_element(g.lambda.begin(), g.lambda.end())> - kBlend)
       active.push_back(e);

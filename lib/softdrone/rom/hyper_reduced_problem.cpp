@@ -46,9 +46,9 @@ double add_reduced_elements(const ElementEnergy& term, std::span<const int> elem
     for (std::size_t a = 0; a < nodes.size(); ++a)
       phi.middleRows<3>(3 * static_cast<Eigen::Index>(a)) = basis.middleRows<3>(3 * nodes[a]);
     if (g) g->noalias() += weight * (phi.transpose() * ge);
-    if (h) {  // coefficient-based products: element blocks are small
-      hp.noalias() = he.lazyProduct(phi);
-      h->noalias() += weight * phi.transpose().lazyProduct(hp);
+    if (h) {  // small blocks: Eigen runs these products on the calling thread
+      hp.noalias() = he * phi;
+      h->noalias() += weight * (phi.transpose() * hp);
     }
   }
   return total;
@@ -129,6 +129,9 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
     add_nodes(*contact, all_elements(*contact), m_nodes);
   std::sort(m_nodes.begin(), m_nodes.end());
   m_nodes.erase(std::unique(m_nodes.begin(), m_nodes.end()), m_nodes.end());
+  m_pin_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
+  for (int n : model.body().pins)
+    m_pin_gram.noalias() += m_basis.middleRows<3>(3 * n).transpose() * m_basis.middleRows<3>(3 * n);
   const Eigen::VectorXd& masses = model.gravity_energy().masses();
   m_gravity_map = Eigen::MatrixXd::Zero(3, basis.cols());
   for (int i = 0; i < model.num_nodes(); ++i)
@@ -160,8 +163,7 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
   e += add_reduced_elements(m_model.tendon_energy(), m_all_tendons, {}, m_y, m_basis, g, nullptr,
                             false, m_magnitude);
   if (h) add_reduced_tendon_hessians(m_model.tendon_energy(), m_y, m_basis, *h);
-  e += add_reduced_elements(m_model.pin_energy(), m_all_pins, {}, m_y, m_basis, g, h, false,
-                            m_magnitude);
+  e += pin_terms(q, g, h);
   if (const SelfContactEnergy* contact = m_model.self_contact()) {
     contact->active_elements(m_y, m_active);
     e += add_reduced_elements(*contact, m_active, {}, m_y, m_basis, g, h, project_psd, m_magnitude);
@@ -172,6 +174,28 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
   m_magnitude += std::abs(work);
   if (g) *g -= force;
   return e - work;
+}
+
+double HyperReducedProblem::pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g,
+                                      Eigen::MatrixXd* h) const {
+  // kappa/2 sum_p |x_p + Phi_p q - t_p|^2 = kappa/2 (q^T P q + 2 c^T q + e0), P = sum Phi_p^T
+  // Phi_p.
+  const PinEnergy& pins = m_model.pin_energy();
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(q.size());
+  double e0 = 0.0;
+  for (int p = 0; p < pins.num_elements(); ++p) {
+    const int n = pins.element_nodes(p)[0];
+    const Eigen::Vector3d d = m_rest.segment<3>(3 * n) - pins.targets().row(p).transpose();
+    c.noalias() += m_basis.middleRows<3>(3 * n).transpose() * d;
+    e0 += d.squaredNorm();
+  }
+  const double k = pins.stiffness();
+  const Eigen::VectorXd pq = m_pin_gram * q;
+  const double e = 0.5 * k * (q.dot(pq) + 2.0 * c.dot(q) + e0);
+  m_magnitude += std::abs(e);
+  if (g) *g += k * (pq + c);
+  if (h) *h += k * m_pin_gram;
+  return e;
 }
 
 double HyperReducedProblem::energy(const Eigen::VectorXd& q) const {

@@ -58,6 +58,8 @@ class HyperReducedProblem final : public NewtonProblem {
   // Energy at Q, adding the reduced gradient (r) and Hessian (r by r) where non-null.
   double evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* g, Eigen::MatrixXd* h,
                   bool project_psd) const;
+  // The pins' energy (6.18) at Q, quadratic: adds k (P q + c) to G and k P to H where non-null.
+  double pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g, Eigen::MatrixXd* h) const;
   // m_y at m_nodes from Q.
   void update_positions(const Eigen::VectorXd& q) const;
 
@@ -67,6 +69,7 @@ class HyperReducedProblem final : public NewtonProblem {
   ElementSample m_sample;
   std::vector<int> m_nodes;
   Eigen::MatrixXd m_gravity_map;  // M_Phi (3 by r)
+  Eigen::MatrixXd m_pin_gram;     // P = sum_p Phi_p^T Phi_p (r by r)
   std::vector<int> m_all_tendons, m_all_pins;
   double m_energy_noise = 0.0;
   Eigen::SparseMatrix<double> m_pattern;

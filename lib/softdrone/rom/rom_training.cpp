@@ -4,78 +4,22 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
-#include <numbers>
+#include <memory>
 #include <sstream>
 #include <vector>
 
+#include "softdrone/fem/dense_cholesky_solver.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/fem/newton_loop.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
+#include "softdrone/rom/hyper_reduced_problem.hpp"
+#include "softdrone/rom/load_samples.hpp"
 #include "softdrone/rom/pod_basis.hpp"
 #include "softdrone/rom/reduced_finger.hpp"
 
 namespace softdrone {
 namespace {
-
-// The radical inverse of INDEX in BASE (a Halton coordinate in [0, 1)).
-double halton(int index, int base) {
-  double f = 1.0, r = 0.0;
-  for (int i = index; i > 0; i /= base) {
-    f /= base;
-    r += f * (i % base);
-  }
-  return r;
-}
-
-struct LoadSample {
-  Eigen::VectorXd lengths;  // per tendon
-  Eigen::Vector3d g_base;   // effective gravity, gripper frame
-  Eigen::Vector3d g_finger;
-};
-
-// Normalised distance of two samples (the box's extent is 1 in each direction).
-double distance(const LoadSample& a, const LoadSample& b, const RomTrainingBox& box) {
-  const Eigen::VectorXd extent = (box.rest_length_max - box.rest_length_min).cwiseMax(1e-3);
-  const double g_extent = std::max(box.max_acceleration, 1e-3);
-  return std::sqrt((a.lengths - b.lengths).cwiseQuotient(extent).squaredNorm() +
-                   (a.g_finger - b.g_finger).squaredNorm() / (g_extent * g_extent));
-}
-
-// Point INDEX of the box's Halton sequence (bases 2, 3 for the first two tendons, then 5, 7,
-// 11 for the acceleration in the ball), in the frame of copy INDEX mod #frames.
-LoadSample halton_sample(int index, const RomTrainingBox& box,
-                         const std::vector<Eigen::Matrix3d>& frames) {
-  static constexpr int kBases[] = {2, 3, 13, 17, 5, 7, 11};
-  const Eigen::Index t = box.rest_length_min.size();
-  LoadSample s;
-  s.lengths.resize(t);
-  for (Eigen::Index k = 0; k < t; ++k)
-    s.lengths[k] = box.rest_length_min[k] + halton(index, kBases[std::min<Eigen::Index>(k, 3)]) *
-                                                (box.rest_length_max[k] - box.rest_length_min[k]);
-  const double radius = box.max_acceleration * std::cbrt(halton(index, 5));
-  const double z = 2.0 * halton(index, 7) - 1.0;
-  const double phi = 2.0 * std::numbers::pi * halton(index, 11);
-  const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-  s.g_base = box.gravity + radius * Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
-  s.g_finger = frames[static_cast<std::size_t>(index) % frames.size()].transpose() * s.g_base;
-  return s;
-}
-
-// The 2^T corners of the length box at the nominal gravity (copy 0's frame).
-std::vector<LoadSample> corner_samples(const RomTrainingBox& box, const Eigen::Matrix3d& frame) {
-  const auto t = static_cast<int>(box.rest_length_min.size());
-  std::vector<LoadSample> corners;
-  for (int mask = 0; mask < (1 << t); ++mask) {
-    LoadSample s;
-    s.lengths.resize(t);
-    for (int k = 0; k < t; ++k)
-      s.lengths[k] = (mask >> k) & 1 ? box.rest_length_max[k] : box.rest_length_min[k];
-    s.g_base = box.gravity;
-    s.g_finger = frame.transpose() * s.g_base;
-    corners.push_back(s);
-  }
-  return corners;
-}
 
 // The full equilibrium solver of the finger alone, in its frame.
 class FullFinger {
@@ -95,6 +39,20 @@ class FullFinger {
     y = Eigen::Map<const Eigen::VectorXd>(p.data(), p.size());
     return summary.converged();
   }
+  // dY/dl (3N by #lengths) at the last, converged solve (6.20); empty if it cannot be had.
+  Eigen::MatrixXd tangent() {
+    try {
+      return m_solver.actuator_jacobian();
+    } catch (const ComputationError&) {
+      return {};
+    }
+  }
+  // Whether Y (3N) inverts no element.
+  bool admissible(const Eigen::VectorXd& y) const {
+    return m_solver.model(0).min_volume_ratio(y) > 0.0;
+  }
+  // The routed rest lengths at rest (every tendon just taut), one per local group.
+  Eigen::VectorXd slack_lengths() const { return m_solver.model(0).rest_lengths(); }
 
  private:
   static FemScene one_finger(const FemScene& scene, const FemBody& finger_body) {
@@ -125,38 +83,131 @@ std::string num(double value, int digits = 3) {
   return out.str();
 }
 
-// Solves SAMPLES, each from the nearest of SOLVED (samples with their equilibria), adding them.
+// The POD basis of STATES' displacements from MODEL's rest positions and the ECSW sample of its
+// elastic term on them.
+struct FittedBasis {
+  PodBasis pod;
+  ElementSample sample;
+};
+FittedBasis fit(const FemModel& model, const std::vector<Eigen::VectorXd>& states,
+                const RomTrainingOptions& o) {
+  const Eigen::VectorXd rest = model.rest_positions();
+  Eigen::MatrixXd u(rest.size(), static_cast<Eigen::Index>(states.size()));
+  for (std::size_t s = 0; s < states.size(); ++s)
+    u.col(static_cast<Eigen::Index>(s)) = states[s] - rest;
+  FittedBasis f;
+  f.pod = pod_basis(u, o.energy_tolerance, o.max_modes, o.modes);
+  f.sample = ecsw_sample(model.elastic_energy(), f.pod.modes, states, o.ecsw_tolerance);
+  return f;
+}
+
+// Solved samples: the loads, the equilibrium (3N) and its tangent dY/dl (empty if unknown).
+struct Solved {
+  std::vector<LoadSample> samples;
+  std::vector<Eigen::VectorXd> states;
+  std::vector<Eigen::MatrixXd> tangents;
+};
+
+// The start of a solve of SAMPLE from solved state K: the tangent predictor
+// y_k + dY/dl (l - l_k) (halved until it inverts no element), else y_k itself.
+Eigen::VectorXd predicted_start(FullFinger& full, const Solved& solved, std::size_t k,
+                                const LoadSample& sample) {
+  const Eigen::MatrixXd& t = solved.tangents[k];
+  if (t.cols() != sample.lengths.size()) return solved.states[k];
+  const Eigen::VectorXd step = t * (sample.lengths - solved.samples[k].lengths);
+  for (double f = 1.0; f >= 0.25; f *= 0.5) {
+    Eigen::VectorXd y = solved.states[k] + f * step;
+    if (full.admissible(y)) return y;
+  }
+  return solved.states[k];
+}
+
+// The reduced model of the samples solved so far, refitted whenever their number has doubled;
+// its answer for the next sample starts that sample's full solve.
+class RomPredictor {
+ public:
+  RomPredictor(FemModel& model, const RomTrainingOptions& o) : m_model(model), m_options(o) {}
+  void update(const std::vector<Eigen::VectorXd>& states) {
+    if (states.size() < 4 || states.size() < 2 * m_fitted) return;
+    FittedBasis f = fit(m_model, states, m_options);
+    m_problem = std::make_unique<HyperReducedProblem>(m_model, f.pod.modes, std::move(f.sample));
+    NewtonOptions options;
+    options.reuse_factorization = false;
+    options.max_iterations = 40;
+    m_loop = std::make_unique<NewtonLoop>(*m_problem, options,
+                                          [] { return std::make_unique<DenseCholeskySolver>(); });
+    m_fitted = states.size();
+  }
+  // The reduced answer for SAMPLE from the full equilibrium FROM (3N), or empty if there is no
+  // model yet, it did not converge or it inverts an element of the full mesh.
+  Eigen::VectorXd predict(const LoadSample& sample, const Eigen::VectorXd& from) {
+    if (!m_problem) return {};
+    m_model.set_base(Eigen::Isometry3d::Identity(), sample.g_finger);
+    m_model.set_rest_lengths(sample.lengths);
+    if (!m_loop->solve(m_problem->project(from)).converged()) return {};
+    Eigen::VectorXd y = m_problem->reconstruct(m_loop->positions());
+    if (!(m_model.min_volume_ratio(y) > 0.0)) return {};
+    return y;
+  }
+
+ private:
+  FemModel& m_model;
+  const RomTrainingOptions& m_options;
+  std::unique_ptr<HyperReducedProblem> m_problem;
+  std::unique_ptr<NewtonLoop> m_loop;
+  std::size_t m_fitted = 0;
+};
+
+// Solves SAMPLES, each from the nearest solved one (the first from rest: the one nearest to the
+// finger's slack lengths), adding them to SOLVED.
 void solve_samples(FullFinger& full, const std::vector<LoadSample>& samples,
                    const RomTrainingBox& box, const RomTrainingOptions& o, const char* stage,
-                   std::vector<LoadSample>& solved, std::vector<Eigen::VectorXd>& states) {
+                   RomPredictor& predictor, Solved& solved) {
   std::vector<char> done(samples.size(), 0);
+  LoadSample slack;
+  slack.lengths = full.slack_lengths();
+  slack.g_finger = samples.empty() ? Eigen::Vector3d::Zero() : samples.front().g_finger;
   for (std::size_t count = 0; count < samples.size(); ++count) {
-    // The unsolved sample nearest to a solved one (the first if none is solved yet).
+    // The unsolved sample nearest to a solved one (or to the slack state if none is solved).
     std::size_t next = 0, from = 0;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < samples.size(); ++i) {
       if (done[i]) continue;
-      for (std::size_t j = 0; j < solved.size(); ++j)
-        if (const double d = distance(samples[i], solved[j], box); d < best) {
+      if (solved.samples.empty()) {
+        if (const double d = distance(samples[i], slack, box); d < best) {
+          best = d;
+          next = i;
+        }
+        continue;
+      }
+      for (std::size_t j = 0; j < solved.samples.size(); ++j)
+        if (const double d = distance(samples[i], solved.samples[j], box); d < best) {
           best = d;
           next = i;
           from = j;
         }
-      if (solved.empty()) {
-        next = i;
-        break;
-      }
     }
     done[next] = 1;
     Eigen::VectorXd y;
     SolveSummary s;
-    const bool ok =
-        full.solve(samples[next], solved.empty() ? Eigen::VectorXd() : states[from], y, s);
+    Eigen::VectorXd start;
+    const char* how = "from rest";
+    if (!solved.samples.empty()) {
+      start = predictor.predict(samples[next], solved.states[from]);
+      how = "from the reduced model's answer";
+      if (start.size() == 0) {
+        start = predicted_start(full, solved, from, samples[next]);
+        how = "from the nearest solved sample";
+      }
+    }
+    const bool ok = full.solve(samples[next], start, y, s);
     report(o, std::string("rom train: ") + stage + " " + std::to_string(count + 1) + "/" +
-                  std::to_string(samples.size()) + ": " + s.report());
+                  std::to_string(samples.size()) + " (" + how + "): " + s.report());
     if (!ok) continue;
-    solved.push_back(samples[next]);
-    states.push_back(std::move(y));
+    solved.samples.push_back(samples[next]);
+    solved.states.push_back(std::move(y));
+    solved.tangents.push_back(full.tangent());
+    predictor.update(solved.states);
   }
 }
 
@@ -219,33 +270,32 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
     validation.push_back(halton_sample(1000 + 7 * k, rom.box, frames));
 
   FullFinger full(scene, finger);
-  std::vector<LoadSample> solved;
-  std::vector<Eigen::VectorXd> states;
-  solve_samples(full, training, rom.box, o, "training sample", solved, states);
-  if (solved.size() < 2)
-    throw ComputationError("rom train: only " + std::to_string(solved.size()) + " of " +
+  FemModel model(finger, scene.material, scene.pin_stiffness, tendons, scene.self_contact);
+  RomPredictor predictor(model, o);
+  Solved solved;
+  solve_samples(full, training, rom.box, o, "training sample", predictor, solved);
+  const std::vector<Eigen::VectorXd>& states = solved.states;
+  if (states.size() < 2)
+    throw ComputationError("rom train: only " + std::to_string(states.size()) + " of " +
                            std::to_string(training.size()) + " training samples converged");
-  const FemModel model(finger, scene.material, scene.pin_stiffness, tendons, scene.self_contact);
-  const Eigen::VectorXd rest = model.rest_positions();
-  Eigen::MatrixXd u(rest.size(), static_cast<Eigen::Index>(states.size()));
-  for (std::size_t s = 0; s < states.size(); ++s)
-    u.col(static_cast<Eigen::Index>(s)) = states[s] - rest;
-  const PodBasis pod = pod_basis(u, o.energy_tolerance, o.max_modes, o.modes);
+  FittedBasis fitted = fit(model, states, o);
+  const PodBasis& pod = fitted.pod;
   rom.basis = pod.modes;
   rom.singular_values = pod.singular_values;
+  rom.sample = std::move(fitted.sample);
   report(o, "rom train: " + std::to_string(pod.size()) + " POD modes capture all but " +
-                num(1.0 - pod.captured) + " of the snapshots");
-  rom.sample = ecsw_sample(model.elastic_energy(), rom.basis, states, o.ecsw_tolerance);
-  report(o, "rom train: ECSW keeps " + std::to_string(rom.sample.elements.size()) + " of " +
+                num(1.0 - pod.captured) + " of the snapshots; ECSW keeps " +
+                std::to_string(rom.sample.elements.size()) + " of " +
                 std::to_string(rom.sample.num_elements) + " elements (training error " +
                 num(rom.sample.training_error) + ")");
-  const auto n = static_cast<Eigen::Index>(solved.size());
+  const Eigen::VectorXd rest = model.rest_positions();
+  const auto n = static_cast<Eigen::Index>(states.size());
   rom.training_lengths.resize(n, tendons);
   rom.training_gravity.resize(n, 3);
   rom.training_coordinates.resize(n, rom.basis.cols());
   for (Eigen::Index s = 0; s < n; ++s) {
-    rom.training_lengths.row(s) = solved[static_cast<std::size_t>(s)].lengths.transpose();
-    rom.training_gravity.row(s) = solved[static_cast<std::size_t>(s)].g_finger.transpose();
+    rom.training_lengths.row(s) = solved.samples[static_cast<std::size_t>(s)].lengths.transpose();
+    rom.training_gravity.row(s) = solved.samples[static_cast<std::size_t>(s)].g_finger.transpose();
     rom.training_coordinates.row(s) =
         (rom.basis.transpose() * (states[static_cast<std::size_t>(s)] - rest)).transpose();
   }
@@ -256,14 +306,13 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   // Validation: held-out samples, full (from the nearest training state) against reduced.
   ReducedFinger reduced(finger, scene.material, scene.pin_stiffness, scene.self_contact, rom,
                         scene.solver);
-  std::vector<LoadSample> checked = solved;
-  std::vector<Eigen::VectorXd> checked_states = states;
-  solve_samples(full, validation, rom.box, o, "validation sample", checked, checked_states);
-  for (std::size_t v = solved.size(); v < checked.size(); ++v) {
-    const LoadSample& s = checked[v];
+  Solved checked = solved;
+  solve_samples(full, validation, rom.box, o, "validation sample", predictor, checked);
+  for (std::size_t v = states.size(); v < checked.states.size(); ++v) {
+    const LoadSample& s = checked.samples[v];
     const SolveSummary r = reduced.solve(s.lengths, s.g_finger, s.g_base);
     const Eigen::VectorXd y = reduced.positions();
-    const Eigen::VectorXd diff = y - checked_states[v];
+    const Eigen::VectorXd diff = y - checked.states[v];
     double tip = 0.0, node = 0.0;
     for (Eigen::Index i = 0; i < diff.size() / 3; ++i)
       node = std::max(node, diff.segment<3>(3 * i).norm());

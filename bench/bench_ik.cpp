@@ -8,15 +8,21 @@
 // primed (0: from rest, the equilibrium at the calibrated lengths inside the timing; 1: solved
 // before the clock starts), low_rank (1: the Newton solver factorises K without the tendons'
 // rank-one terms, the default; 0: the full Hessian, NewtonOptions::low_rank_tendons).
+// BM_ApproachAndGraspIkDesign2Rom: the same on a reduced model (SOFTDRONE_BENCH_ROM).
 // Run: build/bench/bench_ik --benchmark_repetitions=3 (figures in BENCHMARKS.md).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <memory>
 
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/kinematic_gripper_model.hpp"
+#include "softdrone/ik/rom_fingertip_model.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
 #include "softdrone/scene/scene_file.hpp"
 
 namespace {
@@ -107,6 +113,43 @@ BENCHMARK(BM_ApproachAndGraspIkDesign2Fem)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// The same IKs on a reduced model of the gripper's finger (SOFTDRONE_BENCH_ROM: a ROM file of
+// geometry/design2_scene.json, softdrone rom train), primed at the calibrated lengths; the
+// full model's certificate of the final answer is timed separately (certificate_s).
+void BM_ApproachAndGraspIkDesign2Rom(benchmark::State& state) {
+  const char* path = std::getenv("SOFTDRONE_BENCH_ROM");
+  if (!path) {
+    state.SkipWithError("set SOFTDRONE_BENCH_ROM to a ROM file of the shipped gripper");
+    return;
+  }
+  const ReducedModel rom = read_reduced_model(path);
+  Counts counts;
+  double certificate_s = 0.0, residual = 0.0;
+  int newton = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ik::RomFingertipModel model(design2_scene(true), rom);
+    model.solve(kCalibrated, {});
+    state.ResumeTiming();
+    counts = approach_and_grasp(model, optim::Method::ipopt, ik::IkStrategy::trust_region);
+    state.PauseTiming();
+    const auto start = std::chrono::steady_clock::now();
+    for (const RomCertificate& c : model.certificates()) residual = std::max(residual, c.residual);
+    certificate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    newton = model.newton_iterations();
+    state.ResumeTiming();
+    if (!counts.converged) state.SkipWithError("IK failed");
+  }
+  state.counters["iterations"] = counts.iterations;
+  state.counters["equilibrium_solves"] = counts.solves;
+  state.counters["failed_solves"] = counts.failed;
+  state.counters["at_solvable_edge"] = counts.at_edge;
+  state.counters["newton_iterations"] = newton;
+  state.counters["certificate_s"] = certificate_s;
+  state.counters["certificate_residual"] = residual;
+}
+BENCHMARK(BM_ApproachAndGraspIkDesign2Rom)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_ApproachAndGraspIkKinematic(benchmark::State& state) {
   ik::KinematicGripperModel model(design2(), ik::TendonCoupling::thesis_default(4));

@@ -1,20 +1,25 @@
 // softdrone ik SCENE.json --objective grasp|approach-c1|approach-c2 --target X,Y,Z
 //   [--pose FILE | --drone-position X,Y,Z] [--method ipopt|nlopt|thesis]
-//   [--strategy trust-region|direct] [--design FILE] [--json]
+//   [--strategy trust-region|direct] [--design FILE] [--rom ROM.h5] [--json]
 // The tendon rest lengths that optimise a fingertip objective (thesis Sec. 2.2.1-2.2.2) on the
-// FEM equilibrium of a gripper scene, inside the design's winch travel.
+// FEM equilibrium of a gripper scene (or on a finger's reduced model, with the full model's
+// certificate of the answer), inside the design's winch travel.
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
+#include "softdrone/ik/rom_fingertip_model.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
 #include "softdrone/io/log.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
 #include "softdrone/scene/scene_file.hpp"
 #include "subcommand.hpp"
 
@@ -70,7 +75,7 @@ nlohmann::json vector_json(const Eigen::VectorXd& v) {
 
 struct IkArgs {
   std::string scene, objective, target, pose, drone_position, method = "ipopt", design, initial,
-                                                              strategy = "trust-region";
+                                                              strategy = "trust-region", rom;
   int max_iterations = 200;
   bool json = false;
 };
@@ -92,6 +97,8 @@ void declare_options(CLI::App& app, IkArgs& a) {
   app.add_option("--design", a.design, "Design file for the winch travel (default: the scene's)");
   app.add_option("--initial", a.initial, "Initial rest lengths L0,L1,L2,L3 (m; default: scene)");
   app.add_option("--max-iterations", a.max_iterations, "Optimizer iteration limit");
+  app.add_option("--rom", a.rom,
+                 "Solve the equilibria on this reduced model (softdrone rom train, docs/rom.md)");
   app.add_flag("--json", a.json, "Print one JSON object on stdout");
 }
 
@@ -154,7 +161,7 @@ void read_rest_lengths(const IkArgs& a, const std::filesystem::path& scene_path,
 
 nlohmann::json result_json(const IkArgs& a, const ik::IkProblem& problem,
                            const ik::IkOptions& options, const ik::IkResult& r,
-                           const ik::FemFingertipModel& model) {
+                           int newton_iterations) {
   return {{"status", r.status_name()},
           {"objective_name", a.objective},
           {"method", optim::to_string(options.method)},
@@ -170,9 +177,24 @@ nlohmann::json result_json(const IkArgs& a, const ik::IkProblem& problem,
           {"iterations", r.iterations},
           {"solves", r.solves},
           {"failed_trials", r.failed_trials},
-          {"newton_iterations", model.newton_iterations()},
+          {"newton_iterations", newton_iterations},
           {"time_s", r.time_s},
           {"report", r.brief_report()}};
+}
+
+// The full model's certificate of the reduced answer at the IK's last solve.
+nlohmann::json rom_certificate_json(ik::RomFingertipModel& rom, const std::string& path) {
+  double residual = 0.0, volume = std::numeric_limits<double>::infinity();
+  for (const RomCertificate& c : rom.certificates()) {
+    residual = std::max(residual, c.residual);
+    volume = std::min(volume, c.min_volume_ratio);
+  }
+  if (rom.extrapolated())
+    log_info("warning: the answer leaves the reduced model's training box (extrapolated)");
+  return {{"file", path},
+          {"certificate_residual", residual},
+          {"certificate_min_volume_ratio", volume},
+          {"extrapolated", rom.extrapolated()}};
 }
 
 int run(const IkArgs& a) {
@@ -188,14 +210,30 @@ int run(const IkArgs& a) {
   const FingerDesign design = load_finger_design(design_of_scene(scene_path, a.design));
   const FemScene scene = load_fem_scene(scene_path);
   read_rest_lengths(a, scene_path, scene, design, problem);
-  ik::FemFingertipModel model(scene);
-  log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() + " (" +
-           std::to_string(model.num_nodes()) + " nodes, " +
-           std::to_string(model.num_solved_nodes()) + " solved for)");
-  const ik::IkResult r = ik::solve_tendon_ik(model, problem, options);
+  int newton_iterations = 0;
+  nlohmann::json rom_report;
+  ik::IkResult r;
+  if (a.rom.empty()) {
+    auto fem = std::make_unique<ik::FemFingertipModel>(scene);
+    log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() + " (" +
+             std::to_string(fem->num_nodes()) + " nodes, " +
+             std::to_string(fem->num_solved_nodes()) + " solved for)");
+    r = ik::solve_tendon_ik(*fem, problem, options);
+    newton_iterations = fem->newton_iterations();
+  } else {
+    ik::RomFingertipModel rom(scene, read_reduced_model(a.rom));
+    log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() +
+             " on the reduced model " + a.rom);
+    r = ik::solve_tendon_ik(rom, problem, options);
+    newton_iterations = rom.newton_iterations();
+    rom_report = rom_certificate_json(rom, a.rom);
+  }
   log_info(r.brief_report());
   if (a.json) {
-    print_json(result_json(a, problem, options, r, model));
+    nlohmann::json result = result_json(a, problem, options, r, newton_iterations);
+    result["model"] = a.rom.empty() ? "fem" : "rom";
+    if (!rom_report.is_null()) result["rom"] = rom_report;
+    print_json(result);
   } else {
     std::cout << r.brief_report() << "\nrest lengths (mm):";
     for (Eigen::Index k = 0; k < r.rest_lengths.size(); ++k) {

@@ -2,10 +2,12 @@
 // over a narrow box of rest lengths, it answers for two facing fingers (finger 2 is finger 0
 // turned half a turn, so the loads are mapped into its frame) close to the full FEM, with the
 // full model's certificate; loads outside the box are flagged; the file round-trips; a scene
-// whose finger differs is refused with both fingerprints named.
+// whose finger differs is refused with both fingerprints named; the IK's forward model on it has
+// the fingertip Jacobian of its own finite differences.
 #include <gtest/gtest.h>
 
 #include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/ik/rom_fingertip_model.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/reduced_model_file.hpp"
@@ -98,6 +100,41 @@ TEST(FingerRom, AnswersCloseToTheFullFemForBothCopiesAndIsCertified) {
   // Outside the box of rest lengths: still answered, but flagged.
   reduced.solve(Eigen::Vector4d(0.205, 0.214, 0.170, 0.200), base);
   EXPECT_TRUE(reduced.extrapolated());
+}
+
+TEST(FingerRom, IkModelJacobianMatchesFiniteDifferences) {
+  const test::TempDir dir("softdrone_finger_rom_ik");
+  const FemScene scene = coarse_fingers(dir);
+  ik::RomFingertipModel model(scene, trained(scene));
+  const Eigen::Vector4d l(0.205, 0.214, 0.188, 0.190);  // both flexor pairs pulling
+  ik::BaseState base;
+  base.acceleration = Eigen::Vector3d(1.0, 0.0, 0.5);
+  ASSERT_TRUE(model.solve(l, base)) << model.last_error();
+  const Eigen::MatrixXd j = model.fingertip_jacobian();
+  ASSERT_EQ(j.rows(), 3 * model.num_fingertips());
+  ASSERT_EQ(j.cols(), 4);
+  const double h = 2e-5;
+  Eigen::MatrixXd fd(j.rows(), j.cols());
+  for (int g = 0; g < 4; ++g) {
+    Eigen::Vector4d up = l, down = l;
+    up[g] += h;
+    down[g] -= h;
+    ASSERT_TRUE(model.solve(up, base));
+    const Eigen::MatrixXd tips_up = model.fingertips();
+    ASSERT_TRUE(model.solve(down, base));
+    const Eigen::MatrixXd tips_down = model.fingertips();
+    for (int i = 0; i < model.num_fingertips(); ++i)
+      fd.block(3 * i, g, 3, 1) = (tips_up.row(i) - tips_down.row(i)).transpose() / (2.0 * h);
+  }
+  EXPECT_LT((j - fd).norm(), 2e-2 * fd.norm()) << "analytic\n" << j << "\nfd\n" << fd;
+  // Each finger moves with its own groups only (finger 0: 0, 2; finger 2: 1, 3).
+  EXPECT_EQ(j.block(0, 1, 3, 1).norm(), 0.0);
+  EXPECT_GT(j.block(0, 2, 3, 1).norm(), 0.0);
+  // The adjoint is J^T dC/dY.
+  ASSERT_TRUE(model.solve(l, base));
+  const Eigen::MatrixXd dc = Eigen::MatrixXd::Ones(model.num_fingertips(), 3);
+  EXPECT_LT((model.adjoint_gradient(dc) - j.transpose() * Eigen::VectorXd::Ones(j.rows())).norm(),
+            1e-6 * j.norm());  // re-solved at l: the same state to the Newton tolerance
 }
 
 TEST(FingerRom, FileRoundTripsAndAnotherFingerIsRefused) {

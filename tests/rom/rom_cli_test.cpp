@@ -1,6 +1,7 @@
 // softdrone rom train and solve --rom (tools/rom.cpp, tools/solve.cpp) on a coarse Design 2
 // gripper of two facing fingers: the trained model's JSON summary, a reduced solve whose
-// fingertips agree with the full solve's and whose report carries the certificate, a ROM of
+// fingertips agree with the full solve's and whose report carries the certificate, an IK on the
+// reduced model that lowers its objective inside the winch travel, a ROM of
 // another material refused with exit 2, and a missing ROM file named in the error.
 #include <gtest/gtest.h>
 
@@ -48,6 +49,21 @@ TEST(RomCli, TrainSolveAndRefuseAnotherFinger) {
     for (std::size_t c = 0; c < 3; ++c)
       EXPECT_NEAR(r["fingertips"][k][c].get<double>(), f["fingertips"][k][c].get<double>(), 3e-3);
   EXPECT_TRUE(std::filesystem::exists(dir / "rom.h5"));
+
+  // The IK on the reduced model: its answer inside the winch travel, certified by the full model.
+  const test::CliResult ik =
+      test::run_cli("ik '" + scene.string() + "' --objective grasp --target 0,0,-0.15 --rom '" +
+                    rom.string() + "' --max-iterations 20 --json");
+  ASSERT_TRUE(ik.exit_code == 0 || ik.exit_code == 1) << ik.err;
+  const nlohmann::json k = nlohmann::json::parse(ik.out);
+  EXPECT_EQ(k["model"], "rom");
+  EXPECT_GT(k["solves"].get<int>(), 0);
+  EXPECT_GT(k["rom"]["certificate_min_volume_ratio"].get<double>(), 0.0);
+  for (const auto& l : k["rest_lengths_m"]) {
+    EXPECT_GE(l.get<double>(), 0.150 - 1e-12);
+    EXPECT_LE(l.get<double>(), 0.255 + 1e-12);
+  }
+  EXPECT_LT(k["objective"].get<double>(), k["initial_objective"].get<double>());
 
   // Another material: another finger.
   std::string text;

@@ -37,6 +37,7 @@ class HyperReducedProblem final : public NewtonProblem {
   Eigen::VectorXd reconstruct(const Eigen::VectorXd& q) const;
   // The least-squares coordinates Phi^T (y - x) of Y (Phi orthonormal).
   Eigen::VectorXd project(const Eigen::VectorXd& y) const;
+  const RowMatrixXd& basis() const { return m_basis; }
   // Nodes the hyper-reduced terms touch (ascending).
   const std::vector<int>& evaluated_nodes() const { return m_nodes; }
 

@@ -1,5 +1,6 @@
 #include "softdrone/rom/reduced_finger.hpp"
 
+#include <Eigen/Cholesky>
 #include <limits>
 #include <string>
 
@@ -58,6 +59,22 @@ SolveSummary ReducedFinger::solve(const Eigen::VectorXd& lengths, const Eigen::V
   m_extrapolated = !m_rom.box.contains(lengths, g_base);
   const Eigen::VectorXd start = q_start ? *q_start : nearest_training_state(lengths, g_finger);
   return m_loop->solve(start);
+}
+
+Eigen::MatrixXd ReducedFinger::actuator_jacobian(const Eigen::VectorXd& lengths,
+                                                 const Eigen::Vector3d& g_finger,
+                                                 const Eigen::VectorXd& q) {
+  m_model->set_base(Eigen::Isometry3d::Identity(), g_finger);
+  m_model->set_rest_lengths(lengths);
+  LowRankHessian h;
+  m_problem->hessian(q, false, false, h);
+  const Eigen::LLT<Eigen::MatrixXd> llt(Eigen::MatrixXd(h.k).selfadjointView<Eigen::Lower>());
+  if (llt.info() != Eigen::Success)
+    throw ComputationError(
+        "reduced actuator Jacobian: the reduced Hessian is not positive definite");
+  const Eigen::MatrixXd mixed = m_model->rest_length_mixed_derivative(m_problem->reconstruct(q));
+  const Eigen::MatrixXd dq = -llt.solve(m_problem->basis().transpose() * mixed);
+  return m_problem->basis() * dq;
 }
 
 RomCertificate ReducedFinger::certificate() const {

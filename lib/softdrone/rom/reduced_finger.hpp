@@ -38,6 +38,11 @@ class ReducedFinger {
   RomCertificate certificate(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger,
                              const Eigen::VectorXd& y);
   bool extrapolated() const { return m_extrapolated; }
+  // dy/dl (3N by #lengths, finger frame) at the reduced equilibrium Q under LENGTHS and
+  // G_FINGER (sets the model's loads): Phi dq/dl with H_r dq/dl = -Phi^T d2E/dY dl (6.20) on
+  // the reduced Hessian. ComputationError if H_r is not positive definite.
+  Eigen::MatrixXd actuator_jacobian(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger,
+                                    const Eigen::VectorXd& q);
   // The training state nearest to LENGTHS and G_FINGER (in units of the box's extent).
   Eigen::VectorXd nearest_training_state(const Eigen::VectorXd& lengths,
                                          const Eigen::Vector3d& g_finger) const;

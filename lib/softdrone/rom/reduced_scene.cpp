@@ -75,6 +75,11 @@ const std::vector<RomCertificate>& ReducedScene::certificates() {
   return m_certificates;
 }
 
+Eigen::MatrixXd ReducedScene::finger_jacobian(int b) {
+  const Body& x = body(b);
+  return m_finger->actuator_jacobian(x.lengths, x.g_finger, x.q);
+}
+
 Eigen::MatrixXd ReducedScene::positions() const {
   Eigen::Index rows = 0;
   for (const Body& b : m_bodies) rows += b.y.size() / 3;

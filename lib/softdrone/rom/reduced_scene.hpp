@@ -38,6 +38,13 @@ class ReducedScene {
   // Whether any finger's loads left the training box in the last solve.
   bool extrapolated() const { return m_extrapolated; }
   const ReducedFinger& finger() const { return *m_finger; }
+  // Body B at the last answer: finger-frame positions (3N), world from finger-frame placement,
+  // the scene group of each local rest length, and its finger-frame dy/dl (3N by local
+  // lengths; ReducedFinger::actuator_jacobian, computed on each call).
+  const Eigen::VectorXd& finger_positions(int b) const { return body(b).y; }
+  const Eigen::Isometry3d& placement(int b) const { return body(b).placement; }
+  const std::vector<int>& groups(int b) const { return body(b).groups; }
+  Eigen::MatrixXd finger_jacobian(int b);
 
  private:
   struct Body {
@@ -51,6 +58,7 @@ class ReducedScene {
     Eigen::Vector3d g_finger = Eigen::Vector3d::Zero();
     Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();  // world from finger frame
   };
+  const Body& body(int b) const { return m_bodies.at(static_cast<std::size_t>(b)); }
   std::unique_ptr<ReducedFinger> m_finger;
   std::vector<Body> m_bodies;
   Eigen::Vector3d m_gravity;

@@ -16,6 +16,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The statuses that end the whole solve at once, path and all.
+bool gives_up(SolveStatus status) {
+  return status == SolveStatus::time_limit || status == SolveStatus::cancelled;
+}
+
 // Newton budget of one continuation step: a step that needs more is too long.
 constexpr int kStepIterations = 12;
 // Intermediate states of the path need not be exact: relative residual of a step's solve.
@@ -164,7 +169,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
     }
     if (y_previous.size() == 0 || s.status == SolveStatus::inverted_input)
       s = newton(y, budget, tolerance, kStepStall, deadline, total);
-    if (!s.converged() && s.status != SolveStatus::time_limit && h < kFoldStep) {
+    if (!s.converged() && !gives_up(s.status) && h < kFoldStep) {
       // A fold or a bifurcation (a column pulled at both sides buckles): no equilibrium near Y
       // past t, or only an unstable one. Jump ahead and let Newton descend to the branch the
       // body snaps to, from Y and, failing that, from Y pushed along its softest mode (a
@@ -182,7 +187,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
         set_loads(from, loads, t_jump);
         s = newton(starts[static_cast<std::size_t>(attempt)], m_options.max_iterations,
                    jump_tolerance, kJumpStall, deadline, total);
-        if (s.status == SolveStatus::time_limit) return SolveStatus::time_limit;
+        if (gives_up(s.status)) return s.status;
       }
       if (s.converged()) {
         progress("snapped past a fold of the path at t = " + std::to_string(t));
@@ -194,7 +199,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
         continue;
       }
     }
-    if (s.status == SolveStatus::time_limit) return SolveStatus::time_limit;
+    if (gives_up(s.status)) return s.status;
     if (s.converged()) {
       y_previous = std::move(y);
       y = m_loop.positions();
@@ -283,7 +288,7 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
       newton(initial, m_options.max_iterations, m_options.tolerance, kStepStall, deadline, total);
   // A direct solve that got within the path's own tolerance is at its round-off floor: no
   // path would end any closer.
-  if (direct.converged() || !m_options.continuation || direct.status == SolveStatus::time_limit ||
+  if (direct.converged() || !m_options.continuation || gives_up(direct.status) ||
       direct.residual <= kStepTolerance)
     return finish(direct.status);
 

@@ -84,6 +84,8 @@ const char* to_string(SolveStatus status) {
       return "stalled";
     case SolveStatus::time_limit:
       return "time_limit";
+    case SolveStatus::cancelled:
+      return "cancelled";
   }
   return "unknown";
 }
@@ -286,6 +288,7 @@ SolveSummary NewtonLoop::solve(const Eigen::VectorXd& initial) {
     s.load_scale = load_scale(m_y);
     s.residual = m_g.norm() / s.load_scale;
     if (s.residual <= m_options.tolerance) return finish(SolveStatus::converged);
+    if (m_options.cancel && m_options.cancel()) return finish(SolveStatus::cancelled);
     if (s.iterations > 0 && m_monitor)
       if (const std::optional<SolveStatus> stop = m_monitor(s.iterations, s.residual))
         return finish(*stop);

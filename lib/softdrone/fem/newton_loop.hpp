@@ -52,6 +52,10 @@ struct NewtonOptions {
   // When the direct Newton solve of a body stalls, EquilibriumSolver continues in the rest
   // lengths and the loads from the nearest solved state (fem/equilibrium_continuation.hpp).
   bool continuation = true;
+  // Polled before every Newton iteration on the thread running it (EquilibriumSolver runs
+  // bodies on worker threads too): true ends the solve with status cancelled, as does the
+  // continuation around it. Empty: never (the Python module's Ctrl-C, python/src/interrupt.hpp).
+  std::function<bool()> cancel;
   bool is_valid(std::string* error = nullptr) const;
 };
 
@@ -63,6 +67,7 @@ enum class SolveStatus {
   inverted_input,        // the start is inadmissible
   stalled,               // the residual stopped contracting (and continuation, if on, stalled too)
   time_limit,            // not converged within time_limit_s
+  cancelled,             // NewtonOptions::cancel asked to stop
 };
 const char* to_string(SolveStatus status);
 

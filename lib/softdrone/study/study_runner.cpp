@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -217,11 +218,19 @@ void evaluate_pending(const StudySpec& spec, const std::vector<long long>& pendi
   if (options.progress) progress.emplace(pending.size(), "study " + spec.name);
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const auto count = static_cast<long long>(pending.size());
+  std::atomic<bool> stopped{false};
+  std::mutex report;
+  long long done = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long long k = 0; k < count; ++k) {
+    if (stopped.load()) continue;  // options.on_row asked to stop: no new sample
     sink.push(evaluate_row(spec, pending[static_cast<std::size_t>(k)]));
     sink.drain();
     if (progress) progress->advance();
+    if (options.on_row) {
+      const std::lock_guard<std::mutex> lock(report);
+      if (!options.on_row(++done, count)) stopped.store(true);
+    }
   }
   sink.drain();
   if (progress) progress->finish();

@@ -5,6 +5,7 @@
 // the rows of an uninterrupted run. When the shard is complete the table is rewritten sorted
 // by sample index (atomically), so the final file does not depend on thread timing.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct StudyRunOptions {
   // Test hook simulating a kill: after this many rows appended in this run, the process ends
   // at once with std::_Exit (no destructors, no close). Negative: never.
   long long abort_after_rows = -1;
+  // Called after each row evaluated in this run with the rows evaluated so far and the number
+  // pending at the start, one call at a time, from the evaluating threads; returning false
+  // starts no further sample (the rows done are in the table, which resumes). Empty: none.
+  std::function<bool(long long done, long long pending)> on_row;
 };
 
 struct StudyRunSummary {

@@ -14,6 +14,8 @@ option(SOFTDRONE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(SOFTDRONE_WITH_MPI "Build the MPI study runner" OFF)
 option(SOFTDRONE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SOFTDRONE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The Python module links the static module archives into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
@@ -35,6 +37,7 @@ include(SoftdroneWarnings)
 
 add_subdirectory(lib)
 add_subdirectory(tools)
+include(SoftdronePython)  # the `softdrone` Python module (python/), when pybind11 and numpy exist
 if(SOFTDRONE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -10,7 +10,8 @@ DEB_PACKAGES := cmake g++ make pkg-config ccache libeigen3-dev libsuitesparse-de
   coinor-libipopt-dev libnlopt-cxx-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
   libhdf5-dev libgnuplot-iostream-dev libboost-iostreams-dev libboost-filesystem-dev \
   gnuplot-nox nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev \
-  libopenmpi-dev openmpi-bin libopenblas0-openmp
+  libopenmpi-dev openmpi-bin libopenblas0-openmp \
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 
 .PHONY: all deps configure build demo test test-sanitize bench format clean
 

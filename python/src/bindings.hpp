@@ -1,0 +1,20 @@
+#pragma once
+// The areas of the `softdrone` Python module, one file each, registered by module.cpp.
+#include <pybind11/pybind11.h>
+
+namespace softdrone::python {
+
+namespace py = pybind11;
+
+void bind_errors(py::module_& m);      // InputError -> ValueError, ComputationError -> RuntimeError
+void bind_design(py::module_& m);      // Design
+void bind_mesh(py::module_& m);        // mesh(), Mesh
+void bind_scene(py::module_& m);       // Scene, Equilibrium
+void bind_reach(py::module_& m);       // reach(), Reach
+void bind_ik(py::module_& m);          // ik(), IkResult
+void bind_trajectory(py::module_& m);  // min_snap(), PiecewisePolynomial
+void bind_mold(py::module_& m);        // export_mold()
+void bind_study(py::module_& m);       // softdrone.study: run(), read_table()
+void bind_bench(py::module_& m);       // _timed_cpp_solves (the overhead benchmark)
+
+}  // namespace softdrone::python

@@ -1,0 +1,127 @@
+// ik(scene, target, ...): the tendon rest lengths that optimise a fingertip objective on the
+// FEM equilibrium of a gripper scene inside the design's winch travel (`softdrone ik`).
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "interrupt.hpp"
+#include "scene_state.hpp"
+#include "softdrone/geometry/finger_design.hpp"
+#include "softdrone/ik/fem_fingertip_model.hpp"
+#include "softdrone/ik/grasp_objective.hpp"
+#include "softdrone/ik/tendon_ik.hpp"
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone::python {
+namespace {
+
+struct IkAnswer {
+  ik::IkResult result;
+  int newton_iterations = 0;
+};
+
+struct IkArgs {
+  Eigen::Vector3d target;
+  std::string objective, method, strategy;
+  std::optional<Eigen::Vector3d> drone_position;
+  std::optional<Eigen::Matrix4d> base_pose;
+  std::optional<Eigen::Vector3d> body_acceleration;
+  std::optional<Eigen::VectorXd> initial;
+  int max_iterations;
+};
+
+// As `softdrone ik`: four groups, the design's winch travel as bounds, the start inside it.
+ik::IkProblem ik_problem(const FemScene& scene, const IkArgs& a) {
+  ik::IkProblem p;
+  p.objective = ik::objective_from_string(a.objective, "objective");
+  p.target = a.target;
+  if (a.base_pose) p.base.pose.matrix() = *a.base_pose;
+  if (a.drone_position) p.base.pose.translation() = *a.drone_position;
+  if (a.body_acceleration) p.base.acceleration = *a.body_acceleration;
+  if (scene.design.empty())
+    throw InputError("", "scene", "the IK needs a design scene (mesh.design) for the winch travel");
+  if (scene.num_groups != 4)
+    throw InputError("", "tendons", "the IK needs the four coupled rest lengths of Sec. 3.1");
+  const FingerDesign design = load_finger_design(scene.design);
+  const double lo = design.tendons.rest_length_min, hi = design.tendons.rest_length_max;
+  p.lower = Eigen::Vector4d::Constant(lo);
+  p.upper = Eigen::Vector4d::Constant(hi);
+  p.initial_rest_lengths = a.initial ? *a.initial : scene.rest_lengths;
+  if (p.initial_rest_lengths.size() != 4)
+    throw InputError("", "initial", "expected four rest lengths (m)");
+  for (int k = 0; k < 4; ++k)
+    if (!(p.initial_rest_lengths[k] >= lo && p.initial_rest_lengths[k] <= hi))
+      throw InputError("", "initial",
+                       "initial rest length " + std::to_string(p.initial_rest_lengths[k]) +
+                           " m is outside the winch travel [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "] m");
+  return p;
+}
+
+IkAnswer run_ik(const SceneState& state, const IkArgs& a) {
+  const ik::IkProblem problem = ik_problem(state.scene, a);
+  ik::IkOptions options;
+  options.method = ik::ik_method_from_string(a.method, "method");
+  options.strategy = ik::ik_strategy_from_string(a.strategy, "strategy");
+  if (a.max_iterations < 1) throw InputError("", "max_iterations", "must be >= 1");
+  options.max_iterations = a.max_iterations;
+  return run_interruptible([&](std::function<bool()> cancel) {
+    ik::FemFingertipModel model(state.scene);
+    const CancelHook hook(model.solver(), std::move(cancel));
+    IkAnswer answer{ik::solve_tendon_ik(model, problem, options), 0};
+    answer.newton_iterations = model.newton_iterations();
+    return answer;
+  });
+}
+
+}  // namespace
+
+void bind_ik(py::module_& m) {
+  py::class_<IkAnswer>(m, "IkResult", "The answer of ik()")
+      .def_property_readonly(
+          "status", [](const IkAnswer& a) { return a.result.status_name(); },
+          "converged, max_iterations, ..., equilibrium_failed, solvable_edge")
+      .def_property_readonly("converged", [](const IkAnswer& a) { return a.result.converged(); })
+      .def_property_readonly(
+          "rest_lengths_m", [](const IkAnswer& a) { return a.result.rest_lengths; }, "(4,) m")
+      .def_property_readonly(
+          "initial_rest_lengths_m", [](const IkAnswer& a) { return a.result.initial_rest_lengths; },
+          "(4,) m, as used (clamped, slack taken up)")
+      .def_property_readonly(
+          "fingertips", [](const IkAnswer& a) { return a.result.fingertips; },
+          "(F, 3) m, world frame, at rest_lengths_m")
+      .def_property_readonly("objective", [](const IkAnswer& a) { return a.result.objective; })
+      .def_property_readonly("initial_objective",
+                             [](const IkAnswer& a) { return a.result.initial_objective; })
+      .def_property_readonly(
+          "kkt_error", [](const IkAnswer& a) { return a.result.kkt_error; },
+          "projected gradient (NaN where not computed)")
+      .def_property_readonly("iterations", [](const IkAnswer& a) { return a.result.iterations; })
+      .def_property_readonly(
+          "solves", [](const IkAnswer& a) { return a.result.solves; }, "equilibrium solves")
+      .def_property_readonly("failed_trials",
+                             [](const IkAnswer& a) { return a.result.failed_trials; })
+      .def_readonly("newton_iterations", &IkAnswer::newton_iterations)
+      .def_property_readonly("time_s", [](const IkAnswer& a) { return a.result.time_s; })
+      .def_property_readonly("report", [](const IkAnswer& a) { return a.result.brief_report(); });
+  m.def(
+      "ik",
+      [](const SceneState& scene, const Eigen::Vector3d& target, const std::string& objective,
+         std::optional<Eigen::Vector3d> drone_position, std::optional<Eigen::Matrix4d> base_pose,
+         std::optional<Eigen::Vector3d> body_acceleration, const std::string& method,
+         const std::string& strategy, std::optional<Eigen::VectorXd> initial, int max_iterations) {
+        return run_ik(scene, {target, objective, method, strategy, drone_position, base_pose,
+                              body_acceleration, initial, max_iterations});
+      },
+      py::arg("scene"), py::arg("target"), py::arg("objective") = "grasp",
+      py::arg("drone_position") = py::none(), py::arg("base_pose") = py::none(),
+      py::arg("body_acceleration") = py::none(), py::arg("method") = "ipopt",
+      py::arg("strategy") = "trust-region", py::arg("initial") = py::none(),
+      py::arg("max_iterations") = 200,
+      "Rest lengths l* optimising OBJECTIVE (grasp | approach-c1 | approach-c2) for the target "
+      "centroid TARGET ((3,), m, world) with the drone at DRONE_POSITION ((3,), m, level) or "
+      "BASE_POSE (4 x 4), inside the scene design's winch travel, from INITIAL ((4,), m; "
+      "default the scene's). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+}
+
+}  // namespace softdrone::python

@@ -1,0 +1,44 @@
+#include "scene_state.hpp"
+
+#include <pybind11/pybind11.h>
+
+#include "softdrone/fem/equilibrium_output.hpp"
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone::python {
+namespace {
+
+void require_current(const Equilibrium& e, const char* what) {
+  if (e.solve != e.state->solves)
+    throw ComputationError(std::string(what) +
+                           ": the scene was solved again since this equilibrium; call it on the "
+                           "scene's last answer");
+}
+
+}  // namespace
+
+CancelHook::CancelHook(EquilibriumSolver& solver, std::function<bool()> cancel) : m_solver(solver) {
+  NewtonOptions options = solver.options();
+  options.cancel = std::move(cancel);
+  solver.set_options(options);
+}
+
+CancelHook::~CancelHook() {
+  NewtonOptions options = m_solver.options();
+  options.cancel = {};
+  m_solver.set_options(options);
+}
+
+Eigen::MatrixXd actuator_jacobian(const Equilibrium& e) {
+  require_current(e, "actuator_jacobian");
+  const pybind11::gil_scoped_release release;
+  return e.state->solver->actuator_jacobian();
+}
+
+void save_equilibrium(const Equilibrium& e, const std::filesystem::path& path) {
+  require_current(e, "save");
+  const pybind11::gil_scoped_release release;
+  write_equilibrium_hdf5(path, *e.state->solver, e.rest_lengths);
+}
+
+}  // namespace softdrone::python

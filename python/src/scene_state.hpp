@@ -1,0 +1,50 @@
+#pragma once
+// What a Python Scene holds (the scene and its one solver, kept between solves so that no call
+// meshes or analyses again) and what an Equilibrium holds (its own arrays, and the scene so that
+// its sensitivities come from the same solver while it is still at this answer).
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/fem/fem_scene.hpp"
+
+namespace softdrone::python {
+
+struct SceneState {
+  FemScene scene;
+  std::unique_ptr<EquilibriumSolver> solver;
+  long solves = 0;  // counts Scene.solve calls: an Equilibrium knows whether it is the last
+};
+
+struct Equilibrium {
+  std::shared_ptr<SceneState> state;
+  long solve = 0;  // its number in state->solves
+  SolveSummary summary;
+  Eigen::VectorXd rest_lengths;  // m, per group
+  Eigen::MatrixXd positions;     // N x 3, m
+  Eigen::MatrixXd fingertips;    // F x 3, m
+  std::vector<int> fingertip_nodes;
+  Eigen::VectorXd tendon_tensions;  // N
+};
+
+// Puts CANCEL into SOLVER's Newton options for its lifetime.
+class CancelHook {
+ public:
+  CancelHook(EquilibriumSolver& solver, std::function<bool()> cancel);
+  CancelHook(const CancelHook&) = delete;
+  CancelHook& operator=(const CancelHook&) = delete;
+  ~CancelHook();
+
+ private:
+  EquilibriumSolver& m_solver;
+};
+
+// dY/dl at E (the GIL released); RuntimeError if the scene was solved since.
+Eigen::MatrixXd actuator_jacobian(const Equilibrium& e);
+// The HDF5 file of `softdrone solve --out`; RuntimeError if the scene was solved since.
+void save_equilibrium(const Equilibrium& e, const std::filesystem::path& path);
+
+}  // namespace softdrone::python

@@ -1,0 +1,42 @@
+"""Ctrl-C during a long solve: KeyboardInterrupt within a second, and the scene and the process
+stay usable."""
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import softdrone
+from conftest import write_design2_scene
+
+
+def interrupt_after(seconds, sent):
+    def send():
+        time.sleep(seconds)
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+    thread = threading.Thread(target=send, daemon=True)
+    thread.start()
+    return thread
+
+
+def test_ctrl_c_interrupts_a_full_fem_solve(tmp_path):
+    # One finger at the FEM default resolution (8 mm, 10-node tets) pulled from rest to the
+    # end of its winch travel: a solve of many seconds (continuation).
+    path = write_design2_scene(tmp_path, edge_length_m=0.008, element_order=2,
+                               rest_lengths=(0.19, 0.19, 0.15, 0.15))
+    scene = softdrone.Scene.load(path)
+    sent = []
+    thread = interrupt_after(0.5, sent)
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        scene.solve()
+    stopped = time.monotonic()
+    thread.join()
+    assert sent, "the solve ended before the signal was sent"
+    assert stopped - sent[0] < 1.0
+    assert stopped - started < 2.0
+    # Usable afterwards: the same scene solves a mild pull to convergence.
+    e = scene.solve([0.19, 0.19, 0.2, 0.2])
+    assert e.status == "converged"

@@ -7,7 +7,7 @@ message ("FILE: FIELD: MESSAGE"); a computation that could not finish raises Run
 Ctrl-C during a long call raises KeyboardInterrupt.
 """
 from os import PathLike
-from typing import Any, Optional, Union
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -310,3 +310,66 @@ def ik(scene: Scene, target: _Vec, objective: str = "grasp",
        max_iterations: int = 200) -> IkResult:
     """Rest lengths optimising the objective (grasp | approach-c1 | approach-c2) for the
     target centroid (3,) m inside the scene design's winch travel."""
+
+
+class PiecewisePolynomial:
+    """Outputs x, y, z (m) and yaw (rad) over time (s)."""
+    @property
+    def start_time(self) -> float: ...
+    @property
+    def end_time(self) -> float: ...
+    @property
+    def segments(self) -> int: ...
+    @property
+    def degree(self) -> int: ...
+    @property
+    def times(self) -> list[float]:
+        """Waypoint times (s)."""
+    @property
+    def coefficients(self) -> list[_F64]:
+        """Per segment (degree + 1, 4) coefficients of tau^k, tau in [0, 1]."""
+    def __call__(self, t: npt.ArrayLike, order: int = 0) -> _F64:
+        """The ORDER-th time derivative at times T (any shape): shape T.shape + (4,)."""
+    def snap_cost_per_output(self) -> _F64:
+        """(4,)."""
+
+
+class MinSnapResult:
+    @property
+    def trajectory(self) -> PiecewisePolynomial: ...
+    @property
+    def snap_cost(self) -> float: ...
+    @property
+    def constraint_residual(self) -> float: ...
+    @property
+    def free_derivative_jump(self) -> float:
+        """NaN unless degree 7."""
+
+
+def min_snap(spec: _Path) -> MinSnapResult:
+    """The minimum-snap trajectory of a trajectory file."""
+
+
+def export_mold(design: Design, out: Optional[_Path] = None, wall_m: float = 0.008,
+                clearance_m: float = 0.0002) -> dict[str, Any]:
+    """The mold report of `softdrone export-mold --json`; with OUT, its files too."""
+
+
+def _timed_cpp_solves(scene: Scene, repetitions: int) -> list[float]:
+    """Wall seconds of EquilibriumSolver::solve calls timed in C++ (the overhead benchmark)."""
+
+
+class _StudyModule:
+    """softdrone.study: design studies (docs/study.md)."""
+    @staticmethod
+    def run(study: _Path, out: _Path, shard: str = "0/1", threads: int = 0,
+            progress: Optional[Callable[[int, int], Optional[bool]]] = None) -> dict[str, Any]:
+        """Evaluates the study's samples into the HDF5 table OUT (resumed if it exists);
+        PROGRESS(done, pending) after each row, False stops. The summary of
+        `softdrone study run --json`."""
+    @staticmethod
+    def read_table(path: _Path) -> dict[str, Any]:
+        """columns, index (R,) int64, status, reason, time_s (R,), values (R, C) float64."""
+
+
+study: _StudyModule

@@ -312,6 +312,45 @@ def ik(scene: Scene, target: _Vec, objective: str = "grasp",
     target centroid (3,) m inside the scene design's winch travel."""
 
 
+class GraspPlan:
+    """An open-loop grasp plan (docs/ik.md)."""
+    @property
+    def status(self) -> str:
+        """converged, solvable_edge or ik_failed."""
+    @property
+    def model(self) -> str:
+        """fem or kinematic."""
+    @property
+    def t_a_s(self) -> float: ...
+    @property
+    def t_g_s(self) -> float: ...
+    @property
+    def t_f_s(self) -> float: ...
+    @property
+    def leading_fingers(self) -> list[int]: ...
+    @property
+    def initial_rest_lengths_m(self) -> _F64:
+        """(4,) m."""
+    @property
+    def approach(self) -> IkResult:
+        """The IK at t_a."""
+    @property
+    def grasp(self) -> IkResult:
+        """The IK at t_g."""
+    @property
+    def j_tendon_m_s(self) -> float: ...
+    @property
+    def time_s(self) -> float: ...
+    def rest_lengths(self, t: npt.ArrayLike) -> _F64:
+        """The schedule l(t) (m) at times T (any shape): shape T.shape + (4,)."""
+    def setpoints(self) -> bytes:
+        """The microcontroller byte stream (setpoints.bin)."""
+
+
+def plan_grasp(plan: _Path) -> GraspPlan:
+    """Plans the grasp of a plan file (its FEM scene, or the kinematic stand-in); writes nothing."""
+
+
 class PiecewisePolynomial:
     """Outputs x, y, z (m) and yaw (rad) over time (s)."""
     @property

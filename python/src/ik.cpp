@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "ik_answer.hpp"
 #include "interrupt.hpp"
 #include "scene_state.hpp"
 #include "softdrone/geometry/finger_design.hpp"
@@ -14,11 +15,6 @@
 
 namespace softdrone::python {
 namespace {
-
-struct IkAnswer {
-  ik::IkResult result;
-  int newton_iterations = 0;
-};
 
 struct IkArgs {
   Eigen::Vector3d target;
@@ -101,7 +97,8 @@ void bind_ik(py::module_& m) {
           "solves", [](const IkAnswer& a) { return a.result.solves; }, "equilibrium solves")
       .def_property_readonly("failed_trials",
                              [](const IkAnswer& a) { return a.result.failed_trials; })
-      .def_readonly("newton_iterations", &IkAnswer::newton_iterations)
+      .def_readonly("newton_iterations", &IkAnswer::newton_iterations,
+                    "Newton iterations of the forward model (ik() only; 0 in a grasp plan)")
       .def_property_readonly("time_s", [](const IkAnswer& a) { return a.result.time_s; })
       .def_property_readonly("report", [](const IkAnswer& a) { return a.result.brief_report(); });
   m.def(

@@ -13,6 +13,7 @@ PYBIND11_MODULE(softdrone, m) {
   bind_scene(m);
   bind_reach(m);
   bind_ik(m);
+  bind_grasp_plan(m);
   bind_trajectory(m);
   bind_mold(m);
   bind_study(m);

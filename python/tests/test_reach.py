@@ -32,17 +32,14 @@ def test_reach_equals_cli(tmp_path, sweep):
     assert sweep.status == expected["status"] and sweep.stop_reason == expected["stop_reason"]
 
 
-def test_arrays_and_stiffness(sweep):
+def test_arrays(sweep):
     s = len(sweep.reach_m)
     assert s == OPTIONS["steps"] + 1
     assert sweep.tips_m.shape == (s, 3) and sweep.joint_angles_rad.shape == (s, 3)
     assert sweep.flexor_tension_n.shape == (s,) and sweep.reach_m.dtype == np.float64
     np.testing.assert_allclose(np.linalg.norm(sweep.tips_m - sweep.base_m, axis=1), sweep.reach_m,
                                rtol=1e-12)
-    assert math.isnan(sweep.fingertip_stiffness_n_per_m)
-    stiff = softdrone.reach(softdrone.Design.load(DESIGN2), fingertip_stiffness=True,
-                            **dict(OPTIONS, flexor_rest_length_end_m=0.194))
-    assert stiff.fingertip_stiffness_n_per_m > 0.0
+    assert math.isnan(sweep.fingertip_stiffness_n_per_m)  # not asked for (test_examples does)
 
 
 def test_bad_options_raise_value_error():

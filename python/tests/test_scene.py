@@ -20,11 +20,22 @@ def assert_equals_cli(e, cli):
     assert e.positions.shape == (cli["nodes"], 3)
 
 
-def test_solve_equals_cli(tmp_path, design2_scene):
-    cli = cli_json("solve", design2_scene, "--out", tmp_path / "cli.h5")
-    scene = softdrone.Scene.load(design2_scene)
+@pytest.fixture(scope="module")
+def scene_file(tmp_path_factory):
+    return write_design2_scene(tmp_path_factory.mktemp("scene"))
+
+
+@pytest.fixture(scope="module")
+def solved(scene_file):
+    """A scene and its first equilibrium, for the tests that only read them."""
+    scene = softdrone.Scene.load(scene_file)
+    return scene, scene.solve()
+
+
+def test_solve_equals_cli(tmp_path, scene_file, solved):
+    cli = cli_json("solve", scene_file, "--out", tmp_path / "cli.h5")
+    scene, first = solved
     assert (scene.num_bodies, scene.num_nodes) == (cli["bodies"], cli["nodes"])
-    first = scene.solve()
     assert_equals_cli(first, cli)
     # The same solver again: warm from its last factor, so another path to the same answer.
     again = scene.solve(scene.rest_lengths)
@@ -43,9 +54,8 @@ def test_body_acceleration_equals_the_scene_file_key(tmp_path):
     assert np.abs(e.fingertips - rest.fingertips).max() > 1e-4
 
 
-def test_shapes_dtypes_and_views(design2_scene):
-    scene = softdrone.Scene.load(design2_scene)
-    e = scene.solve()
+def test_shapes_dtypes_and_views(solved):
+    scene, e = solved
     n, g = scene.num_nodes, scene.num_groups
     assert e.positions.shape == (n, 3) and e.positions.dtype == np.float64
     assert e.fingertips.shape == (len(e.fingertip_nodes), 3)
@@ -56,8 +66,8 @@ def test_shapes_dtypes_and_views(design2_scene):
     assert scene.rest_positions().shape == (n, 3)
 
 
-def test_actuator_jacobian_matches_finite_differences(design2_scene):
-    scene = softdrone.Scene.load(design2_scene)
+def test_actuator_jacobian_and_save(tmp_path, scene_file):
+    scene = softdrone.Scene.load(scene_file)
     e = scene.solve()
     jacobian = e.actuator_jacobian()
     assert jacobian.shape == (3 * scene.num_nodes, scene.num_groups)
@@ -72,23 +82,21 @@ def test_actuator_jacobian_matches_finite_differences(design2_scene):
     assert np.linalg.norm(difference - column) < 1e-2 * np.linalg.norm(column)
     with pytest.raises(RuntimeError, match="solved again"):
         e.actuator_jacobian()  # the scene has moved on
+    with pytest.raises(RuntimeError, match="solved again"):
+        e.save(tmp_path / "stale.h5")
+    assert not (tmp_path / "stale.h5").exists()
+    moved.save(tmp_path / "r.h5")  # the HDF5 of `softdrone solve --out`
+    assert (tmp_path / "r.h5").stat().st_size > 0
 
 
-def test_bad_input_raises_value_error(tmp_path, design2_scene):
+def test_bad_input_raises_value_error(tmp_path, scene_file, solved):
     bad = tmp_path / "bad.json"
-    content = json.loads(design2_scene.read_text())
+    content = json.loads(scene_file.read_text())
     content["pin_stiffness"] = -1.0
     bad.write_text(json.dumps(content))
     expected = cli_input_error("solve", bad, "--out", tmp_path / "r.h5")
     with pytest.raises(ValueError) as error:
         softdrone.Scene.load(bad)
     assert str(error.value) == expected and "pin_stiffness" in str(error.value)
-    scene = softdrone.Scene.load(design2_scene)
     with pytest.raises(ValueError, match="rest_lengths"):
-        scene.solve([0.19, 0.19])
-
-
-def test_save_writes_the_result_file(tmp_path, design2_scene):
-    e = softdrone.Scene.load(design2_scene).solve()
-    e.save(tmp_path / "r.h5")
-    assert (tmp_path / "r.h5").stat().st_size > 0
+        solved[0].solve([0.19, 0.19])

@@ -1,0 +1,13 @@
+#pragma once
+// What the Python IkResult holds: an IK's result and, for ik(), the forward model's Newton
+// iterations (0 for the IKs of a grasp plan).
+#include "softdrone/ik/tendon_ik.hpp"
+
+namespace softdrone::python {
+
+struct IkAnswer {
+  ik::IkResult result;
+  int newton_iterations = 0;
+};
+
+}  // namespace softdrone::python

@@ -389,6 +389,68 @@ def min_snap(spec: _Path) -> MinSnapResult:
     """The minimum-snap trajectory of a trajectory file."""
 
 
+class SimulationResult:
+    """One closed-loop flight; histories have one row per control step (N)."""
+    @property
+    def status(self) -> str:
+        """ok or diverged."""
+    @property
+    def final_position_error_m(self) -> float: ...
+    @property
+    def decay_95_s(self) -> float:
+        """NaN if the error never stays below 5 % of its start."""
+    @property
+    def max_position_error_m(self) -> float: ...
+    @property
+    def saturated_steps(self) -> int: ...
+    @property
+    def load_solves(self) -> int: ...
+    @property
+    def load_failed_solves(self) -> int: ...
+    @property
+    def load_worst_residual(self) -> float: ...
+    @property
+    def time(self) -> _F64:
+        """(N,) s."""
+    @property
+    def position(self) -> _F64:
+        """(N, 3) m."""
+    @property
+    def velocity(self) -> _F64:
+        """(N, 3) m/s."""
+    @property
+    def rotation(self) -> _F64:
+        """(N, 9) body to world, row-major per step."""
+    @property
+    def angular_velocity(self) -> _F64:
+        """(N, 3) rad/s, body frame."""
+    @property
+    def desired_position(self) -> _F64:
+        """(N, 3) m."""
+    @property
+    def desired_velocity(self) -> _F64:
+        """(N, 3) m/s."""
+    @property
+    def rotor_forces(self) -> _F64:
+        """(N, 4) N."""
+    @property
+    def error_position(self) -> _F64:
+        """(N,) m."""
+    @property
+    def error_velocity(self) -> _F64:
+        """(N,) m/s."""
+    @property
+    def error_rotation(self) -> _F64:
+        """(N,)."""
+    @property
+    def thrust(self) -> _F64:
+        """(N,) N."""
+
+
+def simulate(spec: _Path) -> list[SimulationResult]:
+    """Every run of a simulation file (one per target, or the reference); writes nothing."""
+
+
 def export_mold(design: Design, out: Optional[_Path] = None, wall_m: float = 0.008,
                 clearance_m: float = 0.0002) -> dict[str, Any]:
     """The mold report of `softdrone export-mold --json`; with OUT, its files too."""

@@ -14,6 +14,7 @@ void bind_reach(py::module_& m);       // reach(), Reach
 void bind_ik(py::module_& m);          // ik(), IkResult
 void bind_grasp_plan(py::module_& m);  // plan_grasp(), GraspPlan (after bind_ik)
 void bind_trajectory(py::module_& m);  // min_snap(), PiecewisePolynomial
+void bind_simulate(py::module_& m);    // simulate(), SimulationResult
 void bind_mold(py::module_& m);        // export_mold()
 void bind_study(py::module_& m);       // softdrone.study: run(), read_table()
 void bind_bench(py::module_& m);       // _timed_cpp_solves (the overhead benchmark)

@@ -15,6 +15,7 @@ PYBIND11_MODULE(softdrone, m) {
   bind_ik(m);
   bind_grasp_plan(m);
   bind_trajectory(m);
+  bind_simulate(m);
   bind_mold(m);
   bind_study(m);
   bind_bench(m);

@@ -40,3 +40,15 @@ def test_ctrl_c_interrupts_a_full_fem_solve(tmp_path):
     # Usable afterwards: the same scene solves a mild pull to convergence.
     e = scene.solve([0.19, 0.19, 0.2, 0.2])
     assert e.status == "converged"
+
+
+def test_ctrl_c_interrupts_an_ik(tmp_path):
+    scene = softdrone.Scene.load(write_design2_scene(tmp_path))  # coarse: an IK of seconds
+    sent = []
+    thread = interrupt_after(0.5, sent)
+    with pytest.raises(KeyboardInterrupt):
+        softdrone.ik(scene, [0.2, 0.0, -0.15], strategy="direct", method="nlopt")
+    stopped = time.monotonic()
+    thread.join()
+    assert sent, "the IK ended before the signal was sent"
+    assert stopped - sent[0] < 1.0

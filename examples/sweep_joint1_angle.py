@@ -35,7 +35,7 @@ def main():
     a = parser.parse_args()
     if a.quick:
         a.angles_deg, a.steps, a.edge_length_m, a.element_order = [70, 110], 1, 0.016, 1
-        a.flexor_end_m = 0.185
+        a.flexor_end_m = 0.19
     a.out.mkdir(parents=True, exist_ok=True)
 
     base = softdrone.Design.load(a.design)

@@ -9,8 +9,8 @@ import pytest
 import softdrone
 from conftest import DESIGN2, cli_json
 
-# One coarse step towards 180 mm: the test is about the binding.
-OPTIONS = dict(steps=1, edge_length_m=0.016, element_order=1, flexor_rest_length_end_m=0.18)
+# One coarse step to 190 mm (tendons just taut): the test is about the binding.
+OPTIONS = dict(steps=1, edge_length_m=0.016, element_order=1, flexor_rest_length_end_m=0.19)
 
 
 @pytest.fixture(scope="module")

@@ -366,6 +366,10 @@ void read_solver(JsonReader& scene, NewtonOptions& solver) {
 
 FemScene load_fem_scene(const std::filesystem::path& path) {
   JsonReader scene = JsonReader::from_file(path);
+  return read_fem_scene(scene);
+}
+
+FemScene read_fem_scene(JsonReader& scene) {
   FemScene out;
   const SceneMeshes meshes = read_mesh(scene);
   read_material(scene, out.material);

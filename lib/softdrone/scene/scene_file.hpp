@@ -5,11 +5,15 @@
 #include <filesystem>
 
 #include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/io/json_reader.hpp"
 
 namespace softdrone {
 
 // Reads a scene file (strict: unknown keys, bad ranges and bad node indices are InputErrors
 // naming the file and the field). Paths inside are relative to the file's folder.
 FemScene load_fem_scene(const std::filesystem::path& path);
+// The same from a parsed scene object (SCENE.file() names it in messages; paths inside are
+// relative to its folder), e.g. a scene built in Python.
+FemScene read_fem_scene(JsonReader& scene);
 
 }  // namespace softdrone

@@ -188,6 +188,9 @@ class Scene:
     """A scene file, meshed once, solved any number of times by the same solver."""
     @staticmethod
     def load(path: _Path) -> Scene: ...
+    @staticmethod
+    def from_dict(scene: dict[str, Any], base_dir: _Path = ".") -> Scene:
+        """A scene from a dict with a scene file's keys (paths relative to base_dir)."""
     @property
     def num_bodies(self) -> int: ...
     @property

@@ -28,6 +28,19 @@ std::shared_ptr<SceneState> load_scene(const std::filesystem::path& path) {
   return state;
 }
 
+// A scene object built in Python (the scene file's keys); paths in it relative to BASE_DIR.
+std::shared_ptr<SceneState> scene_from_dict(const py::dict& scene,
+                                            const std::filesystem::path& base_dir) {
+  const std::string text =
+      py::str(py::module_::import("json").attr("dumps")(scene, py::arg("allow_nan") = false));
+  JsonReader reader(nlohmann::json::parse(text), base_dir / "<dict>");
+  auto state = std::make_shared<SceneState>();
+  const py::gil_scoped_release release;
+  state->scene = read_fem_scene(reader);
+  state->solver = std::make_unique<EquilibriumSolver>(state->scene);
+  return state;
+}
+
 Eigen::Isometry3d pose_from(const std::optional<Eigen::Matrix4d>& pose,
                             const Eigen::Isometry3d& fallback) {
   if (!pose) return fallback;
@@ -131,6 +144,9 @@ void bind_scene(py::module_& m) {
                                                       "A scene file, meshed and ready to solve")
       .def_static("load", &load_scene, py::arg("path"),
                   "Reads a scene file (docs/fem.md); ValueError names the file and field")
+      .def_static("from_dict", &scene_from_dict, py::arg("scene"), py::arg("base_dir") = ".",
+                  "A scene from a dict with a scene file's keys (paths in it relative to "
+                  "BASE_DIR); ValueError names the field")
       .def_property_readonly("num_bodies",
                              [](const SceneState& s) { return s.solver->num_bodies(); })
       .def_property_readonly("num_nodes", [](const SceneState& s) { return s.solver->num_nodes(); })

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import softdrone
-from conftest import cli_input_error, cli_json, write_design2_scene
+from conftest import DESIGN2, cli_input_error, cli_json, write_design2_scene
 
 
 def assert_equals_cli(e, cli):
@@ -100,3 +100,15 @@ def test_bad_input_raises_value_error(tmp_path, scene_file, solved):
     assert str(error.value) == expected and "pin_stiffness" in str(error.value)
     with pytest.raises(ValueError, match="rest_lengths"):
         solved[0].solve([0.19, 0.19])
+
+
+def test_a_scene_from_a_dict_equals_its_file(tmp_path, scene_file, solved):
+    content = json.loads(scene_file.read_text())
+    content["mesh"]["design"] = "design2.json"  # relative to base_dir
+    scene = softdrone.Scene.from_dict(content, base_dir=DESIGN2.parent)
+    e = scene.solve()
+    assert e.fingertips.tolist() == solved[1].fingertips.tolist()
+    assert e.iterations == solved[1].iterations
+    content["pin_stiffness"] = -1.0
+    with pytest.raises(ValueError, match="pin_stiffness"):
+        softdrone.Scene.from_dict(content, base_dir=DESIGN2.parent)

@@ -76,6 +76,15 @@ Counts approach_and_grasp(ik::FingertipModel& model, optim::Method method,
               (g.status == ik::IkStatus::solvable_edge ? 1 : 0)};
 }
 
+// The counters both FEM-like cases report.
+void report(benchmark::State& state, const Counts& counts, int newton_iterations) {
+  state.counters["iterations"] = counts.iterations;
+  state.counters["equilibrium_solves"] = counts.solves;
+  state.counters["failed_solves"] = counts.failed;
+  state.counters["at_solvable_edge"] = counts.at_edge;
+  state.counters["newton_iterations"] = newton_iterations;
+}
+
 void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
   const optim::Method methods[] = {optim::Method::ipopt, optim::Method::nlopt_lbfgs,
                                    optim::Method::gradient_descent};
@@ -98,11 +107,7 @@ void BM_ApproachAndGraspIkDesign2Fem(benchmark::State& state) {
     jacobian_s = model->adjoint_seconds() - jacobian0;
     if (!counts.converged) state.SkipWithError("IK failed");
   }
-  state.counters["iterations"] = counts.iterations;
-  state.counters["equilibrium_solves"] = counts.solves;
-  state.counters["failed_solves"] = counts.failed;
-  state.counters["at_solvable_edge"] = counts.at_edge;
-  state.counters["newton_iterations"] = newton;
+  report(state, counts, newton);
   state.counters["solve_s"] = solve_s;
   state.counters["jacobian_s"] = jacobian_s;
 }
@@ -141,11 +146,7 @@ void BM_ApproachAndGraspIkDesign2Rom(benchmark::State& state) {
     state.ResumeTiming();
     if (!counts.converged) state.SkipWithError("IK failed");
   }
-  state.counters["iterations"] = counts.iterations;
-  state.counters["equilibrium_solves"] = counts.solves;
-  state.counters["failed_solves"] = counts.failed;
-  state.counters["at_solvable_edge"] = counts.at_edge;
-  state.counters["newton_iterations"] = newton;
+  report(state, counts, newton);
   state.counters["certificate_s"] = certificate_s;
   state.counters["certificate_residual"] = residual;
 }

@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "fem/fem_test_util.hpp"
+#include "rom/rom_test_util.hpp"
 #include "softdrone/fem/dense_cholesky_solver.hpp"
 #include "softdrone/fem/derivative_checker.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
@@ -94,15 +95,7 @@ TEST(HyperReducedProblem, DerivativesMatchFiniteDifferences) {
   ASSERT_LT(sample.elements.size(), static_cast<std::size_t>(sample.num_elements));
   model.set_rest_lengths(Eigen::VectorXd::Constant(1, 0.096));
   const HyperReducedProblem problem(model, basis.modes, sample);
-  const ScalarFunction f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
-    if (h) {
-      LowRankHessian lr;
-      problem.hessian(x, false, false, lr);
-      *h = Eigen::MatrixXd(lr.k).selfadjointView<Eigen::Lower>();
-    }
-    if (g) return problem.gradient(x, *g);
-    return problem.energy(x);
-  };
+  const ScalarFunction f = test::as_scalar_function(problem);
   DerivativeCheckOptions o;
   o.step = 1e-7;
   o.tolerance = 1e-5;

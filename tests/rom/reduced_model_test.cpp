@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "fem/fem_test_util.hpp"
+#include "rom/rom_test_util.hpp"
 #include "softdrone/fem/dense_cholesky_solver.hpp"
 #include "softdrone/fem/derivative_checker.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
@@ -67,15 +68,7 @@ TEST(ReducedProblem, DerivativesMatchFiniteDifferences) {
   model.set_rest_lengths(Eigen::VectorXd::Constant(1, 0.096));
   const ReducedProblem problem(model, model.rest_positions(), basis.modes);
   const Eigen::VectorXd q = problem.project(model.rest_positions() + s.col(1)) * 0.9;
-  const ScalarFunction f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
-    if (h) {
-      LowRankHessian lr;
-      problem.hessian(x, false, false, lr);
-      *h = Eigen::MatrixXd(lr.k).selfadjointView<Eigen::Lower>();
-    }
-    if (g) return problem.gradient(x, *g);
-    return problem.energy(x);
-  };
+  const ScalarFunction f = test::as_scalar_function(problem);
   DerivativeCheckOptions o;
   o.step = 1e-7;
   o.tolerance = 1e-5;

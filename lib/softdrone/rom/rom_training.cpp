@@ -211,6 +211,34 @@ void solve_samples(FullFinger& full, const std::vector<LoadSample>& samples,
   }
 }
 
+// The errors of ROM on the held-out VALIDATION samples: each solved by the full model (from the
+// training's predictor) and by ROM (from its nearest training state), into rom.errors.
+void validate(const FemScene& scene, const FemBody& finger,
+              const std::vector<LoadSample>& validation, FullFinger& full, RomPredictor& predictor,
+              const Solved& solved, const RomTrainingOptions& o, ReducedModel& rom) {
+  ReducedFinger reduced(finger, scene.material, scene.pin_stiffness, scene.self_contact, rom,
+                        scene.solver);
+  Solved checked = solved;
+  solve_samples(full, validation, rom.box, o, "validation sample", predictor, checked);
+  for (std::size_t v = solved.states.size(); v < checked.states.size(); ++v) {
+    const LoadSample& s = checked.samples[v];
+    const SolveSummary r = reduced.solve(s.lengths, s.g_finger, s.g_base);
+    const Eigen::VectorXd diff = reduced.positions() - checked.states[v];
+    double tip = 0.0, node = 0.0;
+    for (Eigen::Index i = 0; i < diff.size() / 3; ++i)
+      node = std::max(node, diff.segment<3>(3 * i).norm());
+    for (int f : finger.fingertips) tip = std::max(tip, diff.segment<3>(3 * f).norm());
+    const RomCertificate c = reduced.certificate();
+    rom.errors.validation_fingertip_error = std::max(rom.errors.validation_fingertip_error, tip);
+    rom.errors.validation_position_error = std::max(rom.errors.validation_position_error, node);
+    rom.errors.validation_residual = std::max(rom.errors.validation_residual, c.residual);
+    ++rom.errors.validation_samples;
+    report(o, "rom train: validation: fingertip error " + num(1e3 * tip) + " mm, largest node " +
+                  num(1e3 * node) + " mm, certificate residual " + num(c.residual) +
+                  ", reduced solve " + num(1e3 * r.solve_seconds) + " ms (" + r.report() + ")");
+  }
+}
+
 }  // namespace
 
 bool RomTrainingOptions::is_valid(int tendons, std::string* error) const {
@@ -303,29 +331,7 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   rom.errors.pod_captured = pod.captured;
   rom.errors.ecsw_training_error = rom.sample.training_error;
 
-  // Validation: held-out samples, full (from the nearest training state) against reduced.
-  ReducedFinger reduced(finger, scene.material, scene.pin_stiffness, scene.self_contact, rom,
-                        scene.solver);
-  Solved checked = solved;
-  solve_samples(full, validation, rom.box, o, "validation sample", predictor, checked);
-  for (std::size_t v = states.size(); v < checked.states.size(); ++v) {
-    const LoadSample& s = checked.samples[v];
-    const SolveSummary r = reduced.solve(s.lengths, s.g_finger, s.g_base);
-    const Eigen::VectorXd y = reduced.positions();
-    const Eigen::VectorXd diff = y - checked.states[v];
-    double tip = 0.0, node = 0.0;
-    for (Eigen::Index i = 0; i < diff.size() / 3; ++i)
-      node = std::max(node, diff.segment<3>(3 * i).norm());
-    for (int f : finger.fingertips) tip = std::max(tip, diff.segment<3>(3 * f).norm());
-    const RomCertificate c = reduced.certificate();
-    rom.errors.validation_fingertip_error = std::max(rom.errors.validation_fingertip_error, tip);
-    rom.errors.validation_position_error = std::max(rom.errors.validation_position_error, node);
-    rom.errors.validation_residual = std::max(rom.errors.validation_residual, c.residual);
-    ++rom.errors.validation_samples;
-    report(o, "rom train: validation: fingertip error " + num(1e3 * tip) + " mm, largest node " +
-                  num(1e3 * node) + " mm, certificate residual " + num(c.residual) +
-                  ", reduced solve " + num(1e3 * r.solve_seconds) + " ms (" + r.report() + ")");
-  }
+  validate(scene, finger, validation, full, predictor, solved, o, rom);
   rom.errors.training_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return rom;

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "cancellable_model.hpp"
 #include "ik_answer.hpp"
 #include "interrupt.hpp"
 #include "scene_state.hpp"
@@ -63,8 +64,9 @@ IkAnswer run_ik(const SceneState& state, const IkArgs& a) {
   options.max_iterations = a.max_iterations;
   return run_interruptible([&](std::function<bool()> cancel) {
     ik::FemFingertipModel model(state.scene);
-    const CancelHook hook(model.solver(), std::move(cancel));
-    IkAnswer answer{ik::solve_tendon_ik(model, problem, options), 0};
+    const CancelHook hook(model.solver(), cancel);
+    CancellableModel stoppable(model, cancel);
+    IkAnswer answer{ik::solve_tendon_ik(stoppable, problem, options), 0};
     answer.newton_iterations = model.newton_iterations();
     return answer;
   });

@@ -12,11 +12,8 @@ FemBody quadratic_body(const FemBody& linear) {
   body.mesh.nodes = q.nodes;
   body.quadratic_tets = q.tets;
   body.pins = with_edge_nodes(q, linear.pins);
-  if (linear.frame_nodes.rows() == linear.mesh.nodes.rows()) {
-    TetMesh own = linear.mesh;  // the same edge nodes, placed in the body's own frame
-    own.nodes = linear.frame_nodes;
-    body.frame_nodes = quadratic_tet_mesh(own).nodes;
-  }
+  if (linear.frame_nodes.rows() == linear.mesh.nodes.rows())  // the same edge nodes, own frame
+    body.frame_nodes = quadratic_nodes(q, linear.frame_nodes);
   return body;
 }
 

@@ -38,16 +38,22 @@ QuadraticTetMesh quadratic_tet_mesh(const TetMesh& linear) {
     }
   }
   const auto e = static_cast<Eigen::Index>(edges.size());
-  out.nodes.resize(n + e, 3);
-  out.nodes.topRows(n) = linear.nodes;
   out.edges.resize(e, 2);
   for (Eigen::Index k = 0; k < e; ++k) {
-    const auto& [u, v] = edges[static_cast<std::size_t>(k)];
-    out.edges(k, 0) = u;
-    out.edges(k, 1) = v;
-    out.nodes.row(n + k) = 0.5 * (linear.nodes.row(u) + linear.nodes.row(v));
+    out.edges(k, 0) = edges[static_cast<std::size_t>(k)][0];
+    out.edges(k, 1) = edges[static_cast<std::size_t>(k)][1];
   }
+  out.nodes = quadratic_nodes(out, linear.nodes);
   return out;
+}
+
+Eigen::MatrixXd quadratic_nodes(const QuadraticTetMesh& mesh, const Eigen::MatrixXd& vertices) {
+  const Eigen::Index n = vertices.rows(), e = mesh.edges.rows();
+  Eigen::MatrixXd nodes(n + e, 3);
+  nodes.topRows(n) = vertices;
+  for (Eigen::Index k = 0; k < e; ++k)
+    nodes.row(n + k) = 0.5 * (vertices.row(mesh.edges(k, 0)) + vertices.row(mesh.edges(k, 1)));
+  return nodes;
 }
 
 std::vector<int> with_edge_nodes(const QuadraticTetMesh& mesh, std::vector<int> vertices) {

@@ -26,6 +26,10 @@ struct QuadraticTetMesh {
 // number for an edge shared by several tets (the mesh stays conforming).
 QuadraticTetMesh quadratic_tet_mesh(const TetMesh& linear);
 
+// MESH's nodes for the vertex positions VERTICES (num_vertices by 3, e.g. the same mesh placed
+// elsewhere): the vertices, then each edge node at the midpoint of its edge.
+Eigen::MatrixXd quadratic_nodes(const QuadraticTetMesh& mesh, const Eigen::MatrixXd& vertices);
+
 // VERTICES (indices < num_vertices) plus every edge node whose two end vertices are both in
 // VERTICES, sorted and without duplicates: e.g. the pinned nodes of a mounting face.
 std::vector<int> with_edge_nodes(const QuadraticTetMesh& mesh, std::vector<int> vertices);

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <numbers>
 #include <sstream>
 
+#include "rom_report.hpp"
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/rom_fingertip_model.hpp"
@@ -182,21 +182,6 @@ nlohmann::json result_json(const IkArgs& a, const ik::IkProblem& problem,
           {"report", r.brief_report()}};
 }
 
-// The full model's certificate of the reduced answer at the IK's last solve.
-nlohmann::json rom_certificate_json(ik::RomFingertipModel& rom, const std::string& path) {
-  double residual = 0.0, volume = std::numeric_limits<double>::infinity();
-  for (const RomCertificate& c : rom.certificates()) {
-    residual = std::max(residual, c.residual);
-    volume = std::min(volume, c.min_volume_ratio);
-  }
-  if (rom.extrapolated())
-    log_info("warning: the answer leaves the reduced model's training box (extrapolated)");
-  return {{"file", path},
-          {"certificate_residual", residual},
-          {"certificate_min_volume_ratio", volume},
-          {"extrapolated", rom.extrapolated()}};
-}
-
 int run(const IkArgs& a) {
   ik::IkProblem problem;
   problem.objective = ik::objective_from_string(a.objective, "--objective");
@@ -226,7 +211,7 @@ int run(const IkArgs& a) {
              " on the reduced model " + a.rom);
     r = ik::solve_tendon_ik(rom, problem, options);
     newton_iterations = rom.newton_iterations();
-    rom_report = rom_certificate_json(rom, a.rom);
+    rom_report = rom_report_json(a.rom, rom.certificates(), rom.extrapolated());
   }
   log_info(r.brief_report());
   if (a.json) {

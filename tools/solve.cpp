@@ -3,9 +3,9 @@
 // --rom ROM.h5, on a finger's reduced model with the full model's certificate; exit 1 if it did
 // not converge.
 #include <iostream>
-#include <limits>
 #include <numbers>
 
+#include "rom_report.hpp"
 #include "softdrone/fem/equilibrium_output.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/geometry/finger_design.hpp"
@@ -54,37 +54,17 @@ nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& 
   return fingers;
 }
 
-// The fingertip rows of assembled POSITIONS.
-Eigen::MatrixXd fingertips(const EquilibriumSolver& solver, const Eigen::MatrixXd& positions) {
-  const std::vector<int> tips = solver.fingertips();
-  Eigen::MatrixXd p(static_cast<Eigen::Index>(tips.size()), 3);
-  for (std::size_t k = 0; k < tips.size(); ++k)
-    p.row(static_cast<Eigen::Index>(k)) = positions.row(tips[k]);
-  return p;
-}
-
 // The scene solved on the reduced model in ROM_PATH, with its certificate in REPORT.
 EquilibriumAnswer reduced_answer(const FemScene& scene, const std::string& rom_path,
                                  nlohmann::json& report) {
   ReducedModel rom = read_reduced_model(rom_path);
   const int modes = rom.modes();
   const auto sampled = rom.sample.elements.size();
-  ReducedScene reduced(scene, std::move(rom));
-  reduced.set_body_acceleration(scene.body_acceleration);
+  ReducedScene reduced(scene, std::move(rom));  // the scene's body acceleration included
   const SolveSummary s = reduced.solve(scene.rest_lengths, scene.base_pose);
-  double residual = 0.0, volume = std::numeric_limits<double>::infinity();
-  for (const RomCertificate& c : reduced.certificates()) {
-    residual = std::max(residual, c.residual);
-    volume = std::min(volume, c.min_volume_ratio);
-  }
-  if (reduced.extrapolated())
-    log_info("warning: the loads leave the reduced model's training box (extrapolated)");
-  report = {{"file", rom_path},
-            {"modes", modes},
-            {"sampled_elements", sampled},
-            {"certificate_residual", residual},
-            {"certificate_min_volume_ratio", volume},
-            {"extrapolated", reduced.extrapolated()}};
+  report = rom_report_json(rom_path, reduced.certificates(), reduced.extrapolated());
+  report["modes"] = modes;
+  report["sampled_elements"] = sampled;
   return {reduced.positions(), reduced.tendon_tensions(), s, false};
 }
 
@@ -119,7 +99,7 @@ Action setup(CLI::App& app) {
     write_equilibrium_hdf5(*out, solver, scene.rest_lengths, answer);
     if (!vtu->empty()) write_vtu(*vtu, equilibrium_vtu(solver, answer.positions));
     const Eigen::VectorXd& tension = answer.tendon_tensions;
-    const Eigen::MatrixXd tips = fingertips(solver, answer.positions);
+    const Eigen::MatrixXd tips = solver.fingertip_positions(answer.positions);
     nlohmann::json result = {
         {"status", to_string(s.status)},
         {"iterations", s.iterations},

@@ -159,8 +159,7 @@ TEST(FingerRom, FileRoundTripsAndAnotherFingerIsRefused) {
   } catch (const InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find(rom.fingerprint), std::string::npos) << message;
-    const std::string other = body_fingerprint(finger_frame_body(scene.bodies[0]), scene.material,
-                                               scene.pin_stiffness, scene.self_contact);
+    const std::string other = scene_body_fingerprint(scene, 0);
     EXPECT_NE(message.find(other), std::string::npos) << message;
   }
 }

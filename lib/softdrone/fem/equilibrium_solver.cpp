@@ -377,11 +377,14 @@ std::vector<int> EquilibriumSolver::fingertips() const {
 }
 
 Eigen::MatrixXd EquilibriumSolver::fingertip_positions() const {
+  return fingertip_positions(positions());
+}
+
+Eigen::MatrixXd EquilibriumSolver::fingertip_positions(const Eigen::MatrixXd& positions) const {
   const std::vector<int> tips = fingertips();
-  const Eigen::MatrixXd y = positions();
   Eigen::MatrixXd p(static_cast<Eigen::Index>(tips.size()), 3);
   for (std::size_t i = 0; i < tips.size(); ++i)
-    p.row(static_cast<Eigen::Index>(i)) = y.row(tips[i]);
+    p.row(static_cast<Eigen::Index>(i)) = positions.row(tips[i]);
   return p;
 }
 

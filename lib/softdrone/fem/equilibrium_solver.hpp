@@ -71,6 +71,8 @@ class EquilibriumSolver {
   // Assembled fingertip node indices and their positions (m).
   std::vector<int> fingertips() const;
   Eigen::MatrixXd fingertip_positions() const;
+  // The fingertip rows of assembled POSITIONS (num_nodes() by 3), e.g. another model's answer.
+  Eigen::MatrixXd fingertip_positions(const Eigen::MatrixXd& positions) const;
 
   // dY/dl (3 num_nodes() by num_groups()) at the last solve (6.20)-(6.21); throws
   // ComputationError unless every body converged to a strict minimum.

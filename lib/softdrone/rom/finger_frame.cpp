@@ -97,4 +97,9 @@ std::string body_fingerprint(const FemBody& finger_body, const Material& materia
   return h.hex();
 }
 
+std::string scene_body_fingerprint(const FemScene& scene, std::size_t b) {
+  return body_fingerprint(finger_frame_body(scene.bodies.at(b)), scene.material,
+                          scene.pin_stiffness, scene.self_contact);
+}
+
 }  // namespace softdrone

@@ -10,6 +10,7 @@
 
 #include "softdrone/fem/contact_options.hpp"
 #include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/fem_scene.hpp"
 #include "softdrone/fem/material.hpp"
 
 namespace softdrone {
@@ -27,6 +28,10 @@ std::vector<int> scene_groups(const FemBody& body);
 // (FNV-1a, 64 bits) to 16 hex digits. Equal for the copies of one finger.
 std::string body_fingerprint(const FemBody& finger_body, const Material& material,
                              double pin_stiffness, const ContactOptions& self_contact);
+
+// body_fingerprint of SCENE's body B in its own frame, with the scene's material, pin stiffness
+// and self-contact options.
+std::string scene_body_fingerprint(const FemScene& scene, std::size_t b);
 
 // The world from finger-frame placement of BODY at BASE_POSE (world from base).
 inline Eigen::Isometry3d finger_placement(const FemBody& body, const Eigen::Isometry3d& base_pose) {

@@ -107,7 +107,6 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
       m_basis(basis),
       m_sample(std::move(sample)),
       m_all_tendons(all_elements(model.tendon_energy())),
-      m_all_pins(all_elements(model.pin_energy())),
       m_energy_noise(FemNewtonProblem(model).energy_noise()),
       m_pattern(dense_lower_pattern(basis.cols())),
       m_y(m_rest) {
@@ -124,7 +123,7 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
                        " outside the mesh's " + std::to_string(elastic.num_elements()));
   add_nodes(elastic, m_sample.elements, m_nodes);
   add_nodes(model.tendon_energy(), m_all_tendons, m_nodes);
-  add_nodes(model.pin_energy(), m_all_pins, m_nodes);
+  m_nodes.insert(m_nodes.end(), model.body().pins.begin(), model.body().pins.end());
   if (const SelfContactEnergy* contact = model.self_contact())
     add_nodes(*contact, all_elements(*contact), m_nodes);
   std::sort(m_nodes.begin(), m_nodes.end());

@@ -71,7 +71,7 @@ class HyperReducedProblem final : public NewtonProblem {
   std::vector<int> m_nodes;
   Eigen::MatrixXd m_gravity_map;  // M_Phi (3 by r)
   Eigen::MatrixXd m_pin_gram;     // P = sum_p Phi_p^T Phi_p (r by r)
-  std::vector<int> m_all_tendons, m_all_pins;
+  std::vector<int> m_all_tendons;
   double m_energy_noise = 0.0;
   Eigen::SparseMatrix<double> m_pattern;
   mutable Eigen::VectorXd m_y;  // 3N, current at m_nodes only

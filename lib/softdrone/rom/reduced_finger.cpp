@@ -7,6 +7,7 @@
 #include "softdrone/fem/dense_cholesky_solver.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
+#include "softdrone/rom/load_samples.hpp"
 
 namespace softdrone {
 
@@ -33,17 +34,15 @@ ReducedFinger::ReducedFinger(FemBody finger_body, const Material& material, doub
 
 Eigen::VectorXd ReducedFinger::nearest_training_state(const Eigen::VectorXd& lengths,
                                                       const Eigen::Vector3d& g_finger) const {
-  const Eigen::VectorXd extent =
-      (m_rom.box.rest_length_max - m_rom.box.rest_length_min).cwiseMax(1e-3);
-  const double g_extent = std::max(m_rom.box.max_acceleration, 1e-3);
+  LoadSample asked, trained;
+  asked.lengths = lengths;
+  asked.g_finger = g_finger;
   double best = std::numeric_limits<double>::infinity();
   Eigen::Index nearest = -1;
   for (Eigen::Index s = 0; s < m_rom.training_lengths.rows(); ++s) {
-    const double d =
-        (m_rom.training_lengths.row(s).transpose() - lengths).cwiseQuotient(extent).squaredNorm() +
-        (m_rom.training_gravity.row(s).transpose() - g_finger).squaredNorm() /
-            (g_extent * g_extent);
-    if (d < best) {
+    trained.lengths = m_rom.training_lengths.row(s).transpose();
+    trained.g_finger = m_rom.training_gravity.row(s).transpose();
+    if (const double d = distance(asked, trained, m_rom.box); d < best) {
       best = d;
       nearest = s;
     }
@@ -52,10 +51,14 @@ Eigen::VectorXd ReducedFinger::nearest_training_state(const Eigen::VectorXd& len
   return m_rom.training_coordinates.row(nearest).transpose();
 }
 
-SolveSummary ReducedFinger::solve(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger,
-                                  const Eigen::Vector3d& g_base, const Eigen::VectorXd* q_start) {
+void ReducedFinger::set_loads(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger) {
   m_model->set_base(Eigen::Isometry3d::Identity(), g_finger);
   m_model->set_rest_lengths(lengths);
+}
+
+SolveSummary ReducedFinger::solve(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger,
+                                  const Eigen::Vector3d& g_base, const Eigen::VectorXd* q_start) {
+  set_loads(lengths, g_finger);
   m_extrapolated = !m_rom.box.contains(lengths, g_base);
   const Eigen::VectorXd start = q_start ? *q_start : nearest_training_state(lengths, g_finger);
   return m_loop->solve(start);
@@ -64,8 +67,7 @@ SolveSummary ReducedFinger::solve(const Eigen::VectorXd& lengths, const Eigen::V
 Eigen::MatrixXd ReducedFinger::actuator_jacobian(const Eigen::VectorXd& lengths,
                                                  const Eigen::Vector3d& g_finger,
                                                  const Eigen::VectorXd& q) {
-  m_model->set_base(Eigen::Isometry3d::Identity(), g_finger);
-  m_model->set_rest_lengths(lengths);
+  set_loads(lengths, g_finger);
   LowRankHessian h;
   m_problem->hessian(q, false, false, h);
   const Eigen::LLT<Eigen::MatrixXd> llt(Eigen::MatrixXd(h.k).selfadjointView<Eigen::Lower>());
@@ -84,8 +86,7 @@ RomCertificate ReducedFinger::certificate() const {
 RomCertificate ReducedFinger::certificate(const Eigen::VectorXd& lengths,
                                           const Eigen::Vector3d& g_finger,
                                           const Eigen::VectorXd& y) {
-  m_model->set_base(Eigen::Isometry3d::Identity(), g_finger);
-  m_model->set_rest_lengths(lengths);
+  set_loads(lengths, g_finger);
   return certify(*m_model, y);
 }
 

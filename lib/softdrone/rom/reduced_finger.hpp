@@ -52,6 +52,8 @@ class ReducedFinger {
   const ReducedModel& rom() const { return m_rom; }
 
  private:
+  // The finger-frame loads of the model (the base at the identity, where the basis lives).
+  void set_loads(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger);
   ReducedModel m_rom;
   std::unique_ptr<FemModel> m_model;
   std::unique_ptr<HyperReducedProblem> m_problem;

@@ -1,5 +1,7 @@
 #include "softdrone/rom/reduced_problem.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <string>
 
 #include "softdrone/io/input_error.hpp"
@@ -16,6 +18,16 @@ RomCertificate certify(const FemModel& model, const Eigen::VectorXd& y) {
   c.residual = g.norm() / (scale > 0.0 ? scale : full.reference_force());
   c.min_volume_ratio = model.min_volume_ratio(y);
   return c;
+}
+
+RomCertificate worst_certificate(const std::vector<RomCertificate>& certificates) {
+  RomCertificate w;
+  w.min_volume_ratio = std::numeric_limits<double>::infinity();
+  for (const RomCertificate& c : certificates) {
+    w.residual = std::max(w.residual, c.residual);
+    w.min_volume_ratio = std::min(w.min_volume_ratio, c.min_volume_ratio);
+  }
+  return w;
 }
 
 ReducedProblem::ReducedProblem(const FemModel& model, Eigen::VectorXd reference,

@@ -8,6 +8,7 @@
 // and its smallest det F over all elements.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <vector>
 
 #include "softdrone/fem/fem_model.hpp"
 #include "softdrone/fem/fem_newton_problem.hpp"
@@ -22,6 +23,8 @@ struct RomCertificate {
   bool admissible() const { return min_volume_ratio > 0.0; }
 };
 RomCertificate certify(const FemModel& model, const Eigen::VectorXd& y);
+// The worst of CERTIFICATES (one per finger): the largest residual, the smallest det F.
+RomCertificate worst_certificate(const std::vector<RomCertificate>& certificates);
 
 class ReducedProblem final : public NewtonProblem {
  public:

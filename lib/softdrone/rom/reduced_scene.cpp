@@ -11,20 +11,22 @@ namespace softdrone {
 ReducedScene::ReducedScene(const FemScene& scene, ReducedModel rom)
     : m_gravity(scene.gravity), m_acceleration(scene.body_acceleration) {
   if (scene.bodies.empty()) throw InputError("reduced scene: the scene has no body");
+  // The finger checks body 0's fingerprint against the model's; the others must match it too.
   const std::string trained = rom.fingerprint;
-  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
-    const FemBody& body = scene.bodies[b];
-    const std::string print = body_fingerprint(finger_frame_body(body), scene.material,
-                                               scene.pin_stiffness, scene.self_contact);
-    if (print != trained)
-      throw InputError("the reduced model was trained on a finger with fingerprint " + trained +
-                       ", the scene's body " + std::to_string(b) + " has " + print +
-                       " (mesh, material, tendons, pins or contact differ): retrain it");
-    m_bodies.push_back({scene_groups(body), body.frame, body.fingertips});
-  }
   m_finger = std::make_unique<ReducedFinger>(finger_frame_body(scene.bodies.front()),
                                              scene.material, scene.pin_stiffness,
                                              scene.self_contact, std::move(rom), scene.solver);
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const FemBody& body = scene.bodies[b];
+    if (b > 0) {
+      const std::string print = scene_body_fingerprint(scene, b);
+      if (print != trained)
+        throw InputError("the reduced model was trained on a finger with fingerprint " + trained +
+                         ", the scene's body " + std::to_string(b) + " has " + print +
+                         " (mesh, material, tendons, pins or contact differ): retrain it");
+    }
+    m_bodies.push_back({scene_groups(body), body.frame, body.fingertips});
+  }
 }
 
 SolveSummary ReducedScene::solve(const Eigen::VectorXd& rest_lengths,

@@ -272,14 +272,13 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   std::string error;
   if (!o.is_valid(tendons, &error)) throw InputError("rom train: " + error);
   ReducedModel rom;
-  rom.fingerprint =
-      body_fingerprint(finger, scene.material, scene.pin_stiffness, scene.self_contact);
   rom.num_nodes = static_cast<int>(finger.mesh.nodes.rows());
   std::vector<Eigen::Matrix3d> frames;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
-    const std::string print = body_fingerprint(finger_frame_body(scene.bodies[b]), scene.material,
-                                               scene.pin_stiffness, scene.self_contact);
-    if (print != rom.fingerprint)
+    const std::string print = scene_body_fingerprint(scene, b);
+    if (b == 0)
+      rom.fingerprint = print;
+    else if (print != rom.fingerprint)
       throw InputError("rom train: body " + std::to_string(b) + " (fingerprint " + print +
                        ") is not a copy of body 0 (" + rom.fingerprint + ")");
     frames.push_back((scene.base_pose * scene.bodies[b].frame).linear());

@@ -15,6 +15,7 @@
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/rom_fingertip_model.hpp"
+#include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
@@ -131,34 +132,6 @@ void read_objective(const IkArgs& a, ik::IkProblem& problem) {
   }
 }
 
-// The winch travel of DESIGN as the bounds, and the initial rest lengths (the scene's or
-// --initial) inside them.
-void read_rest_lengths(const IkArgs& a, const std::filesystem::path& scene_path,
-                       const FemScene& scene, const FingerDesign& design, ik::IkProblem& problem) {
-  if (scene.num_groups != 4) {
-    throw InputError(scene_path, "tendons",
-                     "the IK needs the four coupled rest lengths of Sec. 3.1 (groups 0-3); "
-                     "the scene has " +
-                         std::to_string(scene.num_groups));
-  }
-  const double lo = design.tendons.rest_length_min, hi = design.tendons.rest_length_max;
-  problem.lower = Eigen::Vector4d::Constant(lo);
-  problem.upper = Eigen::Vector4d::Constant(hi);
-  problem.initial_rest_lengths = scene.rest_lengths;
-  if (!a.initial.empty()) problem.initial_rest_lengths = parse_initial(a.initial);
-  for (int k = 0; k < 4; ++k) {
-    const double l = problem.initial_rest_lengths[k];
-    if (!(l >= lo && l <= hi)) {
-      throw InputError(a.initial.empty() ? scene_path.string() : "",
-                       a.initial.empty() ? "tendons.rest_length" : "--initial",
-                       "initial rest length " + std::to_string(l) +
-                           " m is outside the winch "
-                           "travel [" +
-                           std::to_string(lo) + ", " + std::to_string(hi) + "] m");
-    }
-  }
-}
-
 nlohmann::json result_json(const IkArgs& a, const ik::IkProblem& problem,
                            const ik::IkOptions& options, const ik::IkResult& r,
                            int newton_iterations) {
@@ -194,7 +167,9 @@ int run(const IkArgs& a) {
   const std::filesystem::path scene_path = a.scene;
   const FingerDesign design = load_finger_design(design_of_scene(scene_path, a.design));
   const FemScene scene = load_fem_scene(scene_path);
-  read_rest_lengths(a, scene_path, scene, design, problem);
+  std::optional<Eigen::VectorXd> initial;
+  if (!a.initial.empty()) initial = parse_initial(a.initial);
+  ik::set_winch_travel(problem, scene, design, scene_path, initial, "--initial");
   int newton_iterations = 0;
   nlohmann::json rom_report;
   ik::IkResult r;
@@ -206,12 +181,13 @@ int run(const IkArgs& a) {
     r = ik::solve_tendon_ik(*fem, problem, options);
     newton_iterations = fem->newton_iterations();
   } else {
-    ik::RomFingertipModel rom(scene, read_reduced_model(a.rom));
+    const ReducedModel model = read_reduced_model(a.rom);
+    ik::RomFingertipModel rom(scene, model);
     log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() +
              " on the reduced model " + a.rom);
     r = ik::solve_tendon_ik(rom, problem, options);
     newton_iterations = rom.newton_iterations();
-    rom_report = rom_report_json(a.rom, rom.certificates(), rom.extrapolated());
+    rom_report = rom_report_json(a.rom, model, rom.certificates(), rom.extrapolated());
   }
   log_info(r.brief_report());
   if (a.json) {

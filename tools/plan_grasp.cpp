@@ -9,12 +9,10 @@
 #include <memory>
 #include <sstream>
 
-#include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/grasp_plan.hpp"
-#include "softdrone/ik/kinematic_gripper_model.hpp"
+#include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/io/atomic_file.hpp"
 #include "softdrone/io/hdf5_file.hpp"
-#include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/plot.hpp"
 #include "softdrone/io/vtu_writer.hpp"
@@ -182,28 +180,20 @@ Action setup(CLI::App& app) {
   app.add_flag("--json", *json, "Print one JSON object on stdout");
   return [plan_path, out_dir, json]() {
     const ik::GraspPlanSpec spec = ik::load_grasp_plan(*plan_path);
-    std::unique_ptr<ik::FingertipModel> model;
-    std::string model_name;
+    std::optional<FemScene> scene;
     if (spec.scene_path) {
-      const FemScene scene = load_fem_scene(*spec.scene_path);
-      if (scene.num_groups != 4) {
-        throw InputError(*spec.scene_path, "tendons",
-                         "the grasp plan needs the four coupled rest lengths (groups 0-3)");
-      }
-      model = std::make_unique<ik::FemFingertipModel>(scene);
-      model_name = "fem";
+      scene = load_fem_scene(*spec.scene_path);
     } else {
-      model = std::make_unique<ik::KinematicGripperModel>(spec.design,
-                                                          ik::TendonCoupling::thesis_default(4));
-      model_name = "kinematic";
       log_info("plan-grasp: no \"scene\" in the plan, using the closed-form kinematic stand-in");
     }
-    const ik::GraspPlan plan = ik::plan_grasp(spec, *model);
+    const ik::GraspPlanModel planned = ik::grasp_plan_model(spec, scene);
+    ik::FingertipModel& model = *planned.model;
+    const ik::GraspPlan plan = ik::plan_grasp(spec, model);
     log_info("plan-grasp: t_a = " + std::to_string(plan.approach_time.t_a) + " s; approach " +
              plan.approach.brief_report() + "; grasp " + plan.grasp.brief_report());
     nlohmann::json out = {
         {"status", ik::to_string(plan.status)},
-        {"model", model_name},
+        {"model", planned.name},
         {"t_a_s", plan.approach_time.t_a},
         {"t_g_s", spec.grasp_time},
         {"t_f_s", spec.final_time},
@@ -235,7 +225,7 @@ Action setup(CLI::App& app) {
     write_bytes(dir / "setpoints.bin", bytes);
     plot_lengths(dir / "rest_lengths.png", spec, plan);
     plot_fingertips(dir / "fingertips.png", spec, plan);
-    write_vtu_series(dir, spec, plan, *model);
+    write_vtu_series(dir, spec, plan, model);
     out["files"] = {{"schedule_csv", (dir / "schedule.csv").string()},
                     {"schedule_hdf5", (dir / "schedule.h5").string()},
                     {"setpoints", (dir / "setpoints.bin").string()},

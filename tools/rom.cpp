@@ -3,11 +3,11 @@
 // equilibria over the winch travel and the base loads, with its errors against held-out full
 // solves (docs/rom.md).
 #include <iostream>
+#include <optional>
+#include <utility>
 
-#include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
-#include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/reduced_model_file.hpp"
 #include "softdrone/rom/rom_training.hpp"
 #include "softdrone/scene/scene_file.hpp"
@@ -22,49 +22,16 @@ struct TrainArguments {
   bool json = false;
 };
 
-// The training box's rest lengths: --rest-length-range, else the design's winch travel.
-void set_length_box(const FemScene& scene, const TrainArguments& a, RomTrainingOptions& o) {
-  const auto tendons = static_cast<Eigen::Index>(scene_groups(scene.bodies.front()).size());
-  double low = 0.0, high = 0.0;
-  if (!a.length_range.empty()) {
-    const auto comma = a.length_range.find(',');
-    try {
-      if (comma == std::string::npos) throw std::invalid_argument("no comma");
-      low = std::stod(a.length_range.substr(0, comma));
-      high = std::stod(a.length_range.substr(comma + 1));
-    } catch (const std::exception&) {
-      throw InputError("--rest-length-range: expected MIN,MAX in m, got \"" + a.length_range +
-                       "\"");
-    }
-  } else if (!scene.design.empty()) {
-    const FingerDesign design = load_finger_design(scene.design);
-    low = design.tendons.rest_length_min;
-    high = design.tendons.rest_length_max;
-  } else {
-    throw InputError(a.scene +
-                     ": not a design scene; give the training box's rest lengths with "
-                     "--rest-length-range MIN,MAX (m)");
+// --rest-length-range MIN,MAX (m), if given.
+std::optional<std::pair<double, double>> length_range(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const auto comma = text.find(',');
+  try {
+    if (comma == std::string::npos) throw std::invalid_argument("no comma");
+    return std::make_pair(std::stod(text.substr(0, comma)), std::stod(text.substr(comma + 1)));
+  } catch (const std::exception&) {
+    throw InputError("", "--rest-length-range", "expected MIN,MAX in m, got \"" + text + "\"");
   }
-  o.rest_length_min = Eigen::VectorXd::Constant(tendons, low);
-  o.rest_length_max = Eigen::VectorXd::Constant(tendons, high);
-}
-
-nlohmann::json summary(const ReducedModel& rom, const std::string& out) {
-  const RomErrors& e = rom.errors;
-  return {{"out", out},
-          {"fingerprint", rom.fingerprint},
-          {"nodes", rom.num_nodes},
-          {"modes", rom.modes()},
-          {"sampled_elements", rom.sample.elements.size()},
-          {"elements", rom.sample.num_elements},
-          {"training_samples", e.training_samples},
-          {"validation_samples", e.validation_samples},
-          {"pod_captured", e.pod_captured},
-          {"ecsw_training_error", e.ecsw_training_error},
-          {"validation_fingertip_error_m", e.validation_fingertip_error},
-          {"validation_position_error_m", e.validation_position_error},
-          {"validation_residual", e.validation_residual},
-          {"training_s", e.training_seconds}};
 }
 
 Action setup(CLI::App& app) {
@@ -96,11 +63,12 @@ Action setup(CLI::App& app) {
   return [=]() {
     const FemScene scene = load_fem_scene(a->scene);
     RomTrainingOptions o = a->options;
-    set_length_box(scene, *a, o);
+    set_rest_length_box(o, scene, length_range(a->length_range), "--rest-length-range");
     o.progress = [](const std::string& line) { log_info(line); };
     const ReducedModel rom = train_reduced_model(scene, o);
     write_reduced_model(a->out, rom);
-    const nlohmann::json result = summary(rom, a->out);
+    nlohmann::json result = rom.summary();
+    result["out"] = a->out;
     if (a->json) {
       print_json(result);
     } else {

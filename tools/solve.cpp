@@ -57,14 +57,10 @@ nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& 
 // The scene solved on the reduced model in ROM_PATH, with its certificate in REPORT.
 EquilibriumAnswer reduced_answer(const FemScene& scene, const std::string& rom_path,
                                  nlohmann::json& report) {
-  ReducedModel rom = read_reduced_model(rom_path);
-  const int modes = rom.modes();
-  const auto sampled = rom.sample.elements.size();
-  ReducedScene reduced(scene, std::move(rom));  // the scene's body acceleration included
+  const ReducedModel rom = read_reduced_model(rom_path);
+  ReducedScene reduced(scene, rom);  // the scene's body acceleration included
   const SolveSummary s = reduced.solve(scene.rest_lengths, scene.base_pose);
-  report = rom_report_json(rom_path, reduced.certificates(), reduced.extrapolated());
-  report["modes"] = modes;
-  report["sampled_elements"] = sampled;
+  report = rom_report_json(rom_path, rom, reduced.certificates(), reduced.extrapolated());
   return {reduced.positions(), reduced.tendon_tensions(), s, false};
 }
 

@@ -5,13 +5,10 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <optional>
 
-#include "softdrone/control/load_torque.hpp"
-#include "softdrone/control/theorem2_analysis.hpp"
+#include "softdrone/control/theorem2_inputs.hpp"
 #include "softdrone/control/theorem2_study.hpp"
 #include "softdrone/io/input_error.hpp"
-#include "softdrone/io/json_reader.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {
@@ -19,8 +16,7 @@ namespace {
 
 struct Options {
   std::string config;
-  std::optional<double> k_v, k_r, k_omega, mass, inertia, m_L, theta_d, theta0, duration;
-  std::optional<std::string> load;
+  Theorem2Overrides given;
   std::string study;
   std::string out;
   bool json = false;
@@ -54,16 +50,16 @@ void print_text(const Theorem2Report& r, const std::string& load) {
 Action setup(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("--config", o->config, "JSON file with any of the keys below (flags override)");
-  app.add_option("--kv", o->k_v, "Velocity gain k_v, N s/m (> 0)");
-  app.add_option("--kr", o->k_r, "Attitude gain k_r, N m (> 0)");
-  app.add_option("--kw", o->k_omega, "Angular rate gain k_Omega, N m s (> 0)");
-  app.add_option("--mass", o->mass, "Total mass m, kg (> 0)");
-  app.add_option("--inertia", o->inertia, "Pitch inertia J, kg m^2 (> 0)");
-  app.add_option("--mL", o->m_L, "Load first moment of mass m_L, kg m (>= 0)");
-  app.add_option("--load", o->load, "rigid | soft:S (S >= 0) | table:FILE | fem:SCENE.json");
-  app.add_option("--theta-d", o->theta_d, "Desired angle theta_d, rad, |theta_d| < pi/2");
-  app.add_option("--theta0", o->theta0, "Initial angle, rad, |theta0| < pi/2");
-  app.add_option("--duration", o->duration, "Simulated time, s (> 0)");
+  app.add_option("--kv", o->given.k_v, "Velocity gain k_v, N s/m (> 0)");
+  app.add_option("--kr", o->given.k_r, "Attitude gain k_r, N m (> 0)");
+  app.add_option("--kw", o->given.k_omega, "Angular rate gain k_Omega, N m s (> 0)");
+  app.add_option("--mass", o->given.mass, "Total mass m, kg (> 0)");
+  app.add_option("--inertia", o->given.inertia, "Pitch inertia J, kg m^2 (> 0)");
+  app.add_option("--mL", o->given.m_L, "Load first moment of mass m_L, kg m (>= 0)");
+  app.add_option("--load", o->given.load, "rigid | soft:S (S >= 0) | table:FILE | fem:SCENE.json");
+  app.add_option("--theta-d", o->given.theta_d, "Desired angle theta_d, rad, |theta_d| < pi/2");
+  app.add_option("--theta0", o->given.theta0, "Initial angle, rad, |theta0| < pi/2");
+  app.add_option("--duration", o->given.duration, "Simulated time, s (> 0)");
   app.add_option("--study", o->study, "Study file (studies/theorem2_gains.json)");
   app.add_option("--out", o->out, "Output folder of --study");
   app.add_flag("--json", o->json, "Print one JSON object on stdout");
@@ -79,35 +75,9 @@ Action setup(CLI::App& app) {
       return summary.value("status", std::string("ok")) == "ok" ? 0 : 1;
     }
     if (!o->out.empty()) throw InputError("", "--out", "only used with --study");
-    Theorem2Setup s;
-    s.params.m_L = 0.02;
-    std::string load = "rigid";
-    std::filesystem::path base = std::filesystem::current_path();
-    if (!o->config.empty()) {
-      JsonReader r = JsonReader::from_file(o->config);
-      s = read_theorem2_setup(r, s);
-      load = r.string_or("load", load);
-      base = r.file().parent_path();
-      r.finish();
-    }
-    auto set = [](const std::optional<double>& v, double& target) {
-      if (v) target = *v;
-    };
-    set(o->k_v, s.params.k_v);
-    set(o->k_r, s.params.k_r);
-    set(o->k_omega, s.params.k_omega);
-    set(o->mass, s.params.mass);
-    set(o->inertia, s.params.inertia);
-    set(o->m_L, s.params.m_L);
-    set(o->theta_d, s.theta_d);
-    set(o->theta0, s.theta0);
-    set(o->duration, s.simulation.duration);
-    if (o->load) {
-      load = *o->load;
-      base = std::filesystem::current_path();
-    }
+    const Theorem2Inputs inputs = read_theorem2_inputs(o->config, o->given);
     try {
-      s.validate();
+      inputs.setup.validate();
     } catch (const InputError& e) {
       // Name the flag as well as the field ("k_r (--kr)").
       static const std::map<std::string, std::string> flags = {
@@ -121,22 +91,13 @@ Action setup(CLI::App& app) {
       if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
       throw InputError(o->config, e.field() + " (" + it->second + ")", message);
     }
-    const std::unique_ptr<LoadTorque> model =
-        make_load_torque(load, s.params.m_L, s.params.gravity, base, "--load");
-    // A model that knows its own first moment (a table or the FEM gripper) sets m_L.
-    s.params.m_L = model->first_moment();
-    const Theorem2Report report = analyze_theorem2(s, *model);
-    nlohmann::json out = report.to_json();
-    out["load"] = model->describe();
-    out["params"] = {{"k_v", s.params.k_v},         {"k_r", s.params.k_r},
-                     {"k_omega", s.params.k_omega}, {"mass", s.params.mass},
-                     {"inertia", s.params.inertia}, {"m_L", s.params.m_L},
-                     {"gravity", s.params.gravity}, {"theta_d", s.theta_d},
-                     {"theta0", s.theta0},          {"duration", s.simulation.duration}};
+    const Theorem2Answer answer = analyze_theorem2(inputs, "--load");
+    const Theorem2Report& report = answer.report;
+    const nlohmann::json out = answer.to_json();
     if (o->json) {
       print_json(out);
     } else {
-      print_text(report, model->describe());
+      print_text(report, answer.load);
     }
     return report.ok() ? 0 : 1;
   };

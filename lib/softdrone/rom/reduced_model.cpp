@@ -15,4 +15,21 @@ bool RomTrainingBox::contains(const Eigen::VectorXd& lengths, const Eigen::Vecto
   return (g - gravity).norm() <= max_acceleration * (1.0 + slack) + 1e-9;
 }
 
+nlohmann::json ReducedModel::summary() const {
+  const RomErrors& e = errors;
+  return {{"fingerprint", fingerprint},
+          {"nodes", num_nodes},
+          {"modes", modes()},
+          {"sampled_elements", sample.elements.size()},
+          {"elements", sample.num_elements},
+          {"training_samples", e.training_samples},
+          {"validation_samples", e.validation_samples},
+          {"pod_captured", e.pod_captured},
+          {"ecsw_training_error", e.ecsw_training_error},
+          {"validation_fingertip_error_m", e.validation_fingertip_error},
+          {"validation_position_error_m", e.validation_position_error},
+          {"validation_residual", e.validation_residual},
+          {"training_s", e.training_seconds}};
+}
+
 }  // namespace softdrone

@@ -3,6 +3,7 @@
 // the POD basis in the finger frame, the ECSW sample of the elastic term, the box of loads it
 // was trained over, its training states and the errors measured against the full FEM.
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "softdrone/rom/ecsw.hpp"
@@ -50,6 +51,9 @@ struct ReducedModel {
   Eigen::MatrixXd training_lengths, training_gravity, training_coordinates;
   RomErrors errors;
   int modes() const { return static_cast<int>(basis.cols()); }
+  // Its size and errors as `rom train --json` prints them (fingerprint, nodes, modes,
+  // sampled_elements, elements, the RomErrors with units in the key names).
+  nlohmann::json summary() const;
 };
 
 }  // namespace softdrone

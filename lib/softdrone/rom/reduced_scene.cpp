@@ -9,7 +9,9 @@
 namespace softdrone {
 
 ReducedScene::ReducedScene(const FemScene& scene, ReducedModel rom)
-    : m_gravity(scene.gravity), m_acceleration(scene.body_acceleration) {
+    : m_gravity(scene.gravity),
+      m_acceleration(scene.body_acceleration),
+      m_num_groups(scene.num_groups) {
   if (scene.bodies.empty()) throw InputError("reduced scene: the scene has no body");
   // The finger checks body 0's fingerprint against the model's; the others must match it too.
   const std::string trained = rom.fingerprint;
@@ -80,6 +82,25 @@ const std::vector<RomCertificate>& ReducedScene::certificates() {
 Eigen::MatrixXd ReducedScene::finger_jacobian(int b) {
   const Body& x = body(b);
   return m_finger->actuator_jacobian(x.lengths, x.g_finger, x.q);
+}
+
+Eigen::MatrixXd ReducedScene::actuator_jacobian() {
+  Eigen::Index rows = 0;
+  for (const Body& b : m_bodies) rows += b.y.size();
+  if (rows == 0) throw ComputationError("reduced scene: actuator_jacobian before a solve");
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(rows, m_num_groups);
+  Eigen::Index row = 0;
+  for (int b = 0; b < num_bodies(); ++b) {
+    const Body& x = body(b);
+    const Eigen::MatrixXd local = finger_jacobian(b);  // finger frame, local lengths
+    const Eigen::Matrix3d r = x.placement.linear();
+    for (Eigen::Index i = 0; i < local.rows() / 3; ++i)
+      for (std::size_t k = 0; k < x.groups.size(); ++k)
+        j.block<3, 1>(row + 3 * i, x.groups[k]) +=
+            r * local.block<3, 1>(3 * i, static_cast<Eigen::Index>(k));
+    row += local.rows();
+  }
+  return j;
 }
 
 Eigen::MatrixXd ReducedScene::positions() const {

@@ -21,6 +21,7 @@ class ReducedScene {
   ReducedScene(const FemScene& scene, ReducedModel rom);
 
   int num_bodies() const { return static_cast<int>(m_bodies.size()); }
+  int num_groups() const { return m_num_groups; }
   void set_body_acceleration(const Eigen::Vector3d& acceleration) { m_acceleration = acceleration; }
   // Every finger at REST_LENGTHS (one per scene group) with the base at BASE_POSE; the summary
   // is the worst over fingers (status, residual), iterations summed, the wall time of all.
@@ -45,6 +46,9 @@ class ReducedScene {
   const Eigen::Isometry3d& placement(int b) const { return body(b).placement; }
   const std::vector<int>& groups(int b) const { return body(b).groups; }
   Eigen::MatrixXd finger_jacobian(int b);
+  // dY/dl of the last answer in the world frame, assembled: 3 rows per node (x, y, z; bodies in
+  // order) by the scene's groups, as EquilibriumSolver::actuator_jacobian.
+  Eigen::MatrixXd actuator_jacobian();
 
  private:
   struct Body {
@@ -63,6 +67,7 @@ class ReducedScene {
   std::vector<Body> m_bodies;
   Eigen::Vector3d m_gravity;
   Eigen::Vector3d m_acceleration;
+  int m_num_groups = 0;
   SolveSummary m_summary;
   std::vector<RomCertificate> m_certificates;
   bool m_extrapolated = false;

@@ -6,11 +6,13 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "softdrone/fem/dense_cholesky_solver.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/fem/newton_loop.hpp"
+#include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/hyper_reduced_problem.hpp"
@@ -24,8 +26,12 @@ namespace {
 // The full equilibrium solver of the finger alone, in its frame.
 class FullFinger {
  public:
-  FullFinger(const FemScene& scene, const FemBody& finger_body)
-      : m_scene(one_finger(scene, finger_body)), m_solver(m_scene) {}
+  FullFinger(const FemScene& scene, const FemBody& finger_body, std::function<bool()> cancel)
+      : m_scene(one_finger(scene, finger_body)), m_solver(m_scene) {
+    NewtonOptions options = m_solver.options();
+    options.cancel = std::move(cancel);
+    m_solver.set_options(options);
+  }
 
   // Y (3N) of SAMPLE from WARM (3N; empty: the rest state), or false if it did not converge.
   bool solve(const LoadSample& sample, const Eigen::VectorXd& warm, Eigen::VectorXd& y,
@@ -188,6 +194,7 @@ void solve_samples(FullFinger& full, const std::vector<LoadSample>& samples,
         }
     }
     done[next] = 1;
+    if (o.cancel && o.cancel()) throw ComputationError("rom train: cancelled");
     Eigen::VectorXd y;
     SolveSummary s;
     Eigen::VectorXd start;
@@ -201,6 +208,7 @@ void solve_samples(FullFinger& full, const std::vector<LoadSample>& samples,
       }
     }
     const bool ok = full.solve(samples[next], start, y, s);
+    if (s.status == SolveStatus::cancelled) throw ComputationError("rom train: cancelled");
     report(o, std::string("rom train: ") + stage + " " + std::to_string(count + 1) + "/" +
                   std::to_string(samples.size()) + " (" + how + "): " + s.report());
     if (!ok) continue;
@@ -264,6 +272,26 @@ bool RomTrainingOptions::is_valid(int tendons, std::string* error) const {
   return true;
 }
 
+void set_rest_length_box(RomTrainingOptions& o, const FemScene& scene,
+                         const std::optional<std::pair<double, double>>& range,
+                         const std::string& range_field) {
+  if (scene.bodies.empty()) throw InputError("rom train: the scene has no body");
+  const auto tendons = static_cast<Eigen::Index>(scene_groups(scene.bodies.front()).size());
+  double low = 0.0, high = 0.0;
+  if (range) {
+    std::tie(low, high) = *range;
+  } else if (!scene.design.empty()) {
+    const FingerDesign design = load_finger_design(scene.design);
+    low = design.tendons.rest_length_min;
+    high = design.tendons.rest_length_max;
+  } else {
+    throw InputError("", range_field,
+                     "not a design scene: give the training box's rest lengths MIN,MAX (m)");
+  }
+  o.rest_length_min = Eigen::VectorXd::Constant(tendons, low);
+  o.rest_length_max = Eigen::VectorXd::Constant(tendons, high);
+}
+
 ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions& o) {
   const auto start_time = std::chrono::steady_clock::now();
   if (scene.bodies.empty()) throw InputError("rom train: the scene has no body");
@@ -296,7 +324,7 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   for (int k = 0; k < o.validation; ++k)
     validation.push_back(halton_sample(1000 + 7 * k, rom.box, frames));
 
-  FullFinger full(scene, finger);
+  FullFinger full(scene, finger, o.cancel);
   FemModel model(finger, scene.material, scene.pin_stiffness, tendons, scene.self_contact);
   RomPredictor predictor(model, o);
   Solved solved;

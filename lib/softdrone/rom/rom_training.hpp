@@ -8,7 +8,9 @@
 // against full solves of held-out samples.
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "softdrone/fem/fem_scene.hpp"
 #include "softdrone/rom/reduced_model.hpp"
@@ -27,8 +29,18 @@ struct RomTrainingOptions {
   double max_acceleration = 5.0;  // m/s^2, see RomTrainingBox
   // One line per solved sample and stage (stderr in the CLI); empty: quiet.
   std::function<void(const std::string&)> progress;
+  // Polled by the full solves (NewtonOptions::cancel) and before each sample: once true, the
+  // training throws ComputationError ("cancelled") and returns nothing.
+  std::function<bool()> cancel;
   bool is_valid(int tendons, std::string* error = nullptr) const;
 };
+
+// The training box's rest lengths for every tendon of SCENE's finger: RANGE (min, max in m) if
+// given, else the winch travel of the scene's design; InputError naming RANGE_FIELD for a scene
+// without a design and no range.
+void set_rest_length_box(RomTrainingOptions& options, const FemScene& scene,
+                         const std::optional<std::pair<double, double>>& range,
+                         const std::string& range_field);
 
 // The reduced model of SCENE's body 0 (every body must be a copy of it: same fingerprint in its
 // own frame). InputError for invalid options or bodies that are not copies; ComputationError

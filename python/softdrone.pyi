@@ -151,6 +151,13 @@ class Equilibrium:
     @property
     def converged(self) -> bool: ...
     @property
+    def model(self) -> str:
+        """fem (the full model) or rom (a reduced answer)."""
+    @property
+    def rom(self) -> Optional[dict[str, Any]]:
+        """A reduced answer's certificate report (file, modes, sampled_elements,
+        certificate_residual, certificate_min_volume_ratio, extrapolated); None for fem."""
+    @property
     def iterations(self) -> int: ...
     @property
     def residual(self) -> float:
@@ -179,7 +186,8 @@ class Equilibrium:
     def rest_lengths(self) -> _F64:
         """(G,) m, as solved for."""
     def actuator_jacobian(self) -> _F64:
-        """(3N, G) dY/dl, rows node-major (x0, y0, z0, x1, ...)."""
+        """(3N, G) dY/dl, rows node-major (x0, y0, z0, x1, ...); the reduced model's for a
+        reduced answer."""
     def save(self, path: _Path) -> None:
         """The HDF5 result file of `softdrone solve --out`."""
 
@@ -212,9 +220,43 @@ class Scene:
     def solve(self, rest_lengths: Optional[_Vec] = None,
               body_acceleration: Optional[_Vec] = None,
               base_pose: Optional[_F64] = None,
-              warm_start: Optional[_F64] = None) -> Equilibrium:
+              warm_start: Optional[_F64] = None,
+              rom: Optional[Union[ReducedModel, _Path]] = None) -> Equilibrium:
         """Equilibrium for rest_lengths (G,) m with the base accelerating at
-        body_acceleration (3,) m/s^2, at base_pose (4, 4), from warm_start (N, 3) m."""
+        body_acceleration (3,) m/s^2, at base_pose (4, 4), from warm_start (N, 3) m; on the
+        reduced model rom if given (certified by the full model; RuntimeWarning when its
+        loads leave the training box)."""
+
+
+class ReducedModel:
+    """A finger's reduced-order model: a ROM file of `softdrone rom train` (docs/rom.md)."""
+    @staticmethod
+    def load(path: _Path) -> ReducedModel: ...
+    @property
+    def path(self) -> PathLike[str]: ...
+    @property
+    def modes(self) -> int: ...
+    @property
+    def fingerprint(self) -> str:
+        """Of the finger it was trained on (mesh, material, tendons, pins, contact)."""
+    @property
+    def basis(self) -> _F64:
+        """(3N, r) POD modes, finger-frame displacements, rows node-major."""
+    @property
+    def summary(self) -> dict[str, Any]:
+        """Sizes and errors against the full FEM, as `softdrone rom train --json`."""
+    @property
+    def training_box(self) -> dict[str, Any]:
+        """rest_length_min_m, rest_length_max_m (per tendon), gravity_m_s2 (3,),
+        max_acceleration_m_s2."""
+
+
+def train_rom(scene: Scene, out: _Path, samples: int = 32, validation: int = 8,
+              modes: int = 0, max_acceleration: float = 5.0, ecsw_tolerance: float = 1e-3,
+              rest_length_range: Optional[tuple[float, float]] = None,
+              progress: Optional[Callable[[str], None]] = None) -> ReducedModel:
+    """Trains scene's finger (`softdrone rom train`) into OUT; rest_length_range (min, max) m
+    defaults to the design's winch travel. Ctrl-C raises KeyboardInterrupt, writing nothing."""
 
 
 class Reach:
@@ -304,15 +346,23 @@ class IkResult:
     def time_s(self) -> float: ...
     @property
     def report(self) -> str: ...
+    @property
+    def model(self) -> str:
+        """fem, or rom (ik(..., rom=...))."""
+    @property
+    def rom(self) -> Optional[dict[str, Any]]:
+        """On the reduced model, the full model's certificate of the answer; else None."""
 
 
 def ik(scene: Scene, target: _Vec, objective: str = "grasp",
        drone_position: Optional[_Vec] = None, base_pose: Optional[_F64] = None,
        body_acceleration: Optional[_Vec] = None, method: str = "ipopt",
        strategy: str = "trust-region", initial: Optional[_Vec] = None,
-       max_iterations: int = 200) -> IkResult:
+       max_iterations: int = 200,
+       rom: Optional[Union[ReducedModel, _Path]] = None) -> IkResult:
     """Rest lengths optimising the objective (grasp | approach-c1 | approach-c2) for the
-    target centroid (3,) m inside the scene design's winch travel."""
+    target centroid (3,) m inside the scene design's winch travel; the equilibria on the
+    reduced model rom if given."""
 
 
 class GraspPlan:
@@ -452,6 +502,39 @@ class SimulationResult:
 
 def simulate(spec: _Path) -> list[SimulationResult]:
     """Every run of a simulation file (one per target, or the reference); writes nothing."""
+
+
+class StabilityResult:
+    """The answer of stability()."""
+    @property
+    def ok(self) -> bool:
+        """Both simulations ended ok (the CLI's exit code 0)."""
+    @property
+    def status(self) -> str: ...
+    @property
+    def report(self) -> dict[str, Any]:
+        """The object of `softdrone stability --json`."""
+    @property
+    def attitude(self) -> Optional[dict[str, Any]]:
+        """The attitude loop: (S,) arrays t (s), theta, omega (rad/s), evx, evz (m/s),
+        theta_d, e_r, e_omega, load_torque (N m), v_theta, v_v, theta_eq, ev_stable; status."""
+    @property
+    def coupled(self) -> Optional[dict[str, Any]]:
+        """The coupled attitude + velocity loop, the same columns."""
+
+
+def stability(config: Optional[_Path] = None, *, k_v: Optional[float] = None,
+              k_r: Optional[float] = None, k_omega: Optional[float] = None,
+              mass: Optional[float] = None, inertia: Optional[float] = None,
+              m_L: Optional[float] = None, theta_d: Optional[float] = None,
+              theta0: Optional[float] = None, duration: Optional[float] = None,
+              load: Optional[str] = None) -> StabilityResult:
+    """Theorem 2 numerics (`softdrone stability`); keywords replace the config file's keys.
+    load: rigid | soft:S | table:FILE | fem:SCENE.json."""
+
+
+def stability_study(study: _Path, out: _Path) -> dict[str, Any]:
+    """The Theorem 2 sweep of a study file into OUT (`softdrone stability --study`)."""
 
 
 def export_mold(design: Design, out: Optional[_Path] = None, wall_m: float = 0.008,

@@ -12,9 +12,7 @@
 #include "ik_answer.hpp"
 #include "interrupt.hpp"
 #include "scene_state.hpp"
-#include "softdrone/ik/fem_fingertip_model.hpp"
-#include "softdrone/ik/grasp_plan.hpp"
-#include "softdrone/ik/kinematic_gripper_model.hpp"
+#include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/scene/scene_file.hpp"
 
@@ -35,18 +33,12 @@ Plan plan_grasp(const std::filesystem::path& path) {
     const py::gil_scoped_release release;  // meshing
     scene = load_fem_scene(*p.spec.scene_path);
   }
-  if (scene && scene->num_groups != 4)
-    throw InputError(*p.spec.scene_path, "tendons",
-                     "the grasp plan needs the four coupled rest lengths (groups 0-3)");
-  p.model = scene ? "fem" : "kinematic";
   p.plan = run_interruptible([&](std::function<bool()> cancel) {
-    if (!scene) {
-      ik::KinematicGripperModel model(p.spec.design, ik::TendonCoupling::thesis_default(4));
-      return ik::plan_grasp(p.spec, model);
-    }
-    ik::FemFingertipModel model(*scene);
-    const CancelHook hook(model.solver(), std::move(cancel));
-    return ik::plan_grasp(p.spec, model);
+    const ik::GraspPlanModel model = ik::grasp_plan_model(p.spec, scene);
+    p.model = model.name;
+    std::optional<CancelHook> hook;
+    if (model.fem) hook.emplace(model.fem->solver(), std::move(cancel));
+    return ik::plan_grasp(p.spec, *model.model);
   });
   return p;
 }
@@ -94,13 +86,13 @@ void bind_grasp_plan(py::module_& m) {
       .def_property_readonly(
           "approach",
           [](const Plan& p) {
-            return IkAnswer{p.plan.approach, 0};
+            return IkAnswer{p.plan.approach, 0, {}};
           },
           "the IK at t_a (IkResult)")
       .def_property_readonly(
           "grasp",
           [](const Plan& p) {
-            return IkAnswer{p.plan.grasp, 0};
+            return IkAnswer{p.plan.grasp, 0, {}};
           },
           "the IK at t_g (IkResult)")
       .def_property_readonly("j_tendon_m_s", [](const Plan& p) { return p.plan.j_tendon; })

@@ -7,10 +7,14 @@
 #include "cancellable_model.hpp"
 #include "ik_answer.hpp"
 #include "interrupt.hpp"
+#include "json_value.hpp"
+#include "rom_handle.hpp"
 #include "scene_state.hpp"
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/grasp_objective.hpp"
+#include "softdrone/ik/rom_fingertip_model.hpp"
+#include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 #include "softdrone/io/input_error.hpp"
 
@@ -25,6 +29,7 @@ struct IkArgs {
   std::optional<Eigen::Vector3d> body_acceleration;
   std::optional<Eigen::VectorXd> initial;
   int max_iterations;
+  std::optional<RomArgument> rom;
 };
 
 // As `softdrone ik`: four groups, the design's winch travel as bounds, the start inside it.
@@ -37,21 +42,7 @@ ik::IkProblem ik_problem(const FemScene& scene, const IkArgs& a) {
   if (a.body_acceleration) p.base.acceleration = *a.body_acceleration;
   if (scene.design.empty())
     throw InputError("", "scene", "the IK needs a design scene (mesh.design) for the winch travel");
-  if (scene.num_groups != 4)
-    throw InputError("", "tendons", "the IK needs the four coupled rest lengths of Sec. 3.1");
-  const FingerDesign design = load_finger_design(scene.design);
-  const double lo = design.tendons.rest_length_min, hi = design.tendons.rest_length_max;
-  p.lower = Eigen::Vector4d::Constant(lo);
-  p.upper = Eigen::Vector4d::Constant(hi);
-  p.initial_rest_lengths = a.initial ? *a.initial : scene.rest_lengths;
-  if (p.initial_rest_lengths.size() != 4)
-    throw InputError("", "initial", "expected four rest lengths (m)");
-  for (int k = 0; k < 4; ++k)
-    if (!(p.initial_rest_lengths[k] >= lo && p.initial_rest_lengths[k] <= hi))
-      throw InputError("", "initial",
-                       "initial rest length " + std::to_string(p.initial_rest_lengths[k]) +
-                           " m is outside the winch travel [" + std::to_string(lo) + ", " +
-                           std::to_string(hi) + "] m");
+  ik::set_winch_travel(p, scene, load_finger_design(scene.design), "", a.initial, "initial");
   return p;
 }
 
@@ -62,11 +53,27 @@ IkAnswer run_ik(const SceneState& state, const IkArgs& a) {
   options.strategy = ik::ik_strategy_from_string(a.strategy, "strategy");
   if (a.max_iterations < 1) throw InputError("", "max_iterations", "must be >= 1");
   options.max_iterations = a.max_iterations;
+  if (a.rom) {
+    const std::shared_ptr<RomHandle> rom = rom_handle(*a.rom);
+    std::vector<RomCertificate> certificates;
+    bool extrapolated = false;
+    IkAnswer answer = run_interruptible([&](std::function<bool()> cancel) {
+      ik::RomFingertipModel model(state.scene, *rom->model);
+      CancellableModel stoppable(model, cancel);
+      IkAnswer result{ik::solve_tendon_ik(stoppable, problem, options), 0, {}};
+      result.newton_iterations = model.newton_iterations();
+      certificates = model.certificates();
+      extrapolated = model.extrapolated();
+      return result;
+    });
+    answer.rom = rom_report(*rom, certificates, extrapolated);
+    return answer;
+  }
   return run_interruptible([&](std::function<bool()> cancel) {
     ik::FemFingertipModel model(state.scene);
     const CancelHook hook(model.solver(), cancel);
     CancellableModel stoppable(model, cancel);
-    IkAnswer answer{ik::solve_tendon_ik(stoppable, problem, options), 0};
+    IkAnswer answer{ik::solve_tendon_ik(stoppable, problem, options), 0, {}};
     answer.newton_iterations = model.newton_iterations();
     return answer;
   });
@@ -102,25 +109,36 @@ void bind_ik(py::module_& m) {
       .def_readonly("newton_iterations", &IkAnswer::newton_iterations,
                     "Newton iterations of the forward model (ik() only; 0 in a grasp plan)")
       .def_property_readonly("time_s", [](const IkAnswer& a) { return a.result.time_s; })
+      .def_property_readonly(
+          "model", [](const IkAnswer& a) { return a.rom ? "rom" : "fem"; },
+          "the forward model: fem, or rom (ik(..., rom=...))")
+      .def_property_readonly(
+          "rom",
+          [](const IkAnswer& a) -> py::object { return a.rom ? python_value(*a.rom) : py::none(); },
+          "on the reduced model, the full model's certificate of the answer (dict, as `softdrone "
+          "ik --rom --json`'s rom); None otherwise")
       .def_property_readonly("report", [](const IkAnswer& a) { return a.result.brief_report(); });
   m.def(
       "ik",
       [](const SceneState& scene, const Eigen::Vector3d& target, const std::string& objective,
          std::optional<Eigen::Vector3d> drone_position, std::optional<Eigen::Matrix4d> base_pose,
          std::optional<Eigen::Vector3d> body_acceleration, const std::string& method,
-         const std::string& strategy, std::optional<Eigen::VectorXd> initial, int max_iterations) {
+         const std::string& strategy, std::optional<Eigen::VectorXd> initial, int max_iterations,
+         std::optional<RomArgument> rom) {
         return run_ik(scene, {target, objective, method, strategy, drone_position, base_pose,
-                              body_acceleration, initial, max_iterations});
+                              body_acceleration, initial, max_iterations, std::move(rom)});
       },
       py::arg("scene"), py::arg("target"), py::arg("objective") = "grasp",
       py::arg("drone_position") = py::none(), py::arg("base_pose") = py::none(),
       py::arg("body_acceleration") = py::none(), py::arg("method") = "ipopt",
       py::arg("strategy") = "trust-region", py::arg("initial") = py::none(),
-      py::arg("max_iterations") = 200,
+      py::arg("max_iterations") = 200, py::arg("rom") = py::none(),
       "Rest lengths l* optimising OBJECTIVE (grasp | approach-c1 | approach-c2) for the target "
       "centroid TARGET ((3,), m, world) with the drone at DRONE_POSITION ((3,), m, level) or "
       "BASE_POSE (4 x 4), inside the scene design's winch travel, from INITIAL ((4,), m; "
-      "default the scene's). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+      "default the scene's); the equilibria on the reduced model ROM (a ReducedModel or a ROM "
+      "file) "
+      "if given. Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
 }
 
 }  // namespace softdrone::python

@@ -1,6 +1,9 @@
 #pragma once
 // What the Python IkResult holds: an IK's result and, for ik(), the forward model's Newton
-// iterations (0 for the IKs of a grasp plan).
+// iterations (0 for the IKs of a grasp plan) and, on a reduced model, its certificate report.
+#include <nlohmann/json.hpp>
+#include <optional>
+
 #include "softdrone/ik/tendon_ik.hpp"
 
 namespace softdrone::python {
@@ -8,6 +11,7 @@ namespace softdrone::python {
 struct IkAnswer {
   ik::IkResult result;
   int newton_iterations = 0;
+  std::optional<nlohmann::json> rom;
 };
 
 }  // namespace softdrone::python

@@ -10,12 +10,15 @@ PYBIND11_MODULE(softdrone, m) {
   bind_errors(m);
   bind_design(m);
   bind_mesh(m);
+  bind_reduced_model(m);
   bind_scene(m);
+  bind_rom_training(m);
   bind_reach(m);
   bind_ik(m);
   bind_grasp_plan(m);
   bind_trajectory(m);
   bind_simulate(m);
+  bind_stability(m);
   bind_mold(m);
   bind_study(m);
   bind_bench(m);

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "json_value.hpp"
 #include "softdrone/geometry/study_design.hpp"
 #include "softdrone/mold/mold.hpp"
 
@@ -26,7 +27,7 @@ void bind_mold(py::module_& m) {
           const Mold mold = make_mold(design.finger, options);
           report = out ? write_mold(mold, *out) : mold_report(mold);
         }
-        return py::module_::import("json").attr("loads")(report.dump());
+        return python_value(report);
       },
       py::arg("design"), py::arg("out") = py::none(), py::arg("wall_m") = MoldOptions{}.wall,
       py::arg("clearance_m") = MoldOptions{}.clearance,

@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "interrupt.hpp"
+#include "json_value.hpp"
 #include "softdrone/geometry/study_design.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/metrics/fem_reach.hpp"
@@ -118,10 +119,7 @@ void bind_reach(py::module_& m) {
           },
           "(S, 3) rad, equivalent joint angles, closing positive")
       .def(
-          "to_json",
-          [](const FemReachResult& r) {
-            return py::module_::import("json").attr("loads")(fem_reach_json(r).dump());
-          },
+          "to_json", [](const FemReachResult& r) { return python_value(fem_reach_json(r)); },
           "The `fem` object of `softdrone reach --model fem --json` (degrees where it says so)");
   m.def(
       "reach",

@@ -10,6 +10,8 @@
 
 #include "bindings.hpp"
 #include "interrupt.hpp"
+#include "json_value.hpp"
+#include "rom_handle.hpp"
 #include "scene_state.hpp"
 #include "softdrone/fem/equilibrium_output.hpp"
 #include "softdrone/io/input_error.hpp"
@@ -49,35 +51,67 @@ Eigen::Isometry3d pose_from(const std::optional<Eigen::Matrix4d>& pose,
   return x;
 }
 
+// The answer of the full model (SOLVER's last solve) into E.
+void full_answer(const std::shared_ptr<SceneState>& state, const Eigen::VectorXd& l,
+                 const Eigen::Isometry3d& pose, const Eigen::Vector3d& acceleration,
+                 const std::optional<Eigen::MatrixXd>& warm_start, Equilibrium& e) {
+  EquilibriumSolver& solver = *state->solver;
+  solver.set_body_acceleration(acceleration);
+  e.summary = run_interruptible([&](std::function<bool()> cancel) {
+    const CancelHook hook(solver, std::move(cancel));
+    return solver.solve(l, pose, warm_start ? &*warm_start : nullptr);
+  });
+  e.positions = solver.positions();
+  e.tendon_tensions = solver.tendon_tensions();
+}
+
+// The answer of ROM's reduced scene into E, with its certificate (`solve --rom`).
+void reduced_answer(const std::shared_ptr<SceneState>& state, const RomHandle& rom,
+                    const Eigen::VectorXd& l, const Eigen::Isometry3d& pose,
+                    const Eigen::Vector3d& acceleration, Equilibrium& e) {
+  std::vector<RomCertificate> certificates;
+  bool extrapolated = false;
+  e.summary = run_interruptible([&](std::function<bool()>) {  // milliseconds: nothing to poll
+    ReducedScene& reduced = state->reduced_scene(rom);
+    reduced.set_body_acceleration(acceleration);
+    const SolveSummary s = reduced.solve(l, pose);
+    e.positions = reduced.positions();
+    e.tendon_tensions = reduced.tendon_tensions();
+    certificates = reduced.certificates();
+    extrapolated = reduced.extrapolated();
+    return s;
+  });
+  e.rom = rom_report(rom, certificates, extrapolated);
+}
+
 Equilibrium solve(const std::shared_ptr<SceneState>& state,
                   std::optional<Eigen::VectorXd> rest_lengths,
                   std::optional<Eigen::Vector3d> body_acceleration,
                   std::optional<Eigen::Matrix4d> base_pose,
-                  std::optional<Eigen::MatrixXd> warm_start) {
-  EquilibriumSolver& solver = *state->solver;
+                  std::optional<Eigen::MatrixXd> warm_start, std::optional<RomArgument> rom) {
+  const EquilibriumSolver& solver = *state->solver;
   const Eigen::VectorXd l = rest_lengths ? *rest_lengths : state->scene.rest_lengths;
   if (l.size() != solver.num_groups())
     throw InputError("", "rest_lengths",
                      "expected " + std::to_string(solver.num_groups()) + " rest lengths (m), got " +
                          std::to_string(l.size()));
+  if (rom && warm_start)
+    throw InputError("", "warm_start",
+                     "the reduced model starts from its own last answer; give no warm_start");
   const Eigen::Isometry3d pose = pose_from(base_pose, state->scene.base_pose);
-  solver.set_body_acceleration(body_acceleration ? *body_acceleration
-                                                 : state->scene.body_acceleration);
+  const Eigen::Vector3d a = body_acceleration ? *body_acceleration : state->scene.body_acceleration;
   Equilibrium e;
   e.state = state;
   e.rest_lengths = l;
-  e.summary = run_interruptible([&](std::function<bool()> cancel) {
-    const CancelHook hook(solver, std::move(cancel));
-    return solver.solve(l, pose, warm_start ? &*warm_start : nullptr);
-  });
+  if (rom) {
+    reduced_answer(state, *rom_handle(*rom), l, pose, a, e);
+  } else {
+    full_answer(state, l, pose, a, warm_start, e);
+  }
   e.solve = ++state->solves;
-  e.positions = solver.positions();
   const std::vector<int> tips = solver.fingertips();
   e.fingertip_nodes = tips;
-  e.fingertips.resize(static_cast<Eigen::Index>(tips.size()), 3);
-  for (std::size_t i = 0; i < tips.size(); ++i)
-    e.fingertips.row(static_cast<Eigen::Index>(i)) = e.positions.row(tips[i]);
-  e.tendon_tensions = solver.tendon_tensions();
+  e.fingertips = solver.fingertip_positions(e.positions);
   return e;
 }
 
@@ -89,6 +123,17 @@ void bind_equilibrium(py::module_& m) {
           "factorization_failed, inverted_input, stalled, time_limit, cancelled")
       .def_property_readonly("converged",
                              [](const Equilibrium& e) { return e.summary.converged(); })
+      .def_property_readonly(
+          "model", [](const Equilibrium& e) { return e.rom ? "rom" : "fem"; },
+          "fem (the full model) or rom (a reduced answer)")
+      .def_property_readonly(
+          "rom",
+          [](const Equilibrium& e) -> py::object {
+            return e.rom ? python_value(*e.rom) : py::none();
+          },
+          "a reduced answer's report (dict, as `softdrone solve --rom --json`'s rom: file, "
+          "certificate_residual, certificate_min_volume_ratio, extrapolated, modes, "
+          "sampled_elements); None for the full model")
       .def_property_readonly(
           "iterations", [](const Equilibrium& e) { return e.summary.iterations; },
           "Newton iterations (all bodies' worst)")
@@ -172,11 +217,13 @@ void bind_scene(py::module_& m) {
           "rest nodes (N, 3) float64, m, base frame, assembled")
       .def("solve", &solve, py::arg("rest_lengths") = py::none(),
            py::arg("body_acceleration") = py::none(), py::arg("base_pose") = py::none(),
-           py::arg("warm_start") = py::none(),
+           py::arg("warm_start") = py::none(), py::arg("rom") = py::none(),
            "Equilibrium for REST_LENGTHS ((G,), m; default the scene's) with the base "
            "accelerating at BODY_ACCELERATION ((3,), m/s^2, world; default the scene's), the "
            "base at BASE_POSE (4 x 4, world from base; default the scene's), from WARM_START "
-           "((N, 3), m; default rest). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+           "((N, 3), m; default rest); on the reduced model ROM (a ReducedModel or a ROM file) if "
+           "given, certified by the full model. Releases the GIL; Ctrl-C raises "
+           "KeyboardInterrupt.");
 }
 
 }  // namespace softdrone::python

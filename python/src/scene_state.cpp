@@ -29,16 +29,31 @@ CancelHook::~CancelHook() {
   m_solver.set_options(options);
 }
 
+ReducedScene& SceneState::reduced_scene(const RomHandle& rom) {
+  if (!reduced || reduced_model != rom.model) {
+    reduced.reset();
+    reduced = std::make_unique<ReducedScene>(scene, *rom.model);
+    reduced_model = rom.model;
+  }
+  return *reduced;
+}
+
 Eigen::MatrixXd actuator_jacobian(const Equilibrium& e) {
   require_current(e, "actuator_jacobian");
   const pybind11::gil_scoped_release release;
+  if (e.rom) return e.state->reduced->actuator_jacobian();
   return e.state->solver->actuator_jacobian();
 }
 
 void save_equilibrium(const Equilibrium& e, const std::filesystem::path& path) {
   require_current(e, "save");
   const pybind11::gil_scoped_release release;
-  write_equilibrium_hdf5(path, *e.state->solver, e.rest_lengths);
+  if (e.rom) {
+    write_equilibrium_hdf5(path, *e.state->solver, e.rest_lengths,
+                           {e.positions, e.tendon_tensions, e.summary, false});
+  } else {
+    write_equilibrium_hdf5(path, *e.state->solver, e.rest_lengths);
+  }
 }
 
 }  // namespace softdrone::python

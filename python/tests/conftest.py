@@ -37,10 +37,12 @@ def cli_input_error(*args):
 
 
 def write_design2_scene(directory, name="scene.json", fingers=(0,), edge_length_m=0.012, element_order=1,
-                        rest_lengths=(0.19, 0.19, 0.208, 0.208), **extra):
-    """A Design 2 scene (as tests/support/design_scene.hpp) in DIRECTORY; EXTRA: top-level keys."""
+                        rest_lengths=(0.19, 0.19, 0.208, 0.208), mesh_keys=None, **extra):
+    """A Design 2 scene (as tests/support/design_scene.hpp) in DIRECTORY; MESH_KEYS: more keys of
+    its mesh object; EXTRA: top-level keys."""
     scene = {
-        "mesh": {"design": str(DESIGN2), "fingers": list(fingers), "edge_length_m": edge_length_m},
+        "mesh": {"design": str(DESIGN2), "fingers": list(fingers), "edge_length_m": edge_length_m,
+                 **(mesh_keys or {})},
         "element_order": element_order,
         "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
         "pins": "mount", "pin_stiffness": 1.0e6,

@@ -52,3 +52,17 @@ def test_ctrl_c_interrupts_an_ik(tmp_path):
     thread.join()
     assert sent, "the IK ended before the signal was sent"
     assert stopped - sent[0] < 1.0
+
+
+def test_ctrl_c_interrupts_a_rom_training_and_writes_nothing(tmp_path):
+    scene = softdrone.Scene.load(write_design2_scene(tmp_path, fingers=(0, 2)))
+    out = tmp_path / "finger.rom.h5"
+    sent = []
+    thread = interrupt_after(0.5, sent)
+    with pytest.raises(KeyboardInterrupt):
+        softdrone.train_rom(scene, out, samples=64, validation=4)
+    stopped = time.monotonic()
+    thread.join()
+    assert sent, "the training ended before the signal was sent"
+    assert stopped - sent[0] < 1.0
+    assert not out.exists()

@@ -6,6 +6,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
+#include "interrupt.hpp"
 #include "softdrone/control/simulation_spec.hpp"
 
 namespace softdrone::python {
@@ -20,12 +21,18 @@ py::array_t<T> column(const std::vector<T>& v) {
   return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
+// Every run of the file; Ctrl-C stops at the next control step (SimulationConfig::cancel).
 std::vector<R> simulate_file(const std::filesystem::path& path) {
   const SimulationSpec spec = load_simulation_spec(path);
-  const py::gil_scoped_release release;  // not interruptible (the FEM load has its own solver)
-  std::vector<R> runs;
-  for (const SimulationConfig& c : simulation_runs(spec)) runs.push_back(simulate(c));
-  return runs;
+  return run_interruptible([&](const std::function<bool()>& cancel) {
+    std::vector<R> runs;
+    for (SimulationConfig c : simulation_runs(spec)) {
+      c.cancel = cancel;
+      runs.push_back(simulate(c));
+      if (runs.back().status == SimulationStatus::cancelled) break;
+    }
+    return runs;
+  });
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 """Ctrl-C during a long solve: KeyboardInterrupt within a second, and the scene and the process
 stay usable."""
+import json
 import os
 import signal
 import threading
@@ -8,7 +9,7 @@ import time
 import pytest
 
 import softdrone
-from conftest import write_design2_scene
+from conftest import SOURCE_DIR, write_design2_scene
 
 
 def interrupt_after(seconds, sent):
@@ -66,3 +67,20 @@ def test_ctrl_c_interrupts_a_rom_training_and_writes_nothing(tmp_path):
     assert sent, "the training ended before the signal was sent"
     assert stopped - sent[0] < 1.0
     assert not out.exists()
+
+
+def test_ctrl_c_interrupts_a_simulation(tmp_path):
+    # The shipped Lee et al. case 1 flight held for an hour of simulated time: seconds of RK4.
+    spec = json.loads((SOURCE_DIR / "studies" / "sim_lee2010_case1.json").read_text())
+    spec.update(duration=3600.0, control_rate_hz=50)
+    spec.pop("output", None)
+    path = tmp_path / "long_flight.json"
+    path.write_text(json.dumps(spec))
+    sent = []
+    thread = interrupt_after(0.5, sent)
+    with pytest.raises(KeyboardInterrupt):
+        softdrone.simulate(path)
+    stopped = time.monotonic()
+    thread.join()
+    assert sent, "the simulation ended before the signal was sent"
+    assert stopped - sent[0] < 1.0

@@ -11,7 +11,15 @@
 namespace softdrone {
 
 const char* to_string(SimulationStatus status) {
-  return status == SimulationStatus::diverged ? "diverged" : "ok";
+  switch (status) {
+    case SimulationStatus::ok:
+      return "ok";
+    case SimulationStatus::diverged:
+      return "diverged";
+    case SimulationStatus::cancelled:
+      return "cancelled";
+  }
+  return "unknown";
 }
 
 LoadModel point_mass_load(double mass, const Eigen::Vector3d& c) {
@@ -301,6 +309,10 @@ SimulationResult ClosedLoop::run() {
       break;
     }
     if (k == m_steps.ticks) break;
+    if (m_cfg.cancel && m_cfg.cancel()) {
+      m_res.status = SimulationStatus::cancelled;
+      break;
+    }
     const BodyInputs u = held_inputs(cmd, t, s);
     advance(t, s, u);
     if (m_cfg.controller == ControllerType::adaptive) m_adaptive.adapt(out, m_steps.period);

@@ -75,10 +75,11 @@ struct SimulationConfig {
   std::function<FlatReference(double)> reference;
   LoadModel load;
   double divergence_limit = 1e3;  // m: |e_p| beyond this stops the run as diverged
+  std::function<bool()> cancel;   // polled every control step; true ends the run as cancelled
 };
 
 // diverged: |e_p| left cfg.divergence_limit (or stopped being finite).
-enum class SimulationStatus { ok, diverged };
+enum class SimulationStatus { ok, diverged, cancelled };
 const char* to_string(SimulationStatus status);
 
 struct SimulationResult {

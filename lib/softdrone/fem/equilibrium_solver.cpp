@@ -1,63 +1,16 @@
 #include "softdrone/fem/equilibrium_solver.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <optional>
 #include <string>
-#include <thread>
 
-#include "softdrone/fem/serial_openmp_scope.hpp"
+#include "softdrone/fem/parallel_bodies.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 
 namespace softdrone {
-namespace {
-
-// Runs TASK(b) for every body b and rethrows the first body's exception. Bodies are independent
-// problems: with several bodies and no enclosing parallel region they run on worker threads of
-// their own (as many as OpenMP would use), each running its OpenMP regions serially, so the
-// cores go to whole bodies and no thread waits at a nested barrier. Inside an enclosing region
-// (a study evaluating designs in parallel) they run one after the other on the caller. The
-// arithmetic of a body is the same either way: results do not depend on the thread count.
-template <typename Task>
-void for_each_body(int bodies, const Task& task) {
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(bodies));
-  auto run = [&](int b) {
-    try {
-      task(b);
-    } catch (...) {
-      errors[static_cast<std::size_t>(b)] = std::current_exception();
-    }
-  };
-  const int workers = omp_in_parallel() ? 1 : std::min(bodies, omp_get_max_threads());
-  if (workers <= 1) {
-    // Nested in any region (a study's designs in parallel, or its num_threads(1) region), the
-    // solve's own regions would be nested teams, which libgomp starts afresh every time: run
-    // them on this thread instead. At the top level a single body keeps its parallel assembly.
-    std::optional<SerialOpenMpScope> serial;
-    if (omp_get_level() > 0) serial.emplace();
-    for (int b = 0; b < bodies; ++b) run(b);
-  } else {
-    std::atomic<int> next{0};
-    auto work = [&] {
-      const SerialOpenMpScope serial;
-      for (int b = next++; b < bodies; b = next++) run(b);
-    };
-    std::vector<std::thread> threads;
-    for (int w = 1; w < workers; ++w) threads.emplace_back(work);
-    work();
-    for (std::thread& t : threads) t.join();
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
-}  // namespace
 
 EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
     : m_num_groups(scene.num_groups),
@@ -138,7 +91,7 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
   m_group_of.assign(m_models.size(), nullptr);
   std::vector<SolveSummary> kept_summaries(kept.size());
   const int alone = num_bodies();
-  for_each_body(alone + static_cast<int>(kept.size()), [&](int unit) {
+  for_each_body(alone + static_cast<int>(kept.size()), [&](int unit, int) {
     if (unit >= alone) {
       const auto g = static_cast<std::size_t>(unit - alone);
       kept_summaries[g] = solve_group(kept[g], loads, Eigen::VectorXd(), warm, deadline);
@@ -170,7 +123,7 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     const Eigen::VectorXd so_far = assembled_positions();
     std::vector<SolveSummary> summaries(groups.size());
     for (const std::vector<int>& bodies : groups) m_groups[bodies];  // made before the threads
-    for_each_body(static_cast<int>(groups.size()), [&](int g) {
+    for_each_body(static_cast<int>(groups.size()), [&](int g, int) {
       summaries[static_cast<std::size_t>(g)] =
           solve_group(groups[static_cast<std::size_t>(g)], loads, so_far, warm, deadline);
     });
@@ -181,19 +134,7 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
       }
     m_in_contact = !groups.empty() || !kept.empty();
   }
-  SolveSummary total;
-  total.status = SolveStatus::converged;
-  for (const SolveSummary& s : m_body_summaries) {
-    if (!s.converged() && total.converged()) total.status = s.status;
-    total.residual = std::max(total.residual, s.residual);
-    total.load_scale = std::max(total.load_scale, s.load_scale);
-    total.iterations = std::max(total.iterations, s.iterations);
-    total.projected_iterations = std::max(total.projected_iterations, s.projected_iterations);
-    total.factorizations += s.factorizations;  // the cost: summed over bodies
-    total.pcg_iterations += s.pcg_iterations;
-    total.continuation_steps += s.continuation_steps;
-    total.rejected_steps += s.rejected_steps;
-  }
+  SolveSummary total = combine_body_summaries(m_body_summaries);
   total.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_summary = total;
@@ -391,7 +332,7 @@ Eigen::MatrixXd EquilibriumSolver::fingertip_positions(const Eigen::MatrixXd& po
 Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
   Eigen::MatrixXd j(3 * num_nodes(), m_num_groups);
   // A body alone, or a group of touching bodies for its first body (the coupled Hessian).
-  for_each_body(num_bodies(), [&](int b) {
+  for_each_body(num_bodies(), [&](int b, int) {
     const ContactGroup* g = group_of(b);
     if (!g) {
       j.middleRows(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
@@ -427,7 +368,7 @@ Eigen::VectorXd EquilibriumSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy
     throw InputError("dC/dY: expected " + std::to_string(3 * num_nodes()) + " entries, got " +
                      std::to_string(dc_dy.size()));
   std::vector<Eigen::VectorXd> per_body(m_models.size(), Eigen::VectorXd::Zero(m_num_groups));
-  for_each_body(num_bodies(), [&](int b) {
+  for_each_body(num_bodies(), [&](int b, int) {
     const ContactGroup* g = group_of(b);
     if (!g) {
       per_body[static_cast<std::size_t>(b)] =

@@ -334,6 +334,11 @@ Eigen::MatrixXd NewtonLoop::solve_at_solution(const Eigen::MatrixXd& rhs) {
   return m_solver->solve(rhs);
 }
 
+Eigen::MatrixXd NewtonLoop::solve_with_last_factor(const Eigen::MatrixXd& rhs) const {
+  if (m_factor == FactorState::none || !m_solver) return {};
+  return m_solver->solve(rhs);
+}
+
 void NewtonLoop::factorise_at_solution() {
   if (m_factor == FactorState::exact_at_solution) return;
   if (!m_h_at_solution) assemble_hessian(false);

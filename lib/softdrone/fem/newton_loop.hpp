@@ -119,6 +119,9 @@ class NewtonLoop {
   // factor to 1e-12, or a factorisation of H (which also proves H positive definite). Throws
   // ComputationError if the last solve did not converge or H is not positive definite.
   Eigen::MatrixXd solve_at_solution(const Eigen::MatrixXd& rhs);
+  // H_k^-1 RHS with the factor of the last Newton iteration (of a Hessian near the solution,
+  // perhaps PSD-projected or shifted): for predictors, not sensitivities. Empty if there is none.
+  Eigen::MatrixXd solve_with_last_factor(const Eigen::MatrixXd& rhs) const;
 
  private:
   enum class FactorState { none, lagged, exact_at_solution };

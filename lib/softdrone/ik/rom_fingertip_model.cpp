@@ -48,10 +48,12 @@ Eigen::MatrixXd RomFingertipModel::fingertip_jacobian() {
   if (m_jacobian.size() > 0) return m_jacobian;
   m_jacobian = Eigen::MatrixXd::Zero(3 * num_fingertips(), m_num_groups);
   for (int b = 0; b < num_fingertips(); ++b) {
-    const Eigen::MatrixXd j = m_scene.finger_jacobian(b);  // finger frame, local lengths
+    // Only the fingertip rows of dy/dl = Phi dq/dl (finger frame, local lengths).
+    const Eigen::MatrixXd dq = m_scene.finger_coordinate_jacobian(b);
+    const RowMatrixXd& phi = m_scene.finger().problem().basis();
     const std::vector<int>& tips = m_tip_nodes[static_cast<std::size_t>(b)];
-    Eigen::MatrixXd tip = Eigen::MatrixXd::Zero(3, j.cols());
-    for (int n : tips) tip += j.middleRows<3>(3 * n);
+    Eigen::MatrixXd tip = Eigen::MatrixXd::Zero(3, dq.cols());
+    for (int n : tips) tip.noalias() += phi.middleRows<3>(3 * n) * dq;
     tip = m_scene.placement(b).linear() * tip / static_cast<double>(tips.size());
     for (std::size_t k = 0; k < m_scene.groups(b).size(); ++k)
       m_jacobian.block(3 * b, m_scene.groups(b)[k], 3, 1) += tip.col(static_cast<Eigen::Index>(k));

@@ -197,12 +197,50 @@ double HyperReducedProblem::pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd*
   return e;
 }
 
+Eigen::VectorXd HyperReducedProblem::current_loads() const {
+  const Eigen::VectorXd& l = m_model.rest_lengths();
+  Eigen::VectorXd loads(l.size() + 3);
+  loads << l, m_model.gravity_energy().gravity();
+  return loads;
+}
+
 double HyperReducedProblem::energy(const Eigen::VectorXd& q) const {
-  return evaluate(q, nullptr, nullptr, false);
+  m_cached.q = q;
+  m_cached.loads = current_loads();
+  m_cached.energy = evaluate(q, &m_cached.g, nullptr, false);
+  m_cached.magnitude = m_magnitude;
+  return m_cached.energy;
 }
 
 double HyperReducedProblem::gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
+  if (q.size() == m_cached.q.size() && q == m_cached.q && current_loads() == m_cached.loads) {
+    g = m_cached.g;
+    m_magnitude = m_cached.magnitude;
+    return m_cached.energy;
+  }
   return evaluate(q, &g, nullptr, false);
+}
+
+Eigen::MatrixXd HyperReducedProblem::rest_length_mixed_derivative(const Eigen::VectorXd& q) const {
+  update_positions(q);
+  const TendonEnergy& tendons = m_model.tendon_energy();
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(num_dofs(), m_model.num_groups());
+  Eigen::VectorXd x, dgamma;
+  for (int t = 0; t < tendons.num_elements(); ++t) {
+    const auto nodes = tendons.element_nodes(t);
+    x.resize(static_cast<Eigen::Index>(3 * nodes.size()));
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      x.segment<3>(3 * static_cast<Eigen::Index>(a)) = m_y.segment<3>(3 * nodes[a]);
+    dgamma.resize(x.size());
+    tendons.length_gradient(t, x.data(), dgamma.data());
+    // dE/dY = sigma dgamma/dY and dgamma/dl = -1, so d2E/dY dl = -dsigma/dgamma dgamma/dY.
+    const double slope = tendons.law(t, x.data()).tension_derivative;
+    const int g = m_model.body().tendons[static_cast<std::size_t>(t)].group;
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      b.col(g).noalias() -= slope * (m_basis.middleRows<3>(3 * nodes[a]).transpose() *
+                                     dgamma.segment<3>(3 * static_cast<Eigen::Index>(a)));
+  }
+  return b;
 }
 
 void HyperReducedProblem::hessian(const Eigen::VectorXd& q, bool project_psd, bool /*low_rank*/,

@@ -38,6 +38,9 @@ class HyperReducedProblem final : public NewtonProblem {
   // The least-squares coordinates Phi^T (y - x) of Y (Phi orthonormal).
   Eigen::VectorXd project(const Eigen::VectorXd& y) const;
   const RowMatrixXd& basis() const { return m_basis; }
+  // Phi^T d2E/dY dl (r by the model's groups) at Q: the tendons' mixed derivative (6.20),
+  // reduced on their via nodes.
+  Eigen::MatrixXd rest_length_mixed_derivative(const Eigen::VectorXd& q) const;
   // Nodes the hyper-reduced terms touch (ascending).
   const std::vector<int>& evaluated_nodes() const { return m_nodes; }
 
@@ -77,6 +80,15 @@ class HyperReducedProblem final : public NewtonProblem {
   mutable Eigen::VectorXd m_y;  // 3N, current at m_nodes only
   mutable std::vector<int> m_active;
   mutable double m_magnitude = 0.0;
+  // The line search's energy() also computes the gradient there, for the gradient() the loop
+  // asks for at the accepted point next (same Q, same loads: see m_cached_loads).
+  struct Cached {
+    Eigen::VectorXd q, g;
+    double energy = 0.0, magnitude = 0.0;
+    Eigen::VectorXd loads;  // the model's rest lengths and effective gravity at the time
+  };
+  mutable Cached m_cached;
+  Eigen::VectorXd current_loads() const;
 };
 
 }  // namespace softdrone

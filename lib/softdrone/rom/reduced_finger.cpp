@@ -24,7 +24,9 @@ ReducedFinger::ReducedFinger(FemBody finger_body, const Material& material, doub
   m_model = std::make_unique<FemModel>(std::move(finger_body), material, pin_stiffness, groups,
                                        self_contact);
   m_problem = std::make_unique<HyperReducedProblem>(*m_model, m_rom.basis, m_rom.sample);
-  // Plain Newton: an r by r factorisation costs less than the CG with a lagged one.
+  // Plain Newton: an r by r factorisation costs less than the CG with a lagged one. (Modified
+  // Newton, the last factor kept while it contracts the residual by 4x, took four times the
+  // iterations and twice the time: the reduced Hessian costs only about five gradients.)
   NewtonOptions reduced = options;
   reduced.reuse_factorization = false;
   m_loop = std::make_unique<NewtonLoop>(*m_problem, reduced,
@@ -64,9 +66,9 @@ SolveSummary ReducedFinger::solve(const Eigen::VectorXd& lengths, const Eigen::V
   return m_loop->solve(start);
 }
 
-Eigen::MatrixXd ReducedFinger::actuator_jacobian(const Eigen::VectorXd& lengths,
-                                                 const Eigen::Vector3d& g_finger,
-                                                 const Eigen::VectorXd& q) {
+Eigen::MatrixXd ReducedFinger::coordinate_jacobian(const Eigen::VectorXd& lengths,
+                                                   const Eigen::Vector3d& g_finger,
+                                                   const Eigen::VectorXd& q) {
   set_loads(lengths, g_finger);
   LowRankHessian h;
   m_problem->hessian(q, false, false, h);
@@ -74,9 +76,24 @@ Eigen::MatrixXd ReducedFinger::actuator_jacobian(const Eigen::VectorXd& lengths,
   if (llt.info() != Eigen::Success)
     throw ComputationError(
         "reduced actuator Jacobian: the reduced Hessian is not positive definite");
-  const Eigen::MatrixXd mixed = m_model->rest_length_mixed_derivative(m_problem->reconstruct(q));
-  const Eigen::MatrixXd dq = -llt.solve(m_problem->basis().transpose() * mixed);
-  return m_problem->basis() * dq;
+  return -llt.solve(m_problem->rest_length_mixed_derivative(q));
+}
+
+Eigen::MatrixXd ReducedFinger::actuator_jacobian(const Eigen::VectorXd& lengths,
+                                                 const Eigen::Vector3d& g_finger,
+                                                 const Eigen::VectorXd& q) {
+  return m_problem->basis() * coordinate_jacobian(lengths, g_finger, q);
+}
+
+Eigen::MatrixXd ReducedFinger::coordinate_tangent() const {
+  // The factor must be this solve's own (one of another body or solve would make the result
+  // depend on which finger solved what).
+  const SolveSummary& s = m_loop->summary();
+  if (!s.converged() || s.iterations == 0) return {};
+  const Eigen::MatrixXd dq =
+      m_loop->solve_with_last_factor(m_problem->rest_length_mixed_derivative(coordinates()));
+  if (dq.size() == 0 || !dq.allFinite()) return {};
+  return -dq;
 }
 
 RomCertificate ReducedFinger::certificate() const {

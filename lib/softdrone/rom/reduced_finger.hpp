@@ -43,6 +43,13 @@ class ReducedFinger {
   // the reduced Hessian. ComputationError if H_r is not positive definite.
   Eigen::MatrixXd actuator_jacobian(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger,
                                     const Eigen::VectorXd& q);
+  // dq/dl (r by #lengths) of the same: actuator_jacobian() is basis() times it.
+  Eigen::MatrixXd coordinate_jacobian(const Eigen::VectorXd& lengths,
+                                      const Eigen::Vector3d& g_finger, const Eigen::VectorXd& q);
+  // dq/dl (r by #lengths) at the last answer from its last Newton factor, for predicting the
+  // start of a solve at nearby lengths; empty if the last solve did not converge or took no
+  // iteration.
+  Eigen::MatrixXd coordinate_tangent() const;
   // The training state nearest to LENGTHS and G_FINGER (in units of the box's extent).
   Eigen::VectorXd nearest_training_state(const Eigen::VectorXd& lengths,
                                          const Eigen::Vector3d& g_finger) const;

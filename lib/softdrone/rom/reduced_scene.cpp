@@ -1,8 +1,10 @@
 #include "softdrone/rom/reduced_scene.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 
+#include "softdrone/fem/parallel_bodies.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
 
@@ -15,9 +17,12 @@ ReducedScene::ReducedScene(const FemScene& scene, ReducedModel rom)
   if (scene.bodies.empty()) throw InputError("reduced scene: the scene has no body");
   // The finger checks body 0's fingerprint against the model's; the others must match it too.
   const std::string trained = rom.fingerprint;
-  m_finger = std::make_unique<ReducedFinger>(finger_frame_body(scene.bodies.front()),
-                                             scene.material, scene.pin_stiffness,
-                                             scene.self_contact, std::move(rom), scene.solver);
+  m_make_finger = [finger = finger_frame_body(scene.bodies.front()), material = scene.material,
+                   pins = scene.pin_stiffness, contact = scene.self_contact, rom = std::move(rom),
+                   options = scene.solver] {
+    return std::make_unique<ReducedFinger>(finger, material, pins, contact, rom, options);
+  };
+  m_fingers.push_back(m_make_finger());
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const FemBody& body = scene.bodies[b];
     if (b > 0) {
@@ -29,59 +34,95 @@ ReducedScene::ReducedScene(const FemScene& scene, ReducedModel rom)
     }
     m_bodies.push_back({scene_groups(body), body.frame, body.fingertips});
   }
+  m_body_extrapolated.assign(m_bodies.size(), 0);
+}
+
+void ReducedScene::add_fingers(int workers) {
+  while (static_cast<int>(m_fingers.size()) < workers) m_fingers.push_back(m_make_finger());
+}
+
+SolveSummary ReducedScene::solve_body(Body& b, ReducedFinger& finger,
+                                      const Eigen::VectorXd& rest_lengths,
+                                      const Eigen::Vector3d& g_base,
+                                      const Eigen::Isometry3d& base_pose) {
+  Eigen::VectorXd lengths(static_cast<Eigen::Index>(b.groups.size()));
+  for (std::size_t k = 0; k < b.groups.size(); ++k) {
+    if (b.groups[k] < 0 || b.groups[k] >= rest_lengths.size())
+      throw InputError("reduced scene: expected " + std::to_string(b.groups[k] + 1) +
+                       " or more rest lengths, got " + std::to_string(rest_lengths.size()));
+    lengths[static_cast<Eigen::Index>(k)] = rest_lengths[b.groups[k]];
+  }
+  const Eigen::Vector3d g_finger = b.frame.linear().transpose() * g_base;
+  // From the last answer moved along its tangent to the new lengths, else from the last answer,
+  // else from the nearest training state.
+  SolveSummary s;
+  bool solved = false;
+  if (b.q.size() > 0 && b.dq_dl.cols() == lengths.size()) {
+    const Eigen::VectorXd predicted = b.q + b.dq_dl * (lengths - b.lengths);
+    s = finger.solve(lengths, g_finger, g_base, &predicted);
+    solved = s.status != SolveStatus::inverted_input;
+  }
+  if (!solved && b.q.size() > 0) {
+    s = finger.solve(lengths, g_finger, g_base, &b.q);
+    solved = s.status != SolveStatus::inverted_input;  // else a stale warm start
+  }
+  if (!solved) s = finger.solve(lengths, g_finger, g_base);
+  b.q = finger.coordinates();
+  // A solve that took no step keeps the tangent of the state it started (and ended) at.
+  if (Eigen::MatrixXd tangent = finger.coordinate_tangent(); tangent.size() > 0)
+    b.dq_dl = std::move(tangent);
+  else if (!s.converged() || s.iterations > 0)
+    b.dq_dl.resize(0, 0);
+  b.y = finger.positions();
+  b.placement = base_pose * b.frame;
+  b.tensions = finger.model().tendon_tensions(b.y);
+  b.lengths = lengths;
+  b.g_finger = g_finger;
+  return s;
 }
 
 SolveSummary ReducedScene::solve(const Eigen::VectorXd& rest_lengths,
                                  const Eigen::Isometry3d& base_pose) {
   const auto start = std::chrono::steady_clock::now();
-  m_summary = SolveSummary{};
-  m_summary.status = SolveStatus::converged;
   m_certificates.clear();
-  m_extrapolated = false;
   const Eigen::Vector3d g_base = base_pose.linear().transpose() * (m_gravity - m_acceleration);
-  for (Body& b : m_bodies) {
-    Eigen::VectorXd lengths(static_cast<Eigen::Index>(b.groups.size()));
-    for (std::size_t k = 0; k < b.groups.size(); ++k) {
-      if (b.groups[k] < 0 || b.groups[k] >= rest_lengths.size())
-        throw InputError("reduced scene: expected " + std::to_string(b.groups[k] + 1) +
-                         " or more rest lengths, got " + std::to_string(rest_lengths.size()));
-      lengths[static_cast<Eigen::Index>(k)] = rest_lengths[b.groups[k]];
-    }
-    const Eigen::Vector3d g_finger = b.frame.linear().transpose() * g_base;
-    SolveSummary s = m_finger->solve(lengths, g_finger, g_base, b.q.size() ? &b.q : nullptr);
-    if (s.status == SolveStatus::inverted_input && b.q.size())  // a stale warm start
-      s = m_finger->solve(lengths, g_finger, g_base);
-    b.q = m_finger->coordinates();
-    b.y = m_finger->positions();
-    b.placement = base_pose * b.frame;
-    b.tensions = m_finger->model().tendon_tensions(b.y);
-    b.lengths = lengths;
-    b.g_finger = g_finger;
-    m_extrapolated = m_extrapolated || m_finger->extrapolated();
-    if (!s.converged()) m_summary.status = s.status;
-    m_summary.residual = std::max(m_summary.residual, s.residual);
-    m_summary.load_scale = std::max(m_summary.load_scale, s.load_scale);
-    m_summary.iterations += s.iterations;
-    m_summary.projected_iterations += s.projected_iterations;
-    m_summary.factorizations += s.factorizations;
-    m_summary.pcg_iterations += s.pcg_iterations;
-  }
+  add_fingers(body_workers(num_bodies()));
+  std::vector<SolveSummary> summaries(m_bodies.size());
+  for_each_body(num_bodies(), [&](int b, int worker) {
+    ReducedFinger& finger = *m_fingers[static_cast<std::size_t>(worker)];
+    const auto k = static_cast<std::size_t>(b);
+    summaries[k] = solve_body(m_bodies[k], finger, rest_lengths, g_base, base_pose);
+    m_body_extrapolated[k] = finger.extrapolated() ? 1 : 0;
+  });
+  m_extrapolated = std::find(m_body_extrapolated.begin(), m_body_extrapolated.end(), 1) !=
+                   m_body_extrapolated.end();
+  m_summary = combine_body_summaries(summaries);
   m_summary.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return m_summary;
 }
 
 const std::vector<RomCertificate>& ReducedScene::certificates() {
-  if (m_certificates.empty())
-    for (Body& b : m_bodies)
-      if (b.y.size() > 0)
-        m_certificates.push_back(m_finger->certificate(b.lengths, b.g_finger, b.y));
+  if (!m_certificates.empty() || m_bodies.front().y.size() == 0) return m_certificates;
+  add_fingers(body_workers(num_bodies()));
+  std::vector<RomCertificate> certificates(m_bodies.size());
+  for_each_body(num_bodies(), [&](int b, int worker) {
+    const Body& x = body(b);
+    certificates[static_cast<std::size_t>(b)] =
+        m_fingers[static_cast<std::size_t>(worker)]->certificate(x.lengths, x.g_finger, x.y);
+  });
+  m_certificates = std::move(certificates);
   return m_certificates;
 }
 
 Eigen::MatrixXd ReducedScene::finger_jacobian(int b) {
   const Body& x = body(b);
-  return m_finger->actuator_jacobian(x.lengths, x.g_finger, x.q);
+  return m_fingers.front()->actuator_jacobian(x.lengths, x.g_finger, x.q);
+}
+
+Eigen::MatrixXd ReducedScene::finger_coordinate_jacobian(int b) {
+  const Body& x = body(b);
+  return m_fingers.front()->coordinate_jacobian(x.lengths, x.g_finger, x.q);
 }
 
 Eigen::MatrixXd ReducedScene::actuator_jacobian() {

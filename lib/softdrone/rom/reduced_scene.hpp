@@ -2,11 +2,13 @@
 // Every finger of a scene on one reduced model (reduced_finger.hpp): the bodies must be copies
 // of the finger the model was trained on. Each copy's loads are mapped into the finger frame
 // (effective gravity g_f = (X F_b)^T (g - a), its own rest lengths by its tendon groups), each
-// is solved from its previous answer (or the nearest training state), and the answers are
-// placed back by X F_b. Contact between fingers is not part of the reduced model: the full
-// EquilibriumSolver has it.
+// is solved from its previous answer moved along its tangent dq/dl to the new lengths (or the
+// nearest training state), and the answers are placed back by X F_b. The fingers are solved
+// side by side (parallel_bodies.hpp), one ReducedFinger per worker. Contact between fingers is
+// not part of the reduced model: the full EquilibriumSolver has it.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -24,7 +26,7 @@ class ReducedScene {
   int num_groups() const { return m_num_groups; }
   void set_body_acceleration(const Eigen::Vector3d& acceleration) { m_acceleration = acceleration; }
   // Every finger at REST_LENGTHS (one per scene group) with the base at BASE_POSE; the summary
-  // is the worst over fingers (status, residual), iterations summed, the wall time of all.
+  // combines the fingers' as EquilibriumSolver does (combine_body_summaries).
   SolveSummary solve(const Eigen::VectorXd& rest_lengths,
                      const Eigen::Isometry3d& base_pose = Eigen::Isometry3d::Identity());
   const SolveSummary& summary() const { return m_summary; }
@@ -38,7 +40,7 @@ class ReducedScene {
   const std::vector<RomCertificate>& certificates();
   // Whether any finger's loads left the training box in the last solve.
   bool extrapolated() const { return m_extrapolated; }
-  const ReducedFinger& finger() const { return *m_finger; }
+  const ReducedFinger& finger() const { return *m_fingers.front(); }
   // Body B at the last answer: finger-frame positions (3N), world from finger-frame placement,
   // the scene group of each local rest length, and its finger-frame dy/dl (3N by local
   // lengths; ReducedFinger::actuator_jacobian, computed on each call).
@@ -46,6 +48,8 @@ class ReducedScene {
   const Eigen::Isometry3d& placement(int b) const { return body(b).placement; }
   const std::vector<int>& groups(int b) const { return body(b).groups; }
   Eigen::MatrixXd finger_jacobian(int b);
+  // Its dq/dl (r by local lengths; finger_jacobian is the basis times it).
+  Eigen::MatrixXd finger_coordinate_jacobian(int b);
   // dY/dl of the last answer in the world frame, assembled: 3 rows per node (x, y, z; bodies in
   // order) by the scene's groups, as EquilibriumSolver::actuator_jacobian.
   Eigen::MatrixXd actuator_jacobian();
@@ -56,6 +60,7 @@ class ReducedScene {
     Eigen::Isometry3d frame;  // base from finger frame
     std::vector<int> fingertips;
     Eigen::VectorXd q;         // last answer (empty before the first)
+    Eigen::MatrixXd dq_dl;     // its tangent (empty if unknown)
     Eigen::VectorXd y;         // finger-frame positions of the last answer
     Eigen::VectorXd tensions;  // of its tendons at the last answer (N)
     Eigen::VectorXd lengths;   // its loads at the last answer
@@ -63,7 +68,13 @@ class ReducedScene {
     Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();  // world from finger frame
   };
   const Body& body(int b) const { return m_bodies.at(static_cast<std::size_t>(b)); }
-  std::unique_ptr<ReducedFinger> m_finger;
+  // Body B's equilibrium for REST_LENGTHS and the base-frame effective gravity G_BASE on FINGER.
+  SolveSummary solve_body(Body& b, ReducedFinger& finger, const Eigen::VectorXd& rest_lengths,
+                          const Eigen::Vector3d& g_base, const Eigen::Isometry3d& base_pose);
+  // At least WORKERS fingers (the first is built by the constructor).
+  void add_fingers(int workers);
+  std::function<std::unique_ptr<ReducedFinger>()> m_make_finger;
+  std::vector<std::unique_ptr<ReducedFinger>> m_fingers;  // one per worker
   std::vector<Body> m_bodies;
   Eigen::Vector3d m_gravity;
   Eigen::Vector3d m_acceleration;
@@ -71,6 +82,7 @@ class ReducedScene {
   SolveSummary m_summary;
   std::vector<RomCertificate> m_certificates;
   bool m_extrapolated = false;
+  std::vector<char> m_body_extrapolated;
 };
 
 }  // namespace softdrone

@@ -372,7 +372,10 @@ class GraspPlan:
         """converged, solvable_edge or ik_failed."""
     @property
     def model(self) -> str:
-        """fem or kinematic."""
+        """fem, rom (the plan's "rom") or kinematic."""
+    @property
+    def rom(self) -> Optional[dict[str, Any]]:
+        """On a reduced model, the certificate of the grasp IK's answer; else None."""
     @property
     def t_a_s(self) -> float: ...
     @property

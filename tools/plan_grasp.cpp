@@ -1,4 +1,4 @@
-// softdrone plan-grasp PLAN.json --out DIR [--json]
+// softdrone plan-grasp PLAN.json --out DIR [--rom ROM.h5] [--json]
 // The open-loop grasp plan (thesis Sec. 2.2.4, 2.3.3): t_a by root finding, l*(t_a) and l*(t_g)
 // by tendon IK, the schedule l(t) as CSV, HDF5 and the gripper's serial byte stream, plots and
 // a ParaView series of the gripper along the plan. Formats: docs/ik.md.
@@ -9,13 +9,16 @@
 #include <memory>
 #include <sstream>
 
+#include "rom_report.hpp"
 #include "softdrone/ik/grasp_plan.hpp"
 #include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/io/atomic_file.hpp"
 #include "softdrone/io/hdf5_file.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/plot.hpp"
 #include "softdrone/io/vtu_writer.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
 #include "softdrone/scene/scene_file.hpp"
 #include "subcommand.hpp"
 
@@ -175,20 +178,35 @@ Action setup(CLI::App& app) {
   auto plan_path = std::make_shared<std::string>();
   auto out_dir = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto rom_path = std::make_shared<std::string>();
   app.add_option("PLAN", *plan_path, "Grasp plan file (JSON, see docs/ik.md)")->required();
   app.add_option("--out", *out_dir, "Output folder")->required();
+  app.add_option("--rom", *rom_path,
+                 "Solve the IKs' equilibria on this reduced model of the plan scene's finger "
+                 "(default: the plan's \"rom\", else the full FEM; docs/rom.md)");
   app.add_flag("--json", *json, "Print one JSON object on stdout");
-  return [plan_path, out_dir, json]() {
-    const ik::GraspPlanSpec spec = ik::load_grasp_plan(*plan_path);
+  return [plan_path, out_dir, json, rom_path]() {
+    ik::GraspPlanSpec spec = ik::load_grasp_plan(*plan_path);
+    if (!rom_path->empty()) {
+      if (!spec.scene_path)
+        throw InputError("", "--rom", "the plan has no \"scene\" for a reduced model");
+      spec.rom_path = *rom_path;
+    }
     std::optional<FemScene> scene;
     if (spec.scene_path) {
       scene = load_fem_scene(*spec.scene_path);
     } else {
       log_info("plan-grasp: no \"scene\" in the plan, using the closed-form kinematic stand-in");
     }
-    const ik::GraspPlanModel planned = ik::grasp_plan_model(spec, scene);
+    std::optional<ReducedModel> rom;
+    if (spec.rom_path) rom = read_reduced_model(*spec.rom_path);
+    const ik::GraspPlanModel planned = ik::grasp_plan_model(spec, scene, rom ? &*rom : nullptr);
     ik::FingertipModel& model = *planned.model;
     const ik::GraspPlan plan = ik::plan_grasp(spec, model);
+    nlohmann::json rom_report;  // the certificate of the grasp IK's answer, its last solve
+    if (planned.reduced)
+      rom_report = rom_report_json(spec.rom_path->string(), *rom, planned.reduced->certificates(),
+                                   planned.reduced->extrapolated());
     log_info("plan-grasp: t_a = " + std::to_string(plan.approach_time.t_a) + " s; approach " +
              plan.approach.brief_report() + "; grasp " + plan.grasp.brief_report());
     nlohmann::json out = {
@@ -204,6 +222,7 @@ Action setup(CLI::App& app) {
         {"grasp", ik_json(plan.grasp)},
         {"j_tendon_m_s", plan.j_tendon},
         {"time_s", plan.time_s}};
+    if (!rom_report.is_null()) out["rom"] = rom_report;
     if (plan.status == ik::GraspPlanStatus::solvable_edge) {
       log_info(
           "plan-grasp: warning: an IK stopped at the edge of what the FEM can solve (a finger "

@@ -9,8 +9,11 @@
 #include <memory>
 
 #include "bindings.hpp"
+#include "cancellable_model.hpp"
 #include "ik_answer.hpp"
 #include "interrupt.hpp"
+#include "json_value.hpp"
+#include "rom_handle.hpp"
 #include "scene_state.hpp"
 #include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/io/input_error.hpp"
@@ -22,7 +25,8 @@ namespace {
 struct Plan {
   ik::GraspPlanSpec spec;
   ik::GraspPlan plan;
-  std::string model;  // "fem" or "kinematic"
+  std::string model;                  // "fem", "rom" or "kinematic"
+  std::optional<nlohmann::json> rom;  // on a reduced model, its report of the grasp IK's answer
 };
 
 Plan plan_grasp(const std::filesystem::path& path) {
@@ -33,13 +37,25 @@ Plan plan_grasp(const std::filesystem::path& path) {
     const py::gil_scoped_release release;  // meshing
     scene = load_fem_scene(*p.spec.scene_path);
   }
+  std::shared_ptr<RomHandle> rom;
+  if (p.spec.rom_path) rom = read_rom(*p.spec.rom_path);
+  std::vector<RomCertificate> certificates;
+  bool extrapolated = false;
   p.plan = run_interruptible([&](std::function<bool()> cancel) {
-    const ik::GraspPlanModel model = ik::grasp_plan_model(p.spec, scene);
+    const ik::GraspPlanModel model =
+        ik::grasp_plan_model(p.spec, scene, rom ? rom->model.get() : nullptr);
     p.model = model.name;
     std::optional<CancelHook> hook;
-    if (model.fem) hook.emplace(model.fem->solver(), std::move(cancel));
-    return ik::plan_grasp(p.spec, *model.model);
+    if (model.fem) hook.emplace(model.fem->solver(), cancel);
+    CancellableModel stoppable(*model.model, cancel);
+    ik::GraspPlan plan = ik::plan_grasp(p.spec, stoppable);
+    if (model.reduced) {
+      certificates = model.reduced->certificates();
+      extrapolated = model.reduced->extrapolated();
+    }
+    return plan;
   });
+  if (rom) p.rom = rom_report(*rom, certificates, extrapolated);
   return p;
 }
 
@@ -71,7 +87,12 @@ void bind_grasp_plan(py::module_& m) {
       .def_property_readonly(
           "status", [](const Plan& p) { return std::string(ik::to_string(p.plan.status)); },
           "converged, solvable_edge or ik_failed")
-      .def_readonly("model", &Plan::model, "fem or kinematic")
+      .def_readonly("model", &Plan::model, "fem, rom (the plan's \"rom\") or kinematic")
+      .def_property_readonly(
+          "rom",
+          [](const Plan& p) -> py::object { return p.rom ? python_value(*p.rom) : py::none(); },
+          "on a reduced model, the full model's certificate of the grasp IK's answer (dict, as "
+          "`softdrone plan-grasp --json`'s rom); None otherwise")
       .def_property_readonly("t_a_s", [](const Plan& p) { return p.plan.approach_time.t_a; })
       .def_property_readonly("t_g_s", [](const Plan& p) { return p.spec.grasp_time; })
       .def_property_readonly("t_f_s", [](const Plan& p) { return p.spec.final_time; })

@@ -1,7 +1,7 @@
 // softdrone rom train and solve --rom (tools/rom.cpp, tools/solve.cpp) on a coarse Design 2
-// gripper of two facing fingers: the trained model's JSON summary, a reduced solve whose
-// fingertips agree with the full solve's and whose report carries the certificate, an IK on the
-// reduced model that lowers its objective inside the winch travel, a ROM of
+// gripper: the trained model's JSON summary, a reduced solve whose fingertips agree with the
+// full solve's and whose report carries the certificate, an IK on the reduced model that lowers
+// its objective inside the winch travel, a grasp plan on it (plan-grasp --rom), a ROM of
 // another material refused with exit 2, and a missing ROM file named in the error.
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@ namespace {
 TEST(RomCli, TrainSolveAndRefuseAnotherFinger) {
   const test::TempDir dir("softdrone_rom_cli");
   const auto scene = test::write_design2_scene(
-      dir, R"("fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
+      dir, R"("fingers": [0, 1, 2, 3], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
       "0.205, 0.214, 0.192, 0.200");
   const auto rom = dir / "finger.rom.h5";
   const test::CliResult train =
@@ -64,6 +64,35 @@ TEST(RomCli, TrainSolveAndRefuseAnotherFinger) {
     EXPECT_LE(l.get<double>(), 0.255 + 1e-12);
   }
   EXPECT_LT(k["objective"].get<double>(), k["initial_objective"].get<double>());
+
+  // The shipped straight-line plan on the reduced model: both IKs, the files, the certificate.
+  const auto plan = dir / "plan.json";
+  std::ofstream(plan) << R"({"design": ")" << SOFTDRONE_SOURCE_DIR << R"(/geometry/design2.json",
+    "scene": ")" << scene.string()
+                      << R"(", "target_m": [0, 0, 0], "grasp_time_s": 2.0,
+    "trajectory": {"straight_line": {"start_m": [-2, 0, 0.15], "end_m": [0, 0, 0.15]}},
+    "initial_rest_lengths_m": [0.205, 0.214, 0.192, 0.200], "vtu_frames": 3})";
+  const test::CliResult planned =
+      test::run_cli("plan-grasp '" + plan.string() + "' --out '" + (dir / "plan").string() +
+                    "' --rom '" + rom.string() + "' --json");
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  const nlohmann::json p = nlohmann::json::parse(planned.out);
+  EXPECT_EQ(p["model"], "rom");
+  EXPECT_GT(p["rom"]["certificate_min_volume_ratio"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "plan" / "setpoints.bin"));
+  for (const char* stage : {"approach", "grasp"})
+    EXPECT_LT(p[stage]["objective"].get<double>(), p[stage]["initial_objective"].get<double>())
+        << stage;
+  // A reduced model needs the plan's scene.
+  const auto sceneless = dir / "sceneless.json";
+  std::ofstream(sceneless) << R"({"design": ")" << SOFTDRONE_SOURCE_DIR
+                           << R"(/geometry/design2.json", "rom": ")" << rom.string()
+                           << R"(", "target_m": [0, 0, 0], "grasp_time_s": 2.0,
+    "trajectory": {"straight_line": {"start_m": [-2, 0, 0.15], "end_m": [0, 0, 0.15]}}})";
+  const test::CliResult no_scene = test::run_cli("plan-grasp '" + sceneless.string() + "' --out '" +
+                                                 (dir / "p2").string() + "'");
+  EXPECT_EQ(no_scene.exit_code, 2);
+  EXPECT_NE(no_scene.err.find("sceneless.json: rom"), std::string::npos) << no_scene.err;
 
   // Another material: another finger.
   std::string text;

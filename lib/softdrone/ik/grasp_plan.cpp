@@ -45,6 +45,11 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   s.design_path = r.path("design");
   s.design = load_finger_design(s.design_path);
   if (r.has("scene")) s.scene_path = r.path("scene");
+  if (r.has("rom")) {
+    if (!s.scene_path)
+      throw InputError(path, "rom", "a reduced model needs the plan's \"scene\" (its finger)");
+    s.rom_path = r.path("rom");
+  }
   if (s.design.finger_count != 4) {
     throw InputError(s.design_path, "placement.finger_count",
                      "the grasp plan needs the four-finger gripper (allowed: 4), got " +

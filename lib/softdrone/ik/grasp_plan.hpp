@@ -25,6 +25,9 @@ struct GraspPlanSpec {
   std::filesystem::path design_path;
   FingerDesign design;
   std::optional<std::filesystem::path> scene_path;  // FEM scene; none: the kinematic model
+  // A reduced model of the scene's finger (docs/rom.md): the IKs' equilibria on it, the full
+  // model's certificate of the answer. None: the full FEM.
+  std::optional<std::filesystem::path> rom_path;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   double grasp_time = 0.0;
   double final_time = 0.0;

@@ -35,7 +35,8 @@ void set_winch_travel(IkProblem& problem, const FemScene& scene, const FingerDes
   }
 }
 
-GraspPlanModel grasp_plan_model(const GraspPlanSpec& spec, const std::optional<FemScene>& scene) {
+GraspPlanModel grasp_plan_model(const GraspPlanSpec& spec, const std::optional<FemScene>& scene,
+                                const ReducedModel* rom) {
   GraspPlanModel m;
   if (!scene) {
     m.model =
@@ -46,6 +47,13 @@ GraspPlanModel grasp_plan_model(const GraspPlanSpec& spec, const std::optional<F
   if (scene->num_groups != 4) {
     throw InputError(spec.scene_path.value_or(std::filesystem::path()), "tendons",
                      "the grasp plan needs the four coupled rest lengths (groups 0-3)");
+  }
+  if (rom) {
+    auto reduced = std::make_unique<RomFingertipModel>(*scene, *rom);
+    m.reduced = reduced.get();
+    m.model = std::move(reduced);
+    m.name = "rom";
+    return m;
   }
   auto fem = std::make_unique<FemFingertipModel>(*scene);
   m.fem = fem.get();

@@ -12,6 +12,7 @@
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/grasp_plan.hpp"
+#include "softdrone/ik/rom_fingertip_model.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 
 namespace softdrone::ik {
@@ -26,13 +27,16 @@ void set_winch_travel(IkProblem& problem, const FemScene& scene, const FingerDes
                       const std::string& initial_field);
 
 // The forward model of a grasp plan: the FEM of SCENE (the plan's scene, loaded by the caller;
-// InputError naming it unless it has the four coupled groups), or without a scene the
-// closed-form kinematic stand-in of the plan's design.
+// InputError naming it unless it has the four coupled groups), on ROM if given (the reduced
+// model of the scene's finger), or without a scene the closed-form kinematic stand-in of the
+// plan's design.
 struct GraspPlanModel {
   std::unique_ptr<FingertipModel> model;
-  FemFingertipModel* fem = nullptr;  // the model, if it is the FEM
-  std::string name;                  // "fem" or "kinematic"
+  FemFingertipModel* fem = nullptr;      // the model, if it is the full FEM
+  RomFingertipModel* reduced = nullptr;  // the model, if it is the reduced one
+  std::string name;                      // "fem", "rom" or "kinematic"
 };
-GraspPlanModel grasp_plan_model(const GraspPlanSpec& spec, const std::optional<FemScene>& scene);
+GraspPlanModel grasp_plan_model(const GraspPlanSpec& spec, const std::optional<FemScene>& scene,
+                                const ReducedModel* rom = nullptr);
 
 }  // namespace softdrone::ik

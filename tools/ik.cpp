@@ -1,6 +1,6 @@
 // softdrone ik SCENE.json --objective grasp|approach-c1|approach-c2 --target X,Y,Z
 //   [--pose FILE | --drone-position X,Y,Z] [--method ipopt|nlopt|thesis]
-//   [--strategy trust-region|direct] [--design FILE] [--rom ROM.h5] [--json]
+//   [--strategy trust-region|direct] [--design FILE] [--rom ROM.h5 [--polish]] [--json]
 // The tendon rest lengths that optimise a fingertip objective (thesis Sec. 2.2.1-2.2.2) on the
 // FEM equilibrium of a gripper scene (or on a finger's reduced model, with the full model's
 // certificate of the answer), inside the design's winch travel.
@@ -15,6 +15,7 @@
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/rom_fingertip_model.hpp"
+#include "softdrone/ik/rom_polish.hpp"
 #include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 #include "softdrone/io/input_error.hpp"
@@ -78,6 +79,7 @@ struct IkArgs {
   std::string scene, objective, target, pose, drone_position, method = "ipopt", design, initial,
                                                               strategy = "trust-region", rom;
   int max_iterations = 200;
+  bool polish = false;
   bool json = false;
 };
 
@@ -100,6 +102,9 @@ void declare_options(CLI::App& app, IkArgs& a) {
   app.add_option("--max-iterations", a.max_iterations, "Optimizer iteration limit");
   app.add_option("--rom", a.rom,
                  "Solve the equilibria on this reduced model (softdrone rom train, docs/rom.md)");
+  app.add_flag("--polish", a.polish,
+               "With --rom: end with the full FEM's equilibrium at the answer, started from the "
+               "reduced one, and report the fingertip shift and the objective on both");
   app.add_flag("--json", a.json, "Print one JSON object on stdout");
 }
 
@@ -171,7 +176,8 @@ int run(const IkArgs& a) {
   if (!a.initial.empty()) initial = parse_initial(a.initial);
   ik::set_winch_travel(problem, scene, design, scene_path, initial, "--initial");
   int newton_iterations = 0;
-  nlohmann::json rom_report;
+  nlohmann::json rom_report, polish;
+  if (a.polish && a.rom.empty()) throw InputError("", "--polish", "needs --rom ROM.h5");
   ik::IkResult r;
   if (a.rom.empty()) {
     auto fem = std::make_unique<ik::FemFingertipModel>(scene);
@@ -188,12 +194,21 @@ int run(const IkArgs& a) {
     r = ik::solve_tendon_ik(rom, problem, options);
     newton_iterations = rom.newton_iterations();
     rom_report = rom_report_json(a.rom, model, rom.certificates(), rom.extrapolated());
+    if (a.polish && r.usable() && rom.solve(r.rest_lengths, problem.base)) {
+      EquilibriumSolver full(scene);
+      const ik::PolishedAnswer p = ik::polish_on_full_model(scene, full, problem, r.rest_lengths,
+                                                            rom.positions(), rom.fingertips());
+      log_info("ik: polished on the full FEM: " + p.summary.report() + "; fingertips moved " +
+               std::to_string(1e3 * p.fingertip_shift) + " mm");
+      polish = p.to_json();
+    }
   }
   log_info(r.brief_report());
   if (a.json) {
     nlohmann::json result = result_json(a, problem, options, r, newton_iterations);
     result["model"] = a.rom.empty() ? "fem" : "rom";
     if (!rom_report.is_null()) result["rom"] = rom_report;
+    if (!polish.is_null()) result["polish"] = polish;
     print_json(result);
   } else {
     std::cout << r.brief_report() << "\nrest lengths (mm):";
@@ -202,6 +217,7 @@ int run(const IkArgs& a) {
     }
     std::cout << "\n";
   }
+  if (a.polish && (polish.is_null() || polish["status"] != "converged")) return 1;
   return r.usable() ? 0 : 1;  // solvable_edge: a usable l*, its status says what it is
 }
 

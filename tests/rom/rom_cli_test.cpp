@@ -5,6 +5,8 @@
 // another material refused with exit 2, and a missing ROM file named in the error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
@@ -64,6 +66,38 @@ TEST(RomCli, TrainSolveAndRefuseAnotherFinger) {
     EXPECT_LE(l.get<double>(), 0.255 + 1e-12);
   }
   EXPECT_LT(k["objective"].get<double>(), k["initial_objective"].get<double>());
+
+  // --polish: the full FEM at the answer from the reduced state; its shift is the distance
+  // between the two fingertip sets it reports.
+  const test::CliResult polished =
+      test::run_cli("ik '" + scene.string() + "' --objective grasp --target 0,0,-0.15 --rom '" +
+                    rom.string() + "' --max-iterations 20 --polish --json");
+  ASSERT_TRUE(polished.exit_code == 0 || polished.exit_code == 1) << polished.err;
+  const nlohmann::json pk = nlohmann::json::parse(polished.out);
+  const nlohmann::json& polish = pk["polish"];
+  ASSERT_EQ(polish["status"], "converged") << polished.err;
+  EXPECT_EQ(pk["rest_lengths_m"], k["rest_lengths_m"]);
+  double shift = 0.0;
+  for (std::size_t tip = 0; tip < pk["fingertips"].size(); ++tip) {
+    double d2 = 0.0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double d =
+          polish["fingertips"][tip][c].get<double>() - pk["fingertips"][tip][c].get<double>();
+      d2 += d * d;
+    }
+    shift = std::max(shift, std::sqrt(d2));
+  }
+  EXPECT_NEAR(polish["fingertip_shift_m"].get<double>(), shift, 1e-12);
+  // The coarse 8-sample ROM against its own full model, where it was trained (the grasp IK
+  // pulls the flexors below the box: 53 mm apart there, and so reported).
+  if (!pk["rom"]["extrapolated"].get<bool>()) {
+    EXPECT_LT(shift, 5e-3);
+  }
+  EXPECT_EQ(test::run_cli("ik '" + scene.string() +
+                          "' --objective grasp --target 0,0,-0.15 "
+                          "--polish")
+                .exit_code,
+            2);
 
   // The shipped straight-line plan on the reduced model: both IKs, the files, the certificate.
   const auto plan = dir / "plan.json";

@@ -30,6 +30,11 @@ bool RomFingertipModel::solve(const Eigen::VectorXd& rest_lengths, const BaseSta
   return m_solved;
 }
 
+Eigen::MatrixXd RomFingertipModel::positions() const {
+  require_solution();
+  return m_scene.positions();
+}
+
 Eigen::MatrixXd RomFingertipModel::fingertips() const {
   require_solution();
   Eigen::MatrixXd tips = Eigen::MatrixXd::Zero(num_fingertips(), 3);

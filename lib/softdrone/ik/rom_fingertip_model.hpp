@@ -29,6 +29,8 @@ class RomFingertipModel : public FingertipModel {
   std::string last_error() const override { return m_error; }
   VtuGrid grid() override;
 
+  // Assembled world positions of the last solve (N by 3, bodies in order).
+  Eigen::MatrixXd positions() const;
   // Reduced Newton iterations summed over all solves.
   int newton_iterations() const { return m_newton_iterations; }
   // The full model's certificates of the last answer, one per finger.

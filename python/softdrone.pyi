@@ -352,6 +352,9 @@ class IkResult:
     @property
     def rom(self) -> Optional[dict[str, Any]]:
         """On the reduced model, the full model's certificate of the answer; else None."""
+    @property
+    def polish(self) -> Optional[dict[str, Any]]:
+        """With polish=True: the full FEM at the answer (fingertip_shift_m, objective, ...)."""
 
 
 def ik(scene: Scene, target: _Vec, objective: str = "grasp",
@@ -359,7 +362,7 @@ def ik(scene: Scene, target: _Vec, objective: str = "grasp",
        body_acceleration: Optional[_Vec] = None, method: str = "ipopt",
        strategy: str = "trust-region", initial: Optional[_Vec] = None,
        max_iterations: int = 200,
-       rom: Optional[Union[ReducedModel, _Path]] = None) -> IkResult:
+       rom: Optional[Union[ReducedModel, _Path]] = None, polish: bool = False) -> IkResult:
     """Rest lengths optimising the objective (grasp | approach-c1 | approach-c2) for the
     target centroid (3,) m inside the scene design's winch travel; the equilibria on the
     reduced model rom if given."""

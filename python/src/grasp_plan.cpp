@@ -107,13 +107,13 @@ void bind_grasp_plan(py::module_& m) {
       .def_property_readonly(
           "approach",
           [](const Plan& p) {
-            return IkAnswer{p.plan.approach, 0, {}};
+            return IkAnswer{p.plan.approach, 0, {}, {}};
           },
           "the IK at t_a (IkResult)")
       .def_property_readonly(
           "grasp",
           [](const Plan& p) {
-            return IkAnswer{p.plan.grasp, 0, {}};
+            return IkAnswer{p.plan.grasp, 0, {}, {}};
           },
           "the IK at t_g (IkResult)")
       .def_property_readonly("j_tendon_m_s", [](const Plan& p) { return p.plan.j_tendon; })

@@ -14,6 +14,7 @@
 #include "softdrone/ik/fem_fingertip_model.hpp"
 #include "softdrone/ik/grasp_objective.hpp"
 #include "softdrone/ik/rom_fingertip_model.hpp"
+#include "softdrone/ik/rom_polish.hpp"
 #include "softdrone/ik/scene_ik_setup.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 #include "softdrone/io/input_error.hpp"
@@ -30,6 +31,7 @@ struct IkArgs {
   std::optional<Eigen::VectorXd> initial;
   int max_iterations;
   std::optional<RomArgument> rom;
+  bool polish;
 };
 
 // As `softdrone ik`: four groups, the design's winch travel as bounds, the start inside it.
@@ -46,7 +48,7 @@ ik::IkProblem ik_problem(const FemScene& scene, const IkArgs& a) {
   return p;
 }
 
-IkAnswer run_ik(const SceneState& state, const IkArgs& a) {
+IkAnswer run_ik(SceneState& state, const IkArgs& a) {
   const ik::IkProblem problem = ik_problem(state.scene, a);
   ik::IkOptions options;
   options.method = ik::ik_method_from_string(a.method, "method");
@@ -60,20 +62,31 @@ IkAnswer run_ik(const SceneState& state, const IkArgs& a) {
     IkAnswer answer = run_interruptible([&](std::function<bool()> cancel) {
       ik::RomFingertipModel model(state.scene, *rom->model);
       CancellableModel stoppable(model, cancel);
-      IkAnswer result{ik::solve_tendon_ik(stoppable, problem, options), 0, {}};
+      IkAnswer result{ik::solve_tendon_ik(stoppable, problem, options), 0, {}, {}};
       result.newton_iterations = model.newton_iterations();
       certificates = model.certificates();
       extrapolated = model.extrapolated();
+      if (a.polish && result.result.usable() &&
+          model.solve(result.result.rest_lengths, problem.base)) {
+        // On the scene's own solver: an Equilibrium of an earlier solve is stale afterwards.
+        ++state.solves;
+        const CancelHook hook(*state.solver, cancel);
+        result.polish = ik::polish_on_full_model(state.scene, *state.solver, problem,
+                                                 result.result.rest_lengths, model.positions(),
+                                                 model.fingertips())
+                            .to_json();
+      }
       return result;
     });
     answer.rom = rom_report(*rom, certificates, extrapolated);
     return answer;
   }
+  if (a.polish) throw InputError("", "polish", "needs rom= (a reduced model to polish)");
   return run_interruptible([&](std::function<bool()> cancel) {
     ik::FemFingertipModel model(state.scene);
     const CancelHook hook(model.solver(), cancel);
     CancellableModel stoppable(model, cancel);
-    IkAnswer answer{ik::solve_tendon_ik(stoppable, problem, options), 0, {}};
+    IkAnswer answer{ik::solve_tendon_ik(stoppable, problem, options), 0, {}, {}};
     answer.newton_iterations = model.newton_iterations();
     return answer;
   });
@@ -117,28 +130,37 @@ void bind_ik(py::module_& m) {
           [](const IkAnswer& a) -> py::object { return a.rom ? python_value(*a.rom) : py::none(); },
           "on the reduced model, the full model's certificate of the answer (dict, as `softdrone "
           "ik --rom --json`'s rom); None otherwise")
+      .def_property_readonly(
+          "polish",
+          [](const IkAnswer& a) -> py::object {
+            return a.polish ? python_value(*a.polish) : py::none();
+          },
+          "with polish=True, the full FEM at the answer from the reduced state: status, "
+          "iterations, residual, solve_s, fingertip_shift_m, rom_objective, objective, "
+          "objective_change, fingertips (as `softdrone ik --rom --polish --json`'s polish)")
       .def_property_readonly("report", [](const IkAnswer& a) { return a.result.brief_report(); });
   m.def(
       "ik",
-      [](const SceneState& scene, const Eigen::Vector3d& target, const std::string& objective,
+      [](SceneState& scene, const Eigen::Vector3d& target, const std::string& objective,
          std::optional<Eigen::Vector3d> drone_position, std::optional<Eigen::Matrix4d> base_pose,
          std::optional<Eigen::Vector3d> body_acceleration, const std::string& method,
          const std::string& strategy, std::optional<Eigen::VectorXd> initial, int max_iterations,
-         std::optional<RomArgument> rom) {
+         std::optional<RomArgument> rom, bool polish) {
         return run_ik(scene, {target, objective, method, strategy, drone_position, base_pose,
-                              body_acceleration, initial, max_iterations, std::move(rom)});
+                              body_acceleration, initial, max_iterations, std::move(rom), polish});
       },
       py::arg("scene"), py::arg("target"), py::arg("objective") = "grasp",
       py::arg("drone_position") = py::none(), py::arg("base_pose") = py::none(),
       py::arg("body_acceleration") = py::none(), py::arg("method") = "ipopt",
       py::arg("strategy") = "trust-region", py::arg("initial") = py::none(),
-      py::arg("max_iterations") = 200, py::arg("rom") = py::none(),
+      py::arg("max_iterations") = 200, py::arg("rom") = py::none(), py::arg("polish") = false,
       "Rest lengths l* optimising OBJECTIVE (grasp | approach-c1 | approach-c2) for the target "
       "centroid TARGET ((3,), m, world) with the drone at DRONE_POSITION ((3,), m, level) or "
       "BASE_POSE (4 x 4), inside the scene design's winch travel, from INITIAL ((4,), m; "
       "default the scene's); the equilibria on the reduced model ROM (a ReducedModel or a ROM "
       "file) "
-      "if given. Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+      "if given, with POLISH the full FEM's equilibrium at the answer afterwards (on the scene's "
+      "solver). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
 }
 
 }  // namespace softdrone::python

@@ -12,6 +12,7 @@ struct IkAnswer {
   ik::IkResult result;
   int newton_iterations = 0;
   std::optional<nlohmann::json> rom;
+  std::optional<nlohmann::json> polish;  // ik(..., polish=True): PolishedAnswer::to_json()
 };
 
 }  // namespace softdrone::python

@@ -1,13 +1,14 @@
 """The reduced model from Python: train_rom() as `softdrone rom train`, Scene.solve(rom=...) as
 `solve --rom` and ik(rom=...) as `ik --rom` (to the last printed digit), the reduced actuator
 Jacobian against differences of reduced solves, and the errors a wrong model raises."""
+import json
 import warnings
 
 import numpy as np
 import pytest
 
 import softdrone
-from conftest import cli_input_error, cli_json, write_design2_scene
+from conftest import cli_input_error, cli_json, run_cli, write_design2_scene
 
 LENGTHS = (0.205, 0.214, 0.192, 0.200)
 TRAINING = dict(samples=8, validation=1, rest_length_range=(0.185, 0.22))
@@ -94,11 +95,15 @@ def test_reduced_jacobian_matches_differences(trained):
 
 def test_ik_on_the_rom_equals_cli(trained):
     path, scene, rom, _ = trained
-    cli = cli_json("ik", path, "--objective", "grasp", "--target", "0,0,-0.15", "--rom", rom.path,
-                   "--max-iterations", 20)
+    code, out, err = run_cli("ik", path, "--objective", "grasp", "--target", "0,0,-0.15",
+                             "--rom", rom.path, "--max-iterations", 20, "--polish", "--json",
+                             check=False)
+    assert code in (0, 1), err
+    cli = json.loads(out)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        r = softdrone.ik(softdrone.Scene.load(path), [0, 0, -0.15], max_iterations=20, rom=rom)
+        r = softdrone.ik(softdrone.Scene.load(path), [0, 0, -0.15], max_iterations=20, rom=rom,
+                         polish=True)
     # Warned exactly when the answer's loads left the training box.
     assert any("training box" in str(w.message) for w in caught) == r.rom["extrapolated"]
     assert r.model == cli["model"] == "rom"
@@ -106,6 +111,10 @@ def test_ik_on_the_rom_equals_cli(trained):
     assert r.rest_lengths_m.tolist() == cli["rest_lengths_m"]
     assert r.objective == cli["objective"] and r.objective < r.initial_objective
     assert r.rom == cli["rom"]
+    # Polished on a fresh scene's solver, as the CLI's: the same full solve.
+    assert {k: v for k, v in r.polish.items() if k != "solve_s"} == \
+        {k: v for k, v in cli["polish"].items() if k != "solve_s"}
+    assert r.polish["status"] == "converged"
 
 
 def test_a_model_of_another_finger_is_refused(tmp_path, trained):

@@ -374,5 +374,38 @@ TEST(SelfContact, NewtonStopsAStretchedBlockAtTheOtherInsteadOfPassingThrough) {
   }
 }
 
+// near_pairs is a conservative candidate list: whatever moves each node by at most delta from
+// the reference, every pair active afterwards was near at the reference (margin + 2 delta);
+// and far plates have no near pairs.
+TEST(SelfContact, NearPairsContainEveryPairActiveAfterMovesBelowTheSlack) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const double gap : {0.0005, 0.0015, 0.003, -0.0004}) {
+    const Plates p = plates(0.01);
+    const SelfContactEnergy energy(p.nodes, p.surfaces, 1e6);
+    const double delta = 0.6e-3;
+    Eigen::MatrixXd reference = p.nodes;
+    reference.bottomRows(9).col(2).setConstant(gap);
+    std::vector<int> near, active;
+    energy.near_pairs(flat(reference), energy.margin() + 2.0 * delta, near);
+    for (int trial = 0; trial < 200; ++trial) {
+      Eigen::MatrixXd moved = reference;
+      for (Eigen::Index i = 0; i < moved.rows(); ++i) {
+        Eigen::Vector3d step(unit(rng), unit(rng), unit(rng));
+        moved.row(i) += (delta * std::abs(unit(rng)) / step.norm()) * step.transpose();
+      }
+      energy.active_elements(flat(moved), active);
+      for (int e : active)
+        EXPECT_TRUE(std::binary_search(near.begin(), near.end(), e))
+            << "gap " << gap << ": pair " << e << " active after the move, not near before";
+    }
+  }
+  const Plates far = plates(0.01);
+  const SelfContactEnergy energy(far.nodes, far.surfaces, 1e6);
+  std::vector<int> near;
+  energy.near_pairs(flat(far.nodes), energy.margin() + 1e-3, near);  // plates 10 mm apart
+  EXPECT_TRUE(near.empty());
+}
+
 }  // namespace
 }  // namespace softdrone

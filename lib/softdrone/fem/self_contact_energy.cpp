@@ -153,17 +153,51 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
   return energy.v;
 }
 
+namespace {
+
+// Pair E's node and triangle (12 coordinates) at Y.
+void gather_pair(const std::vector<int>& pairs, int e, const Eigen::VectorXd& y, double* x) {
+  const int* nodes = pairs.data() + 4 * static_cast<std::size_t>(e);
+  for (int a = 0; a < 4; ++a)
+    for (int c = 0; c < 3; ++c) x[3 * a + c] = y[3 * nodes[a] + c];
+}
+
+}  // namespace
+
+bool SelfContactEnergy::pair_active(int e, const Eigen::VectorXd& y) const {
+  double x[12];
+  gather_pair(m_pairs, e, y, x);
+  if (beyond_margin(x, m_margin)) return false;  // most pairs: no barycentrics needed
+  const PairGeometry g = pair_geometry(x);
+  return g.distance<m_margin&& * std::min_element(g.lambda.begin(), g.lambda.end())> - kBlend;
+}
+
 void SelfContactEnergy::active_elements(const Eigen::VectorXd& y, std::vector<int>& active) const {
   active.clear();
+  for (int e = 0; e < num_elements(); ++e)
+    if (pair_active(e, y)) active.push_back(e);
+}
+
+void SelfContactEnergy::active_elements(const Eigen::VectorXd& y, std::span<const int> candidates,
+                                        std::vector<int>& active) const {
+  active.clear();
+  for (const int e : candidates)
+    if (pair_active(e, y)) active.push_back(e);
+}
+
+void SelfContactEnergy::near_pairs(const Eigen::VectorXd& y, double distance,
+                                   std::vector<int>& near) const {
+  near.clear();
   double x[12];
   for (int e = 0; e < num_elements(); ++e) {
-    const int* nodes = m_pairs.data() + 4 * static_cast<std::size_t>(e);
-    for (int a = 0; a < 4; ++a)
-      for (int c = 0; c < 3; ++c) x[3 * a + c] = y[3 * nodes[a] + c];
-    if (beyond_margin(x, m_margin)) continue;  // most pairs: no barycentrics needed
-    const PairGeometry g = pair_geometry(x);
-    if (g.distance<m_margin&& * std::min_element(g.lambda.begin(), g.lambda.end())> - kBlend)
-      active.push_back(e);
+    gather_pair(m_pairs, e, y, x);
+    const Eigen::Map<const Eigen::Vector3d> p(x), a(x + 3), b(x + 6), c(x + 9);
+    const Eigen::Vector3d centre = (a + b + c) / 3.0;
+    const double radius = std::sqrt(std::max(
+        {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
+    // A node behind the triangle's plane (interpenetrated, active however far) is kept too.
+    const double side = (p - a).dot((b - a).cross(c - a));
+    if (side <= 0.0 || (p - centre).norm() - radius <= distance) near.push_back(e);
   }
 }
 

@@ -62,12 +62,23 @@ class SelfContactEnergy final : public ElementEnergy {
   // The pairs with nonzero energy at global positions Y (3 #nodes, node-major), in element
   // order, into ACTIVE (a cheap test per pair: the distance and barycentric coordinates).
   void active_elements(const Eigen::VectorXd& y, std::vector<int>& active) const;
+  // The same test over CANDIDATES only (pair indices, ascending).
+  void active_elements(const Eigen::VectorXd& y, std::span<const int> candidates,
+                       std::vector<int>& active) const;
+  // The pairs whose node may be within DISTANCE of its triangle at Y (a bound: |p - c| - R <=
+  // DISTANCE, c the triangle's centroid, R its largest vertex distance from c) or lies behind
+  // its plane, ascending. A pair left out is inactive while no node moves more than
+  // (DISTANCE - margin) / 2: the node-triangle distance changes by at most twice that, and an
+  // active pair's node is within margin + a tenth of an edge of its triangle (the barycentric
+  // blend), or behind it, which a node on the outward side cannot reach without coming near.
+  void near_pairs(const Eigen::VectorXd& y, double distance, std::vector<int>& near) const;
   SelfContactState state(const Eigen::VectorXd& y) const;
 
   // Width of the barycentric blend (beta above).
   static constexpr double kBlend = 0.1;
 
  private:
+  bool pair_active(int e, const Eigen::VectorXd& y) const;
   std::vector<int> m_pairs;  // 4 per element
   double m_margin = 0.0;
   double m_stiffness = 0.0;

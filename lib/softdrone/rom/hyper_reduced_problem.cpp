@@ -124,8 +124,15 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
   add_nodes(elastic, m_sample.elements, m_nodes);
   add_nodes(model.tendon_energy(), m_all_tendons, m_nodes);
   m_nodes.insert(m_nodes.end(), model.body().pins.begin(), model.body().pins.end());
-  if (const SelfContactEnergy* contact = model.self_contact())
-    add_nodes(*contact, all_elements(*contact), m_nodes);
+  if (const SelfContactEnergy* contact = model.self_contact()) {
+    const std::vector<int> pairs = all_elements(*contact);
+    std::vector<int> contact_nodes;
+    add_nodes(*contact, pairs, contact_nodes);
+    for (int n : contact_nodes)
+      m_contact_rho = std::max(m_contact_rho, m_basis.middleRows<3>(3 * n).norm());
+    m_contact_slack = std::max(contact->margin(), 0.25 * contact->edge_length());
+    m_nodes.insert(m_nodes.end(), contact_nodes.begin(), contact_nodes.end());
+  }
   std::sort(m_nodes.begin(), m_nodes.end());
   m_nodes.erase(std::unique(m_nodes.begin(), m_nodes.end()), m_nodes.end());
   m_pin_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
@@ -164,7 +171,8 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
   if (h) add_reduced_tendon_hessians(m_model.tendon_energy(), m_y, m_basis, *h);
   e += pin_terms(q, g, h);
   if (const SelfContactEnergy* contact = m_model.self_contact()) {
-    contact->active_elements(m_y, m_active);
+    update_contact_candidates(q);
+    contact->active_elements(m_y, m_candidates, m_active);
     e += add_reduced_elements(*contact, m_active, {}, m_y, m_basis, g, h, project_psd, m_magnitude);
   }
   // Gravity (6.19) with its reference at the rest positions x: -g^T sum_i m_i Phi_i q.
@@ -173,6 +181,15 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
   m_magnitude += std::abs(work);
   if (g) *g -= force;
   return e - work;
+}
+
+void HyperReducedProblem::update_contact_candidates(const Eigen::VectorXd& q) const {
+  if (m_candidates_at.size() == q.size() &&
+      m_contact_rho * (q - m_candidates_at).norm() <= m_contact_slack)
+    return;
+  const SelfContactEnergy& contact = *m_model.self_contact();
+  contact.near_pairs(m_y, contact.margin() + 2.0 * m_contact_slack, m_candidates);
+  m_candidates_at = q;
 }
 
 double HyperReducedProblem::pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g,

@@ -79,6 +79,13 @@ class HyperReducedProblem final : public NewtonProblem {
   Eigen::SparseMatrix<double> m_pattern;
   mutable Eigen::VectorXd m_y;  // 3N, current at m_nodes only
   mutable std::vector<int> m_active;
+  // Self-contact: the pairs near at m_candidates_at (SelfContactEnergy::near_pairs with the
+  // margin plus twice m_contact_slack); valid while rho |q - m_candidates_at| <= slack, rho the
+  // largest norm of a contact node's rows of Phi (its motion per unit of q).
+  void update_contact_candidates(const Eigen::VectorXd& q) const;
+  double m_contact_rho = 0.0, m_contact_slack = 0.0;
+  mutable std::vector<int> m_candidates;
+  mutable Eigen::VectorXd m_candidates_at;
   mutable double m_magnitude = 0.0;
   // The line search's energy() also computes the gradient there, for the gradient() the loop
   // asks for at the accepted point next (same Q, same loads: see m_cached_loads).

@@ -14,6 +14,13 @@
 namespace softdrone {
 namespace {
 
+// The coordinates of NODES at positions Y (3N) into X (3 per node).
+void gather(std::span<const int> nodes, const Eigen::VectorXd& y, Eigen::VectorXd& x) {
+  x.resize(static_cast<Eigen::Index>(3 * nodes.size()));
+  for (std::size_t a = 0; a < nodes.size(); ++a)
+    x.segment<3>(3 * static_cast<Eigen::Index>(a)) = y.segment<3>(3 * nodes[a]);
+}
+
 // Adds ELEMENTS of TERM (weights W, one per element; empty: all 1) at positions Y (3N, current on
 // the elements' nodes): returns the weighted energy (+inf if an element is undefined there),
 // adds w_e Phi_e^T grad E_e to G and w_e Phi_e^T H_e Phi_e to H where non-null, and the weighted
@@ -30,9 +37,7 @@ double add_reduced_elements(const ElementEnergy& term, std::span<const int> elem
     const int e = elements[k];
     const auto nodes = term.element_nodes(e);
     const auto n3 = static_cast<Eigen::Index>(3 * nodes.size());
-    x.resize(n3);
-    for (std::size_t a = 0; a < nodes.size(); ++a)
-      x.segment<3>(3 * static_cast<Eigen::Index>(a)) = y.segment<3>(3 * nodes[a]);
+    gather(nodes, y, x);
     if (g) ge.resize(n3);
     if (h) he.resize(n3, n3);
     const double v = term.element_eval(e, x.data(), g ? ge.data() : nullptr,
@@ -66,9 +71,7 @@ void add_reduced_tendon_hessians(const TendonEnergy& tendons, const Eigen::Vecto
   Eigen::MatrixXd d(3, r);
   for (int t = 0; t < tendons.num_elements(); ++t) {
     const auto nodes = tendons.element_nodes(t);
-    x.resize(static_cast<Eigen::Index>(3 * nodes.size()));
-    for (std::size_t a = 0; a < nodes.size(); ++a)
-      x.segment<3>(3 * static_cast<Eigen::Index>(a)) = y.segment<3>(3 * nodes[a]);
+    gather(nodes, y, x);
     dgamma.resize(x.size());
     segments.resize(nodes.size() - 1);
     const TendonLaw law = tendons.hessian_parts(t, x.data(), dgamma.data(), segments.data());
@@ -245,9 +248,7 @@ Eigen::MatrixXd HyperReducedProblem::rest_length_mixed_derivative(const Eigen::V
   Eigen::VectorXd x, dgamma;
   for (int t = 0; t < tendons.num_elements(); ++t) {
     const auto nodes = tendons.element_nodes(t);
-    x.resize(static_cast<Eigen::Index>(3 * nodes.size()));
-    for (std::size_t a = 0; a < nodes.size(); ++a)
-      x.segment<3>(3 * static_cast<Eigen::Index>(a)) = m_y.segment<3>(3 * nodes[a]);
+    gather(nodes, m_y, x);
     dgamma.resize(x.size());
     tendons.length_gradient(t, x.data(), dgamma.data());
     // dE/dY = sigma dgamma/dY and dgamma/dl = -1, so d2E/dY dl = -dsigma/dgamma dgamma/dY.

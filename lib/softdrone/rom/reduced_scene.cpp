@@ -53,14 +53,15 @@ SolveSummary ReducedScene::solve_body(Body& b, ReducedFinger& finger,
     lengths[static_cast<Eigen::Index>(k)] = rest_lengths[b.groups[k]];
   }
   const Eigen::Vector3d g_finger = b.frame.linear().transpose() * g_base;
-  // From the last answer moved along its tangent to the new lengths, else from the last answer,
-  // else from the nearest training state.
+  // From the last answer moved along its tangent to the new lengths (retried from the last
+  // answer itself if that does not converge), else from the last answer, else from the nearest
+  // training state.
   SolveSummary s;
   bool solved = false;
   if (b.q.size() > 0 && b.dq_dl.cols() == lengths.size()) {
     const Eigen::VectorXd predicted = b.q + b.dq_dl * (lengths - b.lengths);
     s = finger.solve(lengths, g_finger, g_base, &predicted);
-    solved = s.status != SolveStatus::inverted_input;
+    solved = s.converged();
   }
   if (!solved && b.q.size() > 0) {
     s = finger.solve(lengths, g_finger, g_base, &b.q);

@@ -215,17 +215,21 @@ class Scene:
         """(3,) m/s^2, the scene file's."""
     @property
     def design(self) -> str: ...
+    @property
+    def rom(self) -> PathLike[str]:
+        """The scene's "rom" (empty: none)."""
     def rest_positions(self) -> _F64:
         """(N, 3) m, base frame."""
     def solve(self, rest_lengths: Optional[_Vec] = None,
               body_acceleration: Optional[_Vec] = None,
               base_pose: Optional[_F64] = None,
               warm_start: Optional[_F64] = None,
-              rom: Optional[Union[ReducedModel, _Path]] = None) -> Equilibrium:
+              rom: Optional[Union[ReducedModel, _Path]] = None,
+              full: bool = False) -> Equilibrium:
         """Equilibrium for rest_lengths (G,) m with the base accelerating at
         body_acceleration (3,) m/s^2, at base_pose (4, 4), from warm_start (N, 3) m; on the
-        reduced model rom if given (certified by the full model; RuntimeWarning when its
-        loads leave the training box)."""
+        reduced model rom if given, or the scene's "rom" unless full (certified by the full
+        model; RuntimeWarning when its loads leave the training box)."""
 
 
 class ReducedModel:
@@ -362,7 +366,8 @@ def ik(scene: Scene, target: _Vec, objective: str = "grasp",
        body_acceleration: Optional[_Vec] = None, method: str = "ipopt",
        strategy: str = "trust-region", initial: Optional[_Vec] = None,
        max_iterations: int = 200,
-       rom: Optional[Union[ReducedModel, _Path]] = None, polish: bool = False) -> IkResult:
+       rom: Optional[Union[ReducedModel, _Path]] = None, polish: bool = False,
+       full: bool = False) -> IkResult:
     """Rest lengths optimising the objective (grasp | approach-c1 | approach-c2) for the
     target centroid (3,) m inside the scene design's winch travel; the equilibria on the
     reduced model rom if given."""
@@ -406,7 +411,7 @@ class GraspPlan:
         """The microcontroller byte stream (setpoints.bin)."""
 
 
-def plan_grasp(plan: _Path) -> GraspPlan:
+def plan_grasp(plan: _Path, full: bool = False) -> GraspPlan:
     """Plans the grasp of a plan file (its FEM scene, or the kinematic stand-in); writes nothing."""
 
 

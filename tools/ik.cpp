@@ -1,6 +1,6 @@
 // softdrone ik SCENE.json --objective grasp|approach-c1|approach-c2 --target X,Y,Z
 //   [--pose FILE | --drone-position X,Y,Z] [--method ipopt|nlopt|thesis]
-//   [--strategy trust-region|direct] [--design FILE] [--rom ROM.h5 [--polish]] [--json]
+//   [--strategy trust-region|direct] [--design FILE] [--rom ROM.h5 [--polish] | --full] [--json]
 // The tendon rest lengths that optimise a fingertip objective (thesis Sec. 2.2.1-2.2.2) on the
 // FEM equilibrium of a gripper scene (or on a finger's reduced model, with the full model's
 // certificate of the answer), inside the design's winch travel.
@@ -80,6 +80,7 @@ struct IkArgs {
                                                               strategy = "trust-region", rom;
   int max_iterations = 200;
   bool polish = false;
+  bool full = false;
   bool json = false;
 };
 
@@ -101,7 +102,9 @@ void declare_options(CLI::App& app, IkArgs& a) {
   app.add_option("--initial", a.initial, "Initial rest lengths L0,L1,L2,L3 (m; default: scene)");
   app.add_option("--max-iterations", a.max_iterations, "Optimizer iteration limit");
   app.add_option("--rom", a.rom,
-                 "Solve the equilibria on this reduced model (softdrone rom train, docs/rom.md)");
+                 "Solve the equilibria on this reduced model (softdrone rom train, docs/rom.md; "
+                 "default: the scene's \"rom\")");
+  app.add_flag("--full", a.full, "Solve on the full FEM even if the scene names a reduced model");
   app.add_flag("--polish", a.polish,
                "With --rom: end with the full FEM's equilibrium at the answer, started from the "
                "reduced one, and report the fingertip shift and the objective on both");
@@ -175,11 +178,13 @@ int run(const IkArgs& a) {
   std::optional<Eigen::VectorXd> initial;
   if (!a.initial.empty()) initial = parse_initial(a.initial);
   ik::set_winch_travel(problem, scene, design, scene_path, initial, "--initial");
+  const std::string rom_file = chosen_rom(a.rom, a.full, scene);
   int newton_iterations = 0;
   nlohmann::json rom_report, polish;
-  if (a.polish && a.rom.empty()) throw InputError("", "--polish", "needs --rom ROM.h5");
+  if (a.polish && rom_file.empty())
+    throw InputError("", "--polish", "needs a reduced model (--rom ROM.h5 or the scene's \"rom\")");
   ik::IkResult r;
-  if (a.rom.empty()) {
+  if (rom_file.empty()) {
     auto fem = std::make_unique<ik::FemFingertipModel>(scene);
     log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() + " (" +
              std::to_string(fem->num_nodes()) + " nodes, " +
@@ -187,13 +192,13 @@ int run(const IkArgs& a) {
     r = ik::solve_tendon_ik(*fem, problem, options);
     newton_iterations = fem->newton_iterations();
   } else {
-    const ReducedModel model = read_reduced_model(a.rom);
+    const ReducedModel model = read_reduced_model(rom_file);
     ik::RomFingertipModel rom(scene, model);
     log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() +
-             " on the reduced model " + a.rom);
+             " on the reduced model " + rom_file);
     r = ik::solve_tendon_ik(rom, problem, options);
     newton_iterations = rom.newton_iterations();
-    rom_report = rom_report_json(a.rom, model, rom.certificates(), rom.extrapolated());
+    rom_report = rom_report_json(rom_file, model, rom.certificates(), rom.extrapolated());
     if (a.polish && r.usable() && rom.solve(r.rest_lengths, problem.base)) {
       EquilibriumSolver full(scene);
       const ik::PolishedAnswer p = ik::polish_on_full_model(scene, full, problem, r.rest_lengths,
@@ -206,7 +211,7 @@ int run(const IkArgs& a) {
   log_info(r.brief_report());
   if (a.json) {
     nlohmann::json result = result_json(a, problem, options, r, newton_iterations);
-    result["model"] = a.rom.empty() ? "fem" : "rom";
+    result["model"] = rom_file.empty() ? "fem" : "rom";
     if (!rom_report.is_null()) result["rom"] = rom_report;
     if (!polish.is_null()) result["polish"] = polish;
     print_json(result);

@@ -1,4 +1,4 @@
-// softdrone plan-grasp PLAN.json --out DIR [--rom ROM.h5] [--json]
+// softdrone plan-grasp PLAN.json --out DIR [--rom ROM.h5 | --full] [--json]
 // The open-loop grasp plan (thesis Sec. 2.2.4, 2.3.3): t_a by root finding, l*(t_a) and l*(t_g)
 // by tendon IK, the schedule l(t) as CSV, HDF5 and the gripper's serial byte stream, plots and
 // a ParaView series of the gripper along the plan. Formats: docs/ik.md.
@@ -179,14 +179,17 @@ Action setup(CLI::App& app) {
   auto out_dir = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto rom_path = std::make_shared<std::string>();
+  auto full = std::make_shared<bool>(false);
   app.add_option("PLAN", *plan_path, "Grasp plan file (JSON, see docs/ik.md)")->required();
   app.add_option("--out", *out_dir, "Output folder")->required();
   app.add_option("--rom", *rom_path,
                  "Solve the IKs' equilibria on this reduced model of the plan scene's finger "
-                 "(default: the plan's \"rom\", else the full FEM; docs/rom.md)");
+                 "(default: the plan's \"rom\", else its scene's, else the full FEM; docs/rom.md)");
+  app.add_flag("--full", *full, "Solve on the full FEM even if the plan or scene names a ROM");
   app.add_flag("--json", *json, "Print one JSON object on stdout");
-  return [plan_path, out_dir, json, rom_path]() {
+  return [plan_path, out_dir, json, rom_path, full]() {
     ik::GraspPlanSpec spec = ik::load_grasp_plan(*plan_path);
+    if (*full && !rom_path->empty()) throw InputError("", "--full", "excludes --rom");
     if (!rom_path->empty()) {
       if (!spec.scene_path)
         throw InputError("", "--rom", "the plan has no \"scene\" for a reduced model");
@@ -198,6 +201,8 @@ Action setup(CLI::App& app) {
     } else {
       log_info("plan-grasp: no \"scene\" in the plan, using the closed-form kinematic stand-in");
     }
+    if (scene && !spec.rom_path && !scene->rom.empty()) spec.rom_path = scene->rom;
+    if (*full) spec.rom_path.reset();
     std::optional<ReducedModel> rom;
     if (spec.rom_path) rom = read_reduced_model(*spec.rom_path);
     const ik::GraspPlanModel planned = ik::grasp_plan_model(spec, scene, rom ? &*rom : nullptr);

@@ -1,5 +1,6 @@
-// softdrone solve SCENE.json --out RESULT.h5 [--vtu FILE] [--rom ROM.h5] [--json]: the quasi-static
-// equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method, on the full FEM or, with
+// softdrone solve SCENE.json --out RESULT.h5 [--vtu FILE] [--rom ROM.h5 | --full] [--json]: the
+// quasi-static equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method, on the full FEM or,
+// with
 // --rom ROM.h5, on a finger's reduced model with the full model's certificate; exit 1 if it did
 // not converge.
 #include <iostream>
@@ -69,26 +70,30 @@ Action setup(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto vtu = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  auto rom_path = std::make_shared<std::string>();
+  auto rom_option = std::make_shared<std::string>();
+  auto full = std::make_shared<bool>(false);
   app.add_option("SCENE", *scene_path, "Scene file (JSON, SI units; see docs/fem.md)")->required();
   app.add_option("--out", *out, "Result file (HDF5; layout: docs/architecture.md)")->required();
   app.add_option("--vtu", *vtu, "Also write the deformed mesh for ParaView (.vtu)");
-  app.add_option("--rom", *rom_path,
-                 "Solve on this reduced model (ROM file of softdrone rom train, docs/rom.md)");
+  app.add_option("--rom", *rom_option,
+                 "Solve on this reduced model (ROM file of softdrone rom train, docs/rom.md; "
+                 "default: the scene's \"rom\")");
+  app.add_flag("--full", *full, "Solve on the full FEM even if the scene names a reduced model");
   app.add_flag("--json", *json, "Print one JSON object on stdout");
   return [=]() {
     const FemScene scene = load_fem_scene(*scene_path);
+    const std::string rom = chosen_rom(*rom_option, *full, scene);
     EquilibriumSolver solver(scene);
     log_info("solving " + std::to_string(solver.num_bodies()) + " bodies, " +
              std::to_string(solver.num_nodes()) + " nodes" +
-             (rom_path->empty() ? "" : " on the reduced model " + *rom_path));
+             (rom.empty() ? "" : " on the reduced model " + rom));
     EquilibriumAnswer answer;
     nlohmann::json rom_report;
-    if (rom_path->empty()) {
+    if (rom.empty()) {
       solver.solve(scene.rest_lengths, scene.base_pose);
       answer = {solver.positions(), solver.tendon_tensions(), solver.summary(), true};
     } else {
-      answer = reduced_answer(scene, *rom_path, rom_report);
+      answer = reduced_answer(scene, rom, rom_report);
     }
     const SolveSummary& s = answer.summary;
     log_info(s.report());
@@ -112,12 +117,12 @@ Action setup(CLI::App& app) {
         {"nodes", solver.num_nodes()},
         {"fingertips", matrix_rows(tips)},
         {"tendon_tension_N", std::vector<double>(tension.data(), tension.data() + tension.size())},
-        {"model", rom_path->empty() ? "fem" : "rom"},
+        {"model", rom.empty() ? "fem" : "rom"},
         {"out", *out}};
     if (!scene.design.empty())
       result["joint_angles_deg"] = joint_angles_deg(scene, solver, answer.positions);
     if (!rom_report.is_null()) result["rom"] = rom_report;
-    if (rom_path->empty() && solver.has_body_contact()) {
+    if (rom.empty() && solver.has_body_contact()) {
       const BodyContactState c = solver.contact_state();
       result["finger_contact"] = {{"solved_together", solver.solved_in_contact()},
                                   {"active_pairs", c.active_pairs},

@@ -29,7 +29,7 @@ struct Plan {
   std::optional<nlohmann::json> rom;  // on a reduced model, its report of the grasp IK's answer
 };
 
-Plan plan_grasp(const std::filesystem::path& path) {
+Plan plan_grasp(const std::filesystem::path& path, bool full) {
   Plan p;
   p.spec = ik::load_grasp_plan(path);
   std::optional<FemScene> scene;
@@ -37,6 +37,8 @@ Plan plan_grasp(const std::filesystem::path& path) {
     const py::gil_scoped_release release;  // meshing
     scene = load_fem_scene(*p.spec.scene_path);
   }
+  if (scene && !p.spec.rom_path && !scene->rom.empty()) p.spec.rom_path = scene->rom;
+  if (full) p.spec.rom_path.reset();
   std::shared_ptr<RomHandle> rom;
   if (p.spec.rom_path) rom = read_rom(*p.spec.rom_path);
   std::vector<RomCertificate> certificates;
@@ -128,9 +130,10 @@ void bind_grasp_plan(py::module_& m) {
             return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
           },
           "The microcontroller byte stream (setpoints.bin of `softdrone plan-grasp`)");
-  m.def("plan_grasp", &plan_grasp, py::arg("plan"),
-        "Plans the grasp of a plan file (its FEM scene, or the kinematic stand-in without one); "
-        "writes nothing. Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+  m.def("plan_grasp", &plan_grasp, py::arg("plan"), py::arg("full") = false,
+        "Plans the grasp of a plan file (its FEM scene, on the reduced model its \"rom\" or its "
+        "scene's names unless FULL, or the kinematic stand-in without a scene); writes nothing. "
+        "Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
 }
 
 }  // namespace softdrone::python

@@ -32,6 +32,7 @@ struct IkArgs {
   int max_iterations;
   std::optional<RomArgument> rom;
   bool polish;
+  bool full;
 };
 
 // As `softdrone ik`: four groups, the design's winch travel as bounds, the start inside it.
@@ -55,8 +56,8 @@ IkAnswer run_ik(SceneState& state, const IkArgs& a) {
   options.strategy = ik::ik_strategy_from_string(a.strategy, "strategy");
   if (a.max_iterations < 1) throw InputError("", "max_iterations", "must be >= 1");
   options.max_iterations = a.max_iterations;
-  if (a.rom) {
-    const std::shared_ptr<RomHandle> rom = rom_handle(*a.rom);
+  if (const std::optional<RomArgument> chosen = chosen_rom(a.rom, a.full, state.scene.rom)) {
+    const std::shared_ptr<RomHandle> rom = rom_handle(*chosen);
     std::vector<RomCertificate> certificates;
     bool extrapolated = false;
     IkAnswer answer = run_interruptible([&](std::function<bool()> cancel) {
@@ -145,15 +146,17 @@ void bind_ik(py::module_& m) {
          std::optional<Eigen::Vector3d> drone_position, std::optional<Eigen::Matrix4d> base_pose,
          std::optional<Eigen::Vector3d> body_acceleration, const std::string& method,
          const std::string& strategy, std::optional<Eigen::VectorXd> initial, int max_iterations,
-         std::optional<RomArgument> rom, bool polish) {
-        return run_ik(scene, {target, objective, method, strategy, drone_position, base_pose,
-                              body_acceleration, initial, max_iterations, std::move(rom), polish});
+         std::optional<RomArgument> rom, bool polish, bool full) {
+        return run_ik(scene,
+                      {target, objective, method, strategy, drone_position, base_pose,
+                       body_acceleration, initial, max_iterations, std::move(rom), polish, full});
       },
       py::arg("scene"), py::arg("target"), py::arg("objective") = "grasp",
       py::arg("drone_position") = py::none(), py::arg("base_pose") = py::none(),
       py::arg("body_acceleration") = py::none(), py::arg("method") = "ipopt",
       py::arg("strategy") = "trust-region", py::arg("initial") = py::none(),
       py::arg("max_iterations") = 200, py::arg("rom") = py::none(), py::arg("polish") = false,
+      py::arg("full") = false,
       "Rest lengths l* optimising OBJECTIVE (grasp | approach-c1 | approach-c2) for the target "
       "centroid TARGET ((3,), m, world) with the drone at DRONE_POSITION ((3,), m, level) or "
       "BASE_POSE (4 x 4), inside the scene design's winch travel, from INITIAL ((4,), m; "

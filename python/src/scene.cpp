@@ -88,7 +88,9 @@ Equilibrium solve(const std::shared_ptr<SceneState>& state,
                   std::optional<Eigen::VectorXd> rest_lengths,
                   std::optional<Eigen::Vector3d> body_acceleration,
                   std::optional<Eigen::Matrix4d> base_pose,
-                  std::optional<Eigen::MatrixXd> warm_start, std::optional<RomArgument> rom) {
+                  std::optional<Eigen::MatrixXd> warm_start, std::optional<RomArgument> rom_given,
+                  bool full) {
+  const std::optional<RomArgument> rom = chosen_rom(rom_given, full, state->scene.rom);
   const EquilibriumSolver& solver = *state->solver;
   const Eigen::VectorXd l = rest_lengths ? *rest_lengths : state->scene.rest_lengths;
   if (l.size() != solver.num_groups())
@@ -212,17 +214,22 @@ void bind_scene(py::module_& m) {
       .def_property_readonly(
           "design", [](const SceneState& s) { return s.scene.design; },
           "the design file of a design scene (empty otherwise)")
+      .def_property_readonly(
+          "rom", [](const SceneState& s) { return s.scene.rom; },
+          "the scene's \"rom\": the reduced model solve() and ik() use unless full=True (empty: "
+          "none)")
       .def(
           "rest_positions", [](const SceneState& s) { return s.solver->rest_positions(); },
           "rest nodes (N, 3) float64, m, base frame, assembled")
       .def("solve", &solve, py::arg("rest_lengths") = py::none(),
            py::arg("body_acceleration") = py::none(), py::arg("base_pose") = py::none(),
-           py::arg("warm_start") = py::none(), py::arg("rom") = py::none(),
+           py::arg("warm_start") = py::none(), py::arg("rom") = py::none(), py::arg("full") = false,
            "Equilibrium for REST_LENGTHS ((G,), m; default the scene's) with the base "
            "accelerating at BODY_ACCELERATION ((3,), m/s^2, world; default the scene's), the "
            "base at BASE_POSE (4 x 4, world from base; default the scene's), from WARM_START "
            "((N, 3), m; default rest); on the reduced model ROM (a ReducedModel or a ROM file) if "
-           "given, certified by the full model. Releases the GIL; Ctrl-C raises "
+           "given or named by the scene's \"rom\" (unless FULL), certified by the full model. "
+           "Releases the GIL; Ctrl-C raises "
            "KeyboardInterrupt.");
 }
 

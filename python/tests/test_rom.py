@@ -138,3 +138,21 @@ def test_a_scene_without_design_needs_a_range(tmp_path, trained):
     with pytest.raises(ValueError, match="samples"):
         softdrone.train_rom(scene, tmp_path / "x.rom.h5", samples=1)
     assert not (tmp_path / "x.rom.h5").exists()
+
+
+def test_the_scene_key_rom_is_the_default_and_full_overrides_it(tmp_path, trained):
+    _, _, rom, _ = trained
+    with_rom = coarse_gripper(tmp_path, "with_rom.json", rom=str(rom.path))
+    scene = softdrone.Scene.load(with_rom)
+    assert str(scene.rom) == str(rom.path)
+    cli = cli_json("solve", with_rom, "--out", tmp_path / "r.h5")
+    e = scene.solve()
+    assert e.model == cli["model"] == "rom"
+    assert e.fingertips.tolist() == cli["fingertips"]
+    cli_full = cli_json("solve", with_rom, "--out", tmp_path / "f.h5", "--full")
+    full = scene.solve(full=True)
+    assert full.model == cli_full["model"] == "fem" and full.rom is None
+    assert "--full" in cli_input_error("solve", with_rom, "--out", tmp_path / "x.h5", "--rom",
+                                       rom.path, "--full")
+    with pytest.raises(ValueError, match="full"):
+        scene.solve(rom=rom, full=True)

@@ -385,6 +385,7 @@ FemScene read_fem_scene(JsonReader& scene) {
     out.bodies.push_back(std::move(body));
   }
   out.design = meshes.design;
+  if (scene.has("rom")) out.rom = scene.path("rom");
   read_self_contact(scene, meshes.from_design, out.self_contact);
   read_contact(scene, "finger_contact", out.finger_contact);
   out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "interrupt.hpp"
 #include "json_value.hpp"
 #include "softdrone/control/theorem2_inputs.hpp"
 #include "softdrone/control/theorem2_study.hpp"
@@ -46,8 +47,10 @@ py::dict trace(const PlanarSimulation& s) {
 Theorem2Answer stability(const std::optional<std::filesystem::path>& config,
                          const Theorem2Overrides& given) {
   const Theorem2Inputs inputs = read_theorem2_inputs(config.value_or(""), given);
-  const py::gil_scoped_release release;  // a fem: load solves the FEM (not interruptible)
-  return analyze_theorem2(inputs, "load");
+  // A fem: load solves the FEM at 31 angles: Ctrl-C stops it within a Newton iteration.
+  return run_interruptible([&](const std::function<bool()>& cancel) {
+    return analyze_theorem2(inputs, "load", cancel);
+  });
 }
 
 }  // namespace

@@ -84,3 +84,18 @@ def test_ctrl_c_interrupts_a_simulation(tmp_path):
     thread.join()
     assert sent, "the simulation ended before the signal was sent"
     assert stopped - sent[0] < 1.0
+
+
+def test_ctrl_c_interrupts_a_stability_analysis_with_the_fem_load(tmp_path):
+    # One FEM finger (8 mm linear tets: one body, solved on the calling thread, which polls
+    # Ctrl-C) at 31 pitch angles, a solve per angle (tens of seconds); the signal after the
+    # scene is meshed (CGAL: not interruptible).
+    scene = write_design2_scene(tmp_path, edge_length_m=0.008)
+    sent = []
+    thread = interrupt_after(3.0, sent)
+    with pytest.raises(KeyboardInterrupt):
+        softdrone.stability(load=f"fem:{scene}", duration=2.0)
+    stopped = time.monotonic()
+    thread.join()
+    assert sent, "the analysis ended before the signal was sent"
+    assert stopped - sent[0] < 1.0

@@ -162,7 +162,8 @@ std::unique_ptr<TableLoad> load_torque_table(const std::filesystem::path& path,
 
 std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double first_moment,
                                              double gravity, const std::filesystem::path& base_dir,
-                                             const std::string& option) {
+                                             const std::string& option,
+                                             const std::function<bool()>& cancel) {
   if (spec == "rigid") return std::make_unique<RigidLoad>(first_moment, gravity);
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);
@@ -191,7 +192,9 @@ std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double fir
     // centre of mass at the origin of the scene's base frame; m_L from the gripper's mass.
     std::filesystem::path p(arg);
     if (p.is_relative()) p = base_dir / p;
-    return make_fem_load_torque(load_fem_scene(p), FemLoadOptions{}, "fem:" + p.string());
+    FemLoadOptions options;
+    options.cancel = cancel;
+    return make_fem_load_torque(load_fem_scene(p), options, "fem:" + p.string());
   }
   throw InputError(
       "", option,

@@ -5,6 +5,7 @@
 // positive in the sense of increasing theta. A rigid load of first moment of mass m_L (kg m)
 // hanging below the centre of mass exerts tau = -m_L g sin(theta).
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -103,9 +104,10 @@ std::unique_ptr<TableLoad> load_torque_table(const std::filesystem::path& path,
 // Parses "rigid", "soft:S", "table:FILE" or "fem:SCENE.json" (paths relative to BASE_DIR
 // unless absolute) into a load model with first moment FIRST_MOMENT (a table's own
 // first_moment and the FEM gripper's mass take precedence). OPTION names the flag or field in
-// messages.
+// messages. CANCEL (optional) is polled by the FEM gripper's solves (FemLoadOptions::cancel).
 std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double first_moment,
                                              double gravity, const std::filesystem::path& base_dir,
-                                             const std::string& option = "load");
+                                             const std::string& option = "load",
+                                             const std::function<bool()>& cancel = {});
 
 }  // namespace softdrone

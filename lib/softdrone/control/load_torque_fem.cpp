@@ -49,6 +49,11 @@ FemTorqueCurve fem_load_torque_curve(const FemScene& scene, const FemLoadOptions
   const auto start = std::chrono::steady_clock::now();
   FemTorqueCurve out;
   EquilibriumSolver solver(scene);
+  if (o.cancel) {
+    NewtonOptions options = solver.options();
+    options.cancel = o.cancel;
+    solver.set_options(options);
+  }
   const Eigen::VectorXd mass = node_masses(scene);
   out.gripper_mass = mass.sum();
   const Eigen::MatrixXd rest = solver.rest_positions();  // base frame
@@ -63,6 +68,7 @@ FemTorqueCurve fem_load_torque_curve(const FemScene& scene, const FemLoadOptions
     const double theta = o.theta_max * (index - half) / half;
     const Eigen::Isometry3d pose = pitched(scene, theta);
     const SolveSummary s = solver.solve(scene.rest_lengths, pose, warm);
+    if (s.status == SolveStatus::cancelled) throw ComputationError("FEM load torque: cancelled");
     if (!s.converged()) {
       out.converged = false;
       out.worst_status = "theta = " + std::to_string(theta) + ": " + s.report();

@@ -7,6 +7,7 @@
 // at theta = 0. The curve is tabulated on a grid of angles and interpolated (TableLoad).
 #include <Eigen/Core>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,8 @@ struct FemLoadOptions {
   int angles = 31;                        // grid over [-theta_max, theta_max], odd
   double theta_max = 1.5707963267948966;  // rad, <= pi/2
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  // quadrotor CoM, base frame (m)
+  // Polled in every Newton iteration: true ends the curve with ComputationError ("cancelled").
+  std::function<bool()> cancel;
 };
 
 struct FemTorqueCurve {

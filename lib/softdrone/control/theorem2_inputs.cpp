@@ -51,12 +51,14 @@ nlohmann::json Theorem2Answer::to_json() const {
   return out;
 }
 
-Theorem2Answer analyze_theorem2(const Theorem2Inputs& inputs, const std::string& load_option) {
+Theorem2Answer analyze_theorem2(const Theorem2Inputs& inputs, const std::string& load_option,
+                                const std::function<bool()>& cancel) {
   inputs.setup.validate();
   Theorem2Answer a;
   a.setup = inputs.setup;
-  const std::unique_ptr<LoadTorque> model = make_load_torque(
-      inputs.load, a.setup.params.m_L, a.setup.params.gravity, inputs.load_base_dir, load_option);
+  const std::unique_ptr<LoadTorque> model =
+      make_load_torque(inputs.load, a.setup.params.m_L, a.setup.params.gravity,
+                       inputs.load_base_dir, load_option, cancel);
   // A model that knows its own first moment (a table or the FEM gripper) sets m_L.
   a.setup.params.m_L = model->first_moment();
   a.load = model->describe();

@@ -3,6 +3,7 @@
 // them: a config file's setup keys and load (all optional), values given beside it (flags,
 // keyword arguments) on top; and its answer as the `stability --json` object.
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -38,7 +39,9 @@ struct Theorem2Answer {
 
 // Validates INPUTS (InputError naming the field), builds its load model (LOAD_OPTION names the
 // load in messages) and analyses it.
+// CANCEL (optional) is polled by an FEM load's solves (ComputationError once true).
 Theorem2Answer analyze_theorem2(const Theorem2Inputs& inputs,
-                                const std::string& load_option = "load");
+                                const std::string& load_option = "load",
+                                const std::function<bool()>& cancel = {});
 
 }  // namespace softdrone

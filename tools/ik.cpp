@@ -199,13 +199,13 @@ int run(const IkArgs& a) {
     r = ik::solve_tendon_ik(rom, problem, options);
     newton_iterations = rom.newton_iterations();
     rom_report = rom_report_json(rom_file, model, rom.certificates(), rom.extrapolated());
-    if (a.polish && r.usable() && rom.solve(r.rest_lengths, problem.base)) {
+    if (a.polish && r.usable()) {
       EquilibriumSolver full(scene);
-      const ik::PolishedAnswer p = ik::polish_on_full_model(scene, full, problem, r.rest_lengths,
-                                                            rom.positions(), rom.fingertips());
-      log_info("ik: polished on the full FEM: " + p.summary.report() + "; fingertips moved " +
-               std::to_string(1e3 * p.fingertip_shift) + " mm");
-      polish = p.to_json();
+      if (const auto p = ik::polish_on_full_model(scene, full, problem, r.rest_lengths, rom)) {
+        log_info("ik: polished on the full FEM: " + p->summary.report() + "; fingertips moved " +
+                 std::to_string(1e3 * p->fingertip_shift) + " mm");
+        polish = p->to_json();
+      }
     }
   }
   log_info(r.brief_report());

@@ -1,8 +1,7 @@
 // softdrone solve SCENE.json --out RESULT.h5 [--vtu FILE] [--rom ROM.h5 | --full] [--json]: the
-// quasi-static equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method, on the full FEM or,
-// with
-// --rom ROM.h5, on a finger's reduced model with the full model's certificate; exit 1 if it did
-// not converge.
+// quasi-static equilibrium of a scene (thesis Sec. 2.2.3) by Newton's method, on the full FEM or
+// on a finger's reduced model (--rom, or the scene's "rom") with the full model's certificate;
+// exit 1 if it did not converge.
 #include <iostream>
 #include <numbers>
 

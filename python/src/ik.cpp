@@ -56,7 +56,7 @@ IkAnswer run_ik(SceneState& state, const IkArgs& a) {
   options.strategy = ik::ik_strategy_from_string(a.strategy, "strategy");
   if (a.max_iterations < 1) throw InputError("", "max_iterations", "must be >= 1");
   options.max_iterations = a.max_iterations;
-  if (const std::optional<RomArgument> chosen = chosen_rom(a.rom, a.full, state.scene.rom)) {
+  if (const std::optional<RomArgument> chosen = state.chosen_rom(a.rom, a.full)) {
     const std::shared_ptr<RomHandle> rom = rom_handle(*chosen);
     std::vector<RomCertificate> certificates;
     bool extrapolated = false;
@@ -67,15 +67,13 @@ IkAnswer run_ik(SceneState& state, const IkArgs& a) {
       result.newton_iterations = model.newton_iterations();
       certificates = model.certificates();
       extrapolated = model.extrapolated();
-      if (a.polish && result.result.usable() &&
-          model.solve(result.result.rest_lengths, problem.base)) {
+      if (a.polish && result.result.usable()) {
         // On the scene's own solver: an Equilibrium of an earlier solve is stale afterwards.
         ++state.solves;
         const CancelHook hook(*state.solver, cancel);
-        result.polish = ik::polish_on_full_model(state.scene, *state.solver, problem,
-                                                 result.result.rest_lengths, model.positions(),
-                                                 model.fingertips())
-                            .to_json();
+        if (const auto p = ik::polish_on_full_model(state.scene, *state.solver, problem,
+                                                    result.result.rest_lengths, model))
+          result.polish = p->to_json();
       }
       return result;
     });

@@ -14,7 +14,6 @@
 #include "json_value.hpp"
 #include "rom_handle.hpp"
 #include "scene_state.hpp"
-#include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/reduced_model_file.hpp"
 #include "softdrone/rom/rom_report.hpp"
 #include "softdrone/rom/rom_training.hpp"
@@ -27,15 +26,6 @@ std::shared_ptr<RomHandle> read_rom(const std::filesystem::path& path) {
   const py::gil_scoped_release release;
   handle->model = std::make_shared<const ReducedModel>(read_reduced_model(path));
   return handle;
-}
-
-std::optional<RomArgument> chosen_rom(const std::optional<RomArgument>& rom, bool full,
-                                      const std::filesystem::path& scene_rom) {
-  if (full && rom) throw InputError("", "full", "excludes rom=");
-  if (full) return std::nullopt;
-  if (rom) return rom;
-  if (!scene_rom.empty()) return RomArgument(scene_rom);
-  return std::nullopt;
 }
 
 std::shared_ptr<RomHandle> rom_handle(const RomArgument& rom) {

@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <variant>
 #include <vector>
 
@@ -22,10 +21,6 @@ using RomArgument = std::variant<std::shared_ptr<RomHandle>, std::filesystem::pa
 
 // Reads PATH (ValueError naming it if it is not a ROM file).
 std::shared_ptr<RomHandle> read_rom(const std::filesystem::path& path);
-// The reduced model a call solves on: none with FULL (ValueError if ROM is given too), else ROM,
-// else the scene's "rom" key (SCENE_ROM; empty: none), as the CLI's --rom / --full.
-std::optional<RomArgument> chosen_rom(const std::optional<RomArgument>& rom, bool full,
-                                      const std::filesystem::path& scene_rom);
 // The handle of ROM, reading the file if it is a path.
 std::shared_ptr<RomHandle> rom_handle(const RomArgument& rom);
 // The report of a reduced answer (as `solve --rom --json`'s "rom"); a RuntimeWarning if the

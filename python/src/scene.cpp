@@ -90,7 +90,7 @@ Equilibrium solve(const std::shared_ptr<SceneState>& state,
                   std::optional<Eigen::Matrix4d> base_pose,
                   std::optional<Eigen::MatrixXd> warm_start, std::optional<RomArgument> rom_given,
                   bool full) {
-  const std::optional<RomArgument> rom = chosen_rom(rom_given, full, state->scene.rom);
+  const std::optional<RomArgument> rom = state->chosen_rom(rom_given, full);
   const EquilibriumSolver& solver = *state->solver;
   const Eigen::VectorXd l = rest_lengths ? *rest_lengths : state->scene.rest_lengths;
   if (l.size() != solver.num_groups())

@@ -38,6 +38,16 @@ ReducedScene& SceneState::reduced_scene(const RomHandle& rom) {
   return *reduced;
 }
 
+std::optional<RomArgument> SceneState::chosen_rom(const std::optional<RomArgument>& rom,
+                                                  bool full) {
+  if (full && rom) throw InputError("", "full", "excludes rom=");
+  if (full) return std::nullopt;
+  if (rom) return rom;
+  if (scene.rom.empty()) return std::nullopt;
+  if (!scene_rom) scene_rom = read_rom(scene.rom);
+  return RomArgument(scene_rom);
+}
+
 Eigen::MatrixXd actuator_jacobian(const Equilibrium& e) {
   require_current(e, "actuator_jacobian");
   const pybind11::gil_scoped_release release;

@@ -24,8 +24,12 @@ struct SceneState {
   std::shared_ptr<const ReducedModel> reduced_model;  // what REDUCED was built from
   std::unique_ptr<ReducedScene> reduced;
   long solves = 0;  // counts Scene.solve calls: an Equilibrium knows whether it is the last
+  std::shared_ptr<RomHandle> scene_rom;  // the scene's "rom", read at its first use
   // The reduced scene of ROM (built at its first use; InputError if the scene is not its finger).
   ReducedScene& reduced_scene(const RomHandle& rom);
+  // The reduced model a call solves on: none with FULL (ValueError if ROM is given too), else
+  // ROM, else the scene's "rom" (read once), as the CLI's --rom / --full.
+  std::optional<RomArgument> chosen_rom(const std::optional<RomArgument>& rom, bool full);
 };
 
 struct Equilibrium {

@@ -23,10 +23,12 @@ nlohmann::json PolishedAnswer::to_json() const {
           {"fingertips", tips}};
 }
 
-PolishedAnswer polish_on_full_model(const FemScene& scene, EquilibriumSolver& solver,
-                                    const IkProblem& problem, const Eigen::VectorXd& rest_lengths,
-                                    const Eigen::MatrixXd& rom_positions,
-                                    const Eigen::MatrixXd& rom_fingertips) {
+std::optional<PolishedAnswer> polish_on_full_model(const FemScene& scene, EquilibriumSolver& solver,
+                                                   const IkProblem& problem,
+                                                   const Eigen::VectorXd& rest_lengths,
+                                                   RomFingertipModel& rom) {
+  if (!rom.solve(rest_lengths, problem.base)) return std::nullopt;
+  const Eigen::MatrixXd rom_positions = rom.positions(), rom_fingertips = rom.fingertips();
   if (rom_positions.rows() != solver.num_nodes() ||
       rom_fingertips.rows() != static_cast<Eigen::Index>(scene.bodies.size()))
     throw ComputationError("polish: the reduced answer does not match the scene's bodies");

@@ -4,9 +4,11 @@
 // fingertips move and the objective on both models (docs/rom.md "Polish").
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/fem/fem_scene.hpp"
+#include "softdrone/ik/rom_fingertip_model.hpp"
 #include "softdrone/ik/tendon_ik.hpp"
 
 namespace softdrone::ik {
@@ -22,12 +24,12 @@ struct PolishedAnswer {
   nlohmann::json to_json() const;
 };
 
-// The full equilibrium of SCENE (through SOLVER, a solver of it) at REST_LENGTHS under
-// PROBLEM's base, from ROM_POSITIONS (N by 3, world: the reduced answer there), and the change
-// from ROM_FINGERTIPS (F by 3: fingertip i the mean of body i's fingertip nodes, as the IK's).
-PolishedAnswer polish_on_full_model(const FemScene& scene, EquilibriumSolver& solver,
-                                    const IkProblem& problem, const Eigen::VectorXd& rest_lengths,
-                                    const Eigen::MatrixXd& rom_positions,
-                                    const Eigen::MatrixXd& rom_fingertips);
+// ROM's equilibrium of SCENE at REST_LENGTHS under PROBLEM's base, then the full one (through
+// SOLVER, a solver of SCENE) from it, and the change of the fingertips (fingertip i the mean of
+// body i's fingertip nodes, as the IK's). None if ROM has no equilibrium there.
+std::optional<PolishedAnswer> polish_on_full_model(const FemScene& scene, EquilibriumSolver& solver,
+                                                   const IkProblem& problem,
+                                                   const Eigen::VectorXd& rest_lengths,
+                                                   RomFingertipModel& rom);
 
 }  // namespace softdrone::ik

@@ -1,5 +1,7 @@
 #include "softdrone/rom/finger_frame.hpp"
 
+#include "softdrone/io/input_error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -100,6 +102,14 @@ std::string body_fingerprint(const FemBody& finger_body, const Material& materia
 std::string scene_body_fingerprint(const FemScene& scene, std::size_t b) {
   return body_fingerprint(finger_frame_body(scene.bodies.at(b)), scene.material,
                           scene.pin_stiffness, scene.self_contact);
+}
+
+void require_trained_finger(const std::string& trained, const std::string& print,
+                            const std::string& what) {
+  if (print != trained)
+    throw InputError("the reduced model was trained on a finger with fingerprint " + trained +
+                     ", " + what + " has " + print +
+                     " (mesh, material, tendons, pins or contact differ): retrain it");
 }
 
 }  // namespace softdrone

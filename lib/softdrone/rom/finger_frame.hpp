@@ -33,6 +33,11 @@ std::string body_fingerprint(const FemBody& finger_body, const Material& materia
 // and self-contact options.
 std::string scene_body_fingerprint(const FemScene& scene, std::size_t b);
 
+// InputError unless PRINT (the fingerprint of WHAT, e.g. "the scene's finger") is TRAINED, the
+// reduced model's: the message names both.
+void require_trained_finger(const std::string& trained, const std::string& print,
+                            const std::string& what);
+
 // The world from finger-frame placement of BODY at BASE_POSE (world from base).
 inline Eigen::Isometry3d finger_placement(const FemBody& body, const Eigen::Isometry3d& base_pose) {
   return base_pose * body.frame;

@@ -15,11 +15,9 @@ ReducedFinger::ReducedFinger(FemBody finger_body, const Material& material, doub
                              const ContactOptions& self_contact, ReducedModel rom,
                              const NewtonOptions& options)
     : m_rom(std::move(rom)) {
-  const std::string print = body_fingerprint(finger_body, material, pin_stiffness, self_contact);
-  if (print != m_rom.fingerprint)
-    throw InputError("the reduced model was trained on a finger with fingerprint " +
-                     m_rom.fingerprint + ", the scene's finger has " + print +
-                     " (mesh, material, tendons, pins or contact differ): retrain it");
+  require_trained_finger(m_rom.fingerprint,
+                         body_fingerprint(finger_body, material, pin_stiffness, self_contact),
+                         "the scene's finger");
   const int groups = static_cast<int>(scene_groups(finger_body).size());
   m_model = std::make_unique<FemModel>(std::move(finger_body), material, pin_stiffness, groups,
                                        self_contact);

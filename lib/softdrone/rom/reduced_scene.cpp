@@ -25,16 +25,11 @@ ReducedScene::ReducedScene(const FemScene& scene, ReducedModel rom)
   m_fingers.push_back(m_make_finger());
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const FemBody& body = scene.bodies[b];
-    if (b > 0) {
-      const std::string print = scene_body_fingerprint(scene, b);
-      if (print != trained)
-        throw InputError("the reduced model was trained on a finger with fingerprint " + trained +
-                         ", the scene's body " + std::to_string(b) + " has " + print +
-                         " (mesh, material, tendons, pins or contact differ): retrain it");
-    }
+    if (b > 0)
+      require_trained_finger(trained, scene_body_fingerprint(scene, b),
+                             "the scene's body " + std::to_string(b));
     m_bodies.push_back({scene_groups(body), body.frame, body.fingertips});
   }
-  m_body_extrapolated.assign(m_bodies.size(), 0);
 }
 
 void ReducedScene::add_fingers(int workers) {
@@ -93,10 +88,8 @@ SolveSummary ReducedScene::solve(const Eigen::VectorXd& rest_lengths,
     ReducedFinger& finger = *m_fingers[static_cast<std::size_t>(worker)];
     const auto k = static_cast<std::size_t>(b);
     summaries[k] = solve_body(m_bodies[k], finger, rest_lengths, g_base, base_pose);
-    m_body_extrapolated[k] = finger.extrapolated() ? 1 : 0;
+    m_bodies[k].extrapolated = finger.extrapolated();
   });
-  m_extrapolated = std::find(m_body_extrapolated.begin(), m_body_extrapolated.end(), 1) !=
-                   m_body_extrapolated.end();
   m_summary = combine_body_summaries(summaries);
   m_summary.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -114,6 +107,11 @@ const std::vector<RomCertificate>& ReducedScene::certificates() {
   });
   m_certificates = std::move(certificates);
   return m_certificates;
+}
+
+bool ReducedScene::extrapolated() const {
+  return std::any_of(m_bodies.begin(), m_bodies.end(),
+                     [](const Body& b) { return b.extrapolated; });
 }
 
 Eigen::MatrixXd ReducedScene::finger_jacobian(int b) {

@@ -39,7 +39,7 @@ class ReducedScene {
   // after a solve: about one full assembly per finger, so loops certify their final answer).
   const std::vector<RomCertificate>& certificates();
   // Whether any finger's loads left the training box in the last solve.
-  bool extrapolated() const { return m_extrapolated; }
+  bool extrapolated() const;
   const ReducedFinger& finger() const { return *m_fingers.front(); }
   // Body B at the last answer: finger-frame positions (3N), world from finger-frame placement,
   // the scene group of each local rest length, and its finger-frame dy/dl (3N by local
@@ -66,6 +66,7 @@ class ReducedScene {
     Eigen::VectorXd lengths;   // its loads at the last answer
     Eigen::Vector3d g_finger = Eigen::Vector3d::Zero();
     Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();  // world from finger frame
+    bool extrapolated = false;  // its loads left the training box in the last solve
   };
   const Body& body(int b) const { return m_bodies.at(static_cast<std::size_t>(b)); }
   // Body B's equilibrium for REST_LENGTHS and the base-frame effective gravity G_BASE on FINGER.
@@ -81,8 +82,6 @@ class ReducedScene {
   int m_num_groups = 0;
   SolveSummary m_summary;
   std::vector<RomCertificate> m_certificates;
-  bool m_extrapolated = false;
-  std::vector<char> m_body_extrapolated;
 };
 
 }  // namespace softdrone

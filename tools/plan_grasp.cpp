@@ -201,8 +201,7 @@ Action setup(CLI::App& app) {
     } else {
       log_info("plan-grasp: no \"scene\" in the plan, using the closed-form kinematic stand-in");
     }
-    if (scene && !spec.rom_path && !scene->rom.empty()) spec.rom_path = scene->rom;
-    if (*full) spec.rom_path.reset();
+    ik::choose_plan_rom(spec, scene, *full);
     std::optional<ReducedModel> rom;
     if (spec.rom_path) rom = read_reduced_model(*spec.rom_path);
     const ik::GraspPlanModel planned = ik::grasp_plan_model(spec, scene, rom ? &*rom : nullptr);

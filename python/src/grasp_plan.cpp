@@ -37,8 +37,7 @@ Plan plan_grasp(const std::filesystem::path& path, bool full) {
     const py::gil_scoped_release release;  // meshing
     scene = load_fem_scene(*p.spec.scene_path);
   }
-  if (scene && !p.spec.rom_path && !scene->rom.empty()) p.spec.rom_path = scene->rom;
-  if (full) p.spec.rom_path.reset();
+  ik::choose_plan_rom(p.spec, scene, full);
   std::shared_ptr<RomHandle> rom;
   if (p.spec.rom_path) rom = read_rom(*p.spec.rom_path);
   std::vector<RomCertificate> certificates;

@@ -35,6 +35,14 @@ void set_winch_travel(IkProblem& problem, const FemScene& scene, const FingerDes
   }
 }
 
+void choose_plan_rom(GraspPlanSpec& spec, const std::optional<FemScene>& scene, bool full) {
+  if (full) {
+    spec.rom_path.reset();
+  } else if (!spec.rom_path && scene && !scene->rom.empty()) {
+    spec.rom_path = scene->rom;
+  }
+}
+
 GraspPlanModel grasp_plan_model(const GraspPlanSpec& spec, const std::optional<FemScene>& scene,
                                 const ReducedModel* rom) {
   GraspPlanModel m;

@@ -26,6 +26,10 @@ void set_winch_travel(IkProblem& problem, const FemScene& scene, const FingerDes
                       const std::optional<Eigen::VectorXd>& initial,
                       const std::string& initial_field);
 
+// The reduced model SPEC's IKs solve on: its own "rom", else its loaded SCENE's "rom"; none with
+// FULL (the full FEM one flag away).
+void choose_plan_rom(GraspPlanSpec& spec, const std::optional<FemScene>& scene, bool full);
+
 // The forward model of a grasp plan: the FEM of SCENE (the plan's scene, loaded by the caller;
 // InputError naming it unless it has the four coupled groups), on ROM if given (the reduced
 // model of the scene's finger), or without a scene the closed-form kinematic stand-in of the

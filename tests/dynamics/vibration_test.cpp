@@ -1,0 +1,98 @@
+// Vibration: the lowest modes of the clamped beam (subspace iteration against the dense
+// eigensolver, the first against Euler-Bernoulli), and the beam released from a bent state
+// ringing at its first mode's frequency under both schemes (the 2 % criterion).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "dynamics_test_util.hpp"
+#include "softdrone/dynamics/time_stepper.hpp"
+#include "softdrone/dynamics/vibration_modes.hpp"
+
+namespace softdrone {
+namespace {
+
+Eigen::SparseMatrix<double> stiffness_at(const FemNewtonProblem& problem, const Eigen::VectorXd& y) {
+  LowRankHessian h;
+  problem.hessian(y, false, false, h);
+  return h.k;
+}
+
+TEST(VibrationModes, SubspaceIterationAgreesWithTheDenseSolverAndBeamTheory) {
+  const test::BeamModel b = test::beam_model({10, 1, 1});
+  const Eigen::SparseMatrix<double> k = stiffness_at(*b.problem, b.model->rest_positions());
+  const VibrationModes dense = lowest_vibration_modes(k, b.mass, 3);
+  VibrationModeOptions sparse_options;
+  sparse_options.dense_limit = 0;
+  const VibrationModes sparse = lowest_vibration_modes(k, b.mass, 3, sparse_options);
+  EXPECT_EQ(dense.iterations, 0);
+  EXPECT_GT(sparse.iterations, 1);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(sparse.frequencies_hz[i] / dense.frequencies_hz[i], 1.0, 1e-8) << "mode " << i;
+  EXPECT_LT(dense.residual, 1e-8);
+  EXPECT_LT(sparse.residual, 1e-4);
+  // The first mode bends across the thin side (0.02 m): f = 1.8751^2 / (2 pi)
+  // sqrt(E I / (rho A L^4)), I = h b^3 / 12; the coarse 3D clamped beam is a little stiffer.
+  const double e = b.scene.material.youngs_modulus, rho = b.scene.material.density;
+  const double area = test::kBeamWidth * test::kBeamHeight;
+  const double inertia = test::kBeamHeight * std::pow(test::kBeamWidth, 3) / 12.0;
+  const double euler_bernoulli = 1.8751 * 1.8751 / (2.0 * std::numbers::pi) *
+                                 std::sqrt(e * inertia / (rho * area * std::pow(test::kBeamLength, 4)));
+  EXPECT_NEAR(dense.frequencies_hz[0] / euler_bernoulli, 1.0, 0.02)
+      << dense.frequencies_hz[0] << " Hz vs " << euler_bernoulli << " Hz";
+}
+
+// Mean period of the sign changes of X (linear interpolation between samples DT apart).
+double measured_frequency(const std::vector<double>& x, double dt) {
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < x.size(); ++i)
+    if ((x[i - 1] < 0.0) != (x[i] < 0.0))
+      crossings.push_back(dt * (static_cast<double>(i - 1) + x[i - 1] / (x[i - 1] - x[i])));
+  if (crossings.size() < 3) return 0.0;
+  const double half_periods = static_cast<double>(crossings.size() - 1);
+  return half_periods / (2.0 * (crossings.back() - crossings.front()));
+}
+
+class Ringing : public ::testing::TestWithParam<TimeScheme> {};
+
+TEST_P(Ringing, ABeamReleasedFromABentStateRingsAtItsFirstModeFrequency) {
+  const test::BeamModel b = test::beam_model({10, 1, 1});
+  const Eigen::VectorXd rest = b.model->rest_positions();
+  const VibrationModes modes =
+      lowest_vibration_modes(stiffness_at(*b.problem, rest), b.mass, 1);
+  const double f1 = modes.frequencies_hz[0];
+  // Bent by a small sideways force on the free end (a static step: h far above the period).
+  const int tip = b.scene.bodies[0].fingertips[0];
+  Eigen::VectorXd push = Eigen::VectorXd::Zero(rest.size());
+  push[3 * tip + 1] = 2e-3;  // N, +y (across the thin side)
+  TimeIntegrationOptions options;
+  options.scheme = GetParam();
+  NewtonOptions newton;
+  newton.force_floor = 0.1;  // N, about the beam's weight: above the pins' round-off
+  TimeStepper stepper(*b.problem, b.mass, options, newton);
+  stepper.reset({rest, Eigen::VectorXd::Zero(rest.size())});
+  ASSERT_TRUE(stepper.step(1e3, push).solve.converged());
+  const Eigen::VectorXd bent = stepper.state().y;
+  const double amplitude = bent[3 * tip + 1] - rest[3 * tip + 1];
+  ASSERT_GT(amplitude, 1e-4);
+  ASSERT_LT(amplitude, 5e-3);  // small: the linear regime of the modes
+  stepper.reset({bent, Eigen::VectorXd::Zero(rest.size())});
+  const double dt = 1.0 / (f1 * 100.0);  // 100 steps per period
+  std::vector<double> tip_y;
+  for (int n = 0; n < 500; ++n) {
+    const StepReport r = stepper.step(dt);
+    ASSERT_TRUE(r.solve.converged()) << "step " << n << ": " << r.solve.report();
+    tip_y.push_back(stepper.state().y[3 * tip + 1] - rest[3 * tip + 1]);
+  }
+  const double measured = measured_frequency(tip_y, dt);
+  EXPECT_NEAR(measured / f1, 1.0, 0.02) << measured << " Hz vs mode 1 " << f1 << " Hz";
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, Ringing,
+                         ::testing::Values(TimeScheme::backward_euler, TimeScheme::bdf2),
+                         [](const auto& p) { return std::string(to_string(p.param)); });
+
+}  // namespace
+}  // namespace softdrone

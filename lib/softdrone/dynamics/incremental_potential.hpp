@@ -82,6 +82,9 @@ class IncrementalPotential final : public NewtonProblem {
   double load_scale(const Eigen::VectorXd& y) const override;
   double reference_force() const override { return m_inner.reference_force(); }
   void prepare(const Eigen::VectorXd& initial) const override { m_inner.prepare(initial); }
+  double max_step_fraction(const Eigen::VectorXd& y, const Eigen::VectorXd& step) const override {
+    return m_inner.max_step_fraction(y, step);
+  }
   int pattern_version() const override { return m_inner.pattern_version(); }
 
  private:

@@ -226,7 +226,8 @@ bool NewtonLoop::line_search(const Eigen::VectorXd& step, double& energy,
   // that does not raise the energy beyond round-off and reduces the force is accepted.
   const double slope = m_g.dot(step);
   Eigen::VectorXd trial, trial_g;
-  double alpha = 1.0;
+  double alpha = std::min(1.0, m_problem.max_step_fraction(m_y, step));
+  if (!(alpha > 0.0)) return false;
   for (int k = 0; k < m_options.max_line_search_steps; ++k, alpha *= 0.5) {
     trial = m_y + alpha * step;
     const double trial_energy = m_problem.energy(trial);

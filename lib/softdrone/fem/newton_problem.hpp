@@ -39,6 +39,14 @@ class NewtonProblem {
   // the configuration (contact between bodies) may widen its Hessian pattern here and bump
   // pattern_version(), after which the loop analyses the new pattern.
   virtual void prepare(const Eigen::VectorXd& /*initial*/) const {}
+  // The largest fraction in (0, 1] of STEP from Y that the line search may try: a problem with
+  // barrier contact returns where continuous collision detection finds the straight path from Y
+  // first touching (scaled back a little), so that no trial state jumps through an obstacle
+  // whose barrier it never saw. 1: no limit.
+  virtual double max_step_fraction(const Eigen::VectorXd& /*y*/,
+                                   const Eigen::VectorXd& /*step*/) const {
+    return 1.0;
+  }
   virtual int pattern_version() const { return 0; }
 };
 

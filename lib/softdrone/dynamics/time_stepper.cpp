@@ -1,5 +1,6 @@
 #include "softdrone/dynamics/time_stepper.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "softdrone/io/input_error.hpp"
@@ -30,8 +31,12 @@ void TimeStepper::reset(const MotionState& state, double t) {
 bool TimeStepper::try_step(double h, const Eigen::VectorXd& external, StepReport& report) {
   const bool history = m_previous_h > 0.0 && std::abs(m_previous_h - h) <= 1e-12 * h;
   m_potential.begin_step(h, m_state, history ? &m_previous : nullptr, external);
-  const Eigen::VectorXd& predicted = m_potential.predicted();
-  const Eigen::VectorXd& start = m_potential.admissible(predicted) ? predicted : m_state.y;
+  // Start at the prediction, or as far towards it as the collision filter lets the straight
+  // path from y_n go (a start beyond an obstacle would skip it: tunnelling).
+  const Eigen::VectorXd toward = m_potential.predicted() - m_state.y;
+  const double reach = std::clamp(m_potential.max_step_fraction(m_state.y, toward), 0.0, 1.0);
+  Eigen::VectorXd start = m_state.y + reach * toward;
+  if (!m_potential.admissible(start)) start = m_state.y;
   report.solve = m_loop->solve(start);
   report.iterations += report.solve.iterations;
   if (!report.solve.converged()) return false;

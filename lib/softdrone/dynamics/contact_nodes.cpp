@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <map>
 #include <set>
-#include <utility>
 
 #include "softdrone/mesh/surface_topology.hpp"
 
 namespace softdrone {
 
-PositionNodeMap::PositionNodeMap(std::vector<int> nodes, int offset) : m_nodes(std::move(nodes)) {
-  for (const int n : m_nodes) m_unknowns.push_back({offset + 3 * n, offset + 3 * n + 1, offset + 3 * n + 2});
+void PositionNodeMap::append(const std::vector<int>& nodes, int offset) {
+  for (const int n : nodes) m_unknowns.push_back({offset + 3 * n, offset + 3 * n + 1, offset + 3 * n + 2});
 }
 
 std::vector<int> surface_nodes(const FemBody& body) {

@@ -25,8 +25,10 @@ class ContactNodeMap {
 class PositionNodeMap final : public ContactNodeMap {
  public:
   // OFFSET: the first unknown of the body in the problem (several bodies side by side).
-  explicit PositionNodeMap(std::vector<int> nodes, int offset = 0);
-  int num_nodes() const override { return static_cast<int>(m_nodes.size()); }
+  explicit PositionNodeMap(const std::vector<int>& nodes, int offset = 0) { append(nodes, offset); }
+  // Adds another body's NODES whose unknowns start at OFFSET.
+  void append(const std::vector<int>& nodes, int offset);
+  int num_nodes() const override { return static_cast<int>(m_unknowns.size()); }
   Eigen::Vector3d position(int i, const Eigen::VectorXd& z) const override {
     return z.segment<3>(m_unknowns[static_cast<std::size_t>(i)][0]);
   }
@@ -34,10 +36,8 @@ class PositionNodeMap final : public ContactNodeMap {
     return m_unknowns[static_cast<std::size_t>(i)];
   }
   const Eigen::MatrixXd& jacobian(int) const override { return m_identity; }
-  const std::vector<int>& nodes() const { return m_nodes; }
 
  private:
-  std::vector<int> m_nodes;
   std::vector<std::vector<int>> m_unknowns;
   Eigen::MatrixXd m_identity = Eigen::MatrixXd::Identity(3, 3);
 };

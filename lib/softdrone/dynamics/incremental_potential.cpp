@@ -50,13 +50,15 @@ IncrementalPotential::IncrementalPotential(const NewtonProblem& inner,
 
 void IncrementalPotential::begin_step(double h, const MotionState& current,
                                       const MotionState* previous,
-                                      const Eigen::VectorXd& external) {
+                                      const Eigen::VectorXd& external,
+                                      const Eigen::VectorXd& frame_velocity) {
   const Eigen::Index n = num_dofs();
   if (!(h > 0.0) || !std::isfinite(h))
     throw InputError("time step must be positive and finite (s), got " + std::to_string(h));
   if (current.y.size() != n || current.v.size() != n ||
       (previous && (previous->y.size() != n || previous->v.size() != n)) ||
-      (external.size() != 0 && external.size() != n))
+      (external.size() != 0 && external.size() != n) ||
+      (frame_velocity.size() != 0 && frame_velocity.size() != n))
     throw InputError("incremental potential: a state or force of the wrong size");
   m_step_scheme = previous && m_options.scheme == TimeScheme::bdf2 ? TimeScheme::bdf2
                                                                     : TimeScheme::backward_euler;
@@ -74,10 +76,12 @@ void IncrementalPotential::begin_step(double h, const MotionState& current,
     m_y_hat = current.y + h * current.v;
   }
   m_external = external.size() ? external : Eigen::VectorXd::Zero(n);
+  m_y_damped = frame_velocity.size() ? Eigen::VectorXd(m_y_p + frame_velocity / m_c) : m_y_p;
 
   // C = alpha M + beta K_n on the pattern of K (without the tendons' rank-one terms).
   m_damping.resize(0, 0);
   const double alpha = m_options.rayleigh_mass, beta = m_options.rayleigh_stiffness;
+  const Eigen::SparseMatrix<double>& damping_mass = m_damping_mass.size() ? m_damping_mass : m_mass;
   if (beta > 0.0) {
     LowRankHessian k;
     m_inner.hessian(current.y, true, true, k);
@@ -86,16 +90,23 @@ void IncrementalPotential::begin_step(double h, const MotionState& current,
     if (alpha > 0.0) {
       PatternMap maps[2];
       // M lies on K's pattern: add it through the map into that pattern.
-      const std::vector<int>& at = map_into(m_mass, true, maps);
+      const std::vector<int>& at = map_into(damping_mass, true, maps);
       for (std::size_t i = 0; i < at.size(); ++i)
-        m_damping.valuePtr()[at[i]] += alpha * m_mass.valuePtr()[i];
+        m_damping.valuePtr()[at[i]] += alpha * damping_mass.valuePtr()[i];
     }
     for (PatternMap& map : m_damping_maps) map.version = -1;
   } else if (alpha > 0.0) {
-    m_damping = alpha * m_mass;
+    m_damping = alpha * damping_mass;
     m_damping.makeCompressed();
     for (PatternMap& map : m_damping_maps) map.version = -1;
   }
+}
+
+void IncrementalPotential::set_damping_mass(Eigen::SparseMatrix<double> lower) {
+  if (lower.rows() != m_mass.rows() || lower.cols() != m_mass.cols())
+    throw InputError("incremental potential: the damping mass matrix is of the wrong size");
+  m_damping_mass = std::move(lower);
+  m_damping_mass.makeCompressed();
 }
 
 const std::vector<int>& IncrementalPotential::map_into(const Eigen::SparseMatrix<double>& from,
@@ -132,7 +143,7 @@ double IncrementalPotential::step_terms(const Eigen::VectorXd& y, Eigen::VectorX
   double e = 0.5 * m_inertia_weight * d.dot(md);
   if (g) *g += m_inertia_weight * md;
   if (m_damping.nonZeros() > 0) {
-    const Eigen::VectorXd dp = y - m_y_p;
+    const Eigen::VectorXd dp = y - m_y_damped;
     const Eigen::VectorXd cd = m_damping.selfadjointView<Eigen::Lower>() * dp;
     e += 0.5 * m_c * dp.dot(cd);
     if (g) *g += m_c * cd;

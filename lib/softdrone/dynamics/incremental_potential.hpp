@@ -5,7 +5,8 @@
 // E the potential energy of the quasi-static model (elastic, tendons, pins, gravity, contact:
 // thesis (6.2)), M the mass matrix, C = alpha M + beta K_n the Rayleigh damping (K_n the
 // PSD-projected Hessian of E at the step's start, without the tendons' rank-one terms), f an
-// external force held over the step, and the velocity at the end v = c (y - y_p):
+// external force held over the step (the damping term reads c/2 |y - y_p - w/c|_C^2 when it acts
+// on the velocity relative to a frame moving at w), and the velocity at the end v = c (y - y_p):
 //   backward Euler  h_e = h,      y_hat = y_n + h v_n,                       c = 1/h,
 //                   y_p = y_n;
 //   BDF2            h_e = 2h/3,   y_hat = (4 y_n - y_{n-1})/3 + 2h/9 (4 v_n - v_{n-1}),
@@ -52,8 +53,16 @@ class IncrementalPotential final : public NewtonProblem {
   // Sets up the step from CURRENT (y_n, v_n) over H (s, > 0): BDF2 with PREVIOUS (y_{n-1},
   // v_{n-1}, a step H before), backward Euler without (the start of a BDF2 run); EXTERNAL: f
   // (n; empty: none). With beta > 0 it assembles K_n at y_n.
+  // FRAME_VELOCITY (n; empty: zero): the damping acts on v - FRAME_VELOCITY, the velocity
+  // relative to a moving frame (the flying base's rigid motion at each node), so that Rayleigh
+  // damping of a carried body does not act as a drag on its flight.
   void begin_step(double h, const MotionState& current, const MotionState* previous,
-                  const Eigen::VectorXd& external = Eigen::VectorXd());
+                  const Eigen::VectorXd& external = Eigen::VectorXd(),
+                  const Eigen::VectorXd& frame_velocity = Eigen::VectorXd());
+  // The mass matrix of the damping's alpha M term (lower triangle, n by n, on M's pattern or a
+  // part of it), e.g. only the soft bodies' part of a problem that also holds a rigid object.
+  // Default: M.
+  void set_damping_mass(Eigen::SparseMatrix<double> lower);
   // v at the end of the step for the positions Y found.
   Eigen::VectorXd velocity(const Eigen::VectorXd& y) const { return m_c * (y - m_y_p); }
   // The scheme of the current step (backward Euler at a BDF2 run's first step).
@@ -105,6 +114,8 @@ class IncrementalPotential final : public NewtonProblem {
   double m_inertia_weight = 0.0;  // 1 / h_e^2
   double m_c = 0.0;
   Eigen::VectorXd m_y_hat, m_y_p, m_y_n, m_external;
+  Eigen::VectorXd m_y_damped;  // y_p + frame velocity / c: the damping's reference
+  Eigen::SparseMatrix<double> m_damping_mass;  // lower triangle; empty: m_mass
   Eigen::SparseMatrix<double> m_damping;  // lower triangle of C (empty: none)
   mutable PatternMap m_mass_maps[2], m_damping_maps[2];
   mutable double m_magnitude = 0.0;

@@ -28,9 +28,10 @@ void TimeStepper::reset(const MotionState& state, double t) {
   m_time = t;
 }
 
-bool TimeStepper::try_step(double h, const Eigen::VectorXd& external, StepReport& report) {
+bool TimeStepper::try_step(double h, const Eigen::VectorXd& external,
+                           const Eigen::VectorXd& frame_velocity, StepReport& report) {
   const bool history = m_previous_h > 0.0 && std::abs(m_previous_h - h) <= 1e-12 * h;
-  m_potential.begin_step(h, m_state, history ? &m_previous : nullptr, external);
+  m_potential.begin_step(h, m_state, history ? &m_previous : nullptr, external, frame_velocity);
   // Start at the prediction, or as far towards it as the collision filter lets the straight
   // path from y_n go (a start beyond an obstacle would skip it: tunnelling).
   const Eigen::VectorXd toward = m_potential.predicted() - m_state.y;
@@ -49,10 +50,11 @@ bool TimeStepper::try_step(double h, const Eigen::VectorXd& external, StepReport
   return true;
 }
 
-StepReport TimeStepper::step(double h, const Eigen::VectorXd& external) {
+StepReport TimeStepper::step(double h, const Eigen::VectorXd& external,
+                             const Eigen::VectorXd& frame_velocity) {
   if (m_state.y.size() == 0) throw ComputationError("time stepper: step() before reset()");
   StepReport report;
-  if (try_step(h, external, report)) return report;
+  if (try_step(h, external, frame_velocity, report)) return report;
   // Halve until the substeps converge; the remaining interval is then covered at that step.
   const double end = m_time + h;
   for (int halvings = 1; halvings <= kMaxHalvings; ++halvings) {
@@ -60,7 +62,7 @@ StepReport TimeStepper::step(double h, const Eigen::VectorXd& external) {
     const double sub = h / pieces;
     report.substeps = pieces;
     bool ok = true;
-    while (ok && m_time < end - 0.5 * sub) ok = try_step(sub, external, report);
+    while (ok && m_time < end - 0.5 * sub) ok = try_step(sub, external, frame_velocity, report);
     if (ok) {
       m_time = end;  // no drift from summing the substeps
       return report;

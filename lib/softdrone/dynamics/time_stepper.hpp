@@ -29,8 +29,13 @@ class TimeStepper {
 
   // Starts from STATE at time T (forgets the history BDF2 uses).
   void reset(const MotionState& state, double t = 0.0);
-  // Advances by H under the external force EXTERNAL (empty: none) held over the step.
-  StepReport step(double h, const Eigen::VectorXd& external = Eigen::VectorXd());
+  // Advances by H under the external force EXTERNAL (empty: none) held over the step, the
+  // damping acting on the velocity relative to FRAME_VELOCITY (empty: zero).
+  StepReport step(double h, const Eigen::VectorXd& external = Eigen::VectorXd(),
+                  const Eigen::VectorXd& frame_velocity = Eigen::VectorXd());
+  void set_damping_mass(Eigen::SparseMatrix<double> lower) {
+    m_potential.set_damping_mass(std::move(lower));
+  }
   const MotionState& state() const { return m_state; }
   double time() const { return m_time; }
   double kinetic_energy() const { return m_potential.kinetic_energy(m_state.v); }
@@ -39,7 +44,8 @@ class TimeStepper {
 
  private:
   // One step of H with the scheme's history if it was taken at the same H; false if it failed.
-  bool try_step(double h, const Eigen::VectorXd& external, StepReport& report);
+  bool try_step(double h, const Eigen::VectorXd& external, const Eigen::VectorXd& frame_velocity,
+                StepReport& report);
 
   IncrementalPotential m_potential;
   std::unique_ptr<NewtonLoop> m_loop;

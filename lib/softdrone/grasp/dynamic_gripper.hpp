@@ -1,0 +1,94 @@
+#pragma once
+// The soft gripper in motion with a rigid target on the ground (the dynamic grasp): the fingers'
+// full FEM in the world frame, advanced in time by the incremental potential
+// (dynamics/incremental_potential.hpp) with their pins following the flying base, the target an
+// affine body (dynamics/affine_body.hpp), and barrier contact with lagged friction between the
+// fingers, the target and the ground (dynamics/world_contact_problem.hpp; the fingers against
+// each other through the scene's finger contact). The pins' reaction is the wrench the gripper
+// puts on the drone (two-way coupling, staggered: the drone's state at a control tick moves the
+// base over the steps since the last tick, and the reaction at the end is held until the next).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "softdrone/control/quadrotor_dynamics.hpp"
+#include "softdrone/dynamics/affine_body.hpp"
+#include "softdrone/dynamics/contact_barrier.hpp"
+#include "softdrone/dynamics/contact_nodes.hpp"
+#include "softdrone/dynamics/incremental_potential.hpp"
+#include "softdrone/dynamics/rigid_object_problem.hpp"
+#include "softdrone/dynamics/time_stepper.hpp"
+#include "softdrone/dynamics/world_contact_problem.hpp"
+#include "softdrone/fem/fem_model.hpp"
+#include "softdrone/fem/fem_scene.hpp"
+
+namespace softdrone {
+
+struct DynamicGripperOptions {
+  double time_step = 0.005;  // s (thesis: 0.01 pre-prototype, 0.005 post-prototype)
+  TimeIntegrationOptions integration;
+  BarrierContactOptions finger_object;  // fingers against the target
+  BarrierContactOptions finger_ground;  // fingers against the ground
+  BarrierContactOptions object_ground;  // the target against the ground
+  double ground_height = 0.0;           // m
+  bool is_valid(std::string* error = nullptr) const;
+};
+
+// What a stretch of steps did.
+struct GripperAdvance {
+  int steps = 0, substeps = 0, newton_iterations = 0;
+  bool converged = true;  // false: a step failed even halved; the state stops there
+  std::string failure;    // the failed step's SolveSummary::report()
+};
+
+class DynamicGripper {
+ public:
+  // SCENE: the gripper (bodies in the gripper frame, material with its density, pins, tendons);
+  // MOUNT: the gripper frame in the drone's body frame; OBJECT at OBJECT_POSE (world) resting
+  // on or above the ground. InputError for invalid options or an object below the ground.
+  DynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount, const AffineBody& object,
+                 const Eigen::Isometry3d& object_pose, const DynamicGripperOptions& options);
+  ~DynamicGripper();
+
+  // The start at time T: the fingers in static equilibrium under gravity with the drone at
+  // BASE and rest lengths LENGTHS (the full FEM's equilibrium solver, continuation included),
+  // at rest; the object settled on the ground. Returns the fingers' solve summary.
+  SolveSummary initialise(double t, const RigidBodyState& base, const Eigen::VectorXd& lengths);
+  // Advances to time T with the drone moving from its last state to BASE (interpolated per
+  // step) and the rest lengths of SCHEDULE at each step's end.
+  GripperAdvance advance_to(double t, const RigidBodyState& base,
+                            const std::function<Eigen::VectorXd(double)>& schedule);
+
+  double time() const { return m_stepper->time(); }
+  // The pins' reaction on the drone: force (world) and torque about its centre of mass (body).
+  void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const;
+  Eigen::Isometry3d object_pose() const;
+  Eigen::Vector3d object_velocity() const;
+  WorldContactReport contact_report() const;
+  // All finger nodes (assembled in body order) at the current state, world frame (#nodes by 3).
+  Eigen::MatrixXd finger_positions() const;
+  double fingers_mass() const { return m_fingers_mass; }
+  int num_unknowns() const { return m_world->num_dofs(); }
+  const FemScene& scene() const { return m_scene; }
+
+ private:
+  void place_base(const Eigen::Isometry3d& gripper_pose);
+
+  FemScene m_scene;
+  Eigen::Isometry3d m_mount;
+  DynamicGripperOptions m_options;
+  std::vector<std::unique_ptr<FemModel>> m_models;
+  std::unique_ptr<NewtonProblem> m_fingers;  // FemNewtonProblem or CoupledBodiesProblem
+  std::vector<int> m_offsets;                // first unknown of each body, then the count
+  std::unique_ptr<PositionNodeMap> m_nodes;
+  std::unique_ptr<RigidObjectProblem> m_object;
+  std::unique_ptr<WorldContactProblem> m_world;
+  std::unique_ptr<TimeStepper> m_stepper;
+  Eigen::Isometry3d m_object_start;
+  RigidBodyState m_base;  // the drone at time()
+  double m_fingers_mass = 0.0;
+};
+
+}  // namespace softdrone

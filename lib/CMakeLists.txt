@@ -60,7 +60,7 @@ file(GLOB mold_cgal_sources ${CMAKE_CURRENT_SOURCE_DIR}/softdrone/mold/cgal_*.cp
 if(mold_cgal_sources AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(${mold_cgal_sources} PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 endif()
-softdrone_module(grasp DEPS softdrone_dynamics softdrone_control)
+softdrone_module(grasp DEPS softdrone_dynamics softdrone_control softdrone_scene)
 softdrone_module(study DEPS softdrone_metrics softdrone_optim softdrone_ik softdrone_control
                              softdrone_mesher)
 

@@ -119,7 +119,8 @@ void read_initial(JsonReader& init, SimulationConfig& c) {
   init.finish();
 }
 
-// "tendon_schedule": strictly increasing times, one row of NUM_GROUPS rest lengths per time.
+}  // namespace
+
 std::function<Eigen::VectorXd(double)> read_tendon_schedule(JsonReader& sch, int num_groups) {
   const std::vector<double> times = sch.numbers("times");
   const nlohmann::json& rows = sch.raw("rest_lengths");
@@ -142,6 +143,8 @@ std::function<Eigen::VectorXd(double)> read_tendon_schedule(JsonReader& sch, int
   sch.finish();
   return linear_schedule(times, l);
 }
+
+namespace {
 
 // The quasi-static FEM gripper; BODY is the base (its weight scales the force tolerance).
 LoadModel read_fem_load(JsonReader& load, const RigidBodyParams& body) {

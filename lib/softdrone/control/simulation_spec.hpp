@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "softdrone/control/simulator.hpp"
+#include "softdrone/io/json_reader.hpp"
 
 namespace softdrone {
 
@@ -39,6 +40,10 @@ struct SimulationSpec {
 
 // Throws InputError naming the file and field for bad input.
 SimulationSpec load_simulation_spec(const std::filesystem::path& path);
+
+// A "tendon_schedule" object: strictly increasing "times" (s), one row of NUM_GROUPS
+// "rest_lengths" (m) per time, linear in between and held at the ends (linear_schedule).
+std::function<Eigen::VectorXd(double)> read_tendon_schedule(JsonReader& schedule, int num_groups);
 
 // The configurations to run (one per target, or the template).
 std::vector<SimulationConfig> simulation_runs(const SimulationSpec& spec);

@@ -120,6 +120,14 @@ RigidBodyParams plant_of(const SimulationConfig& cfg) {
   return plant;
 }
 
+// What the controller's model holds when it knows the load: the plant plus a carried load.
+RigidBodyParams controller_model_of(const SimulationConfig& cfg) {
+  RigidBodyParams model = plant_of(cfg);
+  model.mass += cfg.load.carried_mass;
+  model.inertia += cfg.load.carried_inertia;
+  return model;
+}
+
 // The control period, its RK4 substeps of length H, and the number of control steps.
 struct StepSchedule {
   bool continuous = false;  // control inside every RK4 stage (control_rate_hz 0)
@@ -184,7 +192,7 @@ class ClosedLoop {
   explicit ClosedLoop(const SimulationConfig& cfg)
       : m_cfg(cfg),
         m_plant(plant_of(cfg)),
-        m_model(cfg.controller_knows_load ? m_plant : cfg.body),
+        m_model(cfg.controller_knows_load ? controller_model_of(cfg) : cfg.body),
         m_geometric(m_model, cfg.gains),
         m_adaptive(m_model, cfg.gains, cfg.adaptive),
         m_steps(step_schedule(cfg)) {}

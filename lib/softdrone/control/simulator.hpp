@@ -48,6 +48,11 @@ struct LoadModel {
   double mass = 0.0;                                   // kg
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();   // kg m^2, about the base CoM, body
   std::function<LoadWrench(const LoadInput&)> wrench;  // empty: no extra wrench
+  // A load whose inertia reaches the base through its wrench (the dynamic gripper): the mass
+  // and inertia (about the base CoM, body frame) the controller's model adds when it knows the
+  // load, not lumped into the integrated plant.
+  double carried_mass = 0.0;
+  Eigen::Matrix3d carried_inertia = Eigen::Matrix3d::Zero();
   Eigen::MatrixXd points_body;  // optional #points by 3 (body frame) drawn in the VTU series
 };
 

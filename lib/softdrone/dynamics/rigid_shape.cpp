@@ -1,5 +1,6 @@
 #include "softdrone/dynamics/rigid_shape.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -94,6 +95,44 @@ std::vector<Eigen::Vector3d> RigidShape::support_samples() const {
       }
   }
   return points;
+}
+
+void RigidShape::tessellate(Eigen::MatrixXd& vertices, Eigen::MatrixXi& triangles) const {
+  // A latitude-longitude grid of the sphere (poles as rings of coincident points, harmless for
+  // pictures) mapped onto each shape: the sphere as it is, the box by its corner signs, the
+  // cylinder by sides and caps.
+  constexpr int kAround = 24, kAlong = 12;
+  const Eigen::Vector3d& s = dimensions;
+  vertices.resize((kAround + 1) * (kAlong + 1), 3);
+  for (int j = 0; j <= kAlong; ++j)
+    for (int i = 0; i <= kAround; ++i) {
+      const double theta = std::numbers::pi * j / kAlong, phi = 2.0 * std::numbers::pi * i / kAround;
+      const Eigen::Vector3d u(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                              std::cos(theta));
+      Eigen::Vector3d p;
+      switch (kind) {
+        case ShapeKind::sphere: p = s.x() * u; break;
+        case ShapeKind::box:  // the cube's surface point in direction u, scaled to the box
+          p = u / u.cwiseAbs().maxCoeff();
+          p = p.cwiseProduct(s);
+          break;
+        case ShapeKind::cylinder: {
+          const double radial = std::hypot(u.x(), u.y());
+          const double k = std::min(radial > 0.0 ? 1.0 / radial : 1e300, std::abs(u.z()) > 0.0 ? s.z() / (s.x() * std::abs(u.z())) : 1e300);
+          p = s.x() * k * u;
+          break;
+        }
+      }
+      vertices.row(j * (kAround + 1) + i) = p.transpose();
+    }
+  triangles.resize(2 * kAround * kAlong, 3);
+  int t = 0;
+  for (int j = 0; j < kAlong; ++j)
+    for (int i = 0; i < kAround; ++i) {
+      const int a = j * (kAround + 1) + i, b = a + 1, c = a + kAround + 1, d = c + 1;
+      triangles.row(t++) << a, c, b;
+      triangles.row(t++) << b, c, d;
+    }
 }
 
 double shape_signed_distance(const RigidShape& shape, const Eigen::Vector3d& x) {

@@ -29,6 +29,9 @@ struct RigidShape {
   // Surface points that meet a plane first, whatever the orientation: the box's 8 corners, 32
   // points on each rim of the cylinder; none for the sphere (its support is analytic).
   std::vector<Eigen::Vector3d> support_samples() const;
+  // A closed triangulated surface of the shape in the body frame, outward oriented, for
+  // pictures (ParaView, the side view): #vertices by 3 and #triangles by 3.
+  void tessellate(Eigen::MatrixXd& vertices, Eigen::MatrixXi& triangles) const;
 };
 
 // Signed distance from body-frame point X to the surface (negative inside), with derivatives.

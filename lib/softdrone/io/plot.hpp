@@ -31,4 +31,9 @@ struct PlotSpec {
 // Throws ComputationError if gnuplot fails.
 void write_plot_png(const std::filesystem::path& png, const PlotSpec& spec);
 
+// FRAMES as an animated GIF (gnuplot's gif terminal, looping, FRAME_SECONDS per frame; the
+// first frame's size). Give every frame the same ranges ("set xrange ...") for a steady view.
+void write_animation_gif(const std::filesystem::path& gif, const std::vector<PlotSpec>& frames,
+                         double frame_seconds);
+
 }  // namespace softdrone

@@ -1,0 +1,106 @@
+#include "softdrone/grasp/grasp_spec.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "softdrone/control/simulation_spec.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/json_reader.hpp"
+#include "softdrone/scene/scene_file.hpp"
+
+namespace softdrone {
+namespace {
+
+BarrierContactOptions read_contact(JsonReader& parent, const std::string& key) {
+  BarrierContactOptions c;
+  if (auto r = parent.optional_object(key)) {
+    c.distance = r->number_or("distance", c.distance, Range::positive());
+    c.stiffness = r->number_or("stiffness", c.stiffness, Range::positive());
+    c.friction = r->number_or("friction", c.friction, Range::non_negative());
+    c.slip_velocity = r->number_or("slip_velocity", c.slip_velocity, Range::positive());
+    r->finish();
+  }
+  return c;
+}
+
+AffineBody read_object(JsonReader& o, Eigen::Isometry3d& pose) {
+  RigidShape shape;
+  shape.kind = shape_kind_from_string(o.one_of("shape", {"sphere", "box", "cylinder"}), o.field("shape"));
+  const std::vector<double> d = o.numbers("dimensions", Range::positive());
+  const std::size_t needed = shape.kind == ShapeKind::sphere ? 1 : shape.kind == ShapeKind::box ? 3 : 2;
+  if (d.size() != needed)
+    o.fail("dimensions", std::string("a ") + to_string(shape.kind) + " takes " +
+                             std::to_string(needed) + " (m): " +
+                             (needed == 1 ? "radius" : needed == 3 ? "half extents x, y, z"
+                                                                    : "radius, half length"));
+  shape.dimensions = shape.kind == ShapeKind::sphere ? Eigen::Vector3d(d[0], 0, 0)
+                     : shape.kind == ShapeKind::box  ? Eigen::Vector3d(d[0], d[1], d[2])
+                                                     : Eigen::Vector3d(d[0], d[0], d[1]);
+  if (o.has("density") == o.has("mass")) o.fail("mass", "give exactly one of \"density\" and \"mass\"");
+  const double density = o.has("density") ? o.number("density", Range::positive())
+                                           : o.number("mass", Range::positive()) / shape.volume();
+  AffineBody body = AffineBody::from_density(shape, density);
+  pose = Eigen::Isometry3d::Identity();
+  pose.translation() = o.vector3("position");
+  pose.linear() = Eigen::AngleAxisd(o.number_or("yaw_deg", 0.0) * std::numbers::pi / 180.0,
+                                    Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  o.finish();
+  return body;
+}
+
+}  // namespace
+
+GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
+  JsonReader root = JsonReader::from_file(path);
+  GraspTrialSpec spec;
+  const std::filesystem::path flight_file = root.path("simulation");
+  const SimulationSpec flight = load_simulation_spec(flight_file);
+  if (flight.load_type != "none")
+    root.fail("simulation", "the flight's load must be none (the gripper is the trial's)");
+  if (!flight.targets.empty()) root.fail("simulation", "one flight, not setpoint targets");
+  spec.flight = simulation_runs(flight).front();
+
+  JsonReader g = root.object("gripper");
+  spec.gripper = load_fem_scene(g.path("scene"));
+  spec.mount.translation() = g.vector3_or("mount_offset", Eigen::Vector3d::Zero());
+  if (auto s = g.optional_object("tendon_schedule"))
+    spec.schedule = read_tendon_schedule(*s, spec.gripper.num_groups);
+  g.finish();
+
+  JsonReader o = root.object("object");
+  spec.object = read_object(o, spec.object_pose);
+
+  if (auto c = root.optional_object("contact")) {
+    spec.dynamics.finger_object = read_contact(*c, "finger_object");
+    spec.dynamics.finger_ground = read_contact(*c, "finger_ground");
+    spec.dynamics.object_ground = read_contact(*c, "object_ground");
+    c->finish();
+  }
+  if (auto d = root.optional_object("dynamics")) {
+    spec.dynamics.time_step = d->number_or("time_step", spec.dynamics.time_step, Range::positive());
+    spec.dynamics.integration.scheme = time_scheme_from_string(
+        d->one_of_or("scheme", "backward_euler", {"backward_euler", "bdf2"}), d->field("scheme"));
+    spec.dynamics.integration.rayleigh_mass = d->number_or("rayleigh_mass", 0.0, Range::non_negative());
+    spec.dynamics.integration.rayleigh_stiffness =
+        d->number_or("rayleigh_stiffness", 0.0, Range::non_negative());
+    spec.dynamics.ground_height = d->number_or("ground_height", 0.0);
+    d->finish();
+  }
+  if (auto c = root.optional_object("outcome")) {
+    spec.criteria.lift_m = c->number_or("lift_m", spec.criteria.lift_m, Range::positive());
+    spec.criteria.held_radius_m = c->number_or("held_radius_m", spec.criteria.held_radius_m, Range::positive());
+    spec.criteria.knocked_m = c->number_or("knocked_m", spec.criteria.knocked_m, Range::positive());
+    spec.criteria.stable_error_m = c->number_or("stable_error_m", spec.criteria.stable_error_m, Range::positive());
+    c->finish();
+  }
+  if (auto out = root.optional_object("output")) {
+    spec.history_rate_hz = out->number_or("history_rate_hz", spec.history_rate_hz, Range::positive());
+    out->finish();
+  }
+  root.finish();
+  if (spec.object_pose.translation().z() - spec.dynamics.ground_height <= 0.0)
+    throw InputError(path, "object.position", "the object's centre is below the ground");
+  return spec;
+}
+
+}  // namespace softdrone

@@ -1,0 +1,127 @@
+#include "softdrone/grasp/grasp_trial.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+Eigen::Isometry3d pose_of(const RigidBodyState& s) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = s.rotation;
+  pose.translation() = s.position;
+  return pose;
+}
+
+// What the trial tracks while it runs (shared with the load's wrench callable).
+struct TrialState {
+  GraspTrialResult* result = nullptr;
+  double next_frame = 0.0;
+  bool failed = false;
+  LoadWrench last;
+};
+
+void record_frame(GraspHistory& h, double t, const RigidBodyState& drone, const DynamicGripper& g,
+                  const WorldContactReport& c) {
+  h.time.push_back(t);
+  h.drone_position.push_back(drone.position);
+  h.drone_rotation.push_back(drone.rotation);
+  const Eigen::Isometry3d object = g.object_pose();
+  h.object_position.push_back(object.translation());
+  h.object_rotation.push_back(object.linear());
+  h.finger_nodes.push_back(g.finger_positions());
+  h.max_contact_force.push_back(c.max_contact_force);
+  h.min_object_gap.push_back(c.min_object_gap);
+}
+
+}  // namespace
+
+GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
+  std::string error;
+  if (!spec.criteria.is_valid(&error)) throw InputError("grasp criteria: " + error);
+  if (!(spec.history_rate_hz > 0.0)) throw InputError("grasp: history_rate_hz must be > 0");
+  const auto wall_start = std::chrono::steady_clock::now();
+  GraspTrialResult result;
+  DynamicGripper gripper(spec.gripper, spec.mount, spec.object, spec.object_pose, spec.dynamics);
+  const auto lengths = [&](double t) {
+    return spec.schedule ? spec.schedule(t) : spec.gripper.rest_lengths;
+  };
+  const SolveSummary start = gripper.initialise(0.0, spec.flight.initial, lengths(0.0));
+  if (!start.converged())
+    throw ComputationError("grasp: the fingers' starting equilibrium failed: " + start.report());
+  const Eigen::Vector3d object_start = gripper.object_pose().translation();
+  result.min_gap_m = std::numeric_limits<double>::infinity();
+
+  auto state = std::make_shared<TrialState>();
+  state->result = &result;
+  SimulationConfig flight = spec.flight;
+  flight.load = LoadModel{};
+  flight.load.name = "dynamic_fem";
+  flight.load.carried_mass = gripper.fingers_mass();
+  flight.load.wrench = [&, state](const LoadInput& in) {
+    if (state->failed) return state->last;
+    const auto t0 = std::chrono::steady_clock::now();
+    const GripperAdvance a = gripper.advance_to(in.t, in.state, spec.schedule);
+    result.steps += a.steps;
+    result.newton_iterations += a.newton_iterations;
+    if (!a.converged) {
+      state->failed = true;
+      result.gripper_converged = false;
+      result.gripper_failure = a.failure;
+    }
+    const WorldContactReport c = gripper.contact_report();
+    result.min_gap_m = std::min({result.min_gap_m, c.min_object_gap, c.min_ground_gap});
+    result.max_contact_force_N = std::max(result.max_contact_force_N, c.max_contact_force);
+    if (c.object_contacts > 0) result.observations.touched = true;
+    result.observations.max_lift =
+        std::max(result.observations.max_lift, gripper.object_pose().translation().z() - object_start.z());
+    if (in.t >= state->next_frame - 1e-9) {
+      record_frame(result.history, in.t, in.state, gripper, c);
+      state->next_frame += 1.0 / spec.history_rate_hz;
+    }
+    if (spec.progress) spec.progress(in.t, c);
+    LoadWrench w;
+    gripper.pin_wrench(w.force, w.torque);
+    w.solve.solved = true;
+    w.solve.converged = a.converged;
+    w.solve.iterations = a.newton_iterations;
+    w.solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state->last = w;
+    return w;
+  };
+  flight.cancel = [&, state] {
+    if (spec.cancel && spec.cancel()) result.cancelled = true;
+    return result.cancelled || state->failed;
+  };
+  result.flight = simulate(flight);
+
+  // What it saw at the end.
+  GraspObservations& seen = result.observations;
+  const WorldContactReport end = gripper.contact_report();
+  seen.start = object_start;
+  seen.end = gripper.object_pose().translation();
+  seen.end_contacts = end.object_contacts;
+  RigidBodyState drone;
+  const Eigen::Index last = static_cast<Eigen::Index>(result.flight.time.size()) - 1;
+  drone.position = result.flight.position.row(last).transpose();
+  for (int k = 0; k < 9; ++k) drone.rotation(k / 3, k % 3) = result.flight.rotation(last, k);
+  const Eigen::Vector3d in_gripper = (pose_of(drone) * spec.mount).inverse() * seen.end;
+  seen.end_axis_distance = in_gripper.head<2>().norm();
+  seen.drone_stable = result.flight.status == SimulationStatus::ok && result.gripper_converged &&
+                      result.flight.final_position_error < spec.criteria.stable_error_m;
+  result.verdict = classify_grasp(seen, spec.criteria);
+  if (!result.gripper_converged)
+    result.verdict.reason = "the gripper's time step failed: " + result.gripper_failure;
+  if (result.cancelled) result.verdict.reason = "cancelled";
+  result.object_lift_m = seen.end.z() - seen.start.z();
+  result.max_penetration_m = std::max(0.0, -result.min_gap_m);
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace softdrone

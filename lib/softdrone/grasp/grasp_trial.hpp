@@ -1,0 +1,60 @@
+#pragma once
+// One dynamic grasp trial (thesis Sec. 2.3.3, 4.1): the drone flies its reference (a min-snap
+// trajectory to the grasp) under its controller with rotor limits; the dynamic gripper
+// (dynamic_gripper.hpp) hangs from it, its tendons following the open-loop schedule, and grasps
+// (or not) the object on the ground; the pins' reaction acts on the drone at every control tick.
+// The result says what happened and why (grasp_outcome.hpp), with the history to look at.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "softdrone/control/simulator.hpp"
+#include "softdrone/grasp/dynamic_gripper.hpp"
+#include "softdrone/grasp/grasp_outcome.hpp"
+
+namespace softdrone {
+
+struct GraspTrialSpec {
+  SimulationConfig flight;  // drone, controller, reference, duration (its load is the gripper)
+  FemScene gripper;
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();  // gripper frame in the body frame
+  std::function<Eigen::VectorXd(double)> schedule;          // rest lengths; empty: the scene's
+  AffineBody object;
+  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // world, resting or above
+  DynamicGripperOptions dynamics;
+  GraspCriteria criteria;
+  double history_rate_hz = 50.0;  // frames of the history (finger nodes, object, drone)
+  std::function<bool()> cancel;   // polled every control tick
+  std::function<void(double t, const WorldContactReport&)> progress;  // every control tick
+};
+
+struct GraspHistory {
+  std::vector<double> time;
+  std::vector<Eigen::Vector3d> drone_position, object_position;
+  std::vector<Eigen::Matrix3d> drone_rotation, object_rotation;
+  std::vector<Eigen::MatrixXd> finger_nodes;  // world, #nodes by 3 per frame
+  std::vector<double> max_contact_force, min_object_gap;
+};
+
+struct GraspTrialResult {
+  GraspVerdict verdict;
+  GraspObservations observations;
+  double object_lift_m = 0.0;       // the object's rise at the end
+  double max_penetration_m = 0.0;   // the deepest a node went into the object or the ground
+  double min_gap_m = 0.0;           // the closest any contact came (> 0: never touched through)
+  double max_contact_force_N = 0.0;
+  int steps = 0, newton_iterations = 0;
+  double wall_seconds = 0.0;
+  bool gripper_converged = true;    // false: a step failed; the flight stopped there
+  std::string gripper_failure;
+  bool cancelled = false;
+  SimulationResult flight;
+  GraspHistory history;
+};
+
+// Throws InputError for an invalid spec (options, an object below the ground, ...).
+GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec);
+
+}  // namespace softdrone

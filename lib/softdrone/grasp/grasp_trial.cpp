@@ -98,6 +98,21 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
     return result.cancelled || state->failed;
   };
   result.flight = simulate(flight);
+  // The simulator's last tick records the state without asking for a wrench: carry the
+  // gripper over that last interval too.
+  RigidBodyState drone;
+  const Eigen::Index last = static_cast<Eigen::Index>(result.flight.time.size()) - 1;
+  drone.position = result.flight.position.row(last).transpose();
+  drone.velocity = result.flight.velocity.row(last).transpose();
+  for (int k = 0; k < 9; ++k) drone.rotation(k / 3, k % 3) = result.flight.rotation(last, k);
+  drone.angular_velocity = result.flight.angular_velocity.row(last).transpose();
+  const double t_end = result.flight.time.back();
+  if (!state->failed && gripper.time() < t_end - 1e-9) {
+    LoadInput in;
+    in.t = t_end;
+    in.state = drone;
+    flight.load.wrench(in);
+  }
 
   // What it saw at the end.
   GraspObservations& seen = result.observations;
@@ -105,10 +120,6 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   seen.start = object_start;
   seen.end = gripper.object_pose().translation();
   seen.end_contacts = end.object_contacts;
-  RigidBodyState drone;
-  const Eigen::Index last = static_cast<Eigen::Index>(result.flight.time.size()) - 1;
-  drone.position = result.flight.position.row(last).transpose();
-  for (int k = 0; k < 9; ++k) drone.rotation(k / 3, k % 3) = result.flight.rotation(last, k);
   const Eigen::Vector3d in_gripper = (pose_of(drone) * spec.mount).inverse() * seen.end;
   seen.end_axis_distance = in_gripper.head<2>().norm();
   seen.drone_stable = result.flight.status == SimulationStatus::ok && result.gripper_converged &&

@@ -70,6 +70,10 @@ TEST(GraspCli, BadTrialFilesExitTwoNamingTheFileAndField) {
   r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("object.shape"), std::string::npos) << r.err;
+  write_trial(dir.path(), 0.08, R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
+  r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);  // 10 cm fingers hanging from 8 cm
+  EXPECT_NE(r.err.find("into the ground"), std::string::npos) << r.err;
   write_trial(dir.path(), 0.6, R"({"shape": "box", "dimensions": [0.03], "density": 100, "position": [0, 0, 0.1]})");
   r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
   EXPECT_EQ(r.exit_code, 2);

@@ -122,6 +122,12 @@ SolveSummary DynamicGripper::initialise(double t, const RigidBodyState& base,
   y.tail<12>() = settle.state().y;
   place_base(gripper);
   for (auto& m : m_models) m->set_rest_lengths(lengths);
+  const WorldContactReport start = m_world->report(y);
+  if (!(start.min_object_gap > 0.0) || !(start.min_ground_gap > 0.0))
+    throw InputError("grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
+                     "reach " + std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) +
+                     " m into the " + (start.min_object_gap <= 0.0 ? "object" : "ground") +
+                     ": move the object or the drone's initial position");
   m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
   return s;
 }

@@ -54,7 +54,8 @@ class DynamicGripper {
 
   // The start at time T: the fingers in static equilibrium under gravity with the drone at
   // BASE and rest lengths LENGTHS (the full FEM's equilibrium solver, continuation included),
-  // at rest; the object settled on the ground. Returns the fingers' solve summary.
+  // at rest; the object settled on the ground. Returns the fingers' solve summary. InputError
+  // if the fingers then reach into the object or the ground.
   SolveSummary initialise(double t, const RigidBodyState& base, const Eigen::VectorXd& lengths);
   // Advances to time T with the drone moving from its last state to BASE (interpolated per
   // step) and the rest lengths of SCHEDULE at each step's end.

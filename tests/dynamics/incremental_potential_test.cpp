@@ -9,22 +9,11 @@
 #include "softdrone/dynamics/incremental_potential.hpp"
 #include "softdrone/dynamics/time_stepper.hpp"
 #include "softdrone/fem/derivative_checker.hpp"
+#include "support/problem_function.hpp"
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {
-
-ScalarFunction potential_function(const IncrementalPotential& p) {
-  return [&p](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
-    if (h) {
-      LowRankHessian split;
-      p.hessian(x, false, false, split);
-      *h = Eigen::MatrixXd(split.k).selfadjointView<Eigen::Lower>();
-    }
-    if (g) return p.gradient(x, *g);
-    return p.energy(x);
-  };
-}
 
 class IncrementalPotentialScheme : public ::testing::TestWithParam<TimeScheme> {};
 
@@ -46,7 +35,7 @@ TEST_P(IncrementalPotentialScheme, DerivativesMatchFiniteDifferencesWithDampingA
   check.step = 1e-7;
   check.tolerance = 1e-5;
   const DerivativeCheckResult r =
-      check_derivatives(potential_function(potential), test::perturbed(rest, 2e-4, 6), check);
+      check_derivatives(test::as_scalar_function(potential), test::perturbed(rest, 2e-4, 6), check);
   EXPECT_TRUE(r.ok) << r.report();
 }
 

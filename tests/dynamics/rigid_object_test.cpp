@@ -9,22 +9,11 @@
 #include "softdrone/dynamics/rigid_object_problem.hpp"
 #include "softdrone/dynamics/time_stepper.hpp"
 #include "softdrone/fem/derivative_checker.hpp"
+#include "support/problem_function.hpp"
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {
-
-ScalarFunction object_function(const RigidObjectProblem& p, bool project_psd = false) {
-  return [&p, project_psd](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
-    if (h) {
-      LowRankHessian split;
-      p.hessian(x, project_psd, false, split);
-      *h = Eigen::MatrixXd(split.k).selfadjointView<Eigen::Lower>();
-    }
-    if (g) return p.gradient(x, *g);
-    return p.energy(x);
-  };
-}
 
 Vector12d tilted_pose(double height, double angle, const Eigen::Vector3d& axis) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -62,7 +51,7 @@ TEST_P(RigidObjectShape, DerivativesWithBarrierAndFrictionMatchFiniteDifferences
   DerivativeCheckOptions check;
   check.step = 1e-8;
   check.tolerance = 2e-5;
-  const DerivativeCheckResult r = check_derivatives(object_function(problem), moved, check);
+  const DerivativeCheckResult r = check_derivatives(test::as_scalar_function(problem), moved, check);
   EXPECT_TRUE(r.ok) << r.report();
   EXPECT_GT(problem.ground_force(moved), 0.0);
   // The projected Hessian is PSD.

@@ -9,21 +9,10 @@
 #include "softdrone/dynamics/time_stepper.hpp"
 #include "softdrone/dynamics/world_contact_problem.hpp"
 #include "softdrone/fem/derivative_checker.hpp"
+#include "support/problem_function.hpp"
 
 namespace softdrone {
 namespace {
-
-ScalarFunction problem_function(const NewtonProblem& p) {
-  return [&p](const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* h) {
-    if (h) {
-      LowRankHessian split;
-      p.hessian(x, false, false, split);
-      *h = Eigen::MatrixXd(split.k).selfadjointView<Eigen::Lower>();
-    }
-    if (g) return p.gradient(x, *g);
-    return p.energy(x);
-  };
-}
 
 // A box object whose face x = -half lies DX beyond the beam's free end (x = 0.2 at rest).
 Vector12d object_ahead(const RigidShape& box, double dx, double z) {
@@ -61,7 +50,7 @@ TEST(WorldContact, DerivativesWithObjectGroundAndFrictionMatchFiniteDifferences)
   DerivativeCheckOptions check;
   check.step = 1e-8;
   check.tolerance = 3e-5;
-  const DerivativeCheckResult r = check_derivatives(problem_function(world), moved, check);
+  const DerivativeCheckResult r = check_derivatives(test::as_scalar_function(world), moved, check);
   EXPECT_TRUE(r.ok) << r.report();
 }
 

@@ -12,13 +12,6 @@
 namespace softdrone {
 namespace {
 
-Eigen::Isometry3d drone_pose(const RigidBodyState& s) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = s.rotation;
-  pose.translation() = s.position;
-  return pose;
-}
-
 // The pose a fraction T of the way from A to B (position linear, rotation by slerp).
 Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -28,6 +21,13 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
 }
 
 }  // namespace
+
+Eigen::Isometry3d drone_pose(const RigidBodyState& state) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = state.rotation;
+  pose.translation() = state.position;
+  return pose;
+}
 
 bool DynamicGripperOptions::is_valid(std::string* error) const {
   if (!(time_step > 0.0) || !std::isfinite(time_step)) {

@@ -26,6 +26,9 @@
 
 namespace softdrone {
 
+// The drone's pose (world from body) in STATE.
+Eigen::Isometry3d drone_pose(const RigidBodyState& state);
+
 struct DynamicGripperOptions {
   double time_step = 0.005;  // s (thesis: 0.01 pre-prototype, 0.005 post-prototype)
   TimeIntegrationOptions integration;

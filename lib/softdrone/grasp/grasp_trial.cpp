@@ -10,13 +10,6 @@
 namespace softdrone {
 namespace {
 
-Eigen::Isometry3d pose_of(const RigidBodyState& s) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = s.rotation;
-  pose.translation() = s.position;
-  return pose;
-}
-
 // What the trial tracks while it runs (shared with the load's wrench callable).
 struct TrialState {
   GraspTrialResult* result = nullptr;
@@ -120,7 +113,7 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   seen.start = object_start;
   seen.end = gripper.object_pose().translation();
   seen.end_contacts = end.object_contacts;
-  const Eigen::Vector3d in_gripper = (pose_of(drone) * spec.mount).inverse() * seen.end;
+  const Eigen::Vector3d in_gripper = (drone_pose(drone) * spec.mount).inverse() * seen.end;
   seen.end_axis_distance = in_gripper.head<2>().norm();
   seen.drone_stable = result.flight.status == SimulationStatus::ok && result.gripper_converged &&
                       result.flight.final_position_error < spec.criteria.stable_error_m;

@@ -8,8 +8,12 @@
 #include <vector>
 
 #include "dynamics_test_util.hpp"
+#include "softdrone/dynamics/mass_matrix.hpp"
 #include "softdrone/dynamics/time_stepper.hpp"
 #include "softdrone/dynamics/vibration_modes.hpp"
+#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/scene/scene_file.hpp"
+#include "support/design_scene.hpp"
 
 namespace softdrone {
 namespace {
@@ -93,6 +97,51 @@ TEST_P(Ringing, ABeamReleasedFromABentStateRingsAtItsFirstModeFrequency) {
 INSTANTIATE_TEST_SUITE_P(Schemes, Ringing,
                          ::testing::Values(TimeScheme::backward_euler, TimeScheme::bdf2),
                          [](const auto& p) { return std::string(to_string(p.param)); });
+
+TEST(Ringing, ADesign2FingerReleasedFromABentStateRingsAtItsFirstModeFrequency) {
+  // One Design 2 finger (16 mm linear tets) at the calibrated lengths under gravity: bent from
+  // its equilibrium by the static force M phi_1 (which bends it along its first mode), then
+  // released; its modal coordinate phi_1^T M (y - y_eq) rings at f_1 (BDF2, 100 steps a period).
+  const test::TempDir dir("softdrone_finger_ringing");
+  const FemScene scene = load_fem_scene(test::write_design2_scene(
+      dir, R"("fingers": [0], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
+      "0.19, 0.19, 0.208, 0.208"));
+  EquilibriumSolver equilibrium(scene);
+  ASSERT_TRUE(equilibrium.solve(scene.rest_lengths).converged());
+  const Eigen::MatrixXd p = equilibrium.positions();
+  Eigen::VectorXd y_eq(3 * p.rows());
+  for (Eigen::Index i = 0; i < p.rows(); ++i) y_eq.segment<3>(3 * i) = p.row(i).transpose();
+  const FemModel& model = equilibrium.model(0);
+  const VibrationModes modes = body_vibration_modes(model, y_eq, scene.material.density, 2);
+  EXPECT_LT(modes.residual, 1e-6);
+  const double f1 = modes.frequencies_hz[0];
+  ASSERT_GT(f1, 0.5);
+  const FemNewtonProblem problem(model);
+  const Eigen::SparseMatrix<double> mass = consistent_mass_matrix(model.body(), scene.material.density);
+  TimeIntegrationOptions options;
+  options.scheme = TimeScheme::bdf2;
+  NewtonOptions newton;
+  newton.force_floor = 0.1;
+  TimeStepper stepper(problem, mass, options, newton);
+  const Eigen::VectorXd phi = modes.shapes.col(0);
+  const Eigen::VectorXd m_phi = mass.selfadjointView<Eigen::Lower>() * phi;
+  const Eigen::VectorXd push = 1e-3 * std::pow(2.0 * std::numbers::pi * f1, 2) * m_phi;
+  stepper.reset({y_eq, Eigen::VectorXd::Zero(y_eq.size())});
+  ASSERT_TRUE(stepper.step(1e3, push).solve.converged());
+  const Eigen::VectorXd bent = stepper.state().y;
+  auto modal = [&](const Eigen::VectorXd& y) { return m_phi.dot(y - y_eq); };
+  EXPECT_NEAR(modal(bent), 1e-3, 1e-4);  // the static response to M phi_1 is phi_1 / omega_1^2
+  stepper.reset({bent, Eigen::VectorXd::Zero(y_eq.size())});
+  const double dt = 1.0 / (100.0 * f1);
+  std::vector<double> q;
+  for (int n = 0; n < 300; ++n) {
+    const StepReport r = stepper.step(dt);
+    ASSERT_TRUE(r.solve.converged()) << "step " << n << ": " << r.solve.report();
+    q.push_back(modal(stepper.state().y));
+  }
+  const double measured = measured_frequency(q, dt);
+  EXPECT_NEAR(measured / f1, 1.0, 0.02) << measured << " Hz vs mode 1 " << f1 << " Hz";
+}
 
 }  // namespace
 }  // namespace softdrone

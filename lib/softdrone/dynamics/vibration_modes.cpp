@@ -8,6 +8,8 @@
 #include <numbers>
 #include <random>
 
+#include "softdrone/dynamics/mass_matrix.hpp"
+#include "softdrone/fem/fem_newton_problem.hpp"
 #include "softdrone/fem/sparse_cholesky_solver.hpp"
 #include "softdrone/io/input_error.hpp"
 
@@ -90,6 +92,16 @@ VibrationModes lowest_vibration_modes(const Eigen::SparseMatrix<double>& k_lower
   }
   throw ComputationError("vibration modes: the subspace iteration did not converge in " +
                          std::to_string(kMaxIterations) + " iterations");
+}
+
+VibrationModes body_vibration_modes(const FemModel& model, const Eigen::VectorXd& y, double density,
+                                    int count,
+                                    const VibrationModeOptions& options) {
+  const FemNewtonProblem problem(model);
+  LowRankHessian h;
+  problem.hessian(y, false, false, h);
+  return lowest_vibration_modes(h.k, consistent_mass_matrix(model.body(), density),
+                                count, options);
 }
 
 }  // namespace softdrone

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "softdrone/fem/fem_model.hpp"
+
 namespace softdrone {
 
 struct VibrationModes {
@@ -27,5 +29,12 @@ struct VibrationModeOptions {
 VibrationModes lowest_vibration_modes(const Eigen::SparseMatrix<double>& k_lower,
                                       const Eigen::SparseMatrix<double>& m_lower, int count,
                                       const VibrationModeOptions& options = {});
+
+// The lowest COUNT modes of MODEL's body about its equilibrium Y (3N; loads as set on the model):
+// K the full Hessian there (elastic, pins, taut tendons, contact), M the consistent mass of
+// DENSITY (kg/m^3).
+VibrationModes body_vibration_modes(const FemModel& model, const Eigen::VectorXd& y, double density,
+                                    int count,
+                                    const VibrationModeOptions& options = {});
 
 }  // namespace softdrone

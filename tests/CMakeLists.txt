@@ -9,6 +9,14 @@ set(test_link_fem softdrone_scene)
 set(test_link_rom softdrone_scene softdrone_ik)  # finger ROMs of a meshed Design 2 scene, the IK model
 set(test_link_dynamics softdrone_scene)  # the Design 2 finger of the ringing test
 set(test_link_runtime softdrone_fem)  # tools/runtime's test uses the FEM's serial scope  # the Design 2 scene files of the P2 and low-rank tests
+# Per-test time limits (s); the sanitizers slow the FEM several times over.
+if(SOFTDRONE_SANITIZE)
+  set(test_timeout 3000)
+  set(runtime_test_timeout 300)
+else()
+  set(test_timeout 600)
+  set(runtime_test_timeout 60)
+endif()
 file(GLOB module_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${module_dirs})
   get_filename_component(module ${dir} NAME)
@@ -22,14 +30,14 @@ foreach(dir ${module_dirs})
       SOFTDRONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       SOFTDRONE_CLI="$<TARGET_FILE:softdrone_cli>")
     add_dependencies(test_${module} softdrone_cli)
-    gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${test_timeout})
   endif()
 endforeach()
 
 # The runtime switched off: the same tests, with the library's plain behaviour expected.
 if(TARGET test_runtime)
   gtest_discover_tests(test_runtime TEST_PREFIX plain. DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT SOFTDRONE_PLAIN_RUNTIME=1 TIMEOUT 60)
+                       PROPERTIES ENVIRONMENT SOFTDRONE_PLAIN_RUNTIME=1 TIMEOUT ${runtime_test_timeout})
 endif()
 
 # scripts/bench_table.py (BENCHMARKS.md from Google Benchmark JSON) on a committed sample.

@@ -3,6 +3,8 @@
 // between fingers they stop at each other, and the answer is a coupled equilibrium.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/scene/scene_file.hpp"
 #include "support/design_scene.hpp"
@@ -18,7 +20,10 @@ FemScene facing_fingers() {
 }
 
 TEST(FingerContact, FacingFingertipsStopAtEachOther) {
-  const FemScene scene = facing_fingers();
+  FemScene scene = facing_fingers();
+  // The physics, not the wall-clock guard (120 s by default): under the sanitizers this solve
+  // takes minutes.
+  scene.solver.time_limit_s = std::numeric_limits<double>::infinity();
   ASSERT_EQ(scene.bodies.size(), 2u);
   EquilibriumSolver solver(scene);
   ASSERT_TRUE(solver.has_body_contact());

@@ -57,10 +57,11 @@ class ReducedFinger {
   const FemModel& model() const { return *m_model; }
   const HyperReducedProblem& problem() const { return *m_problem; }
   const ReducedModel& rom() const { return m_rom; }
+  // The finger-frame loads of the model (the base at the identity, where the basis lives): what
+  // solve() sets, for a caller that evaluates problem() itself (the reduced finger in time).
+  void set_loads(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger);
 
  private:
-  // The finger-frame loads of the model (the base at the identity, where the basis lives).
-  void set_loads(const Eigen::VectorXd& lengths, const Eigen::Vector3d& g_finger);
   ReducedModel m_rom;
   std::unique_ptr<FemModel> m_model;
   std::unique_ptr<HyperReducedProblem> m_problem;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "softdrone/io/hdf5_file.hpp"
@@ -74,6 +75,23 @@ TEST(GraspCli, BadTrialFilesExitTwoNamingTheFileAndField) {
   r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
   EXPECT_EQ(r.exit_code, 2);  // 10 cm fingers hanging from 8 cm
   EXPECT_NE(r.err.find("into the ground"), std::string::npos) << r.err;
+  // A plan's schedule of four rest lengths for a gripper without tendons, and a missing one.
+  {
+    Hdf5File h5(dir / "schedule.h5", Hdf5File::Mode::create);
+    h5.write("schedule/t", std::vector<double>{0.0, 1.0});
+    h5.write("schedule/rest_lengths", Eigen::MatrixXd(Eigen::MatrixXd::Constant(2, 4, 0.2)));
+  }
+  for (const std::string plan : {"schedule.h5", "missing.h5"}) {
+    write_trial(dir.path(), 0.6, R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
+    std::stringstream buffer;
+    buffer << std::ifstream(dir / "trial.json").rdbuf();
+    std::string text = buffer.str();
+    text.replace(text.find(R"("scene": "scene.json")"), 21, R"("scene": "scene.json", "plan_schedule": ")" + plan + "\"");
+    write(dir / "trial.json", text);
+    r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << plan;
+    EXPECT_NE(r.err.find("gripper.plan_schedule"), std::string::npos) << r.err;
+  }
   write_trial(dir.path(), 0.6, R"({"shape": "box", "dimensions": [0.03], "density": 100, "position": [0, 0, 0.1]})");
   r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
   EXPECT_EQ(r.exit_code, 2);

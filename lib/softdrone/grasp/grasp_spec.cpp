@@ -4,6 +4,8 @@
 #include <numbers>
 
 #include "softdrone/control/simulation_spec.hpp"
+#include "softdrone/control/simulator_fem_load.hpp"
+#include "softdrone/io/hdf5_file.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
 #include "softdrone/scene/scene_file.hpp"
@@ -48,6 +50,27 @@ AffineBody read_object(JsonReader& o, Eigen::Isometry3d& pose) {
   return body;
 }
 
+// "plan_schedule": the schedule.h5 of `softdrone plan-grasp` (schedule/t, schedule/rest_lengths).
+std::function<Eigen::VectorXd(double)> read_plan_schedule(JsonReader& g, int num_groups) {
+  const std::filesystem::path file = g.path("plan_schedule");
+  Eigen::MatrixXd t, l;
+  try {
+    const Hdf5File h5(file, Hdf5File::Mode::read);
+    t = h5.read_matrix("schedule/t");
+    l = h5.read_matrix("schedule/rest_lengths");
+  } catch (const std::exception& e) {
+    g.fail("plan_schedule", "cannot read schedule/t and schedule/rest_lengths from " +
+                                file.string() + " (" + e.what() + ")");
+  }
+  std::vector<double> times(t.data(), t.data() + t.size());
+  if (times.empty() || l.rows() != static_cast<Eigen::Index>(times.size()) || l.cols() != num_groups)
+    g.fail("plan_schedule", "expected one row of " + std::to_string(num_groups) +
+                                " rest lengths per time in " + file.string());
+  for (std::size_t k = 1; k < times.size(); ++k)
+    if (!(times[k] > times[k - 1])) g.fail("plan_schedule", "its times must increase strictly");
+  return linear_schedule(times, l);
+}
+
 }  // namespace
 
 GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
@@ -63,8 +86,11 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
   JsonReader g = root.object("gripper");
   spec.gripper = load_fem_scene(g.path("scene"));
   spec.mount.translation() = g.vector3_or("mount_offset", Eigen::Vector3d::Zero());
+  if (g.has("tendon_schedule") && g.has("plan_schedule"))
+    g.fail("plan_schedule", "give at most one of \"tendon_schedule\" and \"plan_schedule\"");
   if (auto s = g.optional_object("tendon_schedule"))
     spec.schedule = read_tendon_schedule(*s, spec.gripper.num_groups);
+  if (g.has("plan_schedule")) spec.schedule = read_plan_schedule(g, spec.gripper.num_groups);
   g.finish();
 
   JsonReader o = root.object("object");

@@ -3,7 +3,8 @@
 //   { "simulation": "flight.json",          // a simulation file (drone, controller, reference,
 //                                           // duration, initial state); its load must be none
 //     "gripper": {"scene": "scene.json", "mount_offset": [0, 0, -0.05],
-//                 "tendon_schedule": {"times": [..], "rest_lengths": [[..], ..]}},
+//                 "tendon_schedule": {"times": [..], "rest_lengths": [[..], ..]}
+//                 | "plan_schedule": "schedule.h5"},   // plan-grasp's schedule file
 //     "object": {"shape": "sphere" | "box" | "cylinder", "dimensions": [..] (m: radius; half
 //                extents; radius and half length), "density": kg/m^3 | "mass": kg,
 //                "position": [x, y, z] (centre, world), "yaw_deg": 0},

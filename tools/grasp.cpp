@@ -4,6 +4,7 @@
 // grasp.json, history.h5 (flight, object, finger nodes), ParaView series (fingers.pvd,
 // object.pvd) and side_view.gif.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -193,13 +194,17 @@ int run(const Options& o) {
   GraspTrialSpec spec = load_grasp_trial_spec(o.spec_path);
   const double duration = spec.flight.duration;
   double next_report = 0.0;
+  const auto wall_start = std::chrono::steady_clock::now();
   spec.progress = [&](double t, const WorldContactReport& c) {
     if (t + 1e-9 < next_report) return;
     next_report += 0.1;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     std::ostringstream line;
     line << std::fixed << std::setprecision(2) << "grasp: t = " << t << " / " << duration
          << " s, " << c.object_contacts << " finger nodes on the object, largest contact force "
-         << std::setprecision(3) << c.max_contact_force << " N";
+         << std::setprecision(3) << c.max_contact_force << " N; " << std::setprecision(0) << wall
+         << " s so far";
+    if (t > 0.0) line << ", about " << wall * (duration - t) / t << " s to go";
     log_info(line.str());
   };
   const GraspTrialResult r = run_grasp_trial(spec);

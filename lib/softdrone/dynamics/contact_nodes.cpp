@@ -12,6 +12,33 @@ void PositionNodeMap::append(const std::vector<int>& nodes, int offset) {
   for (const int n : nodes) m_unknowns.push_back({offset + 3 * n, offset + 3 * n + 1, offset + 3 * n + 2});
 }
 
+ReducedNodeMap::ReducedNodeMap(const std::vector<int>& nodes, const Eigen::VectorXd& rest,
+                               const Eigen::MatrixXd& basis, int offset) {
+  for (const int n : nodes) {
+    m_rest.push_back(rest.segment<3>(3 * n));
+    m_rows.push_back(basis.middleRows(3 * n, 3));
+  }
+  for (Eigen::Index k = 0; k < basis.cols(); ++k) m_unknowns.push_back(offset + static_cast<int>(k));
+  set_frame(Eigen::Isometry3d::Identity());
+}
+
+void ReducedNodeMap::set_frame(const Eigen::Isometry3d& world_from_finger) {
+  m_frame = world_from_finger;
+  m_jacobians.resize(m_rows.size());
+  for (std::size_t i = 0; i < m_rows.size(); ++i) m_jacobians[i] = m_frame.linear() * m_rows[i];
+}
+
+Eigen::Vector3d ReducedNodeMap::position(int i, const Eigen::VectorXd& z) const {
+  const std::size_t k = static_cast<std::size_t>(i);
+  const Eigen::VectorXd q = z.segment(m_unknowns.front(), static_cast<Eigen::Index>(m_unknowns.size()));
+  return m_frame * Eigen::Vector3d(m_rest[k] + m_rows[k] * q);
+}
+
+CombinedNodeMap::CombinedNodeMap(std::vector<const ContactNodeMap*> maps) : m_maps(std::move(maps)) {
+  for (std::size_t m = 0; m < m_maps.size(); ++m)
+    for (int j = 0; j < m_maps[m]->num_nodes(); ++j) m_index.emplace_back(static_cast<int>(m), j);
+}
+
 std::vector<int> surface_nodes(const FemBody& body) {
   const TriMesh surface = boundary_surface(body.mesh);
   std::set<int> nodes;

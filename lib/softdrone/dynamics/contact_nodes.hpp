@@ -4,6 +4,8 @@
 // S(i) of the body's problem. The full FEM (positions in the world frame) maps each node to its
 // own three coordinates; a reduced model maps it through its basis rows (a later addition).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <utility>
 #include <vector>
 
 #include "softdrone/fem/fem_model.hpp"
@@ -40,6 +42,53 @@ class PositionNodeMap final : public ContactNodeMap {
  private:
   std::vector<std::vector<int>> m_unknowns;
   Eigen::MatrixXd m_identity = Eigen::MatrixXd::Identity(3, 3);
+};
+
+// A reduced finger's contact nodes: x_i = T (x_n + Phi_n q), n = NODES[i], x the finger-frame
+// rest positions, Phi the basis (3N by r), q the unknowns OFFSET .. OFFSET + r - 1 and T the
+// finger frame in the world (set_frame, before each step: dx_i/dq = R Phi_n).
+class ReducedNodeMap final : public ContactNodeMap {
+ public:
+  ReducedNodeMap(const std::vector<int>& nodes, const Eigen::VectorXd& rest,
+                 const Eigen::MatrixXd& basis, int offset);
+  void set_frame(const Eigen::Isometry3d& world_from_finger);
+  int num_nodes() const override { return static_cast<int>(m_rest.size()); }
+  Eigen::Vector3d position(int i, const Eigen::VectorXd& z) const override;
+  const std::vector<int>& unknowns(int) const override { return m_unknowns; }
+  const Eigen::MatrixXd& jacobian(int i) const override {
+    return m_jacobians[static_cast<std::size_t>(i)];
+  }
+
+ private:
+  std::vector<Eigen::Vector3d> m_rest;         // x_n, finger frame
+  std::vector<Eigen::MatrixXd> m_rows;         // Phi_n (3 by r)
+  std::vector<Eigen::MatrixXd> m_jacobians;    // R Phi_n
+  std::vector<int> m_unknowns;
+  Eigen::Isometry3d m_frame = Eigen::Isometry3d::Identity();
+};
+
+// Several maps' nodes as one list (the fingers of a gripper), in the order given.
+class CombinedNodeMap final : public ContactNodeMap {
+ public:
+  // MAPS must outlive this.
+  explicit CombinedNodeMap(std::vector<const ContactNodeMap*> maps);
+  int num_nodes() const override { return static_cast<int>(m_index.size()); }
+  Eigen::Vector3d position(int i, const Eigen::VectorXd& z) const override {
+    const auto& [m, j] = m_index[static_cast<std::size_t>(i)];
+    return m_maps[static_cast<std::size_t>(m)]->position(j, z);
+  }
+  const std::vector<int>& unknowns(int i) const override {
+    const auto& [m, j] = m_index[static_cast<std::size_t>(i)];
+    return m_maps[static_cast<std::size_t>(m)]->unknowns(j);
+  }
+  const Eigen::MatrixXd& jacobian(int i) const override {
+    const auto& [m, j] = m_index[static_cast<std::size_t>(i)];
+    return m_maps[static_cast<std::size_t>(m)]->jacobian(j);
+  }
+
+ private:
+  std::vector<const ContactNodeMap*> m_maps;
+  std::vector<std::pair<int, int>> m_index;  // (map, its node) per node
 };
 
 // The nodes on BODY's boundary: the vertices of its boundary faces and, for 10-node tets, the

@@ -3,6 +3,7 @@
 // 0.025 m, Dragon Skin 30, clamped at x = 0) in 10-node tets, as a model with its mass matrix.
 #include <Eigen/Core>
 #include <memory>
+#include <vector>
 
 #include "fem/fem_test_util.hpp"
 #include "softdrone/dynamics/mass_matrix.hpp"
@@ -34,6 +35,18 @@ inline BeamModel beam_model(const Eigen::Vector3i& cells, bool quadratic = true,
   b.problem = std::make_unique<FemNewtonProblem>(*b.model);
   b.mass = consistent_mass_matrix(b.scene.bodies[0], b.scene.material.density);
   return b;
+}
+
+// Mean frequency (Hz) of the sign changes of X sampled every DT (s), by linear interpolation;
+// 0 with fewer than three.
+inline double measured_frequency(const std::vector<double>& x, double dt) {
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < x.size(); ++i)
+    if ((x[i - 1] < 0.0) != (x[i] < 0.0))
+      crossings.push_back(dt * (static_cast<double>(i - 1) + x[i - 1] / (x[i - 1] - x[i])));
+  if (crossings.size() < 3) return 0.0;
+  const double half_periods = static_cast<double>(crossings.size() - 1);
+  return half_periods / (2.0 * (crossings.back() - crossings.front()));
 }
 
 }  // namespace softdrone::test

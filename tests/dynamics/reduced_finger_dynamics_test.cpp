@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "dynamics_test_util.hpp"
 #include "softdrone/dynamics/mass_matrix.hpp"
 #include "softdrone/dynamics/reduced_finger_dynamics.hpp"
 #include "softdrone/rom/finger_frame.hpp"
@@ -39,16 +40,6 @@ const Fixture& fixture() {
     return x;
   }();
   return f;
-}
-
-// Mean frequency of the sign changes of X sampled every DT.
-double measured_frequency(const std::vector<double>& x, double dt) {
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < x.size(); ++i)
-    if ((x[i - 1] < 0.0) != (x[i] < 0.0))
-      crossings.push_back(dt * (static_cast<double>(i - 1) + x[i - 1] / (x[i - 1] - x[i])));
-  if (crossings.size() < 3) return 0.0;
-  return static_cast<double>(crossings.size() - 1) / (2.0 * (crossings.back() - crossings.front()));
 }
 
 TEST(ReducedFingerDynamics, RingsAtItsFirstModeCloseToTheFullFems) {
@@ -90,7 +81,7 @@ TEST(ReducedFingerDynamics, RingsAtItsFirstModeCloseToTheFullFems) {
     ASSERT_TRUE(r.solve.converged()) << "step " << n << ": " << r.solve.report();
     modal.push_back(m_phi.dot(dynamics.state().y - q_eq));
   }
-  EXPECT_NEAR(measured_frequency(modal, dt) / f1, 1.0, 0.02);
+  EXPECT_NEAR(test::measured_frequency(modal, dt) / f1, 1.0, 0.02);
 }
 
 }  // namespace

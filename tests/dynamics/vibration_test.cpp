@@ -48,17 +48,6 @@ TEST(VibrationModes, SubspaceIterationAgreesWithTheDenseSolverAndBeamTheory) {
       << dense.frequencies_hz[0] << " Hz vs " << euler_bernoulli << " Hz";
 }
 
-// Mean period of the sign changes of X (linear interpolation between samples DT apart).
-double measured_frequency(const std::vector<double>& x, double dt) {
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < x.size(); ++i)
-    if ((x[i - 1] < 0.0) != (x[i] < 0.0))
-      crossings.push_back(dt * (static_cast<double>(i - 1) + x[i - 1] / (x[i - 1] - x[i])));
-  if (crossings.size() < 3) return 0.0;
-  const double half_periods = static_cast<double>(crossings.size() - 1);
-  return half_periods / (2.0 * (crossings.back() - crossings.front()));
-}
-
 class Ringing : public ::testing::TestWithParam<TimeScheme> {};
 
 TEST_P(Ringing, ABeamReleasedFromABentStateRingsAtItsFirstModeFrequency) {
@@ -90,7 +79,7 @@ TEST_P(Ringing, ABeamReleasedFromABentStateRingsAtItsFirstModeFrequency) {
     ASSERT_TRUE(r.solve.converged()) << "step " << n << ": " << r.solve.report();
     tip_y.push_back(stepper.state().y[3 * tip + 1] - rest[3 * tip + 1]);
   }
-  const double measured = measured_frequency(tip_y, dt);
+  const double measured = test::measured_frequency(tip_y, dt);
   EXPECT_NEAR(measured / f1, 1.0, 0.02) << measured << " Hz vs mode 1 " << f1 << " Hz";
 }
 
@@ -139,7 +128,7 @@ TEST(Ringing, ADesign2FingerReleasedFromABentStateRingsAtItsFirstModeFrequency) 
     ASSERT_TRUE(r.solve.converged()) << "step " << n << ": " << r.solve.report();
     q.push_back(modal(stepper.state().y));
   }
-  const double measured = measured_frequency(q, dt);
+  const double measured = test::measured_frequency(q, dt);
   EXPECT_NEAR(measured / f1, 1.0, 0.02) << measured << " Hz vs mode 1 " << f1 << " Hz";
 }
 

@@ -19,6 +19,22 @@ Eigen::Vector3d node(const Eigen::VectorXd& y, Eigen::Index i) { return y.segmen
 
 }  // namespace
 
+Eigen::VectorXd rotational_fictitious_force(const Eigen::SparseMatrix<double>& mass_lower,
+                                            const Eigen::MatrixXd& basis, const Eigen::VectorXd& y,
+                                            const Eigen::VectorXd& v, const FrameMotion& motion) {
+  const Eigen::Vector3d& w = motion.angular_velocity;
+  const Eigen::Vector3d& alpha = motion.angular_acceleration;
+  if (w.squaredNorm() == 0.0 && alpha.squaredNorm() == 0.0) return Eigen::VectorXd::Zero(basis.cols());
+  // Through the consistent mass: exact, the field being affine in the position (plus Coriolis).
+  Eigen::VectorXd a(y.size());
+  for (Eigen::Index i = 0; i < y.size() / 3; ++i) {
+    const Eigen::Vector3d r = node(y, i) - motion.rotation_centre;
+    a.segment<3>(3 * i) = alpha.cross(r) + w.cross(w.cross(r)) + 2.0 * w.cross(node(v, i));
+  }
+  const Eigen::VectorXd ma = mass_lower.selfadjointView<Eigen::Lower>() * a;
+  return -(basis.transpose() * ma);
+}
+
 ReducedFingerDynamics::ReducedFingerDynamics(ReducedFinger& finger, double density,
                                              const TimeIntegrationOptions& integration,
                                              const NewtonOptions& newton)
@@ -52,20 +68,7 @@ StepReport ReducedFingerDynamics::step(double h, const Eigen::VectorXd& lengths,
                                        const FrameMotion& motion, const Eigen::VectorXd& external) {
   m_finger.set_loads(lengths, motion.effective_gravity);
   Eigen::VectorXd force = external.size() ? external : Eigen::VectorXd::Zero(state().y.size());
-  if (motion.angular_velocity.squaredNorm() > 0.0 || motion.angular_acceleration.squaredNorm() > 0.0) {
-    // The rotational fictitious accelerations at every node from the step's start, through the
-    // consistent mass (exact: the field is affine in the position, plus the Coriolis term).
-    const Eigen::VectorXd y = positions(), v = velocities();
-    const Eigen::Vector3d& w = motion.angular_velocity;
-    const Eigen::Vector3d& alpha = motion.angular_acceleration;
-    Eigen::VectorXd a(y.size());
-    for (Eigen::Index i = 0; i < y.size() / 3; ++i) {
-      const Eigen::Vector3d r = node(y, i) - motion.rotation_centre;
-      a.segment<3>(3 * i) = alpha.cross(r) + w.cross(w.cross(r)) + 2.0 * w.cross(node(v, i));
-    }
-    const Eigen::VectorXd ma = m_mass.selfadjointView<Eigen::Lower>() * a;
-    force -= m_finger.rom().basis.transpose() * ma;
-  }
+  force += rotational_fictitious_force(m_mass, m_finger.rom().basis, positions(), velocities(), motion);
   return m_stepper->step(h, force);
 }
 

@@ -23,6 +23,13 @@ struct FrameMotion {
   Eigen::Vector3d rotation_centre = Eigen::Vector3d::Zero();       // m
 };
 
+// The rotational fictitious forces of a frame moving as MOTION on a body with positions Y and
+// velocities V (its frame, 3N), reduced: -Phi^T M (alpha x r + w x (w x r) + 2 w x v) (r x 1),
+// M the lower triangle MASS_LOWER of the consistent mass; zero for a frame that does not turn.
+Eigen::VectorXd rotational_fictitious_force(const Eigen::SparseMatrix<double>& mass_lower,
+                                            const Eigen::MatrixXd& basis, const Eigen::VectorXd& y,
+                                            const Eigen::VectorXd& v, const FrameMotion& motion);
+
 class ReducedFingerDynamics {
  public:
   // FINGER: the reduced finger (it must outlive this); DENSITY of its material (kg/m^3).

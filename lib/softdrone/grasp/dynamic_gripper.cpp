@@ -10,17 +10,13 @@
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
-namespace {
 
-// The pose a fraction T of the way from A to B (position linear, rotation by slerp).
-Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
+Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = (1.0 - t) * a.translation() + t * b.translation();
   pose.linear() = Eigen::Quaterniond(a.linear()).slerp(t, Eigen::Quaterniond(b.linear())).toRotationMatrix();
   return pose;
 }
-
-}  // namespace
 
 Eigen::Isometry3d drone_pose(const RigidBodyState& state) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -140,8 +136,8 @@ GripperAdvance DynamicGripper::advance_to(double t, const RigidBodyState& base,
   while (time() < t - 1e-12) {
     const double h = std::min(m_options.time_step, t - time());
     const double end = time() + h;
-    const Eigen::Isometry3d start_pose = interpolate(from, to, t > t0 ? (time() - t0) / (t - t0) : 1.0);
-    const Eigen::Isometry3d end_pose = interpolate(from, to, t > t0 ? (end - t0) / (t - t0) : 1.0);
+    const Eigen::Isometry3d start_pose = interpolate_pose(from, to, t > t0 ? (time() - t0) / (t - t0) : 1.0);
+    const Eigen::Isometry3d end_pose = interpolate_pose(from, to, t > t0 ? (end - t0) / (t - t0) : 1.0);
     place_base(end_pose);
     // The base's rigid motion over the step at each finger node: what the damping is relative to.
     const Eigen::Isometry3d carry = end_pose * start_pose.inverse();

@@ -29,6 +29,9 @@ namespace softdrone {
 // The drone's pose (world from body) in STATE.
 Eigen::Isometry3d drone_pose(const RigidBodyState& state);
 
+// The pose a fraction T of the way from A to B (position linear, rotation by slerp).
+Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t);
+
 struct DynamicGripperOptions {
   double time_step = 0.005;  // s (thesis: 0.01 pre-prototype, 0.005 post-prototype)
   TimeIntegrationOptions integration;
@@ -46,7 +49,31 @@ struct GripperAdvance {
   std::string failure;    // the failed step's SolveSummary::report()
 };
 
-class DynamicGripper {
+// A gripper in time on the drone, whatever its fingers' model (full FEM: DynamicGripper;
+// reduced: ReducedDynamicGripper).
+class GripperInTime {
+ public:
+  virtual ~GripperInTime() = default;
+  // The start at time T (fingers in static equilibrium with the drone at BASE and rest lengths
+  // LENGTHS, at rest; the object settled). InputError if the fingers reach into the object or
+  // the ground.
+  virtual SolveSummary initialise(double t, const RigidBodyState& base,
+                                  const Eigen::VectorXd& lengths) = 0;
+  // Advances to time T with the drone moving from its last state to BASE and the rest lengths
+  // of SCHEDULE at each step's end.
+  virtual GripperAdvance advance_to(double t, const RigidBodyState& base,
+                                    const std::function<Eigen::VectorXd(double)>& schedule) = 0;
+  virtual double time() const = 0;
+  // The pins' reaction on the drone: force (world) and torque about its centre of mass (body).
+  virtual void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const = 0;
+  virtual Eigen::Isometry3d object_pose() const = 0;
+  virtual WorldContactReport contact_report() const = 0;
+  // All finger nodes (assembled in body order) at the current state, world frame (#nodes by 3).
+  virtual Eigen::MatrixXd finger_positions() const = 0;
+  virtual double fingers_mass() const = 0;
+};
+
+class DynamicGripper final : public GripperInTime {
  public:
   // SCENE: the gripper (bodies in the gripper frame, material with its density, pins, tendons);
   // MOUNT: the gripper frame in the drone's body frame; OBJECT at OBJECT_POSE (world) resting
@@ -55,25 +82,19 @@ class DynamicGripper {
                  const Eigen::Isometry3d& object_pose, const DynamicGripperOptions& options);
   ~DynamicGripper();
 
-  // The start at time T: the fingers in static equilibrium under gravity with the drone at
-  // BASE and rest lengths LENGTHS (the full FEM's equilibrium solver, continuation included),
-  // at rest; the object settled on the ground. Returns the fingers' solve summary. InputError
-  // if the fingers then reach into the object or the ground.
-  SolveSummary initialise(double t, const RigidBodyState& base, const Eigen::VectorXd& lengths);
-  // Advances to time T with the drone moving from its last state to BASE (interpolated per
-  // step) and the rest lengths of SCHEDULE at each step's end.
+  // The full FEM's equilibrium solver (continuation included) makes the start.
+  SolveSummary initialise(double t, const RigidBodyState& base,
+                          const Eigen::VectorXd& lengths) override;
+  // The base is interpolated per step (position linear, rotation by slerp).
   GripperAdvance advance_to(double t, const RigidBodyState& base,
-                            const std::function<Eigen::VectorXd(double)>& schedule);
-
-  double time() const { return m_stepper->time(); }
-  // The pins' reaction on the drone: force (world) and torque about its centre of mass (body).
-  void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const;
-  Eigen::Isometry3d object_pose() const;
+                            const std::function<Eigen::VectorXd(double)>& schedule) override;
+  double time() const override { return m_stepper->time(); }
+  void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const override;
+  Eigen::Isometry3d object_pose() const override;
   Eigen::Vector3d object_velocity() const;
-  WorldContactReport contact_report() const;
-  // All finger nodes (assembled in body order) at the current state, world frame (#nodes by 3).
-  Eigen::MatrixXd finger_positions() const;
-  double fingers_mass() const { return m_fingers_mass; }
+  WorldContactReport contact_report() const override;
+  Eigen::MatrixXd finger_positions() const override;
+  double fingers_mass() const override { return m_fingers_mass; }
   int num_unknowns() const { return m_world->num_dofs(); }
   const FemScene& scene() const { return m_scene; }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "softdrone/grasp/reduced_dynamic_gripper.hpp"
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
@@ -18,7 +19,7 @@ struct TrialState {
   LoadWrench last;
 };
 
-void record_frame(GraspHistory& h, double t, const RigidBodyState& drone, const DynamicGripper& g,
+void record_frame(GraspHistory& h, double t, const RigidBodyState& drone, const GripperInTime& g,
                   const WorldContactReport& c) {
   h.time.push_back(t);
   h.drone_position.push_back(drone.position);
@@ -39,7 +40,14 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   if (!(spec.history_rate_hz > 0.0)) throw InputError("grasp: history_rate_hz must be > 0");
   const auto wall_start = std::chrono::steady_clock::now();
   GraspTrialResult result;
-  DynamicGripper gripper(spec.gripper, spec.mount, spec.object, spec.object_pose, spec.dynamics);
+  std::unique_ptr<GripperInTime> chosen;
+  if (spec.rom)
+    chosen = std::make_unique<ReducedDynamicGripper>(spec.gripper, spec.mount, *spec.rom, spec.object,
+                                                     spec.object_pose, spec.dynamics);
+  else
+    chosen = std::make_unique<DynamicGripper>(spec.gripper, spec.mount, spec.object,
+                                              spec.object_pose, spec.dynamics);
+  GripperInTime& gripper = *chosen;
   const auto lengths = [&](double t) {
     return spec.schedule ? spec.schedule(t) : spec.gripper.rest_lengths;
   };

@@ -7,12 +7,14 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "softdrone/control/simulator.hpp"
 #include "softdrone/grasp/dynamic_gripper.hpp"
 #include "softdrone/grasp/grasp_outcome.hpp"
+#include "softdrone/rom/reduced_model.hpp"
 
 namespace softdrone {
 
@@ -24,6 +26,8 @@ struct GraspTrialSpec {
   AffineBody object;
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // world, resting or above
   DynamicGripperOptions dynamics;
+  // The fingers' reduced model (ReducedDynamicGripper); none: the full FEM (DynamicGripper).
+  std::shared_ptr<const ReducedModel> rom;
   GraspCriteria criteria;
   double history_rate_hz = 50.0;  // frames of the history (finger nodes, object, drone)
   std::function<bool()> cancel;   // polled every control tick

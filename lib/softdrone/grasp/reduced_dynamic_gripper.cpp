@@ -1,0 +1,213 @@
+#include "softdrone/grasp/reduced_dynamic_gripper.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "softdrone/dynamics/mass_matrix.hpp"
+#include "softdrone/dynamics/reduced_finger_dynamics.hpp"
+#include "softdrone/fem/dense_cholesky_solver.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/rom/finger_frame.hpp"
+
+namespace softdrone {
+
+ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
+                                             const ReducedModel& rom, const AffineBody& object,
+                                             const Eigen::Isometry3d& object_pose,
+                                             const DynamicGripperOptions& options)
+    : m_scene(scene), m_mount(mount), m_options(options), m_object_start(object_pose) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("grasp: " + error);
+  if (scene.bodies.empty()) throw InputError("grasp: the gripper scene has no bodies");
+  std::vector<const NewtonProblem*> parts;
+  std::vector<Eigen::Triplet<double>> mass_entries;
+  int offset = 0;
+  for (const FemBody& body : scene.bodies) {
+    m_fingers.push_back(std::make_unique<ReducedFinger>(finger_frame_body(body), scene.material,
+                                                        scene.pin_stiffness, scene.self_contact,
+                                                        rom, scene.solver));
+    const ReducedFinger& f = *m_fingers.back();
+    parts.push_back(&f.problem());
+    m_masses.push_back(consistent_mass_matrix(f.model().body(), scene.material.density));
+    m_fingers_mass += scalar_mass_matrix(f.model().body(), scene.material.density).sum();
+    const Eigen::MatrixXd reduced = rom.basis.transpose() *
+                                    (m_masses.back().selfadjointView<Eigen::Lower>() * rom.basis);
+    for (Eigen::Index j = 0; j < reduced.cols(); ++j)
+      for (Eigen::Index i = j; i < reduced.rows(); ++i)
+        mass_entries.emplace_back(offset + i, offset + j, 0.5 * (reduced(i, j) + reduced(j, i)));
+    m_maps.push_back(std::make_unique<ReducedNodeMap>(surface_nodes(f.model().body()),
+                                                      f.model().rest_positions(), rom.basis, offset));
+    offset += rom.modes();
+  }
+  m_soft = std::make_unique<StackedProblem>(parts);
+  std::vector<const ContactNodeMap*> maps;
+  for (const auto& m : m_maps) maps.push_back(m.get());
+  m_nodes = std::make_unique<CombinedNodeMap>(maps);
+  Eigen::SparseMatrix<double> soft_mass(offset, offset);
+  soft_mass.setFromTriplets(mass_entries.begin(), mass_entries.end());
+  m_object = std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
+  m_object->set_gravity(scene.gravity);
+  if (!m_object->admissible(affine_coordinates(object_pose)))
+    throw InputError("grasp: the object starts in or below the ground");
+  m_world = std::make_unique<WorldContactProblem>(*m_soft, *m_nodes, *m_object,
+                                                  options.finger_object, options.finger_ground,
+                                                  options.ground_height);
+  NewtonOptions newton = scene.solver;
+  newton.force_floor = std::max(newton.force_floor, 9.81 * std::max(m_fingers_mass, object.mass));
+  newton.reuse_factorization = false;  // small dense systems: a factor per iteration is cheap
+  m_stepper = std::make_unique<TimeStepper>(*m_world, m_world->mass_lower(soft_mass),
+                                            options.integration, newton,
+                                            [] { return std::make_unique<DenseCholeskySolver>(); });
+  Eigen::SparseMatrix<double> damping_mass = soft_mass;
+  damping_mass.conservativeResize(m_world->num_dofs(), m_world->num_dofs());
+  m_stepper->set_damping_mass(damping_mass);
+}
+
+ReducedDynamicGripper::~ReducedDynamicGripper() = default;
+
+Eigen::Isometry3d ReducedDynamicGripper::finger_pose(std::size_t b,
+                                                     const Eigen::Isometry3d& gripper) const {
+  return gripper * m_scene.bodies[b].frame;
+}
+
+Eigen::VectorXd ReducedDynamicGripper::finger_lengths(std::size_t b,
+                                                      const Eigen::VectorXd& lengths) const {
+  const std::vector<int> groups = scene_groups(m_scene.bodies[b]);
+  Eigen::VectorXd l(static_cast<Eigen::Index>(groups.size()));
+  for (std::size_t k = 0; k < groups.size(); ++k) l[static_cast<Eigen::Index>(k)] = lengths[groups[k]];
+  return l;
+}
+
+Eigen::VectorXd ReducedDynamicGripper::coordinates(std::size_t b, const Eigen::VectorXd& y) const {
+  const int r = m_fingers[b]->problem().num_dofs();
+  return y.segment(m_soft->offsets()[b], r);
+}
+
+SolveSummary ReducedDynamicGripper::initialise(double t, const RigidBodyState& base,
+                                               const Eigen::VectorXd& lengths) {
+  m_base = base;
+  m_base_acceleration.setZero();
+  m_base_angular_acceleration.setZero();
+  const Eigen::Isometry3d gripper = drone_pose(base) * m_mount;
+  const Eigen::Vector3d g_base = gripper.linear().transpose() * m_scene.gravity;
+  Eigen::VectorXd y(m_world->num_dofs());
+  SolveSummary worst;
+  worst.status = SolveStatus::converged;
+  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
+    const Eigen::Isometry3d pose = finger_pose(b, gripper);
+    const Eigen::Vector3d g_finger = pose.linear().transpose() * m_scene.gravity;
+    const SolveSummary s = m_fingers[b]->solve(finger_lengths(b, lengths), g_finger, g_base);
+    if (!s.converged()) worst = s;
+    y.segment(m_soft->offsets()[b], m_fingers[b]->problem().num_dofs()) = m_fingers[b]->coordinates();
+    m_maps[b]->set_frame(pose);
+  }
+  RigidObjectProblem& object = *m_object;
+  TimeStepper settle(object, object.mass_lower(), {});
+  settle.reset({affine_coordinates(m_object_start), Eigen::VectorXd::Zero(12)});
+  object.lag_friction(affine_coordinates(m_object_start), 1e3);
+  settle.step(1e3);
+  y.tail<12>() = settle.state().y;
+  const WorldContactReport start = m_world->report(y);
+  if (!(start.min_object_gap > 0.0) || !(start.min_ground_gap > 0.0))
+    throw InputError("grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
+                     "reach " + std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) +
+                     " m into the " + (start.min_object_gap <= 0.0 ? "object" : "ground") +
+                     ": move the object or the drone's initial position");
+  m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
+  return worst;
+}
+
+GripperAdvance ReducedDynamicGripper::advance_to(
+    double t, const RigidBodyState& base, const std::function<Eigen::VectorXd(double)>& schedule) {
+  GripperAdvance a;
+  const double t0 = time();
+  if (t > t0) {
+    m_base_acceleration = (base.velocity - m_base.velocity) / (t - t0);
+    m_base_angular_acceleration = (base.angular_velocity - m_base.angular_velocity) / (t - t0);
+  }
+  const Eigen::Isometry3d from = drone_pose(m_base) * m_mount, to = drone_pose(base) * m_mount;
+  while (time() < t - 1e-12) {
+    const double h = std::min(m_options.time_step, t - time());
+    const double end = time() + h;
+    const double s = t > t0 ? (end - t0) / (t - t0) : 1.0;
+    const Eigen::Isometry3d gripper = interpolate_pose(from, to, s);
+    const Eigen::Vector3d omega_body = (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
+    const Eigen::VectorXd l = schedule ? schedule(end) : m_scene.rest_lengths;
+    const MotionState& state = m_stepper->state();
+    // Lag the friction with the frames at the step's start (the node maps' current frames),
+    // then move the frames to the step's end.
+    m_world->begin_step(state.y, state.v, h);
+    Eigen::VectorXd external = Eigen::VectorXd::Zero(state.y.size());
+    for (std::size_t b = 0; b < m_fingers.size(); ++b) {
+      const Eigen::Isometry3d pose = finger_pose(b, gripper);
+      const Eigen::Matrix3d body_to_finger = (m_mount * m_scene.bodies[b].frame).linear().transpose();
+      FrameMotion motion;
+      motion.effective_gravity = pose.linear().transpose() * (m_scene.gravity - m_base_acceleration);
+      motion.angular_velocity = body_to_finger * omega_body;
+      motion.angular_acceleration = body_to_finger * m_base_angular_acceleration;
+      // The drone's centre of mass (the body origin), about which the frame turns.
+      motion.rotation_centre = pose.inverse() * (gripper * m_mount.inverse()).translation();
+      ReducedFinger& f = *m_fingers[b];
+      f.set_loads(finger_lengths(b, l), motion.effective_gravity);
+      const Eigen::VectorXd q = coordinates(b, state.y), qdot = coordinates(b, state.v);
+      external.segment(m_soft->offsets()[b], q.size()) = rotational_fictitious_force(
+          m_masses[b], f.rom().basis, f.problem().reconstruct(q), f.rom().basis * qdot, motion);
+      m_maps[b]->set_frame(pose);
+    }
+    const StepReport r = m_stepper->step(h, external);
+    ++a.steps;
+    a.substeps += r.substeps;
+    a.newton_iterations += r.iterations;
+    if (!r.solve.converged()) {
+      a.converged = false;
+      a.failure = r.solve.report();
+      break;
+    }
+  }
+  m_base = base;
+  return a;
+}
+
+void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const {
+  force_world.setZero();
+  Eigen::Vector3d torque_world = Eigen::Vector3d::Zero();
+  const Eigen::Isometry3d gripper = drone_pose(m_base) * m_mount;
+  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
+    const ReducedFinger& f = *m_fingers[b];
+    const Eigen::VectorXd y = f.problem().reconstruct(coordinates(b, m_stepper->state().y));
+    const Eigen::Isometry3d pose = finger_pose(b, gripper);
+    const Eigen::MatrixXd& targets = f.model().pin_energy().targets();
+    const std::vector<int>& pins = f.model().body().pins;
+    for (std::size_t i = 0; i < pins.size(); ++i) {
+      const Eigen::Vector3d x = targets.row(static_cast<Eigen::Index>(i)).transpose();
+      const Eigen::Vector3d force = pose.linear() * (f.model().pin_energy().stiffness() * (y.segment<3>(3 * pins[i]) - x));
+      force_world += force;
+      torque_world += (pose * x - m_base.position).cross(force);
+    }
+  }
+  torque_body = m_base.rotation.transpose() * torque_world;
+}
+
+Eigen::Isometry3d ReducedDynamicGripper::object_pose() const {
+  return affine_pose(m_world->object_coordinates(m_stepper->state().y));
+}
+
+WorldContactReport ReducedDynamicGripper::contact_report() const {
+  return m_world->report(m_stepper->state().y);
+}
+
+Eigen::MatrixXd ReducedDynamicGripper::finger_positions() const {
+  Eigen::Index total = 0;
+  for (const auto& f : m_fingers) total += f->model().num_nodes();
+  Eigen::MatrixXd p(total, 3);
+  const Eigen::Isometry3d gripper = drone_pose(m_base) * m_mount;
+  Eigen::Index row = 0;
+  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
+    const Eigen::VectorXd y = m_fingers[b]->problem().reconstruct(coordinates(b, m_stepper->state().y));
+    const Eigen::Isometry3d pose = finger_pose(b, gripper);
+    for (Eigen::Index i = 0; i < y.size() / 3; ++i) p.row(row++) = (pose * Eigen::Vector3d(y.segment<3>(3 * i))).transpose();
+  }
+  return p;
+}
+
+}  // namespace softdrone

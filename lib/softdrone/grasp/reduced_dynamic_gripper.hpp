@@ -1,0 +1,64 @@
+#pragma once
+// The dynamic gripper on the fingers' reduced model (docs/rom.md): each finger's r reduced
+// coordinates in its own frame, which the flying base carries (dynamics/
+// reduced_finger_dynamics.hpp: the exact reduced mass, the base's linear acceleration in the
+// effective gravity, the rotational fictitious forces held over the step), the four fingers
+// side by side (StackedProblem), their surface nodes placed in the world through the basis
+// rows (ReducedNodeMap) against the object and the ground, one incremental potential for all.
+// The pins' reaction comes from the reconstructed pin nodes. No contact between fingers (the
+// reduced model has none).
+#include <memory>
+#include <vector>
+
+#include "softdrone/dynamics/stacked_problem.hpp"
+#include "softdrone/grasp/dynamic_gripper.hpp"
+#include "softdrone/rom/reduced_finger.hpp"
+
+namespace softdrone {
+
+class ReducedDynamicGripper final : public GripperInTime {
+ public:
+  // ROM: the reduced model of SCENE's finger (its fingerprint is checked, InputError naming
+  // both otherwise); the rest as DynamicGripper's.
+  ReducedDynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount, const ReducedModel& rom,
+                        const AffineBody& object, const Eigen::Isometry3d& object_pose,
+                        const DynamicGripperOptions& options);
+  ~ReducedDynamicGripper() override;
+
+  // Each finger's reduced equilibrium (from the nearest training state).
+  SolveSummary initialise(double t, const RigidBodyState& base,
+                          const Eigen::VectorXd& lengths) override;
+  GripperAdvance advance_to(double t, const RigidBodyState& base,
+                            const std::function<Eigen::VectorXd(double)>& schedule) override;
+  double time() const override { return m_stepper->time(); }
+  void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const override;
+  Eigen::Isometry3d object_pose() const override;
+  WorldContactReport contact_report() const override;
+  Eigen::MatrixXd finger_positions() const override;
+  double fingers_mass() const override { return m_fingers_mass; }
+
+ private:
+  // Finger B's frame in the world with the gripper at GRIPPER.
+  Eigen::Isometry3d finger_pose(std::size_t b, const Eigen::Isometry3d& gripper) const;
+  Eigen::VectorXd finger_lengths(std::size_t b, const Eigen::VectorXd& lengths) const;
+  Eigen::VectorXd coordinates(std::size_t b, const Eigen::VectorXd& y) const;
+
+  FemScene m_scene;
+  Eigen::Isometry3d m_mount;
+  DynamicGripperOptions m_options;
+  std::vector<std::unique_ptr<ReducedFinger>> m_fingers;
+  std::vector<Eigen::SparseMatrix<double>> m_masses;  // each finger's full consistent mass
+  std::unique_ptr<StackedProblem> m_soft;
+  std::vector<std::unique_ptr<ReducedNodeMap>> m_maps;
+  std::unique_ptr<CombinedNodeMap> m_nodes;
+  std::unique_ptr<RigidObjectProblem> m_object;
+  std::unique_ptr<WorldContactProblem> m_world;
+  std::unique_ptr<TimeStepper> m_stepper;
+  Eigen::Isometry3d m_object_start;
+  RigidBodyState m_base;  // the drone at time()
+  Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();  // world
+  Eigen::Vector3d m_base_angular_acceleration = Eigen::Vector3d::Zero();  // body
+  double m_fingers_mass = 0.0;
+};
+
+}  // namespace softdrone

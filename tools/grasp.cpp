@@ -1,4 +1,4 @@
-// softdrone grasp TRIAL.json --out DIR [--json]: one dynamic grasp trial (thesis Sec. 2.3.3,
+// softdrone grasp TRIAL.json --out DIR [--rom ROM.h5 | --full] [--json]: one dynamic grasp trial (thesis Sec. 2.3.3,
 // 4.1): the drone flies to the object with the soft gripper hanging from it, the fingers follow
 // the tendon schedule, and the outcome says whether it grasped (docs/grasping.md). Writes
 // grasp.json, history.h5 (flight, object, finger nodes), ParaView series (fingers.pvd,
@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "flight_history.hpp"
+#include "rom_report.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
 #include "softdrone/grasp/grasp_spec.hpp"
 #include "softdrone/io/atomic_file.hpp"
 #include "softdrone/io/hdf5_file.hpp"
@@ -24,8 +26,8 @@ namespace softdrone::cli {
 namespace {
 
 struct Options {
-  std::string spec_path, out;
-  bool json = false, no_pictures = false;
+  std::string spec_path, out, rom;
+  bool json = false, no_pictures = false, full = false;
 };
 
 nlohmann::json finite_or_null(double v) {
@@ -177,6 +179,7 @@ nlohmann::json summary_json(const GraspTrialResult& r, const std::filesystem::pa
   j["drone_stable"] = r.observations.drone_stable;
   j["flight_status"] = to_string(r.flight.status);
   j["final_position_error_m"] = r.flight.final_position_error;
+  j["model"] = r.reduced ? "rom" : "full";
   j["steps"] = r.steps;
   j["newton_iterations"] = r.newton_iterations;
   j["time_s"] = r.wall_seconds;
@@ -192,6 +195,12 @@ nlohmann::json summary_json(const GraspTrialResult& r, const std::filesystem::pa
 
 int run(const Options& o) {
   GraspTrialSpec spec = load_grasp_trial_spec(o.spec_path);
+  // The fingers' model: --full, else --rom, else the gripper scene's "rom", else the full FEM.
+  const std::string rom = chosen_rom(o.rom, o.full, spec.gripper);
+  if (!rom.empty()) {
+    spec.rom = std::make_shared<const ReducedModel>(read_reduced_model(rom));
+    log_info("grasp: the fingers on the reduced model " + rom);
+  }
   const double duration = spec.flight.duration;
   double next_report = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -235,6 +244,8 @@ Action setup(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("TRIAL", o->spec_path, "Grasp trial file (JSON, docs/grasping.md)")->required();
   app.add_option("--out", o->out, "Output folder")->required();
+  app.add_option("--rom", o->rom, "The fingers' reduced model (ROM file, docs/rom.md)");
+  app.add_flag("--full", o->full, "The full FEM even if the gripper scene names a reduced model");
   app.add_flag("--no-pictures", o->no_pictures, "Skip the ParaView series and the GIF");
   app.add_flag("--json", o->json, "Print one JSON object on stdout");
   return [o]() { return run(*o); };

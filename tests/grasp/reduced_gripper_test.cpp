@@ -1,6 +1,6 @@
 // The gripper on the fingers' reduced model against the full FEM: one coarse Design 2 finger
-// carried by a base that hovers, then accelerates upwards; the fingertip and the pins' force of
-// the two agree.
+// carried by a base that hovers, then accelerates upwards; the fingertips agree within 3 mm and
+// the reaction on the base (the reduced one from the fingers' momentum balance) within 1 %.
 #include <gtest/gtest.h>
 
 #include "softdrone/grasp/dynamic_gripper.hpp"
@@ -37,6 +37,15 @@ TEST(ReducedDynamicGripper, FollowsTheFullFemOnAnAcceleratingBase) {
   base.position = Eigen::Vector3d(0.0, 0.0, 0.5);
   ASSERT_TRUE(full.initialise(0.0, base, scene.rest_lengths).converged());
   ASSERT_TRUE(reduced.initialise(0.0, base, scene.rest_lengths).converged());
+  {
+    // At rest the reaction is the fingers' weight, and its moment the weight's about the drone.
+    Eigen::Vector3d f0, t0, f1, t1;
+    full.pin_wrench(f0, t0);
+    reduced.pin_wrench(f1, t1);
+    EXPECT_NEAR(f1.z(), -full.fingers_mass() * 9.81, 1e-9);
+    EXPECT_LT((f1 - f0).norm(), 1e-6);
+    EXPECT_LT((t1 - t0).norm(), 0.02 * t0.norm()) << t0.transpose() << " vs " << t1.transpose();
+  }
   const int tip = scene.bodies[0].fingertips[0];
   auto tip_of = [&](const GripperInTime& g) { return Eigen::Vector3d(g.finger_positions().row(tip).transpose()); };
   EXPECT_LT((tip_of(full) - tip_of(reduced)).norm(), 2e-3) << tip_of(full).transpose() << " vs " << tip_of(reduced).transpose();
@@ -53,7 +62,7 @@ TEST(ReducedDynamicGripper, FollowsTheFullFemOnAnAcceleratingBase) {
   Eigen::Vector3d f_full, t_full, f_reduced, t_reduced;
   full.pin_wrench(f_full, t_full);
   reduced.pin_wrench(f_reduced, t_reduced);
-  EXPECT_NEAR(f_reduced.z() / f_full.z(), 1.0, 0.05) << f_full.transpose() << " vs " << f_reduced.transpose();
+  EXPECT_NEAR(f_reduced.z() / f_full.z(), 1.0, 0.01) << f_full.transpose() << " vs " << f_reduced.transpose();
   EXPECT_NEAR(reduced.fingers_mass(), full.fingers_mass(), 1e-12);
 }
 

@@ -392,6 +392,28 @@ WorldContactReport WorldContactProblem::report(const Eigen::VectorXd& y) const {
   return r;
 }
 
+Eigen::MatrixXd WorldContactProblem::node_contact_forces(const Eigen::VectorXd& y) const {
+  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(m_nodes.num_nodes(), 3);
+  const Vector12d q = y.tail<12>();
+  Eigen::Matrix<double, 15, 1> g15;
+  for (int i = 0; i < m_nodes.num_nodes(); ++i) {
+    const Eigen::Vector3d x = m_nodes.position(i, y);
+    f(i, 2) -= contact_barrier(x.z() - m_ground, m_ground_contact).first;
+    if (!near_object(x, q, 0.0)) continue;
+    const double d = object_gap(x, q, &g15, nullptr);
+    f.row(i) -= contact_barrier(d, m_object_contact).first * g15.head<3>().transpose();
+  }
+  for (const Friction& c : m_friction) {
+    const Eigen::Vector3d x = m_nodes.position(c.node, y);
+    Eigen::Vector3d relative = x - c.node_start;
+    if (c.against_object) relative -= affine_point(q, c.body_point) - c.object_start;
+    Eigen::Vector2d gu;
+    friction_potential(c.tangents.transpose() * relative, c.mu_lambda, c.eps, &gu, nullptr);
+    f.row(c.node) -= (c.tangents * gu).transpose();
+  }
+  return f;
+}
+
 double WorldContactProblem::object_step_fraction(int i, const Eigen::VectorXd& y,
                                                  const Eigen::VectorXd& step) const {
   const Eigen::Vector3d x0 = m_nodes.position(i, y);

@@ -49,6 +49,9 @@ class WorldContactProblem final : public NewtonProblem {
   // blockdiag(SOFT_MASS, the object's): the mass matrix's lower triangle on this pattern.
   Eigen::SparseMatrix<double> mass_lower(const Eigen::SparseMatrix<double>& soft_mass) const;
   WorldContactReport report(const Eigen::VectorXd& y) const;
+  // The contact force on every contact node at Y (world, #nodes by 3): the barriers of the
+  // object and the ground and the lagged friction.
+  Eigen::MatrixXd node_contact_forces(const Eigen::VectorXd& y) const;
   int num_soft_dofs() const { return m_soft.num_dofs(); }
   Vector12d object_coordinates(const Eigen::VectorXd& y) const {
     return y.tail<12>();

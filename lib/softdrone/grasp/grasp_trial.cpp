@@ -48,6 +48,7 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
     chosen = std::make_unique<DynamicGripper>(spec.gripper, spec.mount, spec.object,
                                               spec.object_pose, spec.dynamics);
   GripperInTime& gripper = *chosen;
+  result.reduced = spec.rom != nullptr;
   const auto lengths = [&](double t) {
     return spec.schedule ? spec.schedule(t) : spec.gripper.rest_lengths;
   };

@@ -54,6 +54,7 @@ struct GraspTrialResult {
   bool gripper_converged = true;    // false: a step failed; the flight stopped there
   std::string gripper_failure;
   bool cancelled = false;
+  bool reduced = false;             // the fingers ran on their reduced model
   SimulationResult flight;
   GraspHistory history;
 };

@@ -35,11 +35,18 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
     for (Eigen::Index j = 0; j < reduced.cols(); ++j)
       for (Eigen::Index i = j; i < reduced.rows(); ++i)
         mass_entries.emplace_back(offset + i, offset + j, 0.5 * (reduced(i, j) + reduced(j, i)));
-    m_maps.push_back(std::make_unique<ReducedNodeMap>(surface_nodes(f.model().body()),
+    m_contact_nodes.push_back(surface_nodes(f.model().body()));
+    m_maps.push_back(std::make_unique<ReducedNodeMap>(m_contact_nodes.back(),
                                                       f.model().rest_positions(), rom.basis, offset));
     offset += rom.modes();
   }
   m_soft = std::make_unique<StackedProblem>(parts);
+  m_frames.assign(m_fingers.size(), Eigen::Isometry3d::Identity());
+  int first = 0;
+  for (const auto& nodes : m_contact_nodes) {
+    m_first_contact_node.push_back(first);
+    first += static_cast<int>(nodes.size());
+  }
   std::vector<const ContactNodeMap*> maps;
   for (const auto& m : m_maps) maps.push_back(m.get());
   m_nodes = std::make_unique<CombinedNodeMap>(maps);
@@ -100,6 +107,7 @@ SolveSummary ReducedDynamicGripper::initialise(double t, const RigidBodyState& b
     if (!s.converged()) worst = s;
     y.segment(m_soft->offsets()[b], m_fingers[b]->problem().num_dofs()) = m_fingers[b]->coordinates();
     m_maps[b]->set_frame(pose);
+    m_frames[b] = pose;
   }
   RigidObjectProblem& object = *m_object;
   TimeStepper settle(object, object.mass_lower(), {});
@@ -114,6 +122,7 @@ SolveSummary ReducedDynamicGripper::initialise(double t, const RigidBodyState& b
                      " m into the " + (start.min_object_gap <= 0.0 ? "object" : "ground") +
                      ": move the object or the drone's initial position");
   m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
+  record_world_positions(true);
   return worst;
 }
 
@@ -153,8 +162,11 @@ GripperAdvance ReducedDynamicGripper::advance_to(
       external.segment(m_soft->offsets()[b], q.size()) = rotational_fictitious_force(
           m_masses[b], f.rom().basis, f.problem().reconstruct(q), f.rom().basis * qdot, motion);
       m_maps[b]->set_frame(pose);
+      m_frames[b] = pose;
     }
     const StepReport r = m_stepper->step(h, external);
+    record_world_positions(false);
+    m_history_step = h;
     ++a.steps;
     a.substeps += r.substeps;
     a.newton_iterations += r.iterations;
@@ -168,21 +180,48 @@ GripperAdvance ReducedDynamicGripper::advance_to(
   return a;
 }
 
+Eigen::VectorXd ReducedDynamicGripper::world_positions(std::size_t b) const {
+  const Eigen::VectorXd y = m_fingers[b]->problem().reconstruct(coordinates(b, m_stepper->state().y));
+  Eigen::VectorXd x(y.size());
+  for (Eigen::Index i = 0; i < y.size() / 3; ++i) x.segment<3>(3 * i) = m_frames[b] * Eigen::Vector3d(y.segment<3>(3 * i));
+  return x;
+}
+
+void ReducedDynamicGripper::record_world_positions(bool reset) {
+  m_world_history.resize(m_fingers.size());
+  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
+    auto& h = m_world_history[b];
+    const Eigen::VectorXd x = world_positions(b);
+    if (reset) {
+      h = {x, x, x};
+    } else {
+      h[0] = std::move(h[1]);
+      h[1] = std::move(h[2]);
+      h[2] = x;
+    }
+  }
+}
+
 void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const {
+  // The base holds each finger against gravity, contact and its own inertia: the reaction on the
+  // base is sum_i (w_i g + f_contact,i - (M a)_i), its moment about the drone's centre likewise.
   force_world.setZero();
   Eigen::Vector3d torque_world = Eigen::Vector3d::Zero();
-  const Eigen::Isometry3d gripper = drone_pose(m_base) * m_mount;
+  const Eigen::MatrixXd contact = m_world->node_contact_forces(m_stepper->state().y);
   for (std::size_t b = 0; b < m_fingers.size(); ++b) {
-    const ReducedFinger& f = *m_fingers[b];
-    const Eigen::VectorXd y = f.problem().reconstruct(coordinates(b, m_stepper->state().y));
-    const Eigen::Isometry3d pose = finger_pose(b, gripper);
-    const Eigen::MatrixXd& targets = f.model().pin_energy().targets();
-    const std::vector<int>& pins = f.model().body().pins;
-    for (std::size_t i = 0; i < pins.size(); ++i) {
-      const Eigen::Vector3d x = targets.row(static_cast<Eigen::Index>(i)).transpose();
-      const Eigen::Vector3d force = pose.linear() * (f.model().pin_energy().stiffness() * (y.segment<3>(3 * pins[i]) - x));
-      force_world += force;
-      torque_world += (pose * x - m_base.position).cross(force);
+    const auto& h = m_world_history[b];
+    const Eigen::VectorXd a = m_history_step > 0.0
+                                  ? Eigen::VectorXd((h[2] - 2.0 * h[1] + h[0]) / (m_history_step * m_history_step))
+                                  : Eigen::VectorXd::Zero(h[2].size());
+    Eigen::VectorXd f = -(m_masses[b].selfadjointView<Eigen::Lower>() * a);
+    const Eigen::VectorXd& weights = m_fingers[b]->model().gravity_energy().masses();
+    for (Eigen::Index i = 0; i < weights.size(); ++i) f.segment<3>(3 * i) += weights[i] * m_scene.gravity;
+    const std::vector<int>& nodes = m_contact_nodes[b];
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+      f.segment<3>(3 * nodes[k]) += contact.row(m_first_contact_node[b] + static_cast<int>(k)).transpose();
+    for (Eigen::Index i = 0; i < f.size() / 3; ++i) {
+      force_world += f.segment<3>(3 * i);
+      torque_world += (h[2].segment<3>(3 * i) - m_base.position).cross(Eigen::Vector3d(f.segment<3>(3 * i)));
     }
   }
   torque_body = m_base.rotation.transpose() * torque_world;
@@ -200,12 +239,10 @@ Eigen::MatrixXd ReducedDynamicGripper::finger_positions() const {
   Eigen::Index total = 0;
   for (const auto& f : m_fingers) total += f->model().num_nodes();
   Eigen::MatrixXd p(total, 3);
-  const Eigen::Isometry3d gripper = drone_pose(m_base) * m_mount;
   Eigen::Index row = 0;
   for (std::size_t b = 0; b < m_fingers.size(); ++b) {
-    const Eigen::VectorXd y = m_fingers[b]->problem().reconstruct(coordinates(b, m_stepper->state().y));
-    const Eigen::Isometry3d pose = finger_pose(b, gripper);
-    for (Eigen::Index i = 0; i < y.size() / 3; ++i) p.row(row++) = (pose * Eigen::Vector3d(y.segment<3>(3 * i))).transpose();
+    const Eigen::VectorXd x = world_positions(b);
+    for (Eigen::Index i = 0; i < x.size() / 3; ++i) p.row(row++) = x.segment<3>(3 * i).transpose();
   }
   return p;
 }

@@ -5,8 +5,12 @@
 // effective gravity, the rotational fictitious forces held over the step), the four fingers
 // side by side (StackedProblem), their surface nodes placed in the world through the basis
 // rows (ReducedNodeMap) against the object and the ground, one incremental potential for all.
-// The pins' reaction comes from the reconstructed pin nodes. No contact between fingers (the
-// reduced model has none).
+// The pins' reaction is the fingers' momentum balance: gravity and contact on every node minus
+// the consistent inertial force M a, a the second difference of the nodes' world positions over
+// the last two steps (the springs of the reconstructed pin nodes would not do: with stiff pins a
+// small error of the basis there is a large force). No contact between fingers (the reduced
+// model has none).
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -50,6 +54,8 @@ class ReducedDynamicGripper final : public GripperInTime {
   std::vector<Eigen::SparseMatrix<double>> m_masses;  // each finger's full consistent mass
   std::unique_ptr<StackedProblem> m_soft;
   std::vector<std::unique_ptr<ReducedNodeMap>> m_maps;
+  std::vector<std::vector<int>> m_contact_nodes;  // each finger's surface nodes
+  std::vector<Eigen::Isometry3d> m_frames;         // each finger's frame in the world now
   std::unique_ptr<CombinedNodeMap> m_nodes;
   std::unique_ptr<RigidObjectProblem> m_object;
   std::unique_ptr<WorldContactProblem> m_world;
@@ -59,6 +65,13 @@ class ReducedDynamicGripper final : public GripperInTime {
   Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();  // world
   Eigen::Vector3d m_base_angular_acceleration = Eigen::Vector3d::Zero();  // body
   double m_fingers_mass = 0.0;
+  // Each finger's world node positions after the last three steps (newest last), the time step
+  // between them, and its contact nodes' first index in the combined map.
+  std::vector<std::array<Eigen::VectorXd, 3>> m_world_history;
+  double m_history_step = 0.0;
+  std::vector<int> m_first_contact_node;
+  void record_world_positions(bool reset);
+  Eigen::VectorXd world_positions(std::size_t b) const;
 };
 
 }  // namespace softdrone

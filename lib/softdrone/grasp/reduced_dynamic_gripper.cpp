@@ -10,6 +10,9 @@
 #include "softdrone/rom/finger_frame.hpp"
 
 namespace softdrone {
+namespace {
+constexpr int kMaxFrameHalvings = 6;
+}
 
 ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
                                              const ReducedModel& rom, const AffineBody& object,
@@ -122,7 +125,7 @@ SolveSummary ReducedDynamicGripper::initialise(double t, const RigidBodyState& b
                      " m into the " + (start.min_object_gap <= 0.0 ? "object" : "ground") +
                      ": move the object or the drone's initial position");
   m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
-  record_world_positions(true);
+  record_world_positions(true, 0.0);
   return worst;
 }
 
@@ -136,37 +139,58 @@ GripperAdvance ReducedDynamicGripper::advance_to(
   }
   const Eigen::Isometry3d from = drone_pose(m_base) * m_mount, to = drone_pose(base) * m_mount;
   while (time() < t - 1e-12) {
-    const double h = std::min(m_options.time_step, t - time());
-    const double end = time() + h;
-    const double s = t > t0 ? (end - t0) / (t - t0) : 1.0;
-    const Eigen::Isometry3d gripper = interpolate_pose(from, to, s);
-    const Eigen::Vector3d omega_body = (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
-    const Eigen::VectorXd l = schedule ? schedule(end) : m_scene.rest_lengths;
     const MotionState& state = m_stepper->state();
-    // Lag the friction with the frames at the step's start (the node maps' current frames),
-    // then move the frames to the step's end.
-    m_world->begin_step(state.y, state.v, h);
-    Eigen::VectorXd external = Eigen::VectorXd::Zero(state.y.size());
-    for (std::size_t b = 0; b < m_fingers.size(); ++b) {
-      const Eigen::Isometry3d pose = finger_pose(b, gripper);
-      const Eigen::Matrix3d body_to_finger = (m_mount * m_scene.bodies[b].frame).linear().transpose();
-      FrameMotion motion;
-      motion.effective_gravity = pose.linear().transpose() * (m_scene.gravity - m_base_acceleration);
-      motion.angular_velocity = body_to_finger * omega_body;
-      motion.angular_acceleration = body_to_finger * m_base_angular_acceleration;
-      // The drone's centre of mass (the body origin), about which the frame turns.
-      motion.rotation_centre = pose.inverse() * (gripper * m_mount.inverse()).translation();
-      ReducedFinger& f = *m_fingers[b];
-      f.set_loads(finger_lengths(b, l), motion.effective_gravity);
-      const Eigen::VectorXd q = coordinates(b, state.y), qdot = coordinates(b, state.v);
-      external.segment(m_soft->offsets()[b], q.size()) = rotational_fictitious_force(
-          m_masses[b], f.rom().basis, f.problem().reconstruct(q), f.rom().basis * qdot, motion);
-      m_maps[b]->set_frame(pose);
-      m_frames[b] = pose;
+    const std::vector<Eigen::Isometry3d> start_frames = m_frames;
+    // Each finger's loads, held rotational force and frame for the step ending at END.
+    Eigen::VectorXd external;
+    auto place = [&](double end) {
+      const double s = t > t0 ? (end - t0) / (t - t0) : 1.0;
+      const Eigen::Isometry3d gripper = interpolate_pose(from, to, s);
+      const Eigen::Vector3d omega_body = (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
+      const Eigen::VectorXd l = schedule ? schedule(end) : m_scene.rest_lengths;
+      external = Eigen::VectorXd::Zero(state.y.size());
+      for (std::size_t b = 0; b < m_fingers.size(); ++b) {
+        const Eigen::Isometry3d pose = finger_pose(b, gripper);
+        const Eigen::Matrix3d body_to_finger = (m_mount * m_scene.bodies[b].frame).linear().transpose();
+        FrameMotion motion;
+        motion.effective_gravity = pose.linear().transpose() * (m_scene.gravity - m_base_acceleration);
+        motion.angular_velocity = body_to_finger * omega_body;
+        motion.angular_acceleration = body_to_finger * m_base_angular_acceleration;
+        // The drone's centre of mass (the body origin), about which the frame turns.
+        motion.rotation_centre = pose.inverse() * (gripper * m_mount.inverse()).translation();
+        ReducedFinger& f = *m_fingers[b];
+        f.set_loads(finger_lengths(b, l), motion.effective_gravity);
+        const Eigen::VectorXd q = coordinates(b, state.y), qdot = coordinates(b, state.v);
+        external.segment(m_soft->offsets()[b], q.size()) = rotational_fictitious_force(
+            m_masses[b], f.rom().basis, f.problem().reconstruct(q), f.rom().basis * qdot, motion);
+        m_maps[b]->set_frame(pose);
+        m_frames[b] = pose;
+      }
+    };
+    auto restore = [&](const std::vector<Eigen::Isometry3d>& frames) {
+      for (std::size_t b = 0; b < m_fingers.size(); ++b) m_maps[b]->set_frame(frames[b]);
+      m_frames = frames;
+    };
+    // The frames jump to the step's end before the step: a jump that would put a node inside
+    // the object or the ground is split (the collision filter sweeps q, not the frames).
+    double h = std::min(m_options.time_step, t - time());
+    for (int halving = 0;; ++halving) {
+      restore(start_frames);
+      m_world->begin_step(state.y, state.v, h);  // friction lagged with the start frames
+      place(time() + h);
+      if (m_world->admissible(state.y)) break;
+      if (halving == kMaxFrameHalvings) {
+        restore(start_frames);
+        a.converged = false;
+        a.failure = "the fingers' frames cannot move on without a node entering the object or "
+                    "the ground, even in 1/" + std::to_string(1 << kMaxFrameHalvings) + " of a step";
+        m_base = base;
+                return a;
+      }
+      h *= 0.5;
     }
     const StepReport r = m_stepper->step(h, external);
-    record_world_positions(false);
-    m_history_step = h;
+    record_world_positions(false, h);
     ++a.steps;
     a.substeps += r.substeps;
     a.newton_iterations += r.iterations;
@@ -187,19 +211,20 @@ Eigen::VectorXd ReducedDynamicGripper::world_positions(std::size_t b) const {
   return x;
 }
 
-void ReducedDynamicGripper::record_world_positions(bool reset) {
+void ReducedDynamicGripper::record_world_positions(bool reset, double h) {
   m_world_history.resize(m_fingers.size());
   for (std::size_t b = 0; b < m_fingers.size(); ++b) {
-    auto& h = m_world_history[b];
+    auto& past = m_world_history[b];
     const Eigen::VectorXd x = world_positions(b);
     if (reset) {
-      h = {x, x, x};
+      past = {x, x, x};
     } else {
-      h[0] = std::move(h[1]);
-      h[1] = std::move(h[2]);
-      h[2] = x;
+      past[0] = std::move(past[1]);
+      past[1] = std::move(past[2]);
+      past[2] = x;
     }
   }
+  m_history_steps = reset ? Eigen::Vector2d::Zero() : Eigen::Vector2d(m_history_steps[1], h);
 }
 
 void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const {
@@ -210,8 +235,10 @@ void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world, Eigen::Vect
   const Eigen::MatrixXd contact = m_world->node_contact_forces(m_stepper->state().y);
   for (std::size_t b = 0; b < m_fingers.size(); ++b) {
     const auto& h = m_world_history[b];
-    const Eigen::VectorXd a = m_history_step > 0.0
-                                  ? Eigen::VectorXd((h[2] - 2.0 * h[1] + h[0]) / (m_history_step * m_history_step))
+    // The second difference over the last two steps (of lengths h_a, h_b; zero before two).
+    const double ha = m_history_steps[0], hb = m_history_steps[1];
+    const Eigen::VectorXd a = ha > 0.0 && hb > 0.0
+                                  ? Eigen::VectorXd(2.0 * ((h[2] - h[1]) / hb - (h[1] - h[0]) / ha) / (ha + hb))
                                   : Eigen::VectorXd::Zero(h[2].size());
     Eigen::VectorXd f = -(m_masses[b].selfadjointView<Eigen::Lower>() * a);
     const Eigen::VectorXd& weights = m_fingers[b]->model().gravity_energy().masses();

@@ -68,9 +68,10 @@ class ReducedDynamicGripper final : public GripperInTime {
   // Each finger's world node positions after the last three steps (newest last), the time step
   // between them, and its contact nodes' first index in the combined map.
   std::vector<std::array<Eigen::VectorXd, 3>> m_world_history;
-  double m_history_step = 0.0;
+  Eigen::Vector2d m_history_steps = Eigen::Vector2d::Zero();  // the last two steps' lengths
   std::vector<int> m_first_contact_node;
-  void record_world_positions(bool reset);
+  // Pushes the current world positions (H: the step that led there; RESET: the only ones).
+  void record_world_positions(bool reset, double h);
   Eigen::VectorXd world_positions(std::size_t b) const;
 };
 

@@ -54,6 +54,17 @@ Action setup(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   train
+      ->add_option("--contact-points", a->options.contact_points,
+                   "Surface nodes whose static responses to a contact force join the snapshots "
+                   "(contact deformations for the dynamic grasp; 0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  train
+      ->add_option("--contact-force", a->options.contact_force,
+                   "N: the force of those responses, in each direction")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train
       ->add_option("--ecsw-tolerance", a->options.ecsw_tolerance,
                    "Relative error of the sampled elastic forces")
       ->capture_default_str();

@@ -1,5 +1,6 @@
 #include "softdrone/rom/rom_training.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -14,6 +15,7 @@
 #include "softdrone/fem/newton_loop.hpp"
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/surface_topology.hpp"
 #include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/hyper_reduced_problem.hpp"
 #include "softdrone/rom/load_samples.hpp"
@@ -53,6 +55,8 @@ class FullFinger {
       return {};
     }
   }
+  // H^-1 F (3N by k) with the exact Hessian at the last, converged solve.
+  Eigen::MatrixXd respond(const Eigen::MatrixXd& forces) { return m_solver.solve_hessian(0, forces); }
   // Whether Y (3N) inverts no element.
   bool admissible(const Eigen::VectorXd& y) const {
     return m_solver.model(0).min_volume_ratio(y) > 0.0;
@@ -247,6 +251,64 @@ void validate(const FemScene& scene, const FemBody& finger,
   }
 }
 
+// COUNT surface vertices of FINGER spread over it: farthest-point sampling from the fingertip.
+std::vector<int> spread_surface_nodes(const FemBody& finger, int count) {
+  const TriMesh surface = boundary_surface(finger.mesh);
+  std::vector<int> nodes;
+  for (Eigen::Index f = 0; f < surface.faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) nodes.push_back(surface.faces(f, k));
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  std::vector<int> chosen;
+  if (nodes.empty() || count <= 0) return chosen;
+  const Eigen::MatrixXd& x = finger.mesh.nodes;
+  chosen.push_back(finger.fingertips.empty() ? nodes.front() : finger.fingertips.front());
+  std::vector<double> distance(nodes.size(), std::numeric_limits<double>::infinity());
+  while (static_cast<int>(chosen.size()) < count) {
+    std::size_t farthest = 0;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      distance[i] = std::min(distance[i], (x.row(nodes[i]) - x.row(chosen.back())).norm());
+      if (distance[i] > distance[farthest]) farthest = i;
+    }
+    if (!(distance[farthest] > 0.0)) break;
+    chosen.push_back(nodes[farthest]);
+  }
+  return chosen;
+}
+
+// The static responses of the first (up to four) solved training states to CONTACT_FORCE in
+// each direction at O.contact_points spread surface nodes: states y + H^-1 f (each state solved
+// again so that its factor is at hand).
+std::vector<Eigen::VectorXd> contact_snapshots(const FemBody& finger, FullFinger& full,
+                                               const Solved& solved, const RomTrainingOptions& o) {
+  std::vector<Eigen::VectorXd> snapshots;
+  const std::vector<int> points = spread_surface_nodes(finger, o.contact_points);
+  if (points.empty()) return snapshots;
+  const Eigen::Index n = 3 * finger.mesh.nodes.rows();
+  Eigen::MatrixXd forces = Eigen::MatrixXd::Zero(n, 3 * static_cast<Eigen::Index>(points.size()));
+  for (std::size_t p = 0; p < points.size(); ++p)
+    for (int d = 0; d < 3; ++d) forces(3 * points[p] + d, 3 * static_cast<Eigen::Index>(p) + d) = o.contact_force;
+  for (std::size_t k = 0; k < std::min<std::size_t>(4, solved.states.size()); ++k) {
+    Eigen::VectorXd y;
+    SolveSummary s;
+    if (!full.solve(solved.samples[k], solved.states[k], y, s)) continue;
+    Eigen::MatrixXd response;
+    try {
+      response = full.respond(forces);
+    } catch (const ComputationError&) {
+      continue;  // not a strict minimum: no linear response there
+    }
+    for (Eigen::Index c = 0; c < response.cols(); ++c) {
+      const Eigen::VectorXd state = y + response.col(c);
+      if (full.admissible(state)) snapshots.push_back(state);
+    }
+    report(o, "rom train: contact responses at training sample " + std::to_string(k + 1) + ": " +
+                  std::to_string(response.cols()) + " (" + std::to_string(points.size()) +
+                  " surface nodes, " + num(o.contact_force) + " N each way)");
+  }
+  return snapshots;
+}
+
 }  // namespace
 
 bool RomTrainingOptions::is_valid(int tendons, std::string* error) const {
@@ -263,6 +325,9 @@ bool RomTrainingOptions::is_valid(int tendons, std::string* error) const {
     return fail("ecsw_tolerance must be in (0, 1)");
   if (!(max_acceleration >= 0.0 && std::isfinite(max_acceleration)))
     return fail("max_acceleration must be >= 0 m/s^2");
+  if (contact_points < 0) return fail("contact_points must be >= 0");
+  if (!(contact_force > 0.0 && std::isfinite(contact_force)))
+    return fail("contact_force must be positive and finite (N)");
   if (rest_length_min.size() != tendons || rest_length_max.size() != tendons)
     return fail("expected a rest-length range for each of the finger's " + std::to_string(tendons) +
                 " tendons");
@@ -333,7 +398,9 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   if (states.size() < 2)
     throw ComputationError("rom train: only " + std::to_string(states.size()) + " of " +
                            std::to_string(training.size()) + " training samples converged");
-  FittedBasis fitted = fit(model, states, o);
+  std::vector<Eigen::VectorXd> snapshots = states;
+  for (Eigen::VectorXd& c : contact_snapshots(finger, full, solved, o)) snapshots.push_back(std::move(c));
+  FittedBasis fitted = fit(model, snapshots, o);
   const PodBasis& pod = fitted.pod;
   rom.basis = pod.modes;
   rom.singular_values = pod.singular_values;

@@ -27,6 +27,12 @@ struct RomTrainingOptions {
   // Per tendon of the finger (body order), m: the training box's rest lengths.
   Eigen::VectorXd rest_length_min, rest_length_max;
   double max_acceleration = 5.0;  // m/s^2, see RomTrainingBox
+  // Contact deformations in the basis (the dynamic grasp): at up to four training states (the
+  // box's corners first), the static responses H^-1 f to a force of CONTACT_FORCE (N) in each
+  // direction at CONTACT_POINTS surface nodes spread over the finger (farthest-point sampling)
+  // join the snapshots. 0: none.
+  int contact_points = 0;
+  double contact_force = 1.0;
   // One line per solved sample and stage (stderr in the CLI); empty: quiet.
   std::function<void(const std::string&)> progress;
   // Polled by the full solves (NewtonOptions::cancel) and before each sample: once true, the

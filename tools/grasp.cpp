@@ -1,8 +1,8 @@
-// softdrone grasp TRIAL.json --out DIR [--rom ROM.h5 | --full] [--json]: one dynamic grasp trial (thesis Sec. 2.3.3,
-// 4.1): the drone flies to the object with the soft gripper hanging from it, the fingers follow
-// the tendon schedule, and the outcome says whether it grasped (docs/grasping.md). Writes
-// grasp.json, history.h5 (flight, object, finger nodes), ParaView series (fingers.pvd,
-// object.pvd) and side_view.gif.
+// softdrone grasp TRIAL.json --out DIR [--rom ROM.h5 | --full] [--json]: one dynamic grasp trial
+// (thesis Sec. 2.3.3, 4.1): the drone flies to the object with the soft gripper hanging from it,
+// the fingers follow the tendon schedule, and the outcome says whether it grasped
+// (docs/grasping.md). Writes grasp.json, history.h5 (flight, object, finger nodes), ParaView series
+// (fingers.pvd, object.pvd) and side_view.gif.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,13 +13,13 @@
 
 #include "flight_history.hpp"
 #include "rom_report.hpp"
-#include "softdrone/rom/reduced_model_file.hpp"
 #include "softdrone/grasp/grasp_spec.hpp"
 #include "softdrone/io/atomic_file.hpp"
 #include "softdrone/io/hdf5_file.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/plot.hpp"
 #include "softdrone/io/vtu_writer.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {
@@ -131,7 +131,8 @@ void write_side_view(const std::filesystem::path& gif, const GraspTrialResult& r
   for (std::size_t k = 0; k < h.time.size(); k += stride) {
     PlotSpec p;
     std::ostringstream title;
-    title << std::fixed << std::setprecision(2) << "t = " << h.time[k] << " s   (" << to_string(r.verdict.outcome) << ")";
+    title << std::fixed << std::setprecision(2) << "t = " << h.time[k] << " s   ("
+          << to_string(r.verdict.outcome) << ")";
     p.title = title.str();
     p.x_label = "x (m)";
     p.y_label = "z (m)";
@@ -154,7 +155,10 @@ void write_side_view(const std::filesystem::path& gif, const GraspTrialResult& r
       object.x.push_back(v(i, 0));
       object.y.push_back(v(i, 2));
     }
-    PlotSeries drone{"drone", {h.drone_position[k].x()}, {h.drone_position[k].z()}, "points",
+    PlotSeries drone{"drone",
+                     {h.drone_position[k].x()},
+                     {h.drone_position[k].z()},
+                     "points",
                      "pt 5 ps 1.5 lc rgb '#7570b3'"};
     PlotSeries ground{"ground", {x_lo - pad, x_hi + pad}, {0.0, 0.0}, "lines", "lc rgb '#666666'"};
     p.series = {fingers, object, drone, ground};
@@ -207,10 +211,11 @@ int run(const Options& o) {
   spec.progress = [&](double t, const WorldContactReport& c) {
     if (t + 1e-9 < next_report) return;
     next_report += 0.1;
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     std::ostringstream line;
-    line << std::fixed << std::setprecision(2) << "grasp: t = " << t << " / " << duration
-         << " s, " << c.object_contacts << " finger nodes on the object, largest contact force "
+    line << std::fixed << std::setprecision(2) << "grasp: t = " << t << " / " << duration << " s, "
+         << c.object_contacts << " finger nodes on the object, largest contact force "
          << std::setprecision(3) << c.max_contact_force << " N; " << std::setprecision(0) << wall
          << " s so far";
     if (t > 0.0) line << ", about " << wall * (duration - t) / t << " s to go";
@@ -233,9 +238,9 @@ int run(const Options& o) {
     print_json(summary);
   } else {
     std::cout << "grasp: " << to_string(r.verdict.outcome) << " (" << r.verdict.reason << "), lift "
-              << r.object_lift_m << " m, closest gap " << r.min_gap_m << " m, largest contact force "
-              << r.max_contact_force_N << " N, " << r.steps << " steps in " << r.wall_seconds
-              << " s; results in " << dir.string() << "\n";
+              << r.object_lift_m << " m, closest gap " << r.min_gap_m
+              << " m, largest contact force " << r.max_contact_force_N << " N, " << r.steps
+              << " steps in " << r.wall_seconds << " s; results in " << dir.string() << "\n";
   }
   return r.gripper_converged && !r.cancelled ? 0 : 1;
 }

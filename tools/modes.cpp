@@ -44,14 +44,16 @@ int run(const Options& o) {
       const FemModel& model = solver.model(b);
       Eigen::VectorXd y(model.num_dofs());
       for (int i = 0; i < model.num_nodes(); ++i)
-        y.segment<3>(3 * i) = all.row(solver.body_offsets()[static_cast<std::size_t>(b)] + i).transpose();
+        y.segment<3>(3 * i) =
+            all.row(solver.body_offsets()[static_cast<std::size_t>(b)] + i).transpose();
       log_info("modes: body " + std::to_string(b) + ", " + std::to_string(model.num_nodes()) +
                " nodes");
-      const VibrationModes m =
-          body_vibration_modes(model, y, scene.material.density, std::min(o.count, model.num_dofs()));
+      const VibrationModes m = body_vibration_modes(model, y, scene.material.density,
+                                                    std::min(o.count, model.num_dofs()));
       const std::string g = "bodies/" + std::to_string(b) + "/";
-      h5.write(g + "frequencies_hz", std::vector<double>(m.frequencies_hz.data(),
-                                                         m.frequencies_hz.data() + m.frequencies_hz.size()));
+      h5.write(g + "frequencies_hz",
+               std::vector<double>(m.frequencies_hz.data(),
+                                   m.frequencies_hz.data() + m.frequencies_hz.size()));
       h5.write(g + "shapes", m.shapes);
       h5.write(g + "equilibrium", Eigen::MatrixXd(y));
       nlohmann::json files = nlohmann::json::array();
@@ -73,21 +75,23 @@ int run(const Options& o) {
       }
       bodies.push_back({{"body", b},
                         {"nodes", model.num_nodes()},
-                        {"frequencies_hz", std::vector<double>(m.frequencies_hz.data(),
-                                                               m.frequencies_hz.data() + m.frequencies_hz.size())},
+                        {"frequencies_hz",
+                         std::vector<double>(m.frequencies_hz.data(),
+                                             m.frequencies_hz.data() + m.frequencies_hz.size())},
                         {"subspace_iterations", m.iterations},
                         {"residual", m.residual},
                         {"shape_files", files}});
     }
   });
-  nlohmann::json j = {{"bodies", bodies}, {"equilibrium", s.report()},
-                      {"file", (dir / "modes.h5").string()}};
+  nlohmann::json j = {
+      {"bodies", bodies}, {"equilibrium", s.report()}, {"file", (dir / "modes.h5").string()}};
   if (o.json) {
     print_json(j);
   } else {
     for (const auto& b : bodies) {
       std::cout << "body " << b["body"].get<int>() << ":";
-      for (const double f : b["frequencies_hz"]) std::cout << ' ' << std::setprecision(4) << f << " Hz";
+      for (const double f : b["frequencies_hz"])
+        std::cout << ' ' << std::setprecision(4) << f << " Hz";
       std::cout << "\n";
     }
   }

@@ -8,13 +8,13 @@
 #include <iostream>
 #include <sstream>
 
+#include "flight_history.hpp"
 #include "softdrone/control/simulation_spec.hpp"
 #include "softdrone/io/atomic_file.hpp"
 #include "softdrone/io/hdf5_file.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/plot.hpp"
 #include "softdrone/io/vtu_writer.hpp"
-#include "flight_history.hpp"
 #include "subcommand.hpp"
 
 namespace softdrone::cli {

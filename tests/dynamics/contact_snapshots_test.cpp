@@ -45,7 +45,8 @@ TEST(ContactSnapshots, TheBasisSpansAFingertipPushFarBetter) {
   // The full response in the finger frame (node-major rotations of the gripper-frame vectors).
   Eigen::VectorXd local(response.size());
   for (Eigen::Index i = 0; i < response.size() / 3; ++i)
-    local.segment<3>(3 * i) = scene.bodies[0].frame.linear().transpose() * response.segment<3>(3 * i);
+    local.segment<3>(3 * i) =
+        scene.bodies[0].frame.linear().transpose() * response.segment<3>(3 * i);
   auto projection_error = [&](const ReducedModel& rom) {
     return (local - rom.basis * (rom.basis.transpose() * local)).norm() / local.norm();
   };

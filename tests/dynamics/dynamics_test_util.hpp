@@ -28,8 +28,8 @@ inline BeamModel beam_model(const Eigen::Vector3i& cells, bool quadratic = true,
   BeamModel b;
   b.scene = box_scene({kBeamLength, kBeamWidth, kBeamHeight}, cells, with_tendon);
   if (quadratic) b.scene.bodies[0] = quadratic_body(b.scene.bodies[0]);
-  b.model = std::make_unique<FemModel>(b.scene.bodies[0], b.scene.material,
-                                       b.scene.pin_stiffness, b.scene.num_groups);
+  b.model = std::make_unique<FemModel>(b.scene.bodies[0], b.scene.material, b.scene.pin_stiffness,
+                                       b.scene.num_groups);
   b.model->set_base(Eigen::Isometry3d::Identity(), gravity);
   if (with_tendon) b.model->set_rest_lengths(b.scene.rest_lengths);
   b.problem = std::make_unique<FemNewtonProblem>(*b.model);

@@ -9,8 +9,8 @@
 #include "softdrone/dynamics/incremental_potential.hpp"
 #include "softdrone/dynamics/time_stepper.hpp"
 #include "softdrone/fem/derivative_checker.hpp"
-#include "support/problem_function.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "support/problem_function.hpp"
 
 namespace softdrone {
 namespace {
@@ -54,7 +54,8 @@ class ParticlesUnderGravity final : public NewtonProblem {
   int num_dofs() const override { return static_cast<int>(3 * m_masses.size()); }
   double energy(const Eigen::VectorXd& y) const override {
     double e = 0.0;
-    for (Eigen::Index i = 0; i < m_masses.size(); ++i) e -= m_masses[i] * m_g.dot(y.segment<3>(3 * i));
+    for (Eigen::Index i = 0; i < m_masses.size(); ++i)
+      e -= m_masses[i] * m_g.dot(y.segment<3>(3 * i));
     return e;
   }
   double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const override {
@@ -144,7 +145,8 @@ TEST(IncrementalPotential, BackwardEulerNeverGainsEnergyOnAFreeVibration) {
   };
   std::vector<double> history;
   const double undamped = total_energy_after(0.0, &history);
-  for (std::size_t i = 1; i < history.size(); ++i) EXPECT_LE(history[i], history[i - 1] * (1 + 1e-9));
+  for (std::size_t i = 1; i < history.size(); ++i)
+    EXPECT_LE(history[i], history[i - 1] * (1 + 1e-9));
   EXPECT_LT(total_energy_after(5.0, nullptr), 0.9 * undamped);
 }
 

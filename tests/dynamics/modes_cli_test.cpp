@@ -26,10 +26,12 @@ TEST(ModesCli, TheBeamsLowestModesAscendWithOneShapeFileEach) {
   EXPECT_LE(f[0], f[1]);
   EXPECT_LE(f[1], f[2]);
   EXPECT_LT(b["residual"].get<double>(), 1e-6);
-  for (const auto& file : b["shape_files"]) EXPECT_TRUE(std::filesystem::exists(file.get<std::string>()));
+  for (const auto& file : b["shape_files"])
+    EXPECT_TRUE(std::filesystem::exists(file.get<std::string>()));
   const Hdf5File h5(dir / "m/modes.h5", Hdf5File::Mode::read);
   EXPECT_EQ(h5.read_matrix("bodies/0/shapes").cols(), 3);
-  EXPECT_EQ(test::run_cli("modes /nonexistent.json --out '" + (dir / "x").string() + "'").exit_code, 2);
+  EXPECT_EQ(test::run_cli("modes /nonexistent.json --out '" + (dir / "x").string() + "'").exit_code,
+            2);
 }
 
 }  // namespace

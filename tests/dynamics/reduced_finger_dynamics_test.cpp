@@ -53,8 +53,10 @@ TEST(ReducedFingerDynamics, RingsAtItsFirstModeCloseToTheFullFems) {
   const Eigen::VectorXd q_eq = finger.coordinates();
   ReducedFingerDynamics dynamics(finger, f.scene.material.density);
   // M_r = Phi^T M Phi.
-  const Eigen::SparseMatrix<double> m = consistent_mass_matrix(finger.model().body(), f.scene.material.density);
-  const Eigen::MatrixXd projected = f.rom.basis.transpose() * (m.selfadjointView<Eigen::Lower>() * f.rom.basis);
+  const Eigen::SparseMatrix<double> m =
+      consistent_mass_matrix(finger.model().body(), f.scene.material.density);
+  const Eigen::MatrixXd projected =
+      f.rom.basis.transpose() * (m.selfadjointView<Eigen::Lower>() * f.rom.basis);
   EXPECT_LT((dynamics.reduced_mass() - projected).norm(), 1e-12 * projected.norm());
   // The first mode against the full FEM's at the reduced equilibrium.
   const VibrationModes reduced = dynamics.modes(q_eq, lengths, g_finger, 2);
@@ -62,7 +64,8 @@ TEST(ReducedFingerDynamics, RingsAtItsFirstModeCloseToTheFullFems) {
   const VibrationModes full =
       body_vibration_modes(finger.model(), finger.positions(), f.scene.material.density, 1);
   const double f1 = reduced.frequencies_hz[0];
-  EXPECT_NEAR(f1 / full.frequencies_hz[0], 1.0, 0.05) << f1 << " Hz vs full " << full.frequencies_hz[0];
+  EXPECT_NEAR(f1 / full.frequencies_hz[0], 1.0, 0.05)
+      << f1 << " Hz vs full " << full.frequencies_hz[0];
   EXPECT_GE(f1, full.frequencies_hz[0] * (1.0 - 1e-9));  // a Galerkin model is never softer
   // Bent along its first mode by the static force M_r phi omega^2 (1 mm of phi), released.
   const Eigen::VectorXd phi = reduced.shapes.col(0);

@@ -9,8 +9,8 @@
 #include "softdrone/dynamics/rigid_object_problem.hpp"
 #include "softdrone/dynamics/time_stepper.hpp"
 #include "softdrone/fem/derivative_checker.hpp"
-#include "support/problem_function.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "support/problem_function.hpp"
 
 namespace softdrone {
 namespace {
@@ -25,8 +25,8 @@ Vector12d tilted_pose(double height, double angle, const Eigen::Vector3d& axis) 
 RigidShape shape_of(ShapeKind kind) {
   RigidShape s;
   s.kind = kind;
-  s.dimensions = kind == ShapeKind::sphere ? Eigen::Vector3d(0.03, 0, 0)
-                                           : Eigen::Vector3d(0.03, 0.02, 0.025);
+  s.dimensions =
+      kind == ShapeKind::sphere ? Eigen::Vector3d(0.03, 0, 0) : Eigen::Vector3d(0.03, 0.02, 0.025);
   return s;
 }
 
@@ -46,12 +46,13 @@ TEST_P(RigidObjectShape, DerivativesWithBarrierAndFrictionMatchFiniteDifferences
   }
   problem.lag_friction(q, 0.01);
   Vector12d moved = q;
-  moved.head<3>() += Eigen::Vector3d(3e-6, -2e-6, 1e-4);  // slipping, above eps_v h = 1e-5
+  moved.head<3>() += Eigen::Vector3d(3e-6, -2e-6, 1e-4);    // slipping, above eps_v h = 1e-5
   for (int i = 3; i < 12; ++i) moved[i] *= 1.0 + 1e-6 * i;  // and a little strain
   DerivativeCheckOptions check;
   check.step = 1e-8;
   check.tolerance = 2e-5;
-  const DerivativeCheckResult r = check_derivatives(test::as_scalar_function(problem), moved, check);
+  const DerivativeCheckResult r =
+      check_derivatives(test::as_scalar_function(problem), moved, check);
   EXPECT_TRUE(r.ok) << r.report();
   EXPECT_GT(problem.ground_force(moved), 0.0);
   // The projected Hessian is PSD.
@@ -64,16 +65,20 @@ TEST_P(RigidObjectShape, DerivativesWithBarrierAndFrictionMatchFiniteDifferences
 
 TEST_P(RigidObjectShape, KineticEnergyOfARigidMotionIsTranslationalPlusRotational) {
   const AffineBody body = AffineBody::from_density(shape_of(GetParam()), 800.0);
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   const Eigen::Vector3d v(0.3, -0.2, 0.5), omega(1.5, -0.4, 2.0);  // world frame
   Vector12d qdot;
   qdot.head<3>() = v;
   const Eigen::Matrix3d a_dot = (Eigen::Matrix3d() << 0, -omega.z(), omega.y(), omega.z(), 0,
-                                 -omega.x(), -omega.y(), omega.x(), 0).finished() * r;
+                                 -omega.x(), -omega.y(), omega.x(), 0)
+                                    .finished() *
+                                r;
   for (int c = 0; c < 3; ++c) qdot.segment<3>(3 + 3 * c) = a_dot.col(c);
   const double kinetic = 0.5 * qdot.dot(body.mass_matrix() * qdot);
   const Eigen::Matrix3d world_inertia = r * body.inertia * r.transpose();
-  const double expected = 0.5 * body.mass * v.squaredNorm() + 0.5 * omega.dot(world_inertia * omega);
+  const double expected =
+      0.5 * body.mass * v.squaredNorm() + 0.5 * omega.dot(world_inertia * omega);
   EXPECT_NEAR(kinetic, expected, 1e-12 * expected);
 }
 
@@ -146,8 +151,8 @@ double slide_on_incline(double theta, double mu, double duration) {
   contact.friction = mu;
   RigidObjectProblem problem(body, contact);
   // Settled on level ground first, then the slope as gravity tilted about y: downhill is +x.
-  const Trajectory settled = run(problem, tilted_pose(0.025 + 0.5 * contact.distance, 0.0, {0, 0, 1}),
-                                 0.005, 0.5);
+  const Trajectory settled =
+      run(problem, tilted_pose(0.025 + 0.5 * contact.distance, 0.0, {0, 0, 1}), 0.005, 0.5);
   problem.set_gravity(9.81 * Eigen::Vector3d(std::sin(theta), 0.0, -std::cos(theta)));
   const Trajectory t = run(problem, settled.q, 0.005, duration);
   return t.q[0] - settled.q[0];
@@ -178,8 +183,9 @@ TEST(RigidObject, RefusesBadShapesMassesAndContacts) {
   EXPECT_THROW(RigidObjectProblem(body, {}), InputError);
   BarrierContactOptions contact;
   contact.friction = -0.1;
-  EXPECT_THROW(RigidObjectProblem(AffineBody::from_density(shape_of(ShapeKind::box), 1000.0), contact),
-               InputError);
+  EXPECT_THROW(
+      RigidObjectProblem(AffineBody::from_density(shape_of(ShapeKind::box), 1000.0), contact),
+      InputError);
   EXPECT_THROW(shape_kind_from_string("cone", "object.shape"), InputError);
 }
 

@@ -21,9 +21,11 @@ TEST(StackedProblem, DerivativesAndSolveAreThoseOfItsParts) {
   const StackedProblem stacked({a.problem.get(), b.problem.get()});
   ASSERT_EQ(stacked.num_dofs(), a.model->num_dofs() + b.model->num_dofs());
   Eigen::VectorXd y(stacked.num_dofs());
-  y << test::perturbed(a.model->rest_positions(), 1e-4, 1), test::perturbed(b.model->rest_positions(), 1e-4, 2);
+  y << test::perturbed(a.model->rest_positions(), 1e-4, 1),
+      test::perturbed(b.model->rest_positions(), 1e-4, 2);
   EXPECT_NEAR(stacked.energy(y),
-              a.problem->energy(y.head(a.model->num_dofs())) + b.problem->energy(y.tail(b.model->num_dofs())),
+              a.problem->energy(y.head(a.model->num_dofs())) +
+                  b.problem->energy(y.tail(b.model->num_dofs())),
               1e-12);
   DerivativeCheckOptions check;
   check.step = 1e-7;
@@ -56,7 +58,8 @@ TEST(ReducedNodeMap, PlacesNodesThroughTheBasisInTheMovedFrame) {
   map.set_frame(frame);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(offset + r + 2);
   z.segment(offset, r) << 0.1, -0.2, 0.05;
-  const Eigen::Vector3d expected = frame * Eigen::Vector3d(rest.segment<3>(12) + basis.middleRows(12, 3) * z.segment(offset, r));
+  const Eigen::Vector3d expected =
+      frame * Eigen::Vector3d(rest.segment<3>(12) + basis.middleRows(12, 3) * z.segment(offset, r));
   EXPECT_LT((map.position(1, z) - expected).norm(), 1e-14);
   ASSERT_EQ(map.unknowns(1).size(), static_cast<std::size_t>(r));
   for (int k = 0; k < r; ++k) {

@@ -18,7 +18,8 @@
 namespace softdrone {
 namespace {
 
-Eigen::SparseMatrix<double> stiffness_at(const FemNewtonProblem& problem, const Eigen::VectorXd& y) {
+Eigen::SparseMatrix<double> stiffness_at(const FemNewtonProblem& problem,
+                                         const Eigen::VectorXd& y) {
   LowRankHessian h;
   problem.hessian(y, false, false, h);
   return h.k;
@@ -42,8 +43,9 @@ TEST(VibrationModes, SubspaceIterationAgreesWithTheDenseSolverAndBeamTheory) {
   const double e = b.scene.material.youngs_modulus, rho = b.scene.material.density;
   const double area = test::kBeamWidth * test::kBeamHeight;
   const double inertia = test::kBeamHeight * std::pow(test::kBeamWidth, 3) / 12.0;
-  const double euler_bernoulli = 1.8751 * 1.8751 / (2.0 * std::numbers::pi) *
-                                 std::sqrt(e * inertia / (rho * area * std::pow(test::kBeamLength, 4)));
+  const double euler_bernoulli =
+      1.8751 * 1.8751 / (2.0 * std::numbers::pi) *
+      std::sqrt(e * inertia / (rho * area * std::pow(test::kBeamLength, 4)));
   EXPECT_NEAR(dense.frequencies_hz[0] / euler_bernoulli, 1.0, 0.02)
       << dense.frequencies_hz[0] << " Hz vs " << euler_bernoulli << " Hz";
 }
@@ -53,8 +55,7 @@ class Ringing : public ::testing::TestWithParam<TimeScheme> {};
 TEST_P(Ringing, ABeamReleasedFromABentStateRingsAtItsFirstModeFrequency) {
   const test::BeamModel b = test::beam_model({10, 1, 1});
   const Eigen::VectorXd rest = b.model->rest_positions();
-  const VibrationModes modes =
-      lowest_vibration_modes(stiffness_at(*b.problem, rest), b.mass, 1);
+  const VibrationModes modes = lowest_vibration_modes(stiffness_at(*b.problem, rest), b.mass, 1);
   const double f1 = modes.frequencies_hz[0];
   // Bent by a small sideways force on the free end (a static step: h far above the period).
   const int tip = b.scene.bodies[0].fingertips[0];
@@ -106,7 +107,8 @@ TEST(Ringing, ADesign2FingerReleasedFromABentStateRingsAtItsFirstModeFrequency) 
   const double f1 = modes.frequencies_hz[0];
   ASSERT_GT(f1, 0.5);
   const FemNewtonProblem problem(model);
-  const Eigen::SparseMatrix<double> mass = consistent_mass_matrix(model.body(), scene.material.density);
+  const Eigen::SparseMatrix<double> mass =
+      consistent_mass_matrix(model.body(), scene.material.density);
   TimeIntegrationOptions options;
   options.scheme = TimeScheme::bdf2;
   NewtonOptions newton;

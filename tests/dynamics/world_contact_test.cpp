@@ -44,7 +44,8 @@ TEST(WorldContact, DerivativesWithObjectGroundAndFrictionMatchFiniteDifferences)
   ASSERT_GT(start.ground_contacts, 0);
   // Slipping against both, past the friction smoothing (eps_v h = 1e-5 m).
   Eigen::VectorXd moved = y;
-  for (int i = 0; i < b.model->num_nodes(); ++i) moved.segment<3>(3 * i) += Eigen::Vector3d(2e-4, 3e-5, -1e-4);
+  for (int i = 0; i < b.model->num_nodes(); ++i)
+    moved.segment<3>(3 * i) += Eigen::Vector3d(2e-4, 3e-5, -1e-4);
   moved.tail<12>()[1] -= 4e-5;
   world.prepare(moved);
   DerivativeCheckOptions check;

@@ -20,7 +20,8 @@ TEST(DynamicGripper, PinsCarryTheFingersWeightPlusTheirInertiaOnAnAcceleratingBa
   DynamicGripperOptions options;
   options.integration.rayleigh_mass = 30.0;  // settle the ringing of the start
   const Eigen::Isometry3d object_far(Eigen::Translation3d(1.0, 0.0, 0.031));
-  DynamicGripper gripper(scene, Eigen::Isometry3d::Identity(), sphere(0.03, 500.0), object_far, options);
+  DynamicGripper gripper(scene, Eigen::Isometry3d::Identity(), sphere(0.03, 500.0), object_far,
+                         options);
   const double z0 = 0.5, a = 2.0;
   ASSERT_TRUE(gripper.initialise(0.0, hovering_at(z0), scene.rest_lengths).converged());
   Eigen::Vector3d force, torque;
@@ -56,7 +57,8 @@ TEST(DynamicGripper, TwoTendonFingersCloseOnASphereAndLiftItOffTheGround) {
   options.finger_object.friction = 0.8;
   const double radius = 0.025;
   const Eigen::Isometry3d on_ground(Eigen::Translation3d(0.0, 0.0, radius + 0.5e-3));
-  DynamicGripper gripper(scene, Eigen::Isometry3d::Identity(), sphere(radius, 300.0), on_ground, options);
+  DynamicGripper gripper(scene, Eigen::Isometry3d::Identity(), sphere(radius, 300.0), on_ground,
+                         options);
   // Fingertips 8 mm above the ground, below the sphere's equator.
   const double z0 = kFingerLength + 0.008;
   ASSERT_TRUE(gripper.initialise(0.0, hovering_at(z0), scene.rest_lengths).converged());

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "softdrone/io/hdf5_file.hpp"
 #include "support/cli.hpp"
@@ -13,7 +13,9 @@
 namespace softdrone {
 namespace {
 
-void write(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+void write(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 // Two box fingers under the drone (4 cm apart), a hover at HEIGHT, an object on the ground.
 void write_trial(const std::filesystem::path& dir, double height, const std::string& object) {
@@ -26,17 +28,22 @@ void write_trial(const std::filesystem::path& dir, double height, const std::str
     "solver": {"tolerance": 1e-8}})");
   write(dir / "flight.json", R"({"duration": 0.1, "time_step": 0.001, "control_rate_hz": 100,
     "body": {"mass": 1.0}, "reference": {"type": "setpoint", "position": [0, 0, )" +
-                                  std::to_string(height) + R"(]},
-    "initial": {"position": [0, 0, )" + std::to_string(height) + R"(]}})");
-  write(dir / "trial.json", R"({"simulation": "flight.json", "gripper": {"scene": "scene.json"},
-    "object": )" + object + R"(, "dynamics": {"time_step": 0.01}, "output": {"history_rate_hz": 50}})");
+                                 std::to_string(height) + R"(]},
+    "initial": {"position": [0, 0, )" +
+                                 std::to_string(height) + R"(]}})");
+  write(dir / "trial.json",
+        R"({"simulation": "flight.json", "gripper": {"scene": "scene.json"},
+    "object": )" +
+            object + R"(, "dynamics": {"time_step": 0.01}, "output": {"history_rate_hz": 50}})");
 }
 
 TEST(GraspCli, AHoverFarAboveTheObjectIsAMissWithEveryFileWritten) {
   const test::TempDir dir("softdrone_grasp_cli");
-  write_trial(dir.path(), 0.6, R"({"shape": "box", "dimensions": [0.03, 0.03, 0.03], "mass": 0.1, "position": [0, 0, 0.031]})");
-  const test::CliResult r =
-      test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "out").string() + "' --json");
+  write_trial(
+      dir.path(), 0.6,
+      R"({"shape": "box", "dimensions": [0.03, 0.03, 0.03], "mass": 0.1, "position": [0, 0, 0.031]})");
+  const test::CliResult r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" +
+                                          (dir / "out").string() + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["outcome"], "miss");
@@ -62,17 +69,25 @@ TEST(GraspCli, AHoverFarAboveTheObjectIsAMissWithEveryFileWritten) {
 
 TEST(GraspCli, BadTrialFilesExitTwoNamingTheFileAndField) {
   const test::TempDir dir("softdrone_grasp_cli_bad");
-  write_trial(dir.path(), 0.6, R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0, 0, -0.1]})");
-  test::CliResult r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
+  write_trial(
+      dir.path(), 0.6,
+      R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0, 0, -0.1]})");
+  test::CliResult r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" +
+                                    (dir / "o").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("object.position"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("trial.json"), std::string::npos) << r.err;
-  write_trial(dir.path(), 0.6, R"({"shape": "cone", "dimensions": [0.03], "mass": 0.1, "position": [0, 0, 0.1]})");
-  r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
+  write_trial(dir.path(), 0.6,
+              R"({"shape": "cone", "dimensions": [0.03], "mass": 0.1, "position": [0, 0, 0.1]})");
+  r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() +
+                    "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("object.shape"), std::string::npos) << r.err;
-  write_trial(dir.path(), 0.08, R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
-  r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
+  write_trial(
+      dir.path(), 0.08,
+      R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
+  r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() +
+                    "'");
   EXPECT_EQ(r.exit_code, 2);  // 10 cm fingers hanging from 8 cm
   EXPECT_NE(r.err.find("into the ground"), std::string::npos) << r.err;
   // A plan's schedule of four rest lengths for a gripper without tendons, and a missing one.
@@ -82,18 +97,24 @@ TEST(GraspCli, BadTrialFilesExitTwoNamingTheFileAndField) {
     h5.write("schedule/rest_lengths", Eigen::MatrixXd(Eigen::MatrixXd::Constant(2, 4, 0.2)));
   }
   for (const std::string plan : {"schedule.h5", "missing.h5"}) {
-    write_trial(dir.path(), 0.6, R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
+    write_trial(
+        dir.path(), 0.6,
+        R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
     std::stringstream buffer;
     buffer << std::ifstream(dir / "trial.json").rdbuf();
     std::string text = buffer.str();
-    text.replace(text.find(R"("scene": "scene.json")"), 21, R"("scene": "scene.json", "plan_schedule": ")" + plan + "\"");
+    text.replace(text.find(R"("scene": "scene.json")"), 21,
+                 R"("scene": "scene.json", "plan_schedule": ")" + plan + "\"");
     write(dir / "trial.json", text);
-    r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
+    r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" +
+                      (dir / "o").string() + "'");
     EXPECT_EQ(r.exit_code, 2) << plan;
     EXPECT_NE(r.err.find("gripper.plan_schedule"), std::string::npos) << r.err;
   }
-  write_trial(dir.path(), 0.6, R"({"shape": "box", "dimensions": [0.03], "density": 100, "position": [0, 0, 0.1]})");
-  r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() + "'");
+  write_trial(dir.path(), 0.6,
+              R"({"shape": "box", "dimensions": [0.03], "density": 100, "position": [0, 0, 0.1]})");
+  r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() +
+                    "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("object.dimensions"), std::string::npos) << r.err;
 }

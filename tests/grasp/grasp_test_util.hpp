@@ -20,7 +20,8 @@ inline FemBody box_finger(double side, double inner) {
   for (Eigen::Index n = 0; n < body.mesh.nodes.rows(); ++n) {
     const Eigen::Vector3d p = body.mesh.nodes.row(n).transpose();
     // Box x in [0, w]: inner face at local x = 0, mirrored for the finger on the -x side.
-    body.mesh.nodes.row(n) << side * (inner + p.x()), p.y() - 0.5 * kFingerWidth, p.z() - kFingerLength;
+    body.mesh.nodes.row(n) << side * (inner + p.x()), p.y() - 0.5 * kFingerWidth,
+        p.z() - kFingerLength;
   }
   if (side < 0.0) body.mesh.tets.col(0).swap(body.mesh.tets.col(1));  // the mirror flips them
   for (int j = 0; j <= cells.y(); ++j)

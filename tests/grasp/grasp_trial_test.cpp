@@ -19,7 +19,8 @@ std::function<FlatReference(double)> hover_then_climb(double z0, double t0, doub
     const double s = std::clamp((t - t0) / duration, 0.0, 1.0);
     const bool moving = t > t0 && t < t0 + duration;
     const double d = duration;
-    r.position = Eigen::Vector3d(0.0, 0.0, z0 + rise * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5)));
+    r.position = Eigen::Vector3d(
+        0.0, 0.0, z0 + rise * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5)));
     if (moving) {
       r.velocity.z() = rise / d * (30 * s * s - 60 * std::pow(s, 3) + 30 * std::pow(s, 4));
       r.acceleration.z() = rise / (d * d) * (60 * s - 180 * s * s + 120 * std::pow(s, 3));
@@ -55,7 +56,8 @@ TEST(GraspTrial, AHoveringDroneClosesOnASphereAndCarriesItUp) {
   EXPECT_GT(r.max_contact_force_N, 0.0);
   EXPECT_EQ(r.history.time.size(), 25u);  // 0, 0.05, ..., 1.2
   // After the climb the drone holds the fingers and the object: its thrust carries them.
-  const double carried = spec.object.mass + 2 * 1000.0 * std::pow(test::kFingerWidth, 2) * test::kFingerLength;
+  const double carried =
+      spec.object.mass + 2 * 1000.0 * std::pow(test::kFingerWidth, 2) * test::kFingerLength;
   const double thrust = r.flight.thrust.back();
   EXPECT_NEAR(thrust / ((spec.flight.body.mass + carried) * 9.81), 1.0, 0.02) << thrust;
 }

@@ -47,8 +47,11 @@ TEST(ReducedDynamicGripper, FollowsTheFullFemOnAnAcceleratingBase) {
     EXPECT_LT((t1 - t0).norm(), 0.02 * t0.norm()) << t0.transpose() << " vs " << t1.transpose();
   }
   const int tip = scene.bodies[0].fingertips[0];
-  auto tip_of = [&](const GripperInTime& g) { return Eigen::Vector3d(g.finger_positions().row(tip).transpose()); };
-  EXPECT_LT((tip_of(full) - tip_of(reduced)).norm(), 2e-3) << tip_of(full).transpose() << " vs " << tip_of(reduced).transpose();
+  auto tip_of = [&](const GripperInTime& g) {
+    return Eigen::Vector3d(g.finger_positions().row(tip).transpose());
+  };
+  EXPECT_LT((tip_of(full) - tip_of(reduced)).norm(), 2e-3)
+      << tip_of(full).transpose() << " vs " << tip_of(reduced).transpose();
   const double a = 2.0, z0 = base.position.z();
   for (int k = 1; k <= 60; ++k) {
     const double t = 0.005 * k;
@@ -58,11 +61,13 @@ TEST(ReducedDynamicGripper, FollowsTheFullFemOnAnAcceleratingBase) {
     const GripperAdvance r = reduced.advance_to(t, base, {});
     ASSERT_TRUE(r.converged) << k << ": " << r.failure;
   }
-  EXPECT_LT((tip_of(full) - tip_of(reduced)).norm(), 3e-3) << tip_of(full).transpose() << " vs " << tip_of(reduced).transpose();
+  EXPECT_LT((tip_of(full) - tip_of(reduced)).norm(), 3e-3)
+      << tip_of(full).transpose() << " vs " << tip_of(reduced).transpose();
   Eigen::Vector3d f_full, t_full, f_reduced, t_reduced;
   full.pin_wrench(f_full, t_full);
   reduced.pin_wrench(f_reduced, t_reduced);
-  EXPECT_NEAR(f_reduced.z() / f_full.z(), 1.0, 0.01) << f_full.transpose() << " vs " << f_reduced.transpose();
+  EXPECT_NEAR(f_reduced.z() / f_full.z(), 1.0, 0.01)
+      << f_full.transpose() << " vs " << f_reduced.transpose();
   EXPECT_NEAR(reduced.fingers_mass(), full.fingers_mass(), 1e-12);
 }
 

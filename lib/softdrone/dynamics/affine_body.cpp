@@ -36,8 +36,9 @@ bool AffineBody::is_valid(std::string* error) const {
   // inequality strictly.
   const Eigen::Matrix3d j = 0.5 * inertia.trace() * Eigen::Matrix3d::Identity() - inertia;
   if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(j).eigenvalues().minCoeff() <= 0.0)
-    return fail("inertia is not that of a solid body (each principal moment must be less than "
-                "the sum of the other two)");
+    return fail(
+        "inertia is not that of a solid body (each principal moment must be less than "
+        "the sum of the other two)");
   return true;
 }
 

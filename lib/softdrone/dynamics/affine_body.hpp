@@ -21,9 +21,9 @@ using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
 struct AffineBody {
   RigidShape shape;
-  double mass = 0.1;                                    // kg
+  double mass = 0.1;                                      // kg
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Identity();  // about the centre, body frame
-  double orthogonality_stiffness = 1e9;                 // kappa (Pa)
+  double orthogonality_stiffness = 1e9;                   // kappa (Pa)
 
   // SHAPE of DENSITY (kg/m^3): mass and inertia from its volume.
   static AffineBody from_density(const RigidShape& shape, double density);

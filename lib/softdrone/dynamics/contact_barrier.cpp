@@ -8,8 +8,9 @@ namespace softdrone {
 bool BarrierContactOptions::is_valid(std::string* error) const {
   auto check = [&](double value, bool positive, const char* what) {
     if ((positive ? value > 0.0 : value >= 0.0) && std::isfinite(value)) return true;
-    if (error) *error = std::string(what) + (positive ? " must be positive" : " must be >= 0") +
-                        " and finite";
+    if (error)
+      *error =
+          std::string(what) + (positive ? " must be positive" : " must be >= 0") + " and finite";
     return false;
   };
   return check(distance, true, "contact distance (m)") &&

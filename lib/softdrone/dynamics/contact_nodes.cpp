@@ -9,7 +9,8 @@
 namespace softdrone {
 
 void PositionNodeMap::append(const std::vector<int>& nodes, int offset) {
-  for (const int n : nodes) m_unknowns.push_back({offset + 3 * n, offset + 3 * n + 1, offset + 3 * n + 2});
+  for (const int n : nodes)
+    m_unknowns.push_back({offset + 3 * n, offset + 3 * n + 1, offset + 3 * n + 2});
 }
 
 ReducedNodeMap::ReducedNodeMap(const std::vector<int>& nodes, const Eigen::VectorXd& rest,
@@ -18,7 +19,8 @@ ReducedNodeMap::ReducedNodeMap(const std::vector<int>& nodes, const Eigen::Vecto
     m_rest.push_back(rest.segment<3>(3 * n));
     m_rows.push_back(basis.middleRows(3 * n, 3));
   }
-  for (Eigen::Index k = 0; k < basis.cols(); ++k) m_unknowns.push_back(offset + static_cast<int>(k));
+  for (Eigen::Index k = 0; k < basis.cols(); ++k)
+    m_unknowns.push_back(offset + static_cast<int>(k));
   set_frame(Eigen::Isometry3d::Identity());
 }
 
@@ -30,11 +32,13 @@ void ReducedNodeMap::set_frame(const Eigen::Isometry3d& world_from_finger) {
 
 Eigen::Vector3d ReducedNodeMap::position(int i, const Eigen::VectorXd& z) const {
   const std::size_t k = static_cast<std::size_t>(i);
-  const Eigen::VectorXd q = z.segment(m_unknowns.front(), static_cast<Eigen::Index>(m_unknowns.size()));
+  const Eigen::VectorXd q =
+      z.segment(m_unknowns.front(), static_cast<Eigen::Index>(m_unknowns.size()));
   return m_frame * Eigen::Vector3d(m_rest[k] + m_rows[k] * q);
 }
 
-CombinedNodeMap::CombinedNodeMap(std::vector<const ContactNodeMap*> maps) : m_maps(std::move(maps)) {
+CombinedNodeMap::CombinedNodeMap(std::vector<const ContactNodeMap*> maps)
+    : m_maps(std::move(maps)) {
   for (std::size_t m = 0; m < m_maps.size(); ++m)
     for (int j = 0; j < m_maps[m]->num_nodes(); ++j) m_index.emplace_back(static_cast<int>(m), j);
 }
@@ -50,7 +54,8 @@ std::vector<int> surface_nodes(const FemBody& body) {
     std::map<std::pair<int, int>, int> edge_node;
     for (Eigen::Index t = 0; t < body.quadratic_tets.rows(); ++t)
       for (int k = 0; k < 6; ++k) {
-        const int a = body.quadratic_tets(t, kEdges[k][0]), b = body.quadratic_tets(t, kEdges[k][1]);
+        const int a = body.quadratic_tets(t, kEdges[k][0]),
+                  b = body.quadratic_tets(t, kEdges[k][1]);
         edge_node[{std::min(a, b), std::max(a, b)}] = body.quadratic_tets(t, 4 + k);
       }
     for (Eigen::Index f = 0; f < surface.faces.rows(); ++f)

@@ -9,8 +9,10 @@ namespace softdrone {
 
 const char* to_string(TimeScheme scheme) {
   switch (scheme) {
-    case TimeScheme::backward_euler: return "backward_euler";
-    case TimeScheme::bdf2: return "bdf2";
+    case TimeScheme::backward_euler:
+      return "backward_euler";
+    case TimeScheme::bdf2:
+      return "bdf2";
   }
   return "unknown";
 }
@@ -49,8 +51,7 @@ IncrementalPotential::IncrementalPotential(const NewtonProblem& inner,
 }
 
 void IncrementalPotential::begin_step(double h, const MotionState& current,
-                                      const MotionState* previous,
-                                      const Eigen::VectorXd& external,
+                                      const MotionState* previous, const Eigen::VectorXd& external,
                                       const Eigen::VectorXd& frame_velocity) {
   const Eigen::Index n = num_dofs();
   if (!(h > 0.0) || !std::isfinite(h))
@@ -61,7 +62,7 @@ void IncrementalPotential::begin_step(double h, const MotionState& current,
       (frame_velocity.size() != 0 && frame_velocity.size() != n))
     throw InputError("incremental potential: a state or force of the wrong size");
   m_step_scheme = previous && m_options.scheme == TimeScheme::bdf2 ? TimeScheme::bdf2
-                                                                    : TimeScheme::backward_euler;
+                                                                   : TimeScheme::backward_euler;
   m_y_n = current.y;
   if (m_step_scheme == TimeScheme::bdf2) {
     const double h_e = 2.0 * h / 3.0;
@@ -110,8 +111,7 @@ void IncrementalPotential::set_damping_mass(Eigen::SparseMatrix<double> lower) {
 }
 
 const std::vector<int>& IncrementalPotential::map_into(const Eigen::SparseMatrix<double>& from,
-                                                       bool low_rank,
-                                                       PatternMap (&maps)[2]) const {
+                                                       bool low_rank, PatternMap (&maps)[2]) const {
   PatternMap& map = maps[low_rank ? 1 : 0];
   if (map.version == m_inner.pattern_version()) return map.positions;
   const Eigen::SparseMatrix<double>& into = m_inner.hessian_pattern(low_rank);

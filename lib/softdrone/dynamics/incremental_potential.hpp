@@ -114,9 +114,9 @@ class IncrementalPotential final : public NewtonProblem {
   double m_inertia_weight = 0.0;  // 1 / h_e^2
   double m_c = 0.0;
   Eigen::VectorXd m_y_hat, m_y_p, m_y_n, m_external;
-  Eigen::VectorXd m_y_damped;  // y_p + frame velocity / c: the damping's reference
+  Eigen::VectorXd m_y_damped;                  // y_p + frame velocity / c: the damping's reference
   Eigen::SparseMatrix<double> m_damping_mass;  // lower triangle; empty: m_mass
-  Eigen::SparseMatrix<double> m_damping;  // lower triangle of C (empty: none)
+  Eigen::SparseMatrix<double> m_damping;       // lower triangle of C (empty: none)
   mutable PatternMap m_mass_maps[2], m_damping_maps[2];
   mutable double m_magnitude = 0.0;
 };

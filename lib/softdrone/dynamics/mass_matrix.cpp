@@ -12,10 +12,10 @@ namespace {
 
 double tet_volume(const Eigen::MatrixXd& nodes, const int* corners) {
   const Eigen::Vector3d a = nodes.row(corners[0]).transpose();
-  const Eigen::Matrix3d edges = (Eigen::Matrix3d() << nodes.row(corners[1]).transpose() - a,
-                                 nodes.row(corners[2]).transpose() - a,
-                                 nodes.row(corners[3]).transpose() - a)
-                                    .finished();
+  const Eigen::Matrix3d edges =
+      (Eigen::Matrix3d() << nodes.row(corners[1]).transpose() - a,
+       nodes.row(corners[2]).transpose() - a, nodes.row(corners[3]).transpose() - a)
+          .finished();
   return std::abs(edges.determinant()) / 6.0;
 }
 

@@ -15,7 +15,9 @@ Eigen::SparseMatrix<double> dense_lower(const Eigen::MatrixXd& m) {
   return lower;
 }
 
-Eigen::Vector3d node(const Eigen::VectorXd& y, Eigen::Index i) { return y.segment<3>(3 * i); }
+Eigen::Vector3d node(const Eigen::VectorXd& y, Eigen::Index i) {
+  return y.segment<3>(3 * i);
+}
 
 }  // namespace
 
@@ -24,7 +26,8 @@ Eigen::VectorXd rotational_fictitious_force(const Eigen::SparseMatrix<double>& m
                                             const Eigen::VectorXd& v, const FrameMotion& motion) {
   const Eigen::Vector3d& w = motion.angular_velocity;
   const Eigen::Vector3d& alpha = motion.angular_acceleration;
-  if (w.squaredNorm() == 0.0 && alpha.squaredNorm() == 0.0) return Eigen::VectorXd::Zero(basis.cols());
+  if (w.squaredNorm() == 0.0 && alpha.squaredNorm() == 0.0)
+    return Eigen::VectorXd::Zero(basis.cols());
   // Through the consistent mass: exact, the field being affine in the position (plus Coriolis).
   Eigen::VectorXd a(y.size());
   for (Eigen::Index i = 0; i < y.size() / 3; ++i) {
@@ -46,9 +49,9 @@ ReducedFingerDynamics::ReducedFingerDynamics(ReducedFinger& finger, double densi
   m_reduced_mass = 0.5 * (m_reduced_mass + m_reduced_mass.transpose()).eval();
   NewtonOptions plain = newton;
   plain.reuse_factorization = false;  // as ReducedFinger: an r by r factor is cheap
-  m_stepper = std::make_unique<TimeStepper>(finger.problem(), dense_lower(m_reduced_mass),
-                                            integration, plain,
-                                            [] { return std::make_unique<DenseCholeskySolver>(); });
+  m_stepper =
+      std::make_unique<TimeStepper>(finger.problem(), dense_lower(m_reduced_mass), integration,
+                                    plain, [] { return std::make_unique<DenseCholeskySolver>(); });
 }
 
 void ReducedFingerDynamics::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_velocity,
@@ -68,11 +71,13 @@ StepReport ReducedFingerDynamics::step(double h, const Eigen::VectorXd& lengths,
                                        const FrameMotion& motion, const Eigen::VectorXd& external) {
   m_finger.set_loads(lengths, motion.effective_gravity);
   Eigen::VectorXd force = external.size() ? external : Eigen::VectorXd::Zero(state().y.size());
-  force += rotational_fictitious_force(m_mass, m_finger.rom().basis, positions(), velocities(), motion);
+  force +=
+      rotational_fictitious_force(m_mass, m_finger.rom().basis, positions(), velocities(), motion);
   return m_stepper->step(h, force);
 }
 
-VibrationModes ReducedFingerDynamics::modes(const Eigen::VectorXd& q, const Eigen::VectorXd& lengths,
+VibrationModes ReducedFingerDynamics::modes(const Eigen::VectorXd& q,
+                                            const Eigen::VectorXd& lengths,
                                             const Eigen::Vector3d& g_finger, int count) {
   m_finger.set_loads(lengths, g_finger);
   LowRankHessian h;

@@ -17,7 +17,7 @@ namespace softdrone {
 // How the finger's frame moves (all in the finger frame): the effective gravity g - a of its
 // origin, its angular velocity and angular acceleration, and the centre of rotation.
 struct FrameMotion {
-  Eigen::Vector3d effective_gravity{0.0, 0.0, -9.81};  // m/s^2
+  Eigen::Vector3d effective_gravity{0.0, 0.0, -9.81};              // m/s^2
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();      // rad/s
   Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();  // rad/s^2
   Eigen::Vector3d rotation_centre = Eigen::Vector3d::Zero();       // m

@@ -19,7 +19,8 @@ Eigen::SparseMatrix<double> dense_lower_pattern(int n) {
   return p;
 }
 
-Eigen::SparseMatrix<double> lower_of(const Matrix12d& h, const Eigen::SparseMatrix<double>& pattern) {
+Eigen::SparseMatrix<double> lower_of(const Matrix12d& h,
+                                     const Eigen::SparseMatrix<double>& pattern) {
   Eigen::SparseMatrix<double> k = pattern;
   for (int j = 0; j < 12; ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(k, j); it; ++it)
@@ -146,8 +147,8 @@ double RigidObjectProblem::evaluate(const Eigen::VectorXd& qx, Eigen::VectorXd* 
     const Eigen::Vector2d u = (affine_point(q, c.body_point) - c.start).head<2>();
     Eigen::Vector2d gu;
     Eigen::Matrix2d hu;
-    const double f = friction_potential(u, c.mu_lambda, m_friction_eps, g ? &gu : nullptr,
-                                        h ? &hu : nullptr);
+    const double f =
+        friction_potential(u, c.mu_lambda, m_friction_eps, g ? &gu : nullptr, h ? &hu : nullptr);
     e += f;
     magnitude += std::abs(f);
     if (g) grad += j.topRows<2>().transpose() * gu;

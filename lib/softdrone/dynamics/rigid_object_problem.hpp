@@ -35,7 +35,9 @@ class RigidObjectProblem final : public NewtonProblem {
   double ground_force(const Vector12d& q) const;
 
   int num_dofs() const override { return 12; }
-  double energy(const Eigen::VectorXd& q) const override { return evaluate(q, nullptr, nullptr, false); }
+  double energy(const Eigen::VectorXd& q) const override {
+    return evaluate(q, nullptr, nullptr, false);
+  }
   double gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const override;
   double last_energy_magnitude() const override { return m_magnitude; }
   double energy_noise() const override { return m_noise; }

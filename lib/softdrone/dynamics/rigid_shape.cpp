@@ -10,9 +10,12 @@ namespace softdrone {
 
 const char* to_string(ShapeKind kind) {
   switch (kind) {
-    case ShapeKind::sphere: return "sphere";
-    case ShapeKind::box: return "box";
-    case ShapeKind::cylinder: return "cylinder";
+    case ShapeKind::sphere:
+      return "sphere";
+    case ShapeKind::box:
+      return "box";
+    case ShapeKind::cylinder:
+      return "cylinder";
   }
   return "unknown";
 }
@@ -30,8 +33,9 @@ bool RigidShape::is_valid(std::string* error) const {
   for (int i = 0; i < used; ++i) {
     if (kind == ShapeKind::cylinder && i == 1) continue;
     if (!(dimensions[i] > 0.0) || !std::isfinite(dimensions[i])) {
-      if (error) *error = "the dimensions of a " + std::string(to_string(kind)) +
-                          " must be positive and finite (m)";
+      if (error)
+        *error = "the dimensions of a " + std::string(to_string(kind)) +
+                 " must be positive and finite (m)";
       return false;
     }
   }
@@ -41,9 +45,12 @@ bool RigidShape::is_valid(std::string* error) const {
 double RigidShape::volume() const {
   const Eigen::Vector3d& s = dimensions;
   switch (kind) {
-    case ShapeKind::sphere: return 4.0 / 3.0 * std::numbers::pi * std::pow(s.x(), 3);
-    case ShapeKind::box: return 8.0 * s.x() * s.y() * s.z();
-    case ShapeKind::cylinder: return std::numbers::pi * s.x() * s.x() * 2.0 * s.z();
+    case ShapeKind::sphere:
+      return 4.0 / 3.0 * std::numbers::pi * std::pow(s.x(), 3);
+    case ShapeKind::box:
+      return 8.0 * s.x() * s.y() * s.z();
+    case ShapeKind::cylinder:
+      return std::numbers::pi * s.x() * s.x() * 2.0 * s.z();
   }
   return 0.0;
 }
@@ -72,9 +79,12 @@ Eigen::Matrix3d RigidShape::unit_density_inertia() const {
 double RigidShape::circumradius() const {
   const Eigen::Vector3d& s = dimensions;
   switch (kind) {
-    case ShapeKind::sphere: return s.x();
-    case ShapeKind::box: return s.norm();
-    case ShapeKind::cylinder: return std::hypot(s.x(), s.z());
+    case ShapeKind::sphere:
+      return s.x();
+    case ShapeKind::box:
+      return s.norm();
+    case ShapeKind::cylinder:
+      return std::hypot(s.x(), s.z());
   }
   return 0.0;
 }
@@ -106,19 +116,24 @@ void RigidShape::tessellate(Eigen::MatrixXd& vertices, Eigen::MatrixXi& triangle
   vertices.resize((kAround + 1) * (kAlong + 1), 3);
   for (int j = 0; j <= kAlong; ++j)
     for (int i = 0; i <= kAround; ++i) {
-      const double theta = std::numbers::pi * j / kAlong, phi = 2.0 * std::numbers::pi * i / kAround;
+      const double theta = std::numbers::pi * j / kAlong,
+                   phi = 2.0 * std::numbers::pi * i / kAround;
       const Eigen::Vector3d u(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
                               std::cos(theta));
       Eigen::Vector3d p;
       switch (kind) {
-        case ShapeKind::sphere: p = s.x() * u; break;
+        case ShapeKind::sphere:
+          p = s.x() * u;
+          break;
         case ShapeKind::box:  // the cube's surface point in direction u, scaled to the box
           p = u / u.cwiseAbs().maxCoeff();
           p = p.cwiseProduct(s);
           break;
         case ShapeKind::cylinder: {
           const double radial = std::hypot(u.x(), u.y());
-          const double k = std::min(radial > 0.0 ? 1.0 / radial : 1e300, std::abs(u.z()) > 0.0 ? s.z() / (s.x() * std::abs(u.z())) : 1e300);
+          const double k =
+              std::min(radial > 0.0 ? 1.0 / radial : 1e300,
+                       std::abs(u.z()) > 0.0 ? s.z() / (s.x() * std::abs(u.z())) : 1e300);
           p = s.x() * k * u;
           break;
         }

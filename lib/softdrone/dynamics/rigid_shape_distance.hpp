@@ -41,8 +41,8 @@ Dual2<N> shape_signed_distance(const RigidShape& shape, const DualPoint<N>& x) {
             dual_abs(x[static_cast<std::size_t>(i)]) - Dual2<N>::constant(s[i]);
         if (q[static_cast<std::size_t>(i)].v > 0.0) {
           outside = true;
-          outside_squared = outside_squared + q[static_cast<std::size_t>(i)] *
-                                                  q[static_cast<std::size_t>(i)];
+          outside_squared =
+              outside_squared + q[static_cast<std::size_t>(i)] * q[static_cast<std::size_t>(i)];
         }
       }
       if (outside) return dual_sqrt(outside_squared);

@@ -9,8 +9,9 @@ namespace softdrone {
 namespace {
 
 // The block-diagonal lower matrix of BLOCKS placed at OFFSETS.
-Eigen::SparseMatrix<double> block_diagonal(const std::vector<const Eigen::SparseMatrix<double>*>& blocks,
-                                           const std::vector<int>& offsets) {
+Eigen::SparseMatrix<double> block_diagonal(
+    const std::vector<const Eigen::SparseMatrix<double>*>& blocks,
+    const std::vector<int>& offsets) {
   std::vector<Eigen::Triplet<double>> entries;
   for (std::size_t k = 0; k < blocks.size(); ++k)
     for (Eigen::Index c = 0; c < blocks[k]->outerSize(); ++c)
@@ -24,7 +25,8 @@ Eigen::SparseMatrix<double> block_diagonal(const std::vector<const Eigen::Sparse
 
 }  // namespace
 
-StackedProblem::StackedProblem(std::vector<const NewtonProblem*> parts) : m_parts(std::move(parts)) {
+StackedProblem::StackedProblem(std::vector<const NewtonProblem*> parts)
+    : m_parts(std::move(parts)) {
   if (m_parts.empty()) throw InputError("stacked problem: no parts");
   m_offsets.push_back(0);
   for (const NewtonProblem* p : m_parts) m_offsets.push_back(m_offsets.back() + p->num_dofs());
@@ -109,7 +111,8 @@ bool StackedProblem::has_low_rank_terms() const {
 
 double StackedProblem::load_scale(const Eigen::VectorXd& y) const {
   double s = 0.0;
-  for (std::size_t k = 0; k < m_parts.size(); ++k) s = std::max(s, m_parts[k]->load_scale(part(y, k)));
+  for (std::size_t k = 0; k < m_parts.size(); ++k)
+    s = std::max(s, m_parts[k]->load_scale(part(y, k)));
   return s;
 }
 
@@ -129,7 +132,8 @@ int StackedProblem::pattern_version() const {
   return v;
 }
 
-double StackedProblem::max_step_fraction(const Eigen::VectorXd& y, const Eigen::VectorXd& step) const {
+double StackedProblem::max_step_fraction(const Eigen::VectorXd& y,
+                                         const Eigen::VectorXd& step) const {
   double t = 1.0;
   for (std::size_t k = 0; k < m_parts.size(); ++k)
     t = std::min(t, m_parts[k]->max_step_fraction(part(y, k), part(step, k)));

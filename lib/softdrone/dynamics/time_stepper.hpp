@@ -1,9 +1,9 @@
 #pragma once
 // A body advanced in time: one incremental potential (incremental_potential.hpp) minimised by
 // the Newton loop per step, from the predicted positions y_hat, or as far towards them from y_n
-// as the problem's collision filter allows (NewtonProblem::max_step_fraction), or y_n. A step that does not converge is retried as two half steps (backward Euler, down
-// to 1/16 of the step); the state only advances by converged (sub)steps, so after a failed
-// step time() tells how far it got.
+// as the problem's collision filter allows (NewtonProblem::max_step_fraction), or y_n. A step that
+// does not converge is retried as two half steps (backward Euler, down to 1/16 of the step); the
+// state only advances by converged (sub)steps, so after a failed step time() tells how far it got.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>

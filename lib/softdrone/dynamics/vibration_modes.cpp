@@ -24,7 +24,7 @@ Eigen::MatrixXd symmetric(const Eigen::SparseMatrix<double>& lower) {
 
 // The generalised eigenpairs of the small pencil (A, B), B positive definite, ascending.
 Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> small_pencil(const Eigen::MatrixXd& a,
-                                                                      const Eigen::MatrixXd& b) {
+                                                                       const Eigen::MatrixXd& b) {
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(a, b);
   if (eig.info() != Eigen::Success)
     throw ComputationError("vibration modes: the Rayleigh-Ritz eigenproblem failed");
@@ -39,8 +39,9 @@ VibrationModes finish(const Eigen::SparseMatrix<double>& k_lower,
   modes.frequencies_hz.resize(lambda.size());
   for (Eigen::Index i = 0; i < lambda.size(); ++i) {
     if (!(lambda[i] > 0.0))
-      throw ComputationError("vibration modes: a non-positive eigenvalue (the stiffness is not "
-                             "positive definite: is the body pinned?)");
+      throw ComputationError(
+          "vibration modes: a non-positive eigenvalue (the stiffness is not "
+          "positive definite: is the body pinned?)");
     modes.frequencies_hz[i] = std::sqrt(lambda[i]) / (2.0 * std::numbers::pi);
   }
   const Eigen::MatrixXd kx = k_lower.selfadjointView<Eigen::Lower>() * shapes;
@@ -70,8 +71,9 @@ VibrationModes lowest_vibration_modes(const Eigen::SparseMatrix<double>& k_lower
   SparseCholeskySolver factor(std::numeric_limits<double>::infinity());
   factor.analyse(k_lower);
   if (!factor.factorise(k_lower))
-    throw ComputationError("vibration modes: the stiffness is not positive definite (is the "
-                           "body pinned, at a stable equilibrium?)");
+    throw ComputationError(
+        "vibration modes: the stiffness is not positive definite (is the "
+        "body pinned, at a stable equilibrium?)");
   // Bathe's subspace size, seeded start vectors (deterministic).
   const int p = std::min<int>(static_cast<int>(n), std::max(2 * count, count + 8));
   std::mt19937 rng(12345);
@@ -95,13 +97,11 @@ VibrationModes lowest_vibration_modes(const Eigen::SparseMatrix<double>& k_lower
 }
 
 VibrationModes body_vibration_modes(const FemModel& model, const Eigen::VectorXd& y, double density,
-                                    int count,
-                                    const VibrationModeOptions& options) {
+                                    int count, const VibrationModeOptions& options) {
   const FemNewtonProblem problem(model);
   LowRankHessian h;
   problem.hessian(y, false, false, h);
-  return lowest_vibration_modes(h.k, consistent_mass_matrix(model.body(), density),
-                                count, options);
+  return lowest_vibration_modes(h.k, consistent_mass_matrix(model.body(), density), count, options);
 }
 
 }  // namespace softdrone

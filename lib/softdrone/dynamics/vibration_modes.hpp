@@ -19,7 +19,7 @@ struct VibrationModes {
 };
 
 struct VibrationModeOptions {
-  double tolerance = 1e-10;     // relative change of the eigenvalues between iterations
+  double tolerance = 1e-10;         // relative change of the eigenvalues between iterations
   Eigen::Index dense_limit = 1200;  // systems up to this size are solved densely
 };
 
@@ -34,7 +34,6 @@ VibrationModes lowest_vibration_modes(const Eigen::SparseMatrix<double>& k_lower
 // K the full Hessian there (elastic, pins, taut tendons, contact), M the consistent mass of
 // DENSITY (kg/m^3).
 VibrationModes body_vibration_modes(const FemModel& model, const Eigen::VectorXd& y, double density,
-                                    int count,
-                                    const VibrationModeOptions& options = {});
+                                    int count, const VibrationModeOptions& options = {});
 
 }  // namespace softdrone

@@ -15,7 +15,8 @@ constexpr int kAdvancementIterations = 50;
 
 // Two unit tangents completing the unit normal N.
 Eigen::Matrix<double, 3, 2> tangent_basis(const Eigen::Vector3d& n) {
-  const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d a =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   Eigen::Matrix<double, 3, 2> t;
   t.col(0) = (a - n * n.dot(a)).normalized();
   t.col(1) = n.cross(t.col(0));
@@ -106,7 +107,8 @@ double WorldContactProblem::contact_terms(const Eigen::VectorXd& y, Eigen::Vecto
     return c;
   };
   auto scatter_gradient = [&](const std::vector<int>& unknowns, const Eigen::VectorXd& local) {
-    for (std::size_t a = 0; a < unknowns.size(); ++a) (*g)[unknowns[a]] += local[static_cast<Eigen::Index>(a)];
+    for (std::size_t a = 0; a < unknowns.size(); ++a)
+      (*g)[unknowns[a]] += local[static_cast<Eigen::Index>(a)];
   };
   for (int i = 0; i < m_nodes.num_nodes(); ++i) {
     const Eigen::Vector3d x = m_nodes.position(i, y);
@@ -155,7 +157,8 @@ double WorldContactProblem::contact_terms(const Eigen::VectorXd& y, Eigen::Vecto
     const Eigen::Vector2d u = f.tangents.transpose() * relative;
     Eigen::Vector2d gu;
     Eigen::Matrix2d hu;
-    const double fe = friction_potential(u, f.mu_lambda, f.eps, g ? &gu : nullptr, add ? &hu : nullptr);
+    const double fe =
+        friction_potential(u, f.mu_lambda, f.eps, g ? &gu : nullptr, add ? &hu : nullptr);
     e += fe;
     magnitude += std::abs(fe);
     if (!g && !add) continue;
@@ -217,7 +220,8 @@ void WorldContactProblem::widen_candidates(const Eigen::VectorXd& y, double marg
   const Vector12d q = y.tail<12>();
   bool widened = false;
   for (int i = 0; i < m_nodes.num_nodes(); ++i) {
-    if (m_is_candidate[static_cast<std::size_t>(i)] || !near_object(m_nodes.position(i, y), q, margin))
+    if (m_is_candidate[static_cast<std::size_t>(i)] ||
+        !near_object(m_nodes.position(i, y), q, margin))
       continue;
     m_is_candidate[static_cast<std::size_t>(i)] = 1;
     for (const int c : m_nodes.unknowns(i)) m_candidate_column[static_cast<std::size_t>(c)] = 1;
@@ -238,7 +242,8 @@ void WorldContactProblem::begin_step(const Eigen::VectorXd& y_n, const Eigen::Ve
   // Candidates: within the distance the fastest node and the object may close in two steps.
   double fastest = 0.0;
   for (int i = 0; i < m_nodes.num_nodes(); ++i) {
-    const Eigen::Vector3d v = m_nodes.position(i, v_n) - m_nodes.position(i, Eigen::VectorXd::Zero(v_n.size()));
+    const Eigen::Vector3d v =
+        m_nodes.position(i, v_n) - m_nodes.position(i, Eigen::VectorXd::Zero(v_n.size()));
     fastest = std::max(fastest, v.norm());
   }
   fastest += qdot.head<3>().norm() + qdot.tail<9>().norm() * m_object.body().shape.circumradius();
@@ -275,7 +280,8 @@ void WorldContactProblem::begin_step(const Eigen::VectorXd& y_n, const Eigen::Ve
     f.object_start = affine_point(q, f.body_point);
     const Eigen::Vector3d normal =
         (q.segment<3>(3) * normal_body.x() + q.segment<3>(6) * normal_body.y() +
-         q.segment<3>(9) * normal_body.z()).normalized();
+         q.segment<3>(9) * normal_body.z())
+            .normalized();
     f.tangents = tangent_basis(normal);
     f.mu_lambda = m_object_contact.friction * -contact_barrier(d, m_object_contact).first;
     f.eps = m_object_contact.slip_velocity * h;
@@ -305,9 +311,9 @@ const WorldContactProblem::Pattern& WorldContactProblem::pattern(bool low_rank) 
     outer[static_cast<std::size_t>(c) + 1] = static_cast<int>(inner.size());
   }
   const std::vector<double> values(inner.size(), 0.0);
-  p.matrix = Eigen::Map<const Eigen::SparseMatrix<double>>(total, total,
-                                                           static_cast<Eigen::Index>(inner.size()),
-                                                           outer.data(), inner.data(), values.data());
+  p.matrix = Eigen::Map<const Eigen::SparseMatrix<double>>(
+      total, total, static_cast<Eigen::Index>(inner.size()), outer.data(), inner.data(),
+      values.data());
   p.matrix.makeCompressed();
   p.version = pattern_version();
   return p;
@@ -328,7 +334,8 @@ void WorldContactProblem::hessian(const Eigen::VectorXd& y, bool project_psd, bo
     throw ComputationError("world contact: the soft model's Hessian is off its pattern");
   h.k = p.matrix;
   double* values = h.k.valuePtr();
-  for (std::size_t k = 0; k < p.soft_positions.size(); ++k) values[p.soft_positions[k]] = hs.k.valuePtr()[k];
+  for (std::size_t k = 0; k < p.soft_positions.size(); ++k)
+    values[p.soft_positions[k]] = hs.k.valuePtr()[k];
   const int* outer = h.k.outerIndexPtr();
   const int* inner = h.k.innerIndexPtr();
   // Position of (row, col), row >= col, in the values; -1 if the pattern lacks it.
@@ -425,7 +432,8 @@ double WorldContactProblem::object_step_fraction(int i, const Eigen::VectorXd& y
   // the body-frame point A^T (x - p)).
   const Eigen::Vector3d relative = dx - dq.head<3>();
   const double da = dq.tail<9>().norm(), a = q0.tail<9>().norm();
-  const double bound = da * ((x0 - q0.head<3>()).norm() + relative.norm()) + (a + da) * relative.norm();
+  const double bound =
+      da * ((x0 - q0.head<3>()).norm() + relative.norm()) + (a + da) * relative.norm();
   if (!(bound > 0.0)) return 1.0;
   const double target = 0.1 * d0;
   double t = 0.0, d = d0;
@@ -444,7 +452,8 @@ double WorldContactProblem::max_step_fraction(const Eigen::VectorXd& y,
   double t = std::min(m_soft.max_step_fraction(y.head(n), step.head(n)),
                       m_object.max_step_fraction(y.tail<12>(), step.tail<12>()));
   const Vector12d q0 = y.tail<12>(), dq = step.tail<12>();
-  const double object_motion = dq.head<3>().norm() + dq.tail<9>().norm() * m_object.body().shape.circumradius();
+  const double object_motion =
+      dq.head<3>().norm() + dq.tail<9>().norm() * m_object.body().shape.circumradius();
   const Eigen::VectorXd end = y + step;
   for (int i = 0; i < m_nodes.num_nodes(); ++i) {
     const Eigen::Vector3d x0 = m_nodes.position(i, y), x1 = m_nodes.position(i, end);

@@ -30,8 +30,8 @@ struct WorldContactReport {
   double min_ground_gap = 0.0;     // m, over the contact nodes and the object's supports
   double max_contact_force = 0.0;  // N, the largest normal force of one contact
   Eigen::Vector3d force_on_object = Eigen::Vector3d::Zero();  // N, from the soft bodies
-  int object_contacts = 0;         // soft nodes within the barrier distance of the object
-  int ground_contacts = 0;         // soft nodes within the barrier distance of the ground
+  int object_contacts = 0;  // soft nodes within the barrier distance of the object
+  int ground_contacts = 0;  // soft nodes within the barrier distance of the ground
 };
 
 class WorldContactProblem final : public NewtonProblem {
@@ -53,17 +53,13 @@ class WorldContactProblem final : public NewtonProblem {
   // object and the ground and the lagged friction.
   Eigen::MatrixXd node_contact_forces(const Eigen::VectorXd& y) const;
   int num_soft_dofs() const { return m_soft.num_dofs(); }
-  Vector12d object_coordinates(const Eigen::VectorXd& y) const {
-    return y.tail<12>();
-  }
+  Vector12d object_coordinates(const Eigen::VectorXd& y) const { return y.tail<12>(); }
 
   int num_dofs() const override { return m_soft.num_dofs() + 12; }
   double energy(const Eigen::VectorXd& y) const override;
   double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const override;
   double last_energy_magnitude() const override { return m_magnitude; }
-  double energy_noise() const override {
-    return m_soft.energy_noise() + m_object.energy_noise();
-  }
+  double energy_noise() const override { return m_soft.energy_noise() + m_object.energy_noise(); }
   bool admissible(const Eigen::VectorXd& y) const override;
   void hessian(const Eigen::VectorXd& y, bool project_psd, bool low_rank,
                LowRankHessian& h) const override;
@@ -92,12 +88,13 @@ class WorldContactProblem final : public NewtonProblem {
   };
   // Adds the contact terms at Y; gradient into G (full size) and Hessian blocks through ADD
   // where non-null. Returns +inf if a node is inside the object or below the ground.
-  using HessianSink = std::function<void(const std::vector<int>& unknowns, const Eigen::MatrixXd& h)>;
+  using HessianSink =
+      std::function<void(const std::vector<int>& unknowns, const Eigen::MatrixXd& h)>;
   double contact_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g, const HessianSink* add,
                        bool project_psd) const;
   // The gap of node I at X from the object at Q, with derivatives in (x, q) where non-null.
-  double object_gap(const Eigen::Vector3d& x, const Vector12d& q,
-                    Eigen::Matrix<double, 15, 1>* g, Eigen::Matrix<double, 15, 15>* h) const;
+  double object_gap(const Eigen::Vector3d& x, const Vector12d& q, Eigen::Matrix<double, 15, 1>* g,
+                    Eigen::Matrix<double, 15, 15>* h) const;
   bool near_object(const Eigen::Vector3d& x, const Vector12d& q, double margin) const;
   // The unknowns and Jacobian (3 by k + 12) of node I with the object's coordinates.
   std::vector<int> coupled_unknowns(int i) const;

@@ -11,10 +11,12 @@
 
 namespace softdrone {
 
-Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
+Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                                   double t) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = (1.0 - t) * a.translation() + t * b.translation();
-  pose.linear() = Eigen::Quaterniond(a.linear()).slerp(t, Eigen::Quaterniond(b.linear())).toRotationMatrix();
+  pose.linear() =
+      Eigen::Quaterniond(a.linear()).slerp(t, Eigen::Quaterniond(b.linear())).toRotationMatrix();
   return pose;
 }
 
@@ -31,9 +33,9 @@ bool DynamicGripperOptions::is_valid(std::string* error) const {
     return false;
   }
   std::string e;
-  for (const auto& [c, name] : {std::pair{&finger_object, "finger_object"},
-                                std::pair{&finger_ground, "finger_ground"},
-                                std::pair{&object_ground, "object_ground"}})
+  for (const auto& [c, name] :
+       {std::pair{&finger_object, "finger_object"}, std::pair{&finger_ground, "finger_ground"},
+        std::pair{&object_ground, "object_ground"}})
     if (!c->is_valid(&e)) {
       if (error) *error = std::string("contact.") + name + ": " + e;
       return false;
@@ -66,7 +68,8 @@ DynamicGripper::DynamicGripper(const FemScene& scene, const Eigen::Isometry3d& m
   std::vector<Eigen::Triplet<double>> mass_entries;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     m_nodes->append(surface_nodes(scene.bodies[b]), m_offsets[b]);
-    const Eigen::SparseMatrix<double> m = consistent_mass_matrix(scene.bodies[b], scene.material.density);
+    const Eigen::SparseMatrix<double> m =
+        consistent_mass_matrix(scene.bodies[b], scene.material.density);
     for (Eigen::Index c = 0; c < m.outerSize(); ++c)
       for (Eigen::SparseMatrix<double>::InnerIterator it(m, c); it; ++it)
         mass_entries.emplace_back(m_offsets[b] + it.row(), m_offsets[b] + it.col(), it.value());
@@ -74,13 +77,14 @@ DynamicGripper::DynamicGripper(const FemScene& scene, const Eigen::Isometry3d& m
   }
   Eigen::SparseMatrix<double> finger_mass(m_offsets.back(), m_offsets.back());
   finger_mass.setFromTriplets(mass_entries.begin(), mass_entries.end());
-  m_object = std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
+  m_object =
+      std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
   m_object->set_gravity(scene.gravity);
   if (!m_object->admissible(affine_coordinates(object_pose)))
     throw InputError("grasp: the object starts in or below the ground");
-  m_world = std::make_unique<WorldContactProblem>(*m_fingers, *m_nodes, *m_object,
-                                                  options.finger_object, options.finger_ground,
-                                                  options.ground_height);
+  m_world =
+      std::make_unique<WorldContactProblem>(*m_fingers, *m_nodes, *m_object, options.finger_object,
+                                            options.finger_ground, options.ground_height);
   NewtonOptions newton = scene.solver;
   newton.force_floor = std::max(newton.force_floor, 9.81 * std::max(m_fingers_mass, object.mass));
   m_stepper = std::make_unique<TimeStepper>(*m_world, m_world->mass_lower(finger_mass),
@@ -120,10 +124,12 @@ SolveSummary DynamicGripper::initialise(double t, const RigidBodyState& base,
   for (auto& m : m_models) m->set_rest_lengths(lengths);
   const WorldContactReport start = m_world->report(y);
   if (!(start.min_object_gap > 0.0) || !(start.min_ground_gap > 0.0))
-    throw InputError("grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
-                     "reach " + std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) +
-                     " m into the " + (start.min_object_gap <= 0.0 ? "object" : "ground") +
-                     ": move the object or the drone's initial position");
+    throw InputError(
+        "grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
+        "reach " +
+        std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) + " m into the " +
+        (start.min_object_gap <= 0.0 ? "object" : "ground") +
+        ": move the object or the drone's initial position");
   m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
   return s;
 }
@@ -136,8 +142,10 @@ GripperAdvance DynamicGripper::advance_to(double t, const RigidBodyState& base,
   while (time() < t - 1e-12) {
     const double h = std::min(m_options.time_step, t - time());
     const double end = time() + h;
-    const Eigen::Isometry3d start_pose = interpolate_pose(from, to, t > t0 ? (time() - t0) / (t - t0) : 1.0);
-    const Eigen::Isometry3d end_pose = interpolate_pose(from, to, t > t0 ? (end - t0) / (t - t0) : 1.0);
+    const Eigen::Isometry3d start_pose =
+        interpolate_pose(from, to, t > t0 ? (time() - t0) / (t - t0) : 1.0);
+    const Eigen::Isometry3d end_pose =
+        interpolate_pose(from, to, t > t0 ? (end - t0) / (t - t0) : 1.0);
     place_base(end_pose);
     // The base's rigid motion over the step at each finger node: what the damping is relative to.
     const Eigen::Isometry3d carry = end_pose * start_pose.inverse();
@@ -176,7 +184,8 @@ void DynamicGripper::pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& t
     const std::vector<int>& pins = m.body().pins;
     for (std::size_t i = 0; i < pins.size(); ++i) {
       const Eigen::Vector3d x = targets.row(static_cast<Eigen::Index>(i)).transpose();
-      const Eigen::Vector3d f = m.pin_energy().stiffness() * (y.segment<3>(m_offsets[b] + 3 * pins[i]) - x);
+      const Eigen::Vector3d f =
+          m.pin_energy().stiffness() * (y.segment<3>(m_offsets[b] + 3 * pins[i]) - x);
       force_world += f;
       torque_world += (x - m_base.position).cross(f);
     }

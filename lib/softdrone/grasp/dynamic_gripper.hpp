@@ -30,7 +30,8 @@ namespace softdrone {
 Eigen::Isometry3d drone_pose(const RigidBodyState& state);
 
 // The pose a fraction T of the way from A to B (position linear, rotation by slerp).
-Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t);
+Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                                   double t);
 
 struct DynamicGripperOptions {
   double time_step = 0.005;  // s (thesis: 0.01 pre-prototype, 0.005 post-prototype)

@@ -16,10 +16,14 @@ std::string metres(double value) {
 
 const char* to_string(GraspOutcome outcome) {
   switch (outcome) {
-    case GraspOutcome::success: return "success";
-    case GraspOutcome::miss: return "miss";
-    case GraspOutcome::knocked_away: return "knocked_away";
-    case GraspOutcome::post_grasp_failure: return "post_grasp_failure";
+    case GraspOutcome::success:
+      return "success";
+    case GraspOutcome::miss:
+      return "miss";
+    case GraspOutcome::knocked_away:
+      return "knocked_away";
+    case GraspOutcome::post_grasp_failure:
+      return "post_grasp_failure";
   }
   return "unknown";
 }
@@ -27,7 +31,9 @@ const char* to_string(GraspOutcome outcome) {
 bool GraspCriteria::is_valid(std::string* error) const {
   for (const double v : {lift_m, held_radius_m, knocked_m, stable_error_m})
     if (!(v > 0.0) || !std::isfinite(v)) {
-      if (error) *error = "lift_m, held_radius_m, knocked_m and stable_error_m must be positive and finite (m)";
+      if (error)
+        *error =
+            "lift_m, held_radius_m, knocked_m and stable_error_m must be positive and finite (m)";
       return false;
     }
   return true;
@@ -51,8 +57,8 @@ GraspVerdict classify_grasp(const GraspObservations& seen, const GraspCriteria& 
             "lifted " + metres(seen.max_lift) + ", then dropped (" + metres(lift) + " at the end)"};
   if (!seen.touched) return {GraspOutcome::miss, "the fingers never touched the object"};
   if (sideways >= criteria.knocked_m)
-    return {GraspOutcome::knocked_away, "touched and pushed " + metres(sideways) +
-                                            " sideways without lifting it"};
+    return {GraspOutcome::knocked_away,
+            "touched and pushed " + metres(sideways) + " sideways without lifting it"};
   return {GraspOutcome::miss, "touched but not lifted (" + metres(lift) + " at the end)"};
 }
 

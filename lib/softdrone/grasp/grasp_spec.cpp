@@ -27,25 +27,31 @@ BarrierContactOptions read_contact(JsonReader& parent, const std::string& key) {
 
 AffineBody read_object(JsonReader& o, Eigen::Isometry3d& pose) {
   RigidShape shape;
-  shape.kind = shape_kind_from_string(o.one_of("shape", {"sphere", "box", "cylinder"}), o.field("shape"));
+  shape.kind =
+      shape_kind_from_string(o.one_of("shape", {"sphere", "box", "cylinder"}), o.field("shape"));
   const std::vector<double> d = o.numbers("dimensions", Range::positive());
-  const std::size_t needed = shape.kind == ShapeKind::sphere ? 1 : shape.kind == ShapeKind::box ? 3 : 2;
+  const std::size_t needed = shape.kind == ShapeKind::sphere ? 1
+                             : shape.kind == ShapeKind::box  ? 3
+                                                             : 2;
   if (d.size() != needed)
     o.fail("dimensions", std::string("a ") + to_string(shape.kind) + " takes " +
                              std::to_string(needed) + " (m): " +
-                             (needed == 1 ? "radius" : needed == 3 ? "half extents x, y, z"
-                                                                    : "radius, half length"));
+                             (needed == 1   ? "radius"
+                              : needed == 3 ? "half extents x, y, z"
+                                            : "radius, half length"));
   shape.dimensions = shape.kind == ShapeKind::sphere ? Eigen::Vector3d(d[0], 0, 0)
                      : shape.kind == ShapeKind::box  ? Eigen::Vector3d(d[0], d[1], d[2])
                                                      : Eigen::Vector3d(d[0], d[0], d[1]);
-  if (o.has("density") == o.has("mass")) o.fail("mass", "give exactly one of \"density\" and \"mass\"");
+  if (o.has("density") == o.has("mass"))
+    o.fail("mass", "give exactly one of \"density\" and \"mass\"");
   const double density = o.has("density") ? o.number("density", Range::positive())
-                                           : o.number("mass", Range::positive()) / shape.volume();
+                                          : o.number("mass", Range::positive()) / shape.volume();
   AffineBody body = AffineBody::from_density(shape, density);
   pose = Eigen::Isometry3d::Identity();
   pose.translation() = o.vector3("position");
   pose.linear() = Eigen::AngleAxisd(o.number_or("yaw_deg", 0.0) * std::numbers::pi / 180.0,
-                                    Eigen::Vector3d::UnitZ()).toRotationMatrix();
+                                    Eigen::Vector3d::UnitZ())
+                      .toRotationMatrix();
   o.finish();
   return body;
 }
@@ -63,7 +69,8 @@ std::function<Eigen::VectorXd(double)> read_plan_schedule(JsonReader& g, int num
                                 file.string() + " (" + e.what() + ")");
   }
   std::vector<double> times(t.data(), t.data() + t.size());
-  if (times.empty() || l.rows() != static_cast<Eigen::Index>(times.size()) || l.cols() != num_groups)
+  if (times.empty() || l.rows() != static_cast<Eigen::Index>(times.size()) ||
+      l.cols() != num_groups)
     g.fail("plan_schedule", "expected one row of " + std::to_string(num_groups) +
                                 " rest lengths per time in " + file.string());
   for (std::size_t k = 1; k < times.size(); ++k)
@@ -106,7 +113,8 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
     spec.dynamics.time_step = d->number_or("time_step", spec.dynamics.time_step, Range::positive());
     spec.dynamics.integration.scheme = time_scheme_from_string(
         d->one_of_or("scheme", "backward_euler", {"backward_euler", "bdf2"}), d->field("scheme"));
-    spec.dynamics.integration.rayleigh_mass = d->number_or("rayleigh_mass", 0.0, Range::non_negative());
+    spec.dynamics.integration.rayleigh_mass =
+        d->number_or("rayleigh_mass", 0.0, Range::non_negative());
     spec.dynamics.integration.rayleigh_stiffness =
         d->number_or("rayleigh_stiffness", 0.0, Range::non_negative());
     spec.dynamics.ground_height = d->number_or("ground_height", 0.0);
@@ -114,13 +122,16 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
   }
   if (auto c = root.optional_object("outcome")) {
     spec.criteria.lift_m = c->number_or("lift_m", spec.criteria.lift_m, Range::positive());
-    spec.criteria.held_radius_m = c->number_or("held_radius_m", spec.criteria.held_radius_m, Range::positive());
+    spec.criteria.held_radius_m =
+        c->number_or("held_radius_m", spec.criteria.held_radius_m, Range::positive());
     spec.criteria.knocked_m = c->number_or("knocked_m", spec.criteria.knocked_m, Range::positive());
-    spec.criteria.stable_error_m = c->number_or("stable_error_m", spec.criteria.stable_error_m, Range::positive());
+    spec.criteria.stable_error_m =
+        c->number_or("stable_error_m", spec.criteria.stable_error_m, Range::positive());
     c->finish();
   }
   if (auto out = root.optional_object("output")) {
-    spec.history_rate_hz = out->number_or("history_rate_hz", spec.history_rate_hz, Range::positive());
+    spec.history_rate_hz =
+        out->number_or("history_rate_hz", spec.history_rate_hz, Range::positive());
     out->finish();
   }
   root.finish();

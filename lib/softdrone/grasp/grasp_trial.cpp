@@ -42,8 +42,8 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   GraspTrialResult result;
   std::unique_ptr<GripperInTime> chosen;
   if (spec.rom)
-    chosen = std::make_unique<ReducedDynamicGripper>(spec.gripper, spec.mount, *spec.rom, spec.object,
-                                                     spec.object_pose, spec.dynamics);
+    chosen = std::make_unique<ReducedDynamicGripper>(spec.gripper, spec.mount, *spec.rom,
+                                                     spec.object, spec.object_pose, spec.dynamics);
   else
     chosen = std::make_unique<DynamicGripper>(spec.gripper, spec.mount, spec.object,
                                               spec.object_pose, spec.dynamics);
@@ -79,8 +79,8 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
     result.min_gap_m = std::min({result.min_gap_m, c.min_object_gap, c.min_ground_gap});
     result.max_contact_force_N = std::max(result.max_contact_force_N, c.max_contact_force);
     if (c.object_contacts > 0) result.observations.touched = true;
-    result.observations.max_lift =
-        std::max(result.observations.max_lift, gripper.object_pose().translation().z() - object_start.z());
+    result.observations.max_lift = std::max(
+        result.observations.max_lift, gripper.object_pose().translation().z() - object_start.z());
     if (in.t >= state->next_frame - 1e-9) {
       record_frame(result.history, in.t, in.state, gripper, c);
       state->next_frame += 1.0 / spec.history_rate_hz;

@@ -45,16 +45,16 @@ struct GraspHistory {
 struct GraspTrialResult {
   GraspVerdict verdict;
   GraspObservations observations;
-  double object_lift_m = 0.0;       // the object's rise at the end
-  double max_penetration_m = 0.0;   // the deepest a node went into the object or the ground
-  double min_gap_m = 0.0;           // the closest any contact came (> 0: never touched through)
+  double object_lift_m = 0.0;      // the object's rise at the end
+  double max_penetration_m = 0.0;  // the deepest a node went into the object or the ground
+  double min_gap_m = 0.0;          // the closest any contact came (> 0: never touched through)
   double max_contact_force_N = 0.0;
   int steps = 0, newton_iterations = 0;
   double wall_seconds = 0.0;
-  bool gripper_converged = true;    // false: a step failed; the flight stopped there
+  bool gripper_converged = true;  // false: a step failed; the flight stopped there
   std::string gripper_failure;
   bool cancelled = false;
-  bool reduced = false;             // the fingers ran on their reduced model
+  bool reduced = false;  // the fingers ran on their reduced model
   SimulationResult flight;
   GraspHistory history;
 };

@@ -33,14 +33,14 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
     parts.push_back(&f.problem());
     m_masses.push_back(consistent_mass_matrix(f.model().body(), scene.material.density));
     m_fingers_mass += scalar_mass_matrix(f.model().body(), scene.material.density).sum();
-    const Eigen::MatrixXd reduced = rom.basis.transpose() *
-                                    (m_masses.back().selfadjointView<Eigen::Lower>() * rom.basis);
+    const Eigen::MatrixXd reduced =
+        rom.basis.transpose() * (m_masses.back().selfadjointView<Eigen::Lower>() * rom.basis);
     for (Eigen::Index j = 0; j < reduced.cols(); ++j)
       for (Eigen::Index i = j; i < reduced.rows(); ++i)
         mass_entries.emplace_back(offset + i, offset + j, 0.5 * (reduced(i, j) + reduced(j, i)));
     m_contact_nodes.push_back(surface_nodes(f.model().body()));
-    m_maps.push_back(std::make_unique<ReducedNodeMap>(m_contact_nodes.back(),
-                                                      f.model().rest_positions(), rom.basis, offset));
+    m_maps.push_back(std::make_unique<ReducedNodeMap>(
+        m_contact_nodes.back(), f.model().rest_positions(), rom.basis, offset));
     offset += rom.modes();
   }
   m_soft = std::make_unique<StackedProblem>(parts);
@@ -55,19 +55,20 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
   m_nodes = std::make_unique<CombinedNodeMap>(maps);
   Eigen::SparseMatrix<double> soft_mass(offset, offset);
   soft_mass.setFromTriplets(mass_entries.begin(), mass_entries.end());
-  m_object = std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
+  m_object =
+      std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
   m_object->set_gravity(scene.gravity);
   if (!m_object->admissible(affine_coordinates(object_pose)))
     throw InputError("grasp: the object starts in or below the ground");
-  m_world = std::make_unique<WorldContactProblem>(*m_soft, *m_nodes, *m_object,
-                                                  options.finger_object, options.finger_ground,
-                                                  options.ground_height);
+  m_world =
+      std::make_unique<WorldContactProblem>(*m_soft, *m_nodes, *m_object, options.finger_object,
+                                            options.finger_ground, options.ground_height);
   NewtonOptions newton = scene.solver;
   newton.force_floor = std::max(newton.force_floor, 9.81 * std::max(m_fingers_mass, object.mass));
   newton.reuse_factorization = false;  // small dense systems: a factor per iteration is cheap
-  m_stepper = std::make_unique<TimeStepper>(*m_world, m_world->mass_lower(soft_mass),
-                                            options.integration, newton,
-                                            [] { return std::make_unique<DenseCholeskySolver>(); });
+  m_stepper =
+      std::make_unique<TimeStepper>(*m_world, m_world->mass_lower(soft_mass), options.integration,
+                                    newton, [] { return std::make_unique<DenseCholeskySolver>(); });
   Eigen::SparseMatrix<double> damping_mass = soft_mass;
   damping_mass.conservativeResize(m_world->num_dofs(), m_world->num_dofs());
   m_stepper->set_damping_mass(damping_mass);
@@ -84,7 +85,8 @@ Eigen::VectorXd ReducedDynamicGripper::finger_lengths(std::size_t b,
                                                       const Eigen::VectorXd& lengths) const {
   const std::vector<int> groups = scene_groups(m_scene.bodies[b]);
   Eigen::VectorXd l(static_cast<Eigen::Index>(groups.size()));
-  for (std::size_t k = 0; k < groups.size(); ++k) l[static_cast<Eigen::Index>(k)] = lengths[groups[k]];
+  for (std::size_t k = 0; k < groups.size(); ++k)
+    l[static_cast<Eigen::Index>(k)] = lengths[groups[k]];
   return l;
 }
 
@@ -108,7 +110,8 @@ SolveSummary ReducedDynamicGripper::initialise(double t, const RigidBodyState& b
     const Eigen::Vector3d g_finger = pose.linear().transpose() * m_scene.gravity;
     const SolveSummary s = m_fingers[b]->solve(finger_lengths(b, lengths), g_finger, g_base);
     if (!s.converged()) worst = s;
-    y.segment(m_soft->offsets()[b], m_fingers[b]->problem().num_dofs()) = m_fingers[b]->coordinates();
+    y.segment(m_soft->offsets()[b], m_fingers[b]->problem().num_dofs()) =
+        m_fingers[b]->coordinates();
     m_maps[b]->set_frame(pose);
     m_frames[b] = pose;
   }
@@ -120,10 +123,12 @@ SolveSummary ReducedDynamicGripper::initialise(double t, const RigidBodyState& b
   y.tail<12>() = settle.state().y;
   const WorldContactReport start = m_world->report(y);
   if (!(start.min_object_gap > 0.0) || !(start.min_ground_gap > 0.0))
-    throw InputError("grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
-                     "reach " + std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) +
-                     " m into the " + (start.min_object_gap <= 0.0 ? "object" : "ground") +
-                     ": move the object or the drone's initial position");
+    throw InputError(
+        "grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
+        "reach " +
+        std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) + " m into the " +
+        (start.min_object_gap <= 0.0 ? "object" : "ground") +
+        ": move the object or the drone's initial position");
   m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
   record_world_positions(true, 0.0);
   return worst;
@@ -146,14 +151,17 @@ GripperAdvance ReducedDynamicGripper::advance_to(
     auto place = [&](double end) {
       const double s = t > t0 ? (end - t0) / (t - t0) : 1.0;
       const Eigen::Isometry3d gripper = interpolate_pose(from, to, s);
-      const Eigen::Vector3d omega_body = (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
+      const Eigen::Vector3d omega_body =
+          (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
       const Eigen::VectorXd l = schedule ? schedule(end) : m_scene.rest_lengths;
       external = Eigen::VectorXd::Zero(state.y.size());
       for (std::size_t b = 0; b < m_fingers.size(); ++b) {
         const Eigen::Isometry3d pose = finger_pose(b, gripper);
-        const Eigen::Matrix3d body_to_finger = (m_mount * m_scene.bodies[b].frame).linear().transpose();
+        const Eigen::Matrix3d body_to_finger =
+            (m_mount * m_scene.bodies[b].frame).linear().transpose();
         FrameMotion motion;
-        motion.effective_gravity = pose.linear().transpose() * (m_scene.gravity - m_base_acceleration);
+        motion.effective_gravity =
+            pose.linear().transpose() * (m_scene.gravity - m_base_acceleration);
         motion.angular_velocity = body_to_finger * omega_body;
         motion.angular_acceleration = body_to_finger * m_base_angular_acceleration;
         // The drone's centre of mass (the body origin), about which the frame turns.
@@ -182,10 +190,12 @@ GripperAdvance ReducedDynamicGripper::advance_to(
       if (halving == kMaxFrameHalvings) {
         restore(start_frames);
         a.converged = false;
-        a.failure = "the fingers' frames cannot move on without a node entering the object or "
-                    "the ground, even in 1/" + std::to_string(1 << kMaxFrameHalvings) + " of a step";
+        a.failure =
+            "the fingers' frames cannot move on without a node entering the object or "
+            "the ground, even in 1/" +
+            std::to_string(1 << kMaxFrameHalvings) + " of a step";
         m_base = base;
-                return a;
+        return a;
       }
       h *= 0.5;
     }
@@ -205,9 +215,11 @@ GripperAdvance ReducedDynamicGripper::advance_to(
 }
 
 Eigen::VectorXd ReducedDynamicGripper::world_positions(std::size_t b) const {
-  const Eigen::VectorXd y = m_fingers[b]->problem().reconstruct(coordinates(b, m_stepper->state().y));
+  const Eigen::VectorXd y =
+      m_fingers[b]->problem().reconstruct(coordinates(b, m_stepper->state().y));
   Eigen::VectorXd x(y.size());
-  for (Eigen::Index i = 0; i < y.size() / 3; ++i) x.segment<3>(3 * i) = m_frames[b] * Eigen::Vector3d(y.segment<3>(3 * i));
+  for (Eigen::Index i = 0; i < y.size() / 3; ++i)
+    x.segment<3>(3 * i) = m_frames[b] * Eigen::Vector3d(y.segment<3>(3 * i));
   return x;
 }
 
@@ -227,7 +239,8 @@ void ReducedDynamicGripper::record_world_positions(bool reset, double h) {
   m_history_steps = reset ? Eigen::Vector2d::Zero() : Eigen::Vector2d(m_history_steps[1], h);
 }
 
-void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const {
+void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world,
+                                       Eigen::Vector3d& torque_body) const {
   // The base holds each finger against gravity, contact and its own inertia: the reaction on the
   // base is sum_i (w_i g + f_contact,i - (M a)_i), its moment about the drone's centre likewise.
   force_world.setZero();
@@ -237,18 +250,22 @@ void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world, Eigen::Vect
     const auto& h = m_world_history[b];
     // The second difference over the last two steps (of lengths h_a, h_b; zero before two).
     const double ha = m_history_steps[0], hb = m_history_steps[1];
-    const Eigen::VectorXd a = ha > 0.0 && hb > 0.0
-                                  ? Eigen::VectorXd(2.0 * ((h[2] - h[1]) / hb - (h[1] - h[0]) / ha) / (ha + hb))
-                                  : Eigen::VectorXd::Zero(h[2].size());
+    const Eigen::VectorXd a =
+        ha > 0.0 && hb > 0.0
+            ? Eigen::VectorXd(2.0 * ((h[2] - h[1]) / hb - (h[1] - h[0]) / ha) / (ha + hb))
+            : Eigen::VectorXd::Zero(h[2].size());
     Eigen::VectorXd f = -(m_masses[b].selfadjointView<Eigen::Lower>() * a);
     const Eigen::VectorXd& weights = m_fingers[b]->model().gravity_energy().masses();
-    for (Eigen::Index i = 0; i < weights.size(); ++i) f.segment<3>(3 * i) += weights[i] * m_scene.gravity;
+    for (Eigen::Index i = 0; i < weights.size(); ++i)
+      f.segment<3>(3 * i) += weights[i] * m_scene.gravity;
     const std::vector<int>& nodes = m_contact_nodes[b];
     for (std::size_t k = 0; k < nodes.size(); ++k)
-      f.segment<3>(3 * nodes[k]) += contact.row(m_first_contact_node[b] + static_cast<int>(k)).transpose();
+      f.segment<3>(3 * nodes[k]) +=
+          contact.row(m_first_contact_node[b] + static_cast<int>(k)).transpose();
     for (Eigen::Index i = 0; i < f.size() / 3; ++i) {
       force_world += f.segment<3>(3 * i);
-      torque_world += (h[2].segment<3>(3 * i) - m_base.position).cross(Eigen::Vector3d(f.segment<3>(3 * i)));
+      torque_world +=
+          (h[2].segment<3>(3 * i) - m_base.position).cross(Eigen::Vector3d(f.segment<3>(3 * i)));
     }
   }
   torque_body = m_base.rotation.transpose() * torque_world;

@@ -24,9 +24,9 @@ class ReducedDynamicGripper final : public GripperInTime {
  public:
   // ROM: the reduced model of SCENE's finger (its fingerprint is checked, InputError naming
   // both otherwise); the rest as DynamicGripper's.
-  ReducedDynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount, const ReducedModel& rom,
-                        const AffineBody& object, const Eigen::Isometry3d& object_pose,
-                        const DynamicGripperOptions& options);
+  ReducedDynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
+                        const ReducedModel& rom, const AffineBody& object,
+                        const Eigen::Isometry3d& object_pose, const DynamicGripperOptions& options);
   ~ReducedDynamicGripper() override;
 
   // Each finger's reduced equilibrium (from the nearest training state).
@@ -55,14 +55,14 @@ class ReducedDynamicGripper final : public GripperInTime {
   std::unique_ptr<StackedProblem> m_soft;
   std::vector<std::unique_ptr<ReducedNodeMap>> m_maps;
   std::vector<std::vector<int>> m_contact_nodes;  // each finger's surface nodes
-  std::vector<Eigen::Isometry3d> m_frames;         // each finger's frame in the world now
+  std::vector<Eigen::Isometry3d> m_frames;        // each finger's frame in the world now
   std::unique_ptr<CombinedNodeMap> m_nodes;
   std::unique_ptr<RigidObjectProblem> m_object;
   std::unique_ptr<WorldContactProblem> m_world;
   std::unique_ptr<TimeStepper> m_stepper;
   Eigen::Isometry3d m_object_start;
-  RigidBodyState m_base;  // the drone at time()
-  Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();  // world
+  RigidBodyState m_base;                                                  // the drone at time()
+  Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();          // world
   Eigen::Vector3d m_base_angular_acceleration = Eigen::Vector3d::Zero();  // body
   double m_fingers_mass = 0.0;
   // Each finger's world node positions after the last three steps (newest last), the time step

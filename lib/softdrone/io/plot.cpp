@@ -1,8 +1,8 @@
 #include "softdrone/io/plot.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
-#include <unistd.h>
 
 #include <gnuplot-iostream.h>
 

@@ -56,7 +56,9 @@ class FullFinger {
     }
   }
   // H^-1 F (3N by k) with the exact Hessian at the last, converged solve.
-  Eigen::MatrixXd respond(const Eigen::MatrixXd& forces) { return m_solver.solve_hessian(0, forces); }
+  Eigen::MatrixXd respond(const Eigen::MatrixXd& forces) {
+    return m_solver.solve_hessian(0, forces);
+  }
   // Whether Y (3N) inverts no element.
   bool admissible(const Eigen::VectorXd& y) const {
     return m_solver.model(0).min_volume_ratio(y) > 0.0;
@@ -287,7 +289,8 @@ std::vector<Eigen::VectorXd> contact_snapshots(const FemBody& finger, FullFinger
   const Eigen::Index n = 3 * finger.mesh.nodes.rows();
   Eigen::MatrixXd forces = Eigen::MatrixXd::Zero(n, 3 * static_cast<Eigen::Index>(points.size()));
   for (std::size_t p = 0; p < points.size(); ++p)
-    for (int d = 0; d < 3; ++d) forces(3 * points[p] + d, 3 * static_cast<Eigen::Index>(p) + d) = o.contact_force;
+    for (int d = 0; d < 3; ++d)
+      forces(3 * points[p] + d, 3 * static_cast<Eigen::Index>(p) + d) = o.contact_force;
   for (std::size_t k = 0; k < std::min<std::size_t>(4, solved.states.size()); ++k) {
     Eigen::VectorXd y;
     SolveSummary s;
@@ -399,7 +402,8 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
     throw ComputationError("rom train: only " + std::to_string(states.size()) + " of " +
                            std::to_string(training.size()) + " training samples converged");
   std::vector<Eigen::VectorXd> snapshots = states;
-  for (Eigen::VectorXd& c : contact_snapshots(finger, full, solved, o)) snapshots.push_back(std::move(c));
+  for (Eigen::VectorXd& c : contact_snapshots(finger, full, solved, o))
+    snapshots.push_back(std::move(c));
   FittedBasis fitted = fit(model, snapshots, o);
   const PodBasis& pod = fitted.pod;
   rom.basis = pod.modes;

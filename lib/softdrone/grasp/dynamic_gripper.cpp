@@ -27,6 +27,25 @@ Eigen::Isometry3d drone_pose(const RigidBodyState& state) {
   return pose;
 }
 
+Vector12d settled_object(RigidObjectProblem& object, const Eigen::Isometry3d& pose) {
+  TimeStepper settle(object, object.mass_lower(), {});
+  settle.reset({affine_coordinates(pose), Eigen::VectorXd::Zero(12)});
+  object.lag_friction(affine_coordinates(pose), 1e3);
+  settle.step(1e3);
+  return settle.state().y;
+}
+
+void require_clear_start(const WorldContactProblem& world, const Eigen::VectorXd& y) {
+  const WorldContactReport start = world.report(y);
+  if (!(start.min_object_gap > 0.0) || !(start.min_ground_gap > 0.0))
+    throw InputError(
+        "grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
+        "reach " +
+        std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) + " m into the " +
+        (start.min_object_gap <= 0.0 ? "object" : "ground") +
+        ": move the object or the drone's initial position");
+}
+
 bool DynamicGripperOptions::is_valid(std::string* error) const {
   if (!(time_step > 0.0) || !std::isfinite(time_step)) {
     if (error) *error = "time_step must be positive and finite (s)";
@@ -113,23 +132,10 @@ SolveSummary DynamicGripper::initialise(double t, const RigidBodyState& base,
   const Eigen::MatrixXd p = fingers.positions();
   Eigen::VectorXd y(m_world->num_dofs());
   for (Eigen::Index i = 0; i < p.rows(); ++i) y.segment<3>(3 * i) = p.row(i).transpose();
-  // The object settled where the barrier carries its weight: one static step.
-  RigidObjectProblem& object = *m_object;
-  TimeStepper settle(object, object.mass_lower(), {});
-  settle.reset({affine_coordinates(m_object_start), Eigen::VectorXd::Zero(12)});
-  object.lag_friction(affine_coordinates(m_object_start), 1e3);
-  settle.step(1e3);
-  y.tail<12>() = settle.state().y;
+  y.tail<12>() = settled_object(*m_object, m_object_start);
   place_base(gripper);
   for (auto& m : m_models) m->set_rest_lengths(lengths);
-  const WorldContactReport start = m_world->report(y);
-  if (!(start.min_object_gap > 0.0) || !(start.min_ground_gap > 0.0))
-    throw InputError(
-        "grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
-        "reach " +
-        std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) + " m into the " +
-        (start.min_object_gap <= 0.0 ? "object" : "ground") +
-        ": move the object or the drone's initial position");
+  require_clear_start(*m_world, y);
   m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
   return s;
 }

@@ -33,6 +33,12 @@ Eigen::Isometry3d drone_pose(const RigidBodyState& state);
 Eigen::Isometry3d interpolate_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
                                    double t);
 
+// OBJECT settled from POSE where the ground's barrier carries its weight (one static step).
+Vector12d settled_object(RigidObjectProblem& object, const Eigen::Isometry3d& pose);
+// InputError with the depth if, at the start state Y, a finger reaches into the object or the
+// ground.
+void require_clear_start(const WorldContactProblem& world, const Eigen::VectorXd& y);
+
 struct DynamicGripperOptions {
   double time_step = 0.005;  // s (thesis: 0.01 pre-prototype, 0.005 post-prototype)
   TimeIntegrationOptions integration;

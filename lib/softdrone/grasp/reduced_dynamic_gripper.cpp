@@ -115,20 +115,8 @@ SolveSummary ReducedDynamicGripper::initialise(double t, const RigidBodyState& b
     m_maps[b]->set_frame(pose);
     m_frames[b] = pose;
   }
-  RigidObjectProblem& object = *m_object;
-  TimeStepper settle(object, object.mass_lower(), {});
-  settle.reset({affine_coordinates(m_object_start), Eigen::VectorXd::Zero(12)});
-  object.lag_friction(affine_coordinates(m_object_start), 1e3);
-  settle.step(1e3);
-  y.tail<12>() = settle.state().y;
-  const WorldContactReport start = m_world->report(y);
-  if (!(start.min_object_gap > 0.0) || !(start.min_ground_gap > 0.0))
-    throw InputError(
-        "grasp: at the start the fingers (in equilibrium at the drone's initial pose) "
-        "reach " +
-        std::to_string(-std::min(start.min_object_gap, start.min_ground_gap)) + " m into the " +
-        (start.min_object_gap <= 0.0 ? "object" : "ground") +
-        ": move the object or the drone's initial position");
+  y.tail<12>() = settled_object(*m_object, m_object_start);
+  require_clear_start(*m_world, y);
   m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
   record_world_positions(true, 0.0);
   return worst;

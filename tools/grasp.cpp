@@ -16,6 +16,7 @@
 #include "softdrone/grasp/grasp_spec.hpp"
 #include "softdrone/io/atomic_file.hpp"
 #include "softdrone/io/hdf5_file.hpp"
+#include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/plot.hpp"
 #include "softdrone/io/vtu_writer.hpp"
@@ -183,7 +184,7 @@ nlohmann::json summary_json(const GraspTrialResult& r, const std::filesystem::pa
   j["drone_stable"] = r.observations.drone_stable;
   j["flight_status"] = to_string(r.flight.status);
   j["final_position_error_m"] = r.flight.final_position_error;
-  j["model"] = r.reduced ? "rom" : "full";
+  j["model"] = r.rigid ? "rigid" : r.reduced ? "rom" : "full";
   j["steps"] = r.steps;
   j["newton_iterations"] = r.newton_iterations;
   j["time_s"] = r.wall_seconds;
@@ -200,7 +201,11 @@ nlohmann::json summary_json(const GraspTrialResult& r, const std::filesystem::pa
 int run(const Options& o) {
   GraspTrialSpec spec = load_grasp_trial_spec(o.spec_path);
   // The fingers' model: --full, else --rom, else the gripper scene's "rom", else the full FEM.
-  const std::string rom = chosen_rom(o.rom, o.full, spec.gripper);
+  const std::string rom = spec.rigid ? std::string() : chosen_rom(o.rom, o.full, spec.gripper);
+  if (spec.rigid && !o.rom.empty())
+    throw InputError(o.spec_path, "gripper.rigid",
+                     "--rom is for soft fingers; this gripper is rigid");
+  if (spec.rigid) log_info("grasp: the rigid hinged comparator (the trial's gripper.rigid)");
   if (!rom.empty()) {
     spec.rom = std::make_shared<const ReducedModel>(read_reduced_model(rom));
     log_info("grasp: the fingers on the reduced model " + rom);

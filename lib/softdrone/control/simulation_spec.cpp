@@ -121,27 +121,36 @@ void read_initial(JsonReader& init, SimulationConfig& c) {
 
 }  // namespace
 
-std::function<Eigen::VectorXd(double)> read_tendon_schedule(JsonReader& sch, int num_groups) {
+std::function<Eigen::VectorXd(double)> read_row_schedule(JsonReader& sch, const std::string& key,
+                                                         int columns, const std::string& what,
+                                                         double scale) {
   const std::vector<double> times = sch.numbers("times");
-  const nlohmann::json& rows = sch.raw("rest_lengths");
+  const nlohmann::json& rows = sch.raw(key);
   if (times.empty() || !rows.is_array() || rows.size() != times.size()) {
-    sch.fail("rest_lengths", "expected one row of rest lengths per time");
+    sch.fail(key, "expected one row of " + what + " per time");
   }
   for (std::size_t k = 1; k < times.size(); ++k) {
     if (!(times[k] > times[k - 1])) sch.fail("times", "must increase strictly");
   }
-  Eigen::MatrixXd l(static_cast<Eigen::Index>(times.size()), num_groups);
+  if (columns < 0) columns = rows[0].is_array() ? static_cast<int>(rows[0].size()) : 0;
+  if (columns == 0) sch.fail(key, "row 0 needs at least one value (" + what + ")");
+  Eigen::MatrixXd l(static_cast<Eigen::Index>(times.size()), columns);
   for (std::size_t k = 0; k < times.size(); ++k) {
-    if (!rows[k].is_array() || static_cast<int>(rows[k].size()) != num_groups) {
-      sch.fail("rest_lengths", "row " + std::to_string(k) + " needs " + std::to_string(num_groups) +
-                                   " rest lengths (m)");
+    if (!rows[k].is_array() || static_cast<int>(rows[k].size()) != columns) {
+      sch.fail(key, "row " + std::to_string(k) + " needs " + std::to_string(columns) + " " + what);
     }
-    for (int g = 0; g < num_groups; ++g) {
-      l(static_cast<Eigen::Index>(k), g) = rows[k][static_cast<std::size_t>(g)].get<double>();
+    for (int g = 0; g < columns; ++g) {
+      const nlohmann::json& v = rows[k][static_cast<std::size_t>(g)];
+      if (!v.is_number()) sch.fail(key, "row " + std::to_string(k) + " holds a non-number");
+      l(static_cast<Eigen::Index>(k), g) = scale * v.get<double>();
     }
   }
   sch.finish();
   return linear_schedule(times, l);
+}
+
+std::function<Eigen::VectorXd(double)> read_tendon_schedule(JsonReader& sch, int num_groups) {
+  return read_row_schedule(sch, "rest_lengths", num_groups, "rest lengths (m)");
 }
 
 namespace {

@@ -44,6 +44,12 @@ SimulationSpec load_simulation_spec(const std::filesystem::path& path);
 // A "tendon_schedule" object: strictly increasing "times" (s), one row of NUM_GROUPS
 // "rest_lengths" (m) per time, linear in between and held at the ends (linear_schedule).
 std::function<Eigen::VectorXd(double)> read_tendon_schedule(JsonReader& schedule, int num_groups);
+// The same for any row values: "times" and KEY (rows of COLUMNS values, or of the first row's
+// count if COLUMNS < 0), each value times SCALE; WHAT names the values in errors.
+std::function<Eigen::VectorXd(double)> read_row_schedule(JsonReader& schedule,
+                                                         const std::string& key, int columns,
+                                                         const std::string& what,
+                                                         double scale = 1.0);
 
 // The configurations to run (one per target, or the template).
 std::vector<SimulationConfig> simulation_runs(const SimulationSpec& spec);

@@ -78,6 +78,16 @@ std::function<Eigen::VectorXd(double)> read_plan_schedule(JsonReader& g, int num
   return linear_schedule(times, l);
 }
 
+// "rigid": the hinged rigid comparator's angle schedule (degrees, one column per hinge) and servo.
+RigidGripperOptions read_rigid_gripper(JsonReader& r) {
+  RigidGripperOptions o;
+  o.bandwidth_hz = r.number_or("bandwidth_hz", o.bandwidth_hz, Range::positive());
+  o.damping_ratio = r.number_or("damping_ratio", o.damping_ratio, Range::non_negative());
+  o.max_torque = r.number_or("max_torque", o.max_torque, Range::positive());
+  o.angles = read_row_schedule(r, "angles_deg", -1, "hinge angles (deg)", std::numbers::pi / 180.0);
+  return o;
+}
+
 }  // namespace
 
 GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
@@ -93,8 +103,16 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
   JsonReader g = root.object("gripper");
   spec.gripper = load_fem_scene(g.path("scene"));
   spec.mount.translation() = g.vector3_or("mount_offset", Eigen::Vector3d::Zero());
+  // "youngs_modulus" overrides the scene's material (the stiffer comparator of Figs. 4-3, 4-4).
+  spec.gripper.material.youngs_modulus =
+      g.number_or("youngs_modulus", spec.gripper.material.youngs_modulus, Range::positive());
   if (g.has("tendon_schedule") && g.has("plan_schedule"))
     g.fail("plan_schedule", "give at most one of \"tendon_schedule\" and \"plan_schedule\"");
+  if (auto r = g.optional_object("rigid")) {
+    if (g.has("tendon_schedule") || g.has("plan_schedule"))
+      g.fail("rigid", "the rigid gripper follows its angle schedule, not a tendon schedule");
+    spec.rigid = std::make_shared<RigidGripperOptions>(read_rigid_gripper(*r));
+  }
   if (auto s = g.optional_object("tendon_schedule"))
     spec.schedule = read_tendon_schedule(*s, spec.gripper.num_groups);
   if (g.has("plan_schedule")) spec.schedule = read_plan_schedule(g, spec.gripper.num_groups);

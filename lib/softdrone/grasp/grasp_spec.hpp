@@ -4,7 +4,10 @@
 //                                           // duration, initial state); its load must be none
 //     "gripper": {"scene": "scene.json", "mount_offset": [0, 0, -0.05],
 //                 "tendon_schedule": {"times": [..], "rest_lengths": [[..], ..]}
-//                 | "plan_schedule": "schedule.h5"},   // plan-grasp's schedule file
+//                 | "plan_schedule": "schedule.h5"    // plan-grasp's schedule file
+//                 | "rigid": {"times": [..], "angles_deg": [[..], ..], // the rigid comparator
+//                             "bandwidth_hz": 10, "damping_ratio": 1, "max_torque": 1},
+//                 "youngs_modulus": Pa},             // overrides the scene's
 //     "object": {"shape": "sphere" | "box" | "cylinder", "dimensions": [..] (m: radius; half
 //                extents; radius and half length), "density": kg/m^3 | "mass": kg,
 //                "position": [x, y, z] (centre, world), "yaw_deg": 0},

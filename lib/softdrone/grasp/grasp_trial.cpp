@@ -41,14 +41,18 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   const auto wall_start = std::chrono::steady_clock::now();
   GraspTrialResult result;
   std::unique_ptr<GripperInTime> chosen;
-  if (spec.rom)
+  if (spec.rigid)
+    chosen = std::make_unique<RigidHingedGripper>(spec.gripper, spec.mount, *spec.rigid,
+                                                  spec.object, spec.object_pose, spec.dynamics);
+  else if (spec.rom)
     chosen = std::make_unique<ReducedDynamicGripper>(spec.gripper, spec.mount, *spec.rom,
                                                      spec.object, spec.object_pose, spec.dynamics);
   else
     chosen = std::make_unique<DynamicGripper>(spec.gripper, spec.mount, spec.object,
                                               spec.object_pose, spec.dynamics);
   GripperInTime& gripper = *chosen;
-  result.reduced = spec.rom != nullptr;
+  result.reduced = spec.rom != nullptr && !spec.rigid;
+  result.rigid = spec.rigid != nullptr;
   const auto lengths = [&](double t) {
     return spec.schedule ? spec.schedule(t) : spec.gripper.rest_lengths;
   };

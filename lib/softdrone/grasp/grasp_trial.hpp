@@ -14,6 +14,7 @@
 #include "softdrone/control/simulator.hpp"
 #include "softdrone/grasp/dynamic_gripper.hpp"
 #include "softdrone/grasp/grasp_outcome.hpp"
+#include "softdrone/grasp/rigid_hinged_gripper.hpp"
 #include "softdrone/rom/reduced_model.hpp"
 
 namespace softdrone {
@@ -28,6 +29,8 @@ struct GraspTrialSpec {
   DynamicGripperOptions dynamics;
   // The fingers' reduced model (ReducedDynamicGripper); none: the full FEM (DynamicGripper).
   std::shared_ptr<const ReducedModel> rom;
+  // The rigid hinged comparator (RigidHingedGripper) instead of the soft fingers; none: soft.
+  std::shared_ptr<const RigidGripperOptions> rigid;
   GraspCriteria criteria;
   double history_rate_hz = 50.0;  // frames of the history (finger nodes, object, drone)
   std::function<bool()> cancel;   // polled every control tick
@@ -55,6 +58,7 @@ struct GraspTrialResult {
   std::string gripper_failure;
   bool cancelled = false;
   bool reduced = false;  // the fingers ran on their reduced model
+  bool rigid = false;    // the rigid hinged comparator ran
   SimulationResult flight;
   GraspHistory history;
 };

@@ -10,9 +10,6 @@
 #include "softdrone/rom/finger_frame.hpp"
 
 namespace softdrone {
-namespace {
-constexpr int kMaxFrameHalvings = 6;
-}
 
 ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
                                              const ReducedModel& rom, const AffineBody& object,
@@ -45,11 +42,9 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
   }
   m_soft = std::make_unique<StackedProblem>(parts);
   m_frames.assign(m_fingers.size(), Eigen::Isometry3d::Identity());
-  int first = 0;
-  for (const auto& nodes : m_contact_nodes) {
-    m_first_contact_node.push_back(first);
-    first += static_cast<int>(nodes.size());
-  }
+  for (std::size_t b = 0; b < m_fingers.size(); ++b)
+    m_momentum.add_finger(m_masses[b], m_fingers[b]->model().gravity_energy().masses(),
+                          m_contact_nodes[b]);
   std::vector<const ContactNodeMap*> maps;
   for (const auto& m : m_maps) maps.push_back(m.get());
   m_nodes = std::make_unique<CombinedNodeMap>(maps);
@@ -134,15 +129,14 @@ GripperAdvance ReducedDynamicGripper::advance_to(
   while (time() < t - 1e-12) {
     const MotionState& state = m_stepper->state();
     const std::vector<Eigen::Isometry3d> start_frames = m_frames;
-    // Each finger's loads, held rotational force and frame for the step ending at END.
-    Eigen::VectorXd external;
+    // Each finger's loads and frame for the step ending at END; the held rotational forces.
     auto place = [&](double end) {
       const double s = t > t0 ? (end - t0) / (t - t0) : 1.0;
       const Eigen::Isometry3d gripper = interpolate_pose(from, to, s);
       const Eigen::Vector3d omega_body =
           (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
       const Eigen::VectorXd l = schedule ? schedule(end) : m_scene.rest_lengths;
-      external = Eigen::VectorXd::Zero(state.y.size());
+      Eigen::VectorXd external = Eigen::VectorXd::Zero(state.y.size());
       for (std::size_t b = 0; b < m_fingers.size(); ++b) {
         const Eigen::Isometry3d pose = finger_pose(b, gripper);
         const Eigen::Matrix3d body_to_finger =
@@ -162,39 +156,28 @@ GripperAdvance ReducedDynamicGripper::advance_to(
         m_maps[b]->set_frame(pose);
         m_frames[b] = pose;
       }
+      return external;
     };
     auto restore = [&](const std::vector<Eigen::Isometry3d>& frames) {
       for (std::size_t b = 0; b < m_fingers.size(); ++b) m_maps[b]->set_frame(frames[b]);
       m_frames = frames;
     };
-    // The frames jump to the step's end before the step: a jump that would put a node inside
-    // the object or the ground is split (the collision filter sweeps q, not the frames).
-    double h = std::min(m_options.time_step, t - time());
-    for (int halving = 0;; ++halving) {
-      restore(start_frames);
-      m_world->begin_step(state.y, state.v, h);  // friction lagged with the start frames
-      place(time() + h);
-      if (m_world->admissible(state.y)) break;
-      if (halving == kMaxFrameHalvings) {
-        restore(start_frames);
-        a.converged = false;
-        a.failure =
-            "the fingers' frames cannot move on without a node entering the object or "
-            "the ground, even in 1/" +
-            std::to_string(1 << kMaxFrameHalvings) + " of a step";
-        m_base = base;
-        return a;
-      }
-      h *= 0.5;
-    }
-    const StepReport r = m_stepper->step(h, external);
-    record_world_positions(false, h);
-    ++a.steps;
-    a.substeps += r.substeps;
-    a.newton_iterations += r.iterations;
-    if (!r.solve.converged()) {
+    const FrameJumpStep r =
+        step_with_frame_jump(*m_world, *m_stepper, std::min(m_options.time_step, t - time()), place,
+                             [&] { restore(start_frames); });
+    if (!r.placed) {
       a.converged = false;
-      a.failure = r.solve.report();
+      a.failure = r.failure;
+      m_base = base;
+      return a;
+    }
+    record_world_positions(false, r.h);
+    ++a.steps;
+    a.substeps += r.report.substeps;
+    a.newton_iterations += r.report.iterations;
+    if (!r.report.solve.converged()) {
+      a.converged = false;
+      a.failure = r.report.solve.report();
       break;
     }
   }
@@ -212,51 +195,15 @@ Eigen::VectorXd ReducedDynamicGripper::world_positions(std::size_t b) const {
 }
 
 void ReducedDynamicGripper::record_world_positions(bool reset, double h) {
-  m_world_history.resize(m_fingers.size());
-  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
-    auto& past = m_world_history[b];
-    const Eigen::VectorXd x = world_positions(b);
-    if (reset) {
-      past = {x, x, x};
-    } else {
-      past[0] = std::move(past[1]);
-      past[1] = std::move(past[2]);
-      past[2] = x;
-    }
-  }
-  m_history_steps = reset ? Eigen::Vector2d::Zero() : Eigen::Vector2d(m_history_steps[1], h);
+  std::vector<Eigen::VectorXd> x;
+  for (std::size_t b = 0; b < m_fingers.size(); ++b) x.push_back(world_positions(b));
+  m_momentum.record(x, reset, h);
 }
 
 void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world,
                                        Eigen::Vector3d& torque_body) const {
-  // The base holds each finger against gravity, contact and its own inertia: the reaction on the
-  // base is sum_i (w_i g + f_contact,i - (M a)_i), its moment about the drone's centre likewise.
-  force_world.setZero();
-  Eigen::Vector3d torque_world = Eigen::Vector3d::Zero();
-  const Eigen::MatrixXd contact = m_world->node_contact_forces(m_stepper->state().y);
-  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
-    const auto& h = m_world_history[b];
-    // The second difference over the last two steps (of lengths h_a, h_b; zero before two).
-    const double ha = m_history_steps[0], hb = m_history_steps[1];
-    const Eigen::VectorXd a =
-        ha > 0.0 && hb > 0.0
-            ? Eigen::VectorXd(2.0 * ((h[2] - h[1]) / hb - (h[1] - h[0]) / ha) / (ha + hb))
-            : Eigen::VectorXd::Zero(h[2].size());
-    Eigen::VectorXd f = -(m_masses[b].selfadjointView<Eigen::Lower>() * a);
-    const Eigen::VectorXd& weights = m_fingers[b]->model().gravity_energy().masses();
-    for (Eigen::Index i = 0; i < weights.size(); ++i)
-      f.segment<3>(3 * i) += weights[i] * m_scene.gravity;
-    const std::vector<int>& nodes = m_contact_nodes[b];
-    for (std::size_t k = 0; k < nodes.size(); ++k)
-      f.segment<3>(3 * nodes[k]) +=
-          contact.row(m_first_contact_node[b] + static_cast<int>(k)).transpose();
-    for (Eigen::Index i = 0; i < f.size() / 3; ++i) {
-      force_world += f.segment<3>(3 * i);
-      torque_world +=
-          (h[2].segment<3>(3 * i) - m_base.position).cross(Eigen::Vector3d(f.segment<3>(3 * i)));
-    }
-  }
-  torque_body = m_base.rotation.transpose() * torque_world;
+  m_momentum.wrench(m_world->node_contact_forces(m_stepper->state().y), m_scene.gravity, m_base,
+                    force_world, torque_body);
 }
 
 Eigen::Isometry3d ReducedDynamicGripper::object_pose() const {

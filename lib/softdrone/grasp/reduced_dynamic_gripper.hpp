@@ -5,16 +5,14 @@
 // effective gravity, the rotational fictitious forces held over the step), the four fingers
 // side by side (StackedProblem), their surface nodes placed in the world through the basis
 // rows (ReducedNodeMap) against the object and the ground, one incremental potential for all.
-// The pins' reaction is the fingers' momentum balance: gravity and contact on every node minus
-// the consistent inertial force M a, a the second difference of the nodes' world positions over
-// the last two steps (the springs of the reconstructed pin nodes would not do: with stiff pins a
-// small error of the basis there is a large force). No contact between fingers (the reduced
-// model has none).
+// The pins' reaction is the fingers' momentum balance (carried_fingers.hpp). No contact between
+// fingers (the reduced model has none).
 #include <array>
 #include <memory>
 #include <vector>
 
 #include "softdrone/dynamics/stacked_problem.hpp"
+#include "softdrone/grasp/carried_fingers.hpp"
 #include "softdrone/grasp/dynamic_gripper.hpp"
 #include "softdrone/rom/reduced_finger.hpp"
 
@@ -65,12 +63,8 @@ class ReducedDynamicGripper final : public GripperInTime {
   Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();          // world
   Eigen::Vector3d m_base_angular_acceleration = Eigen::Vector3d::Zero();  // body
   double m_fingers_mass = 0.0;
-  // Each finger's world node positions after the last three steps (newest last), the time step
-  // between them, and its contact nodes' first index in the combined map.
-  std::vector<std::array<Eigen::VectorXd, 3>> m_world_history;
-  Eigen::Vector2d m_history_steps = Eigen::Vector2d::Zero();  // the last two steps' lengths
-  std::vector<int> m_first_contact_node;
-  // Pushes the current world positions (H: the step that led there; RESET: the only ones).
+  FingerMomentumBalance m_momentum;
+  // Records the current world positions (H: the step that led there; RESET: the only ones).
   void record_world_positions(bool reset, double h);
   Eigen::VectorXd world_positions(std::size_t b) const;
 };

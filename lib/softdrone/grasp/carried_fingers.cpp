@@ -1,0 +1,93 @@
+#include "softdrone/grasp/carried_fingers.hpp"
+
+#include <algorithm>
+
+namespace softdrone {
+namespace {
+constexpr int kMaxFrameHalvings = 6;
+}
+
+FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& stepper, double h,
+                                   const std::function<Eigen::VectorXd(double end)>& place,
+                                   const std::function<void()>& restore) {
+  FrameJumpStep s;
+  const MotionState& state = stepper.state();
+  Eigen::VectorXd external;
+  for (int halving = 0;; ++halving) {
+    restore();
+    world.begin_step(state.y, state.v, h);  // friction lagged with the start frames
+    external = place(stepper.time() + h);
+    if (world.admissible(state.y)) break;
+    if (halving == kMaxFrameHalvings) {
+      restore();
+      s.placed = false;
+      s.failure =
+          "the fingers' frames cannot move on without a node entering the object or the "
+          "ground, even in 1/" +
+          std::to_string(1 << kMaxFrameHalvings) + " of a step";
+      return s;
+    }
+    h *= 0.5;
+  }
+  s.h = h;
+  s.report = stepper.step(h, external);
+  return s;
+}
+
+void FingerMomentumBalance::add_finger(Eigen::SparseMatrix<double> mass_lower,
+                                       Eigen::VectorXd node_masses,
+                                       std::vector<int> contact_nodes) {
+  Finger f;
+  f.first_contact_row = m_fingers.empty()
+                            ? 0
+                            : m_fingers.back().first_contact_row +
+                                  static_cast<int>(m_fingers.back().contact_nodes.size());
+  f.mass = std::move(mass_lower);
+  f.node_masses = std::move(node_masses);
+  f.contact_nodes = std::move(contact_nodes);
+  m_fingers.push_back(std::move(f));
+}
+
+void FingerMomentumBalance::record(const std::vector<Eigen::VectorXd>& world_positions, bool reset,
+                                   double h) {
+  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
+    auto& past = m_fingers[b].history;
+    if (reset) {
+      past = {world_positions[b], world_positions[b], world_positions[b]};
+    } else {
+      past[0] = std::move(past[1]);
+      past[1] = std::move(past[2]);
+      past[2] = world_positions[b];
+    }
+  }
+  m_steps = reset ? Eigen::Vector2d::Zero() : Eigen::Vector2d(m_steps[1], h);
+}
+
+void FingerMomentumBalance::wrench(const Eigen::MatrixXd& contact, const Eigen::Vector3d& gravity,
+                                   const RigidBodyState& base, Eigen::Vector3d& force_world,
+                                   Eigen::Vector3d& torque_body) const {
+  force_world.setZero();
+  Eigen::Vector3d torque_world = Eigen::Vector3d::Zero();
+  const double ha = m_steps[0], hb = m_steps[1];
+  for (const Finger& finger : m_fingers) {
+    const auto& x = finger.history;
+    const Eigen::VectorXd a =
+        ha > 0.0 && hb > 0.0
+            ? Eigen::VectorXd(2.0 * ((x[2] - x[1]) / hb - (x[1] - x[0]) / ha) / (ha + hb))
+            : Eigen::VectorXd::Zero(x[2].size());
+    Eigen::VectorXd f = -(finger.mass.selfadjointView<Eigen::Lower>() * a);
+    for (Eigen::Index i = 0; i < finger.node_masses.size(); ++i)
+      f.segment<3>(3 * i) += finger.node_masses[i] * gravity;
+    for (std::size_t k = 0; k < finger.contact_nodes.size(); ++k)
+      f.segment<3>(3 * finger.contact_nodes[k]) +=
+          contact.row(finger.first_contact_row + static_cast<int>(k)).transpose();
+    for (Eigen::Index i = 0; i < f.size() / 3; ++i) {
+      force_world += f.segment<3>(3 * i);
+      torque_world +=
+          (x[2].segment<3>(3 * i) - base.position).cross(Eigen::Vector3d(f.segment<3>(3 * i)));
+    }
+  }
+  torque_body = base.rotation.transpose() * torque_world;
+}
+
+}  // namespace softdrone

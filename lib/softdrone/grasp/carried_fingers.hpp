@@ -1,0 +1,63 @@
+#pragma once
+// What the grippers whose fingers live in frames the drone carries share (the reduced model,
+// reduced_dynamic_gripper.hpp; the rigid hinged fingers, rigid_hinged_gripper.hpp): the step
+// whose frames jump to its end first, and the pins' reaction from the fingers' momentum balance.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "softdrone/control/quadrotor_dynamics.hpp"
+#include "softdrone/dynamics/time_stepper.hpp"
+#include "softdrone/dynamics/world_contact_problem.hpp"
+
+namespace softdrone {
+
+struct FrameJumpStep {
+  bool placed = true;  // false: even 1/64 of the step put a node inside the object or ground
+  double h = 0.0;      // the step taken (s)
+  StepReport report;
+  std::string failure;  // why it was not placed
+};
+
+// One step of STEPPER on WORLD of at most H. The fingers' frames jump to the step's end before
+// it (the collision filter sweeps the unknowns, not the frames): RESTORE puts them back at the
+// step's start, PLACE(END) moves them to time END and returns the external force held over the
+// step. A jump that would put a node inside the object or the ground is split, down to 1/64.
+FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& stepper, double h,
+                                   const std::function<Eigen::VectorXd(double end)>& place,
+                                   const std::function<void()>& restore);
+
+// The base holds each finger against gravity, contact and its own inertia: the reaction on the
+// base is sum_i (w_i g + f_contact,i - (M a)_i) over the finger's nodes, a the second difference
+// of their world positions over the last two steps (zero before two), and its moment about the
+// drone's centre likewise. (The springs of reconstructed pin nodes would not do: with stiff pins
+// a small error of a reduced basis there is a large force.)
+class FingerMomentumBalance {
+ public:
+  // A finger: MASS_LOWER its consistent mass (3N, lower), NODE_MASSES its gravity weights (N),
+  // CONTACT_NODES its nodes in the contact map, whose rows follow the fingers' order.
+  void add_finger(Eigen::SparseMatrix<double> mass_lower, Eigen::VectorXd node_masses,
+                  std::vector<int> contact_nodes);
+  // Pushes each finger's world positions (3N) after a step of H (RESET: the only ones, at rest).
+  void record(const std::vector<Eigen::VectorXd>& world_positions, bool reset, double h);
+  // CONTACT: WorldContactProblem::node_contact_forces; GRAVITY (world); BASE: the drone now.
+  void wrench(const Eigen::MatrixXd& contact, const Eigen::Vector3d& gravity,
+              const RigidBodyState& base, Eigen::Vector3d& force_world,
+              Eigen::Vector3d& torque_body) const;
+
+ private:
+  struct Finger {
+    Eigen::SparseMatrix<double> mass;
+    Eigen::VectorXd node_masses;
+    std::vector<int> contact_nodes;
+    int first_contact_row = 0;
+    std::array<Eigen::VectorXd, 3> history;  // newest last
+  };
+  std::vector<Finger> m_fingers;
+  Eigen::Vector2d m_steps = Eigen::Vector2d::Zero();  // the last two steps' lengths
+};
+
+}  // namespace softdrone

@@ -1,0 +1,311 @@
+#include "softdrone/grasp/rigid_hinged_gripper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "softdrone/dynamics/mass_matrix.hpp"
+#include "softdrone/dynamics/reduced_finger_dynamics.hpp"
+#include "softdrone/fem/dense_cholesky_solver.hpp"
+#include "softdrone/io/input_error.hpp"
+
+namespace softdrone {
+namespace {
+
+// The stiffness of |z| = 1 relative to the stiffest servo: the hinge's radial give under a
+// torque tau is about tau / (2 kappa), micrometres at the fingertips.
+constexpr double kOrthogonalityPerServoStiffness = 1e4;
+
+Eigen::Vector3d pin_centroid(const FemBody& body) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const int n : body.pins) c += body.mesh.nodes.row(n).transpose();
+  return c / static_cast<double>(body.pins.size());
+}
+
+// The horizontal unit direction from the gripper's axis to the finger's hinge.
+Eigen::Vector3d radial_direction(const Eigen::Vector3d& hinge) {
+  return Eigen::Vector3d(hinge.x(), hinge.y(), 0.0).normalized();
+}
+
+}  // namespace
+
+bool RigidGripperOptions::is_valid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!angles) return fail("rigid gripper: no angle schedule");
+  if (!(bandwidth_hz > 0.0) || !std::isfinite(bandwidth_hz))
+    return fail("rigid gripper: bandwidth_hz must be > 0");
+  if (!(damping_ratio >= 0.0) || !std::isfinite(damping_ratio))
+    return fail("rigid gripper: damping_ratio must be >= 0");
+  if (!(max_torque > 0.0) || !std::isfinite(max_torque))
+    return fail("rigid gripper: max_torque must be > 0");
+  return true;
+}
+
+RigidHingedGripper::RigidHingedGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
+                                       const RigidGripperOptions& rigid, const AffineBody& object,
+                                       const Eigen::Isometry3d& object_pose,
+                                       const DynamicGripperOptions& options)
+    : m_scene(scene),
+      m_mount(mount),
+      m_rigid(rigid),
+      m_options(options),
+      m_object_start(object_pose) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("grasp: " + error);
+  if (!rigid.is_valid(&error)) throw InputError("grasp: " + error);
+  if (scene.bodies.empty()) throw InputError("grasp: the gripper scene has no bodies");
+  const std::size_t count = scene.bodies.size();
+  std::vector<Eigen::Vector3d> hinge(count), radial(count);
+  for (std::size_t b = 0; b < count; ++b) {
+    if (scene.bodies[b].pins.empty())
+      throw InputError("grasp: finger " + std::to_string(b) + " has no pins to hinge it on");
+    hinge[b] = pin_centroid(scene.bodies[b]);
+    if (Eigen::Vector2d(hinge[b].x(), hinge[b].y()).norm() < 1e-6)
+      throw InputError("grasp: finger " + std::to_string(b) +
+                       "'s pins are on the gripper's axis: no closing direction for its hinge");
+    radial[b] = radial_direction(hinge[b]);
+  }
+  // Opposing pairs share a hinge: each finger with the unpaired one most nearly opposite it.
+  m_finger_hinge.assign(count, -1);
+  int hinges = 0;
+  for (std::size_t b = 0; b < count; ++b) {
+    if (m_finger_hinge[b] >= 0) continue;
+    m_finger_hinge[b] = hinges;
+    std::size_t best = count;
+    double most_opposite = -0.5;
+    for (std::size_t o = b + 1; o < count; ++o)
+      if (m_finger_hinge[o] < 0 && radial[b].dot(radial[o]) < most_opposite) {
+        most_opposite = radial[b].dot(radial[o]);
+        best = o;
+      }
+    if (best < count) m_finger_hinge[best] = hinges;
+    ++hinges;
+  }
+  // Each finger's affine map x = c + J z about its hinge's axis n (horizontal, across the
+  // radial direction, the sign closing the finger toward the axis).
+  std::vector<Eigen::Matrix2d> hinge_mass(static_cast<std::size_t>(hinges),
+                                          Eigen::Matrix2d::Zero());
+  std::vector<const ContactNodeMap*> maps;
+  for (std::size_t b = 0; b < count; ++b) {
+    const FemBody& body = scene.bodies[b];
+    const Eigen::Index n_nodes = body.mesh.nodes.rows();
+    Eigen::Vector3d centroid = body.mesh.nodes.colwise().mean().transpose();
+    Eigen::Vector3d n = Eigen::Vector3d::UnitZ().cross(radial[b]);
+    if (n.cross(centroid - hinge[b]).dot(radial[b]) > 0.0) n = -n;
+    Finger f;
+    f.hinge = m_finger_hinge[b];
+    f.rest.resize(3 * n_nodes);
+    f.basis.resize(3 * n_nodes, 2);
+    for (Eigen::Index i = 0; i < n_nodes; ++i) {
+      const Eigen::Vector3d r = body.mesh.nodes.row(i).transpose() - hinge[b];
+      const Eigen::Vector3d along = n.dot(r) * n;
+      f.rest.segment<3>(3 * i) = hinge[b] + along;
+      f.basis.block<3, 1>(3 * i, 0) = r - along;
+      f.basis.block<3, 1>(3 * i, 1) = n.cross(r);
+    }
+    f.mass = consistent_mass_matrix(body, scene.material.density);
+    const Eigen::VectorXd weights =
+        scalar_mass_matrix(body, scene.material.density) * Eigen::VectorXd::Ones(n_nodes);
+    m_fingers_mass += weights.sum();
+    const Eigen::MatrixXd mj = f.mass.selfadjointView<Eigen::Lower>() * f.basis;
+    hinge_mass[static_cast<std::size_t>(f.hinge)] += f.basis.transpose() * mj;
+    std::vector<int> contact = surface_nodes(body);
+    m_maps.push_back(std::make_unique<ReducedNodeMap>(contact, f.rest, f.basis, 2 * f.hinge));
+    maps.push_back(m_maps.back().get());
+    m_momentum.add_finger(f.mass, weights, contact);
+    m_fingers.push_back(std::move(f));
+  }
+  m_nodes = std::make_unique<CombinedNodeMap>(maps);
+  // The servos: stiffness I (2 pi f)^2, damping 2 zeta sqrt(K I) on the hinge's own motion.
+  std::vector<Eigen::Triplet<double>> mass_entries, damping_entries;
+  double stiffest = 0.0;
+  for (int k = 0; k < hinges; ++k) {
+    const Eigen::Matrix2d& m = hinge_mass[static_cast<std::size_t>(k)];
+    const double inertia = 0.5 * m.trace();  // |r_perp|^2 weighted: J^T M J = I x identity
+    const double omega = 2.0 * std::numbers::pi * rigid.bandwidth_hz;
+    HingeServo servo;
+    servo.stiffness = inertia * omega * omega;
+    servo.max_torque = rigid.max_torque;
+    stiffest = std::max(stiffest, servo.stiffness);
+    m_inertias.push_back(inertia);
+    m_servos.push_back(servo);
+    const double damping = 2.0 * rigid.damping_ratio * std::sqrt(servo.stiffness * inertia);
+    for (int j = 0; j < 2; ++j)
+      for (int i = j; i < 2; ++i) {
+        mass_entries.emplace_back(2 * k + i, 2 * k + j, m(i, j));
+        damping_entries.emplace_back(2 * k + i, 2 * k + j, damping / inertia * m(i, j));
+      }
+  }
+  m_hinges =
+      std::make_unique<HingeServoProblem>(m_servos, kOrthogonalityPerServoStiffness * stiffest);
+  m_object =
+      std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
+  m_object->set_gravity(scene.gravity);
+  if (!m_object->admissible(affine_coordinates(object_pose)))
+    throw InputError("grasp: the object starts in or below the ground");
+  m_world =
+      std::make_unique<WorldContactProblem>(*m_hinges, *m_nodes, *m_object, options.finger_object,
+                                            options.finger_ground, options.ground_height);
+  Eigen::SparseMatrix<double> hinge_mass_lower(2 * hinges, 2 * hinges);
+  hinge_mass_lower.setFromTriplets(mass_entries.begin(), mass_entries.end());
+  NewtonOptions newton = scene.solver;
+  newton.force_floor = std::max(newton.force_floor, 9.81 * std::max(m_fingers_mass, object.mass));
+  newton.reuse_factorization = false;
+  // The servos' damping is the Rayleigh mass term with alpha = 1 on a scaled damping mass.
+  TimeIntegrationOptions integration = options.integration;
+  integration.rayleigh_mass = 1.0;
+  integration.rayleigh_stiffness = 0.0;
+  m_stepper =
+      std::make_unique<TimeStepper>(*m_world, m_world->mass_lower(hinge_mass_lower), integration,
+                                    newton, [] { return std::make_unique<DenseCholeskySolver>(); });
+  Eigen::SparseMatrix<double> damping_mass(m_world->num_dofs(), m_world->num_dofs());
+  damping_mass.setFromTriplets(damping_entries.begin(), damping_entries.end());
+  m_stepper->set_damping_mass(damping_mass);
+}
+
+RigidHingedGripper::~RigidHingedGripper() = default;
+
+Eigen::VectorXd RigidHingedGripper::world_positions(std::size_t f) const {
+  const Finger& finger = m_fingers[f];
+  const Eigen::VectorXd local = finger.rest + finger.basis * hinge_state(f, m_stepper->state().y);
+  Eigen::VectorXd x(local.size());
+  for (Eigen::Index i = 0; i < local.size() / 3; ++i)
+    x.segment<3>(3 * i) = m_gripper * Eigen::Vector3d(local.segment<3>(3 * i));
+  return x;
+}
+
+void RigidHingedGripper::record_world_positions(bool reset, double h) {
+  std::vector<Eigen::VectorXd> x;
+  for (std::size_t f = 0; f < m_fingers.size(); ++f) x.push_back(world_positions(f));
+  m_momentum.record(x, reset, h);
+}
+
+SolveSummary RigidHingedGripper::initialise(double t, const RigidBodyState& base,
+                                            const Eigen::VectorXd&) {
+  m_base = base;
+  m_base_acceleration.setZero();
+  m_base_angular_acceleration.setZero();
+  m_gripper = drone_pose(base) * m_mount;
+  for (auto& map : m_maps) map->set_frame(m_gripper);
+  const Eigen::VectorXd commands = m_rigid.angles(t);
+  if (commands.size() != num_hinges())
+    throw InputError("grasp: the rigid gripper's angle schedule gives " +
+                     std::to_string(commands.size()) + " angles, its fingers make " +
+                     std::to_string(num_hinges()) + " hinges");
+  m_hinges->set_commands(commands);
+  Eigen::VectorXd y(m_world->num_dofs());
+  y.head(2 * num_hinges()) = HingeServoProblem::unknowns(commands);
+  y.tail<12>() = settled_object(*m_object, m_object_start);
+  require_clear_start(*m_world, y);
+  m_stepper->reset({y, Eigen::VectorXd::Zero(y.size())}, t);
+  record_world_positions(true, 0.0);
+  SolveSummary s;
+  s.status = SolveStatus::converged;
+  return s;
+}
+
+GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& base,
+                                              const std::function<Eigen::VectorXd(double)>&) {
+  GripperAdvance a;
+  const double t0 = time();
+  if (t > t0) {
+    m_base_acceleration = (base.velocity - m_base.velocity) / (t - t0);
+    m_base_angular_acceleration = (base.angular_velocity - m_base.angular_velocity) / (t - t0);
+  }
+  const Eigen::Isometry3d from = drone_pose(m_base) * m_mount, to = drone_pose(base) * m_mount;
+  while (time() < t - 1e-12) {
+    const MotionState& state = m_stepper->state();
+    const Eigen::Isometry3d start = m_gripper;
+    // The gripper's frame and the servos' commands at END; gravity in that frame and the
+    // rotational fictitious forces at the step's start, held over the step.
+    auto place = [&](double end) {
+      const double s = t > t0 ? (end - t0) / (t - t0) : 1.0;
+      m_gripper = interpolate_pose(from, to, s);
+      for (auto& map : m_maps) map->set_frame(m_gripper);
+      m_hinges->set_commands(m_rigid.angles(end));
+      const Eigen::Vector3d omega_body =
+          (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
+      const Eigen::Matrix3d body_to_gripper = m_mount.linear().transpose();
+      FrameMotion motion;
+      motion.effective_gravity =
+          m_gripper.linear().transpose() * (m_scene.gravity - m_base_acceleration);
+      motion.angular_velocity = body_to_gripper * omega_body;
+      motion.angular_acceleration = body_to_gripper * m_base_angular_acceleration;
+      motion.rotation_centre = m_mount.inverse().translation();
+      Eigen::VectorXd external = Eigen::VectorXd::Zero(state.y.size());
+      for (std::size_t f = 0; f < m_fingers.size(); ++f) {
+        const Finger& finger = m_fingers[f];
+        const Eigen::Vector2d z = hinge_state(f, state.y), zdot = hinge_state(f, state.v);
+        const Eigen::VectorXd x = finger.rest + finger.basis * z;
+        Eigen::VectorXd gravity(x.size());
+        for (Eigen::Index i = 0; i < x.size() / 3; ++i)
+          gravity.segment<3>(3 * i) = motion.effective_gravity;
+        external.segment<2>(2 * finger.hinge) +=
+            finger.basis.transpose() * (finger.mass.selfadjointView<Eigen::Lower>() * gravity) +
+            rotational_fictitious_force(finger.mass, finger.basis, x, finger.basis * zdot, motion);
+      }
+      return external;
+    };
+    auto restore = [&] {
+      m_gripper = start;
+      for (auto& map : m_maps) map->set_frame(start);
+    };
+    const FrameJumpStep r = step_with_frame_jump(
+        *m_world, *m_stepper, std::min(m_options.time_step, t - time()), place, restore);
+    if (!r.placed) {
+      a.converged = false;
+      a.failure = r.failure;
+      break;
+    }
+    record_world_positions(false, r.h);
+    ++a.steps;
+    a.substeps += r.report.substeps;
+    a.newton_iterations += r.report.iterations;
+    if (!r.report.solve.converged()) {
+      a.converged = false;
+      a.failure = r.report.solve.report();
+      break;
+    }
+  }
+  m_base = base;
+  return a;
+}
+
+void RigidHingedGripper::pin_wrench(Eigen::Vector3d& force_world,
+                                    Eigen::Vector3d& torque_body) const {
+  m_momentum.wrench(m_world->node_contact_forces(m_stepper->state().y), m_scene.gravity, m_base,
+                    force_world, torque_body);
+}
+
+Eigen::Isometry3d RigidHingedGripper::object_pose() const {
+  return affine_pose(m_world->object_coordinates(m_stepper->state().y));
+}
+
+WorldContactReport RigidHingedGripper::contact_report() const {
+  return m_world->report(m_stepper->state().y);
+}
+
+Eigen::MatrixXd RigidHingedGripper::finger_positions() const {
+  Eigen::Index total = 0;
+  for (const Finger& f : m_fingers) total += f.rest.size() / 3;
+  Eigen::MatrixXd p(total, 3);
+  Eigen::Index row = 0;
+  for (std::size_t f = 0; f < m_fingers.size(); ++f) {
+    const Eigen::VectorXd x = world_positions(f);
+    for (Eigen::Index i = 0; i < x.size() / 3; ++i) p.row(row++) = x.segment<3>(3 * i).transpose();
+  }
+  return p;
+}
+
+Eigen::VectorXd RigidHingedGripper::hinge_angles() const {
+  return HingeServoProblem::angles(m_stepper->state().y.head(2 * num_hinges()));
+}
+
+Eigen::VectorXd RigidHingedGripper::hinge_torques() const {
+  return m_hinges->torques(m_stepper->state().y.head(2 * num_hinges()));
+}
+
+}  // namespace softdrone

@@ -22,9 +22,23 @@ Eigen::Vector3d pin_centroid(const FemBody& body) {
   return c / static_cast<double>(body.pins.size());
 }
 
-// The horizontal unit direction from the gripper's axis to the finger's hinge.
-Eigen::Vector3d radial_direction(const Eigen::Vector3d& hinge) {
-  return Eigen::Vector3d(hinge.x(), hinge.y(), 0.0).normalized();
+// The unit hinge axis n of a finger, the sign such that a positive turn closes it: a designed
+// finger bends about its frame's y axis toward its palm side (finger frame: x along the finger,
+// z the palm side's normal; geometry/finger_design.hpp); a mesh without a frame turns toward the
+// gripper's axis, n = e_z x (its horizontal radial direction). Zero if there is neither.
+Eigen::Vector3d hinge_axis(const FemBody& body, const Eigen::Vector3d& hinge,
+                           const Eigen::Vector3d& centroid) {
+  Eigen::Vector3d n;
+  if (!body.frame.isApprox(Eigen::Isometry3d::Identity())) {
+    // R_y(theta) turns the finger's x toward -z, its palm side.
+    n = body.frame.linear().col(1);
+    return n.cross(body.frame.linear().col(0)).dot(body.frame.linear().col(2)) < 0.0 ? n : -n;
+  }
+  const Eigen::Vector3d radial(hinge.x(), hinge.y(), 0.0);
+  if (radial.norm() < 1e-6) return Eigen::Vector3d::Zero();
+  n = Eigen::Vector3d::UnitZ().cross(radial.normalized());
+  // Closing moves the finger's centroid toward the axis.
+  return n.cross(centroid - hinge).dot(radial) > 0.0 ? -n : n;
 }
 
 }  // namespace
@@ -58,43 +72,50 @@ RigidHingedGripper::RigidHingedGripper(const FemScene& scene, const Eigen::Isome
   if (!rigid.is_valid(&error)) throw InputError("grasp: " + error);
   if (scene.bodies.empty()) throw InputError("grasp: the gripper scene has no bodies");
   const std::size_t count = scene.bodies.size();
-  std::vector<Eigen::Vector3d> hinge(count), radial(count);
+  std::vector<Eigen::Vector3d> hinge(count), axis(count), closing(count);
   for (std::size_t b = 0; b < count; ++b) {
-    if (scene.bodies[b].pins.empty())
+    const FemBody& body = scene.bodies[b];
+    if (body.pins.empty())
       throw InputError("grasp: finger " + std::to_string(b) + " has no pins to hinge it on");
-    hinge[b] = pin_centroid(scene.bodies[b]);
-    if (Eigen::Vector2d(hinge[b].x(), hinge[b].y()).norm() < 1e-6)
+    hinge[b] = pin_centroid(body);
+    const Eigen::Vector3d centroid = body.mesh.nodes.colwise().mean().transpose();
+    axis[b] = hinge_axis(body, hinge[b], centroid);
+    if (axis[b].squaredNorm() == 0.0)
       throw InputError("grasp: finger " + std::to_string(b) +
-                       "'s pins are on the gripper's axis: no closing direction for its hinge");
-    radial[b] = radial_direction(hinge[b]);
+                       " has no frame and its pins are on the gripper's axis: no closing "
+                       "direction for its hinge");
+    // Where the finger's centroid starts to move when it closes, horizontally.
+    const Eigen::Vector3d c = axis[b].cross(centroid - hinge[b]);
+    closing[b] = Eigen::Vector3d(c.x(), c.y(), 0.0).normalized();
   }
-  // Opposing pairs share a hinge: each finger with the unpaired one most nearly opposite it.
+  // Opposing fingers share a hinge: each finger with the unpaired one that closes against it
+  // in the same plane (the horizontal closing directions opposite, the hinge axes on a line).
   m_finger_hinge.assign(count, -1);
   int hinges = 0;
   for (std::size_t b = 0; b < count; ++b) {
     if (m_finger_hinge[b] >= 0) continue;
     m_finger_hinge[b] = hinges;
     std::size_t best = count;
-    double most_opposite = -0.5;
-    for (std::size_t o = b + 1; o < count; ++o)
-      if (m_finger_hinge[o] < 0 && radial[b].dot(radial[o]) < most_opposite) {
-        most_opposite = radial[b].dot(radial[o]);
+    double best_offset = 0.25 * (hinge[b] - Eigen::Vector3d(0, 0, hinge[b].z())).norm() + 1e-9;
+    for (std::size_t o = b + 1; o < count; ++o) {
+      if (m_finger_hinge[o] >= 0 || closing[b].dot(closing[o]) > -0.9) continue;
+      const double offset = std::abs(axis[b].dot(hinge[o] - hinge[b]));
+      if (offset < best_offset) {
+        best_offset = offset;
         best = o;
       }
+    }
     if (best < count) m_finger_hinge[best] = hinges;
     ++hinges;
   }
-  // Each finger's affine map x = c + J z about its hinge's axis n (horizontal, across the
-  // radial direction, the sign closing the finger toward the axis).
+  // Each finger's affine map x = c + J z about its hinge's axis n.
   std::vector<Eigen::Matrix2d> hinge_mass(static_cast<std::size_t>(hinges),
                                           Eigen::Matrix2d::Zero());
   std::vector<const ContactNodeMap*> maps;
   for (std::size_t b = 0; b < count; ++b) {
     const FemBody& body = scene.bodies[b];
     const Eigen::Index n_nodes = body.mesh.nodes.rows();
-    Eigen::Vector3d centroid = body.mesh.nodes.colwise().mean().transpose();
-    Eigen::Vector3d n = Eigen::Vector3d::UnitZ().cross(radial[b]);
-    if (n.cross(centroid - hinge[b]).dot(radial[b]) > 0.0) n = -n;
+    const Eigen::Vector3d& n = axis[b];
     Finger f;
     f.hinge = m_finger_hinge[b];
     f.rest.resize(3 * n_nodes);

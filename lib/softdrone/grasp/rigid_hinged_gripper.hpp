@@ -2,9 +2,10 @@
 // The rigid comparator of thesis Sec. 4.1.2: "a 2-DOF rigid gripper of identical dimensions with
 // a pre-programmed open-close action executed in open loop". The soft gripper scene's fingers
 // become rigid bodies of the same outline and mass; each opposing pair turns on one hinge at the
-// palm (a hinge per pair, so four fingers make two degrees of freedom), about an axis through
-// the centroid of each finger's pinned nodes, horizontal and perpendicular to the finger's
-// radial direction, positive angles closing. A position servo with a stall torque drives each
+// palm (a hinge per pair, so four fingers make two degrees of freedom): each finger turns
+// about an axis through the centroid of its pinned nodes, a designed finger's bending axis
+// (its frame's y; a mesh without a frame: horizontal, across its radial direction), positive
+// angles closing it toward its palm side; fingers closing against each other in one plane pair. A position servo with a stall torque drives each
 // hinge along the open-loop angle schedule (dynamics/hinge_servo_problem.hpp), so a finger that
 // meets the object stops there and pushes with at most that torque rather than squeezing
 // through it. The fingers' inertia is exact (the consistent mass of their meshes through the

@@ -62,7 +62,7 @@ if(mold_cgal_sources AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 softdrone_module(grasp DEPS softdrone_dynamics softdrone_control softdrone_scene)
 softdrone_module(study DEPS softdrone_metrics softdrone_optim softdrone_ik softdrone_control
-                             softdrone_mesher)
+                             softdrone_mesher softdrone_grasp)
 
 get_property(modules GLOBAL PROPERTY SOFTDRONE_MODULES)
 add_library(softdrone INTERFACE)

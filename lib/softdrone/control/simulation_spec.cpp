@@ -80,6 +80,8 @@ void read_reference(JsonReader& ref, SimulationSpec& spec) {
     const std::filesystem::path file = ref.path("file");
     const TrajectorySpec ts = load_trajectory_spec(file);
     c.reference = trajectory_reference(solve_trajectory_spec(ts, file).trajectory);
+    spec.trajectory = ts;
+    spec.trajectory_file = file;
   } else {
     c.reference = lee2010_case1_reference();
   }
@@ -99,7 +101,8 @@ Eigen::Matrix3d read_rotation_matrix(JsonReader& init) {
 }
 
 // Needs the reference and the body read before (for "nominal").
-void read_initial(JsonReader& init, SimulationConfig& c) {
+void read_initial(JsonReader& init, SimulationSpec& spec) {
+  SimulationConfig& c = spec.config;
   c.initial.position = init.vector3_or("position", Eigen::Vector3d::Zero());
   c.initial.velocity = init.vector3_or("velocity", Eigen::Vector3d::Zero());
   c.initial.angular_velocity = init.vector3_or("angular_velocity", Eigen::Vector3d::Zero());
@@ -112,7 +115,8 @@ void read_initial(JsonReader& init, SimulationConfig& c) {
   } else if (init.has("rotation")) {
     c.initial.rotation = read_rotation_matrix(init);
   }
-  if (init.boolean_or("nominal", false)) {
+  spec.nominal_start = init.boolean_or("nominal", false);
+  if (spec.nominal_start) {
     RigidBodyParams model = c.body;
     c.initial = nominal_state(c.reference(0.0), model);
   }
@@ -229,7 +233,7 @@ SimulationSpec load_simulation_spec(const std::filesystem::path& path) {
   if (auto ctl = root.optional_object("controller")) read_controller(*ctl, c);
   JsonReader ref = root.object("reference");
   read_reference(ref, spec);
-  if (auto init = root.optional_object("initial")) read_initial(*init, c);
+  if (auto init = root.optional_object("initial")) read_initial(*init, spec);
   if (auto load = root.optional_object("load")) read_load(*load, spec);
   if (auto d = root.optional_object("disturbance")) read_disturbance(*d, c);
   if (auto t = root.optional_object("targets"))

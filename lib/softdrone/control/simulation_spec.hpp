@@ -22,11 +22,13 @@
 //     "disturbance": {"force": [..] (world, N), "torque": [..] (body, N m)},
 //     "output": {"vtu_stride": 10} }
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "softdrone/control/simulator.hpp"
 #include "softdrone/io/json_reader.hpp"
+#include "softdrone/trajectory/trajectory_spec.hpp"
 
 namespace softdrone {
 
@@ -34,6 +36,10 @@ struct SimulationSpec {
   SimulationConfig config;               // the template of every run
   std::vector<Eigen::Vector3d> targets;  // setpoint runs; empty: one run with the reference
   std::string reference_type;
+  // "trajectory" references: the trajectory as read (studies move its waypoints) and its file.
+  std::optional<TrajectorySpec> trajectory;
+  std::filesystem::path trajectory_file;
+  bool nominal_start = false;  // "initial": {"nominal": true}
   std::string load_type = "none";
   int vtu_stride = 10;
 };

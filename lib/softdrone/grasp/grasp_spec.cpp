@@ -99,6 +99,9 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
     root.fail("simulation", "the flight's load must be none (the gripper is the trial's)");
   if (!flight.targets.empty()) root.fail("simulation", "one flight, not setpoint targets");
   spec.flight = simulation_runs(flight).front();
+  spec.trajectory = flight.trajectory;
+  spec.trajectory_file = flight.trajectory_file;
+  spec.nominal_start = flight.nominal_start;
 
   JsonReader g = root.object("gripper");
   spec.gripper = load_fem_scene(g.path("scene"));

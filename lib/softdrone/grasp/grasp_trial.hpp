@@ -6,8 +6,10 @@
 // The result says what happened and why (grasp_outcome.hpp), with the history to look at.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,11 +18,17 @@
 #include "softdrone/grasp/grasp_outcome.hpp"
 #include "softdrone/grasp/rigid_hinged_gripper.hpp"
 #include "softdrone/rom/reduced_model.hpp"
+#include "softdrone/trajectory/trajectory_spec.hpp"
 
 namespace softdrone {
 
 struct GraspTrialSpec {
   SimulationConfig flight;  // drone, controller, reference, duration (its load is the gripper)
+  // The flight's min-snap reference as read, when it is one (grasp_variation.hpp moves its
+  // start and grasp waypoints), its file, and whether the flight starts on the reference.
+  std::optional<TrajectorySpec> trajectory;
+  std::filesystem::path trajectory_file;
+  bool nominal_start = false;
   FemScene gripper;
   Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();  // gripper frame in the body frame
   std::function<Eigen::VectorXd(double)> schedule;          // rest lengths; empty: the scene's

@@ -92,6 +92,8 @@ std::vector<double> fem_study_metrics(const StudySpec& spec, const StudyDesign& 
       case MetricKind::closing_tension:
         values.push_back(r.steps.back().flexor_tension);
         break;
+      default:  // the grasp model's metrics (a grasp study never asks the FEM model)
+        values.push_back(std::numeric_limits<double>::quiet_NaN());
     }
   }
   return values;

@@ -10,6 +10,7 @@
 #include "softdrone/io/units.hpp"
 #include "softdrone/metrics/kinematic_reach.hpp"
 #include "softdrone/study/fem_study_model.hpp"
+#include "softdrone/study/grasp_study_model.hpp"
 
 namespace softdrone {
 namespace {
@@ -56,10 +57,8 @@ std::vector<double> kinematic_metrics(const StudySpec& spec, const StudyDesign& 
                              ? reach_at_joint1(finger, m.angle_deg * kDeg)
                              : kNaN);
         break;
-      case MetricKind::fingertip_stiffness:
-      case MetricKind::closing_tension:
+      default:  // FEM and grasp metrics
         values.push_back(kNaN);
-        break;
     }
   }
   return values;
@@ -88,6 +87,23 @@ std::vector<double> synthetic_metrics(const StudySpec& spec, const StudyDesign& 
   }
   return values;
 }
+// A grasp trial's row: as evaluate_design's, but the sample's values vary the trial.
+Evaluation evaluate_grasp_sample(const StudySpec& spec, long long index, const Deadline& deadline) {
+  Evaluation out;
+  try {
+    out.metrics =
+        grasp_study_metrics(spec, spec.samples.at(static_cast<std::size_t>(index)), deadline);
+  } catch (const DeadlineExceeded& e) {
+    out = {RowStatus::timeout, std::string("timeout: ") + e.what(), {}};
+  } catch (const InputError& e) {
+    out = {RowStatus::infeasible, build_reason(e), {}};
+  } catch (const std::exception& e) {
+    out = {RowStatus::failed, std::string("cannot be simulated: ") + e.what(), {}};
+  }
+  if (out.status != RowStatus::ok) out.metrics.assign(spec.metrics.size(), kNaN);
+  return out;
+}
+
 }  // namespace
 
 Deadline Deadline::after(double seconds) {
@@ -121,6 +137,8 @@ Evaluation evaluate_design(const StudySpec& spec, const StudyDesign& design, lon
       case StudyModel::synthetic:
         out.metrics = synthetic_metrics(spec, design, index, deadline);
         break;
+      case StudyModel::grasp:
+        throw InputError("the grasp model evaluates samples (trial parameters), not designs");
       case StudyModel::fem: {
         FemStudyModel model;
         {
@@ -151,6 +169,7 @@ Evaluation evaluate_design(const StudySpec& spec, const StudyDesign& design, lon
 }
 
 Evaluation evaluate_sample(const StudySpec& spec, long long index, const Deadline& deadline) {
+  if (spec.model == StudyModel::grasp) return evaluate_grasp_sample(spec, index, deadline);
   StudyDesign design;
   try {
     design = apply_parameters(spec.base, spec.parameter_names(),

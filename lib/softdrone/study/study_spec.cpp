@@ -37,13 +37,31 @@ std::string angle_column(double deg) {
 
 constexpr long long kMaxSamples = 100'000'000;
 
+// The grasp model's parameters (study/grasp_study_model.hpp).
+const std::vector<std::string> kGraspParameters = {"trial",
+                                                   "start.x",
+                                                   "start.y",
+                                                   "start.z",
+                                                   "grasp_speed_m_s",
+                                                   "repeat",
+                                                   "gripper.youngs_modulus"};
+
+std::string check_grasp_parameter_name(const std::string& name) {
+  if (std::find(kGraspParameters.begin(), kGraspParameters.end(), name) != kGraspParameters.end())
+    return "";
+  std::string allowed;
+  for (const auto& n : kGraspParameters) allowed += " " + n;
+  return "unknown parameter \"" + name + "\" of the grasp model; allowed:" + allowed;
+}
+
 // One "parameters" entry: a registry name with explicit values or a range (grid levels).
 StudyParameter read_parameter(JsonReader& p, const StudySpec& spec) {
   StudyParameter param;
   param.name = p.string("name");
-  if (const std::string problem = check_parameter_name(param.name); !problem.empty()) {
-    p.fail("name", problem);
-  }
+  const std::string problem = spec.model == StudyModel::grasp
+                                  ? check_grasp_parameter_name(param.name)
+                                  : check_parameter_name(param.name);
+  if (!problem.empty()) p.fail("name", problem);
   for (const auto& other : spec.parameters) {
     if (other.name == param.name)
       p.fail("name", "parameter \"" + param.name + "\" is varied twice");
@@ -127,33 +145,39 @@ void make_samples(JsonReader& root, StudySpec& spec) {
 
 StudyMetric read_metric_name(const nlohmann::json& name, const std::string& field,
                              const StudySpec& spec) {
-  const std::vector<std::string> metric_names = {
-      "workspace_m2",      "longest_rigid_segment_m",     "tendon_force_proxy_per_m",
-      "closing_angle_deg", "fingertip_stiffness_n_per_m", "closing_tension_n"};
+  const std::vector<std::pair<std::string, MetricKind>> design_metrics = {
+      {"workspace_m2", MetricKind::workspace},
+      {"longest_rigid_segment_m", MetricKind::longest_rigid_segment},
+      {"tendon_force_proxy_per_m", MetricKind::tendon_force_proxy},
+      {"closing_angle_deg", MetricKind::closing_angle},
+      {"fingertip_stiffness_n_per_m", MetricKind::fingertip_stiffness},
+      {"closing_tension_n", MetricKind::closing_tension}};
+  const std::vector<std::pair<std::string, MetricKind>> grasp_metrics = {
+      {"success", MetricKind::grasp_success},
+      {"post_grasp_failure", MetricKind::post_grasp_failure},
+      {"outcome_code", MetricKind::grasp_outcome},
+      {"object_lift_m", MetricKind::object_lift},
+      {"max_penetration_m", MetricKind::max_penetration},
+      {"max_contact_force_n", MetricKind::max_contact_force},
+      {"min_gap_m", MetricKind::min_gap}};
+  const auto& metric_names = spec.model == StudyModel::grasp ? grasp_metrics : design_metrics;
   const std::filesystem::path& path = spec.file;
   if (!name.is_string()) throw InputError(path, field, "expected a metric name string");
   const std::string n = name.get<std::string>();
   StudyMetric m;
   m.column = n;
-  if (n == "workspace_m2")
-    m.kind = MetricKind::workspace;
-  else if (n == "longest_rigid_segment_m")
-    m.kind = MetricKind::longest_rigid_segment;
-  else if (n == "tendon_force_proxy_per_m")
-    m.kind = MetricKind::tendon_force_proxy;
-  else if (n == "closing_angle_deg")
-    m.kind = MetricKind::closing_angle;
-  else if (n == "fingertip_stiffness_n_per_m")
-    m.kind = MetricKind::fingertip_stiffness;
-  else if (n == "closing_tension_n")
-    m.kind = MetricKind::closing_tension;
-  else {
+  const auto found = std::find_if(metric_names.begin(), metric_names.end(),
+                                  [&](const auto& entry) { return entry.first == n; });
+  if (found == metric_names.end()) {
     std::string allowed;
-    for (const auto& a : metric_names) allowed += " " + a;
-    throw InputError(path, field,
-                     "unknown metric \"" + n + "\"; allowed:" + allowed +
-                         " (reach angles go into reach_at_deg)");
+    for (const auto& a : metric_names) allowed += " " + a.first;
+    throw InputError(
+        path, field,
+        "unknown metric \"" + n + "\" of the " + to_string(spec.model) +
+            " model; allowed:" + allowed +
+            (spec.model == StudyModel::grasp ? "" : " (reach angles go into reach_at_deg)"));
   }
+  m.kind = found->second;
   if ((m.kind == MetricKind::fingertip_stiffness || m.kind == MetricKind::closing_tension) &&
       spec.model == StudyModel::kinematic) {
     throw InputError(path, field, "\"" + n + "\" needs \"model\": \"fem\"");
@@ -172,6 +196,8 @@ void read_metrics(JsonReader& root, StudySpec& spec) {
     spec.metrics.push_back(read_metric_name(names[k], "metrics[" + std::to_string(k) + "]", spec));
   }
   if (root.has("reach_at_deg")) {
+    if (spec.model == StudyModel::grasp)
+      root.fail("reach_at_deg", "not a metric of the grasp model");
     for (double a : root.numbers("reach_at_deg", Range::closed(0.0, 180.0))) {
       StudyMetric m;
       m.kind = MetricKind::reach_at;
@@ -200,6 +226,22 @@ void read_model_options(JsonReader& root, StudySpec& spec) {
     fem->finish();
   }
   spec.time_limit_s = root.number_or("time_limit_s", 60.0, Range::positive());
+  if (auto grasp = root.optional_object("grasp")) {
+    if (spec.model != StudyModel::grasp) root.fail("grasp", "applies only to \"model\": \"grasp\"");
+    if (grasp->has("jitter_m")) {
+      const std::vector<double> j = grasp->numbers("jitter_m", Range::non_negative());
+      if (j.size() != 3) grasp->fail("jitter_m", "expected 3 numbers (m, per axis)");
+      for (int k = 0; k < 3; ++k)
+        spec.grasp_jitter_m[static_cast<std::size_t>(k)] = j[static_cast<std::size_t>(k)];
+    }
+    spec.grasp_seed = static_cast<std::uint64_t>(grasp->integer_or("seed", 0, 0, 2'000'000'000));
+    if (grasp->has("rom")) {
+      spec.grasp_rom = grasp->path("rom");
+      if (!std::filesystem::exists(spec.grasp_rom))
+        grasp->fail("rom", "no such reduced model file: " + spec.grasp_rom.string());
+    }
+    grasp->finish();
+  }
   if (auto syn = root.optional_object("synthetic")) {
     if (spec.model != StudyModel::synthetic)
       root.fail("synthetic", "applies only to \"model\": \"synthetic\"");
@@ -235,6 +277,27 @@ void read_summary(JsonReader& root, StudySpec& spec) {
       spec.heat_value = check_metric(*heat, "value");
       heat->finish();
     }
+    if (auto map = summary->optional_object("outcome_map")) {
+      if (spec.model != StudyModel::grasp)
+        summary->fail("outcome_map", "applies only to \"model\": \"grasp\"");
+      spec.outcome_x = check_param(*map, "x");
+      spec.outcome_y = check_param(*map, "y");
+      if (map->has("panels")) spec.outcome_panels = check_param(*map, "panels");
+      map->finish();
+    }
+    if (auto rates = summary->optional_object("rates")) {
+      if (spec.model != StudyModel::grasp)
+        summary->fail("rates", "applies only to \"model\": \"grasp\"");
+      spec.rates_x = check_param(*rates, "x");
+      if (rates->has("group")) spec.rates_group = check_param(*rates, "group");
+      rates->finish();
+    }
+    const bool has_outcome =
+        std::any_of(spec.metrics.begin(), spec.metrics.end(),
+                    [](const StudyMetric& m) { return m.kind == MetricKind::grasp_outcome; });
+    if ((!spec.outcome_x.empty() || !spec.rates_x.empty()) && !has_outcome)
+      summary->fail(spec.outcome_x.empty() ? "rates" : "outcome_map",
+                    "needs the metric \"outcome_code\"");
     if (auto pareto = summary->optional_object("pareto")) {
       spec.pareto_maximize = check_metric(*pareto, "maximize");
       spec.pareto_minimize = check_metric(*pareto, "minimize");
@@ -256,13 +319,61 @@ void read_summary(JsonReader& root, StudySpec& spec) {
   }
 }
 
+// The grasp model's trial files: "trials" (a list; the parameter "trial" indexes it) or "trial".
+void read_grasp_trials(JsonReader& root, StudySpec& spec) {
+  if (root.has("base_design")) root.fail("base_design", "the grasp model's gripper is its trials'");
+  if (root.has("trials") == root.has("trial"))
+    root.fail("trials",
+              "give exactly one of \"trial\" (a grasp trial file) and \"trials\" (a list)");
+  std::vector<std::string> names;
+  if (root.has("trial")) {
+    names.push_back(root.string("trial"));
+  } else {
+    const nlohmann::json& list = root.raw("trials");
+    if (!list.is_array() || list.empty()) root.fail("trials", "expected a list of trial files");
+    for (const auto& t : list) {
+      if (!t.is_string()) root.fail("trials", "expected a list of trial files");
+      names.push_back(t.get<std::string>());
+    }
+  }
+  for (const auto& n : names) {
+    const std::filesystem::path p = root.resolve(n);
+    if (!std::filesystem::exists(p))
+      root.fail(root.has("trial") ? "trial" : "trials", "no such trial file: " + p.string());
+    spec.grasp_trials.push_back(p);
+  }
+}
+
+// The grasp model's parameter values: trial indices into the trials, whole repeat numbers.
+void check_grasp_parameters(JsonReader& root, const StudySpec& spec) {
+  bool has_trial = false;
+  for (const StudyParameter& p : spec.parameters) {
+    const bool trial = p.name == "trial";
+    has_trial = has_trial || trial;
+    if (!trial && p.name != "repeat") continue;
+    if (p.levels.empty())
+      root.fail("parameters", "\"" + p.name + "\" takes explicit \"values\" (whole numbers)");
+    for (const double v : p.levels) {
+      const bool whole = v == std::round(v) && v >= 0.0;
+      if (!whole || (trial && v >= static_cast<double>(spec.grasp_trials.size())))
+        root.fail("parameters", "\"" + p.name + "\" value " + std::to_string(v) + " is not " +
+                                    (trial ? "an index into \"trials\" (0 to " +
+                                                 std::to_string(spec.grasp_trials.size() - 1) + ")"
+                                           : "a whole number >= 0"));
+    }
+  }
+  if (spec.grasp_trials.size() > 1 && !has_trial)
+    root.fail("parameters", "several \"trials\" need the parameter \"trial\" to pick one");
+}
+
 // The fingerprint ignores the summary options: changing a plot must not invalidate results.
 std::string fingerprint(const nlohmann::json& json, const StudySpec& spec) {
   nlohmann::json content = json;
   content.erase("summary");
   content.erase("description");
   std::uint64_t hash = fnv1a(content.dump());
-  hash = fnv1a(read_text(spec.base_design), hash);
+  if (!spec.base_design.empty()) hash = fnv1a(read_text(spec.base_design), hash);
+  for (const auto& trial : spec.grasp_trials) hash = fnv1a(read_text(trial), hash);
   std::ostringstream hex;
   hex << std::hex << std::setw(16) << std::setfill('0') << hash;
   return hex.str();
@@ -278,6 +389,8 @@ const char* to_string(StudyModel model) {
       return "fem";
     case StudyModel::synthetic:
       return "synthetic";
+    case StudyModel::grasp:
+      return "grasp";
   }
   return "?";
 }
@@ -321,16 +434,26 @@ StudySpec load_study_json(const nlohmann::json& json, const std::filesystem::pat
   spec.source_json = json.dump();
   spec.name = root.string_or("name", path.stem().string());
   (void)root.string_or("description", "");
-  spec.base_design = root.path("base_design");
-  if (!std::filesystem::exists(spec.base_design)) {
-    root.fail("base_design", "no such design file: " + spec.base_design.string());
-  }
-  spec.base.finger = load_finger_design(spec.base_design);
-  const std::string model = root.one_of_or("model", "kinematic", {"kinematic", "fem", "synthetic"});
+  const std::string model =
+      root.one_of_or("model", "kinematic", {"kinematic", "fem", "synthetic", "grasp"});
   spec.model = model == "fem"         ? StudyModel::fem
                : model == "synthetic" ? StudyModel::synthetic
+               : model == "grasp"     ? StudyModel::grasp
                                       : StudyModel::kinematic;
+  if (spec.model == StudyModel::grasp) {
+    read_grasp_trials(root, spec);
+  } else {
+    spec.base_design = root.path("base_design");
+    if (!std::filesystem::exists(spec.base_design)) {
+      root.fail("base_design", "no such design file: " + spec.base_design.string());
+    }
+    spec.base.finger = load_finger_design(spec.base_design);
+  }
 
+  if (spec.model == StudyModel::grasp && root.has("material"))
+    root.fail("material",
+              "the grasp model's gripper material is its trials' (vary "
+              "gripper.youngs_modulus)");
   if (auto material = root.optional_object("material")) {
     // The keys are the registry's material.* entries, with their bounds.
     for (const char* key : {"youngs_modulus", "poisson_ratio", "density"}) {
@@ -354,6 +477,7 @@ StudySpec load_study_json(const nlohmann::json& json, const std::filesystem::pat
   auto parameters = root.objects("parameters");
   if (parameters.empty()) root.fail("parameters", "a study needs at least one varied parameter");
   for (auto& p : parameters) spec.parameters.push_back(read_parameter(p, spec));
+  if (spec.model == StudyModel::grasp) check_grasp_parameters(root, spec);
   make_samples(root, spec);
   read_metrics(root, spec);
   read_model_options(root, spec);

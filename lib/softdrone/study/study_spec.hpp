@@ -1,6 +1,7 @@
 #pragma once
 // A design study file (JSON, strict): what to vary, how to sample it, which model evaluates a
 // design and which metrics each result row records. See docs/study.md for the format.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -16,7 +17,8 @@ enum class SamplingMethod { grid, latin_hypercube, sobol };
 enum class StudyModel {
   kinematic,  // the thesis' 1-DOF chain (Sec. 3.2.1 footnote), lib/softdrone/metrics
   fem,        // quasi-static FEM of the meshed finger
-  synthetic   // a closed-form stand-in for tests of the runner (no physics)
+  synthetic,  // a closed-form stand-in for tests of the runner (no physics)
+  grasp       // dynamic grasp trials (lib/softdrone/grasp; thesis Sec. 4.1, Figs. 4-3 to 4-5)
 };
 
 // A varied parameter: either explicit levels, or a range [min, max] (with a level count for
@@ -36,7 +38,15 @@ enum class MetricKind {
   tendon_force_proxy,     // 1 / metacarpal length (1/m): larger needs more tendon force
   closing_angle,          // joint-1 angle where the motion stops (contact or limits), deg
   fingertip_stiffness,    // FEM: fingertip force per displacement, N/m
-  closing_tension         // FEM: flexor tension needed to close the finger, N
+  closing_tension,        // FEM: flexor tension needed to close the finger, N
+  // grasp model (study/grasp_study_model.hpp)
+  grasp_success,       // 1 if the trial's outcome is success, else 0
+  post_grasp_failure,  // 1 if it is a post-grasp failure, else 0
+  grasp_outcome,       // 0 success, 1 miss, 2 knocked away, 3 post-grasp failure
+  object_lift,         // m, the object's rise at the end
+  max_penetration,     // m
+  max_contact_force,   // N
+  min_gap              // m, the closest any contact came
 };
 
 struct StudyMetric {
@@ -48,7 +58,7 @@ struct StudyMetric {
 struct StudySpec {
   std::string name;
   std::filesystem::path file;         // the study file
-  std::filesystem::path base_design;  // resolved path
+  std::filesystem::path base_design;  // resolved path (none for the grasp model)
   StudyDesign base;                   // the base design (loaded) and material
   StudyModel model = StudyModel::kinematic;
   std::vector<StudyParameter> parameters;
@@ -63,12 +73,24 @@ struct StudySpec {
   // (StudyDesign::material).
   FemReachOptions fem;
   double time_limit_s = 60.0;  // per evaluation
+  // grasp: the trial files (the parameter "trial" picks one by index; one file: no parameter
+  // needed), the random start offsets of the parameter "repeat" (uniform in +-jitter per
+  // axis, seeded by the seed and the repeat number, so every grasp speed and gripper sees the
+  // same offsets), and the fingers' reduced model for soft trials (empty: the full FEM).
+  std::vector<std::filesystem::path> grasp_trials;
+  std::array<double, 3> grasp_jitter_m{0.0, 0.0, 0.0};
+  std::uint64_t grasp_seed = 0;
+  std::filesystem::path grasp_rom;
   // synthetic model only (tests): sleep per evaluation, and samples that fail or hang.
   double synthetic_delay_s = 0.0;
   std::vector<long long> synthetic_hang;
   // Summary options: the heat map axes and value, the Pareto pair, the reference designs.
   std::string heat_x, heat_y, heat_value;
   std::string pareto_maximize, pareto_minimize;
+  // grasp: the outcome map's axes and panel parameter (one map per level; empty: one map), and
+  // the outcome rates' bar axis and group parameter (study/grasp_summary.hpp).
+  std::string outcome_x, outcome_y, outcome_panels;
+  std::string rates_x, rates_group;
   std::vector<std::filesystem::path> reference_designs;
   std::string fingerprint;  // FNV-1a hash of the study content and the base design's content
   std::string source_json;  // the study file's JSON (stored in result tables)

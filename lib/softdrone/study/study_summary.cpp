@@ -13,6 +13,7 @@
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/io/plot.hpp"
+#include "softdrone/study/grasp_summary.hpp"
 #include "softdrone/study/study_evaluator.hpp"
 #include "softdrone/study/study_spec.hpp"
 
@@ -481,10 +482,16 @@ nlohmann::json write_study_summary(const std::filesystem::path& table_file,
   report["reference_designs"] = references_json(references, table, pareto.have_pair);
 
   if (options.plots && pareto.have_pair) plot_pareto(table, pareto, references, names, out_dir);
+  // A grasp study's heat map only when asked for (its defaults are the design metrics').
+  const bool grasp = spec && spec->model == StudyModel::grasp;
+  const bool heat_asked = !options.heat_value.empty() || (spec && !spec->heat_value.empty());
   if (options.plots && !names.heat_x.empty() && !names.heat_y.empty() &&
-      names.heat_x != names.heat_y) {
+      names.heat_x != names.heat_y && (!grasp || heat_asked)) {
     report["heat_map"] = plot_heat_map(table, references, names, out_dir);
   }
+
+  if (spec && spec->model == StudyModel::grasp)
+    report.update(write_grasp_summaries(table, *spec, out_dir, options.plots));
 
   write_text_atomically(out_dir / "summary.md",
                         summary_markdown(table, tally, references, pareto, names));

@@ -1,0 +1,131 @@
+// The grasp model of studies on a small two-box-finger gripper: the study file's checks, and a
+// grid of rigid-gripper trials over the start and the grasp speed, run and summarised (outcome
+// map and rates with one entry per trial).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/study/study_runner.hpp"
+#include "softdrone/study/study_spec.hpp"
+#include "softdrone/study/study_summary.hpp"
+#include "support/temp_dir.hpp"
+
+namespace softdrone {
+namespace {
+
+void write(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+// Two box fingers (inner faces 2 cm from the axis) flying a min-snap pass over a small sphere;
+// the rigid comparator closes by 25 degrees around the grasp time.
+void write_trial(const std::filesystem::path& dir) {
+  write(dir / "scene.json", R"({
+    "mesh": {"box": [0.02, 0.02, 0.1], "cells": [1, 1, 3],
+             "copies": [{"center": [0.03, 0, -0.05]}, {"center": [-0.03, 0, -0.05], "yaw_deg": 180}]},
+    "material": {"youngs_modulus": 1e5, "poisson_ratio": 0.3, "density": 500},
+    "pins": {"box": [[-1, -1, -1e-9], [1, 1, 1]]}, "pin_stiffness": 1e5})");
+  write(dir / "path.json", R"({"waypoints": [
+    {"t": 0.0, "p": [-0.2, 0, 0.3]},
+    {"t": 0.6, "p": [0, 0, 0.118], "v": [0.3, 0, 0]},
+    {"t": 1.0, "p": [0.12, 0, 0.25]}]})");
+  write(dir / "flight.json", R"({"duration": 1.0, "time_step": 0.001, "control_rate_hz": 100,
+    "body": {"mass": 1.0}, "reference": {"type": "trajectory", "file": "path.json"},
+    "initial": {"nominal": true}})");
+  write(dir / "rigid.json", R"({"simulation": "flight.json",
+    "gripper": {"scene": "scene.json",
+                "rigid": {"times": [0, 0.5, 0.7], "angles_deg": [[0], [0], [25]], "max_torque": 0.2}},
+    "object": {"shape": "sphere", "dimensions": [0.012], "mass": 0.02, "position": [0, 0, 0.0125]},
+    "dynamics": {"time_step": 0.01}})");
+}
+
+std::string study_json(const std::string& extra) {
+  return R"({"name": "grasp_grid", "model": "grasp", "trials": ["rigid.json"],
+    "parameters": [{"name": "start.x", "values": [-0.25, -0.15]},
+                   {"name": "grasp_speed_m_s", "values": [0.2, 0.4]}],
+    "sampling": {"method": "grid"},
+    "metrics": ["success", "outcome_code", "object_lift_m", "max_penetration_m"],
+    "time_limit_s": 120)" +
+         extra + "}";
+}
+
+TEST(GraspStudy, StudyFilesAreCheckedAgainstTheGraspModel) {
+  const test::TempDir dir("softdrone_grasp_study_spec");
+  write_trial(dir.path());
+  auto refused = [&](const std::string& json, const std::string& needle) {
+    write(dir / "study.json", json);
+    try {
+      (void)load_study(dir / "study.json");
+      ADD_FAILURE() << "accepted: " << json;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  write(dir / "study.json", study_json(""));
+  EXPECT_EQ(load_study(dir / "study.json").sample_count, 4);
+  refused(
+      R"({"model": "grasp", "trials": ["rigid.json"], "parameters": [{"name": "length_m", "values": [0.2]}],
+              "sampling": {"method": "grid"}, "metrics": ["success"]})",
+      "unknown parameter \"length_m\" of the grasp model");
+  refused(
+      R"({"model": "grasp", "trials": ["rigid.json"], "parameters": [{"name": "trial", "values": [1]}],
+              "sampling": {"method": "grid"}, "metrics": ["success"]})",
+      "not an index into \"trials\"");
+  refused(
+      R"({"model": "grasp", "trials": ["rigid.json", "rigid.json"], "parameters": [{"name": "repeat", "values": [0, 1]}],
+              "sampling": {"method": "grid"}, "metrics": ["success"]})",
+      "need the parameter \"trial\"");
+  refused(
+      R"({"model": "grasp", "trials": ["missing.json"], "parameters": [{"name": "repeat", "values": [0]}],
+              "sampling": {"method": "grid"}, "metrics": ["success"]})",
+      "no such trial file");
+  refused(
+      R"({"model": "grasp", "trial": "rigid.json", "parameters": [{"name": "repeat", "values": [0]}],
+              "sampling": {"method": "grid"}, "metrics": ["workspace_m2"]})",
+      "unknown metric \"workspace_m2\" of the grasp model");
+  refused(
+      R"({"model": "grasp", "trial": "rigid.json", "parameters": [{"name": "grasp_speed_m_s", "values": [0.2]}],
+              "sampling": {"method": "grid"}, "metrics": ["success"],
+              "summary": {"rates": {"x": "grasp_speed_m_s"}}})",
+      "needs the metric \"outcome_code\"");
+}
+
+TEST(GraspStudy, AGridOfRigidTrialsRunsAndIsSummarised) {
+  const test::TempDir dir("softdrone_grasp_study_run");
+  write_trial(dir.path());
+  write(dir / "study.json",
+        study_json(R"(, "summary": {"outcome_map": {"x": "start.x", "y": "grasp_speed_m_s"},
+                                     "rates": {"x": "grasp_speed_m_s"}})"));
+  const StudySpec spec = load_study(dir / "study.json");
+  StudyRunOptions options;
+  options.progress = false;
+  options.threads = 1;
+  const StudyRunSummary s = run_study(spec, dir / "table.h5", options);
+  ASSERT_TRUE(s.complete);
+  EXPECT_EQ(s.ok, 4) << "failed " << s.failed << ", infeasible " << s.infeasible;
+  const StudyTable table = read_study_table(dir / "table.h5");
+  ASSERT_EQ(table.rows.size(), 4u);
+  for (const StudyRow& r : table.rows) {
+    ASSERT_EQ(r.status, RowStatus::ok) << r.reason;
+    const double success = r.values[2], code = r.values[3];
+    EXPECT_TRUE(code == 0 || code == 1 || code == 2 || code == 3) << code;
+    EXPECT_EQ(success, code == 0 ? 1.0 : 0.0);
+    EXPECT_EQ(r.values[5], 0.0);  // no penetration
+  }
+  StudySummaryOptions summary;
+  summary.plots = false;
+  const nlohmann::json report = write_study_summary(dir / "table.h5", dir / "summary", summary);
+  ASSERT_TRUE(report.contains("rates")) << report.dump(2);
+  const nlohmann::json& rates = report["rates"]["groups"][0]["rates"];
+  ASSERT_EQ(rates.size(), 2u);
+  for (const auto& r : rates) EXPECT_EQ(r["trials"], 2);
+  ASSERT_EQ(report["outcome_map"]["maps"].size(), 1u);
+  EXPECT_EQ(report["outcome_map"]["maps"][0]["cells"], 4);
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary" / "outcome_map.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary" / "rates.csv"));
+}
+
+}  // namespace
+}  // namespace softdrone

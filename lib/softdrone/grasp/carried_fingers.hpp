@@ -32,8 +32,10 @@ FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& step
 
 // The base holds each finger against gravity, contact and its own inertia: the reaction on the
 // base is sum_i (w_i g + f_contact,i - (M a)_i) over the finger's nodes, a the second difference
-// of their world positions over the last two steps (zero before two), and its moment about the
-// drone's centre likewise. (The springs of reconstructed pin nodes would not do: with stiff pins
+// of their world positions over the last two recorded intervals (zero before two; the grippers
+// record once per control tick, as the base's velocity changes at the ticks and a second
+// difference over split steps of a few microseconds would turn that change into a spike), and
+// its moment about the drone's centre likewise. (The springs of reconstructed pin nodes would not do: with stiff pins
 // a small error of a reduced basis there is a large force.)
 class FingerMomentumBalance {
  public:
@@ -41,7 +43,7 @@ class FingerMomentumBalance {
   // CONTACT_NODES its nodes in the contact map, whose rows follow the fingers' order.
   void add_finger(Eigen::SparseMatrix<double> mass_lower, Eigen::VectorXd node_masses,
                   std::vector<int> contact_nodes);
-  // Pushes each finger's world positions (3N) after a step of H (RESET: the only ones, at rest).
+  // Pushes each finger's world positions (3N) after an interval H (RESET: the only ones, at rest).
   void record(const std::vector<Eigen::VectorXd>& world_positions, bool reset, double h);
   // CONTACT: WorldContactProblem::node_contact_forces; GRAVITY (world); BASE: the drone now.
   void wrench(const Eigen::MatrixXd& contact, const Eigen::Vector3d& gravity,

@@ -168,10 +168,8 @@ GripperAdvance ReducedDynamicGripper::advance_to(
     if (!r.placed) {
       a.converged = false;
       a.failure = r.failure;
-      m_base = base;
-      return a;
+      break;
     }
-    record_world_positions(false, r.h);
     ++a.steps;
     a.substeps += r.report.substeps;
     a.newton_iterations += r.report.iterations;
@@ -181,6 +179,9 @@ GripperAdvance ReducedDynamicGripper::advance_to(
       break;
     }
   }
+  // The inertial reaction from the motion over whole ticks: split steps are too short for a
+  // second difference of a base whose velocity changes at the ticks.
+  if (time() > t0) record_world_positions(false, time() - t0);
   m_base = base;
   return a;
 }

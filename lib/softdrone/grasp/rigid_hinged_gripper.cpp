@@ -281,7 +281,6 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
       a.failure = r.failure;
       break;
     }
-    record_world_positions(false, r.h);
     ++a.steps;
     a.substeps += r.report.substeps;
     a.newton_iterations += r.report.iterations;
@@ -291,6 +290,9 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
       break;
     }
   }
+  // The inertial reaction from the motion over whole ticks: split steps are too short for a
+  // second difference of a base whose velocity changes at the ticks.
+  if (time() > t0) record_world_positions(false, time() - t0);
   m_base = base;
   return a;
 }

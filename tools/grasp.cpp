@@ -172,7 +172,10 @@ nlohmann::json summary_json(const GraspTrialResult& r, const std::filesystem::pa
   nlohmann::json j;
   j["outcome"] = to_string(r.verdict.outcome);
   j["reason"] = r.verdict.reason;
-  j["status"] = r.cancelled ? "cancelled" : r.gripper_converged ? "completed" : "gripper_failed";
+  j["status"] = r.cancelled           ? "cancelled"
+                : r.jammed            ? "jammed"
+                : r.gripper_converged ? "completed"
+                                      : "gripper_failed";
   j["object_lift_m"] = r.object_lift_m;
   j["max_object_lift_m"] = r.observations.max_lift;
   j["max_penetration_m"] = r.max_penetration_m;
@@ -189,7 +192,7 @@ nlohmann::json summary_json(const GraspTrialResult& r, const std::filesystem::pa
   j["newton_iterations"] = r.newton_iterations;
   j["time_s"] = r.wall_seconds;
   j["simulated_s"] = r.flight.time.empty() ? 0.0 : r.flight.time.back();
-  if (!r.gripper_converged) j["gripper_failure"] = r.gripper_failure;
+  if (!r.gripper_converged || r.jammed) j["gripper_failure"] = r.gripper_failure;
   j["files"] = {{"summary", (dir / "grasp.json").string()},
                 {"history", (dir / "history.h5").string()},
                 {"fingers_pvd", (dir / "fingers.pvd").string()},

@@ -53,7 +53,12 @@ struct DynamicGripperOptions {
 struct GripperAdvance {
   int steps = 0, substeps = 0, newton_iterations = 0;
   bool converged = true;  // false: a step failed even halved; the state stops there
-  std::string failure;    // the failed step's SolveSummary::report()
+  // With converged false: not a solver failure but fingers carried in rigid frames (the reduced
+  // or the rigid gripper) that the drone's motion presses into the object or the ground, an
+  // impact they cannot absorb (a crash of the gripper; the state stops there).
+  bool jammed = false;
+  double jam_time = 0.0;
+  std::string failure;  // the failed step's SolveSummary::report(), or what jammed
 };
 
 // A gripper in time on the drone, whatever its fingers' model (full FEM: DynamicGripper;

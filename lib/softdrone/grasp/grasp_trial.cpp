@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "softdrone/grasp/reduced_dynamic_gripper.hpp"
@@ -76,7 +77,9 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
     result.newton_iterations += a.newton_iterations;
     if (!a.converged) {
       state->failed = true;
-      result.gripper_converged = false;
+      result.jammed = a.jammed;
+      result.jam_time = a.jam_time;
+      result.gripper_converged = a.jammed;
       result.gripper_failure = a.failure;
     }
     const WorldContactReport c = gripper.contact_report();
@@ -128,11 +131,20 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   seen.end_contacts = end.object_contacts;
   const Eigen::Vector3d in_gripper = (drone_pose(drone) * spec.mount).inverse() * seen.end;
   seen.end_axis_distance = in_gripper.head<2>().norm();
-  seen.drone_stable = result.flight.status == SimulationStatus::ok && result.gripper_converged &&
+  seen.drone_stable = result.flight.status == SimulationStatus::ok && !state->failed &&
                       result.flight.final_position_error < spec.criteria.stable_error_m;
   result.verdict = classify_grasp(seen, spec.criteria);
   if (!result.gripper_converged)
     result.verdict.reason = "the gripper's time step failed: " + result.gripper_failure;
+  if (result.jammed) {
+    char when[32];
+    std::snprintf(when, sizeof when, "%.3f", result.jam_time);
+    result.verdict.reason = std::string(to_string(result.verdict.outcome)) + ": at t = " + when +
+                            " s the drone pressed a finger into the " +
+                            (seen.touched ? "object or the ground" : "ground") +
+                            ", an impact the carried fingers cannot absorb (" +
+                            result.gripper_failure + ")";
+  }
   if (result.cancelled) result.verdict.reason = "cancelled";
   result.object_lift_m = seen.end.z() - seen.start.z();
   result.max_penetration_m = std::max(0.0, -result.min_gap_m);

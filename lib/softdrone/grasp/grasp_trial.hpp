@@ -63,6 +63,10 @@ struct GraspTrialResult {
   int steps = 0, newton_iterations = 0;
   double wall_seconds = 0.0;
   bool gripper_converged = true;  // false: a step failed; the flight stopped there
+  // The fingers jammed (GripperAdvance::jammed): a physical end, classified (the drone's motion
+  // was blocked: unstable), not a solver failure; gripper_converged stays true.
+  bool jammed = false;
+  double jam_time = 0.0;
   std::string gripper_failure;
   bool cancelled = false;
   bool reduced = false;  // the fingers ran on their reduced model

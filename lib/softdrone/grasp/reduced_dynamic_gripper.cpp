@@ -167,6 +167,8 @@ GripperAdvance ReducedDynamicGripper::advance_to(
                              [&] { restore(start_frames); });
     if (!r.placed) {
       a.converged = false;
+      a.jammed = true;
+      a.jam_time = time();
       a.failure = r.failure;
       break;
     }

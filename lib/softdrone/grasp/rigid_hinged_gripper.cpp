@@ -278,6 +278,8 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
         *m_world, *m_stepper, std::min(m_options.time_step, t - time()), place, restore);
     if (!r.placed) {
       a.converged = false;
+      a.jammed = true;
+      a.jam_time = time();
       a.failure = r.failure;
       break;
     }

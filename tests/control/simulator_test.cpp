@@ -88,6 +88,33 @@ TEST(Simulator, EnforcedRotorLimitsStillConvergeOnASmallStep) {
   }
 }
 
+// A contact kick (10 N sideways for one control tick, 0.1 N s) reaches the measured acceleration
+// the controller differentiates its commanded force with (geometric_controller.hpp). Unfiltered,
+// the desired attitude's derivatives spike and the torque command flips the drone (it ends
+// metres away); low-pass filtered at 2 Hz the same kick is shrugged off (a constant load still
+// passes the filter).
+TEST(Simulator, FilteredMeasuredAccelerationRidesOutAKick) {
+  auto run = [](double filter_hz) {
+    SimulationConfig cfg;
+    cfg.reference = setpoint_reference(Eigen::Vector3d::Zero());
+    cfg.duration = 2.0;
+    cfg.initial = nominal_state(cfg.reference(0.0), cfg.body);
+    cfg.acceleration_filter_hz = filter_hz;
+    cfg.load.wrench = [](const LoadInput& in) {
+      LoadWrench w;
+      if (in.t >= 0.5 - 1e-9 && in.t < 0.51 - 1e-9) w.force = Eigen::Vector3d(10.0, 0.0, 0.0);
+      return w;
+    };
+    return simulate(cfg);
+  };
+  const SimulationResult raw = run(0.0), filtered = run(2.0);
+  EXPECT_GT(raw.max_position_error, 1.0);
+  ASSERT_EQ(filtered.status, SimulationStatus::ok);
+  EXPECT_LT(filtered.max_position_error, 0.05);
+  EXPECT_LT(filtered.final_position_error, 0.01);
+  EXPECT_LT(filtered.rotor_forces.maxCoeff(), 0.5 * raw.rotor_forces.maxCoeff());
+}
+
 TEST(Simulator, RejectsBadConfigurations) {
   SimulationConfig cfg;
   EXPECT_THROW(simulate(cfg), InputError);  // no reference

@@ -61,6 +61,8 @@ void read_controller(JsonReader& ctl, SimulationConfig& c) {
   c.gains.k_omega = ctl.number_or("k_omega", c.gains.k_omega, Range::non_negative());
   c.gains.scale_with_mass = ctl.boolean_or("scale_with_mass", true);
   c.controller_knows_load = ctl.boolean_or("knows_load", true);
+  c.acceleration_filter_hz =
+      ctl.number_or("acceleration_filter_hz", c.acceleration_filter_hz, Range::non_negative());
   c.adaptive.gamma_f = ctl.number_or("gamma_f", c.adaptive.gamma_f, Range::non_negative());
   c.adaptive.gamma_tau = ctl.number_or("gamma_tau", c.adaptive.gamma_tau, Range::non_negative());
   c.adaptive.c_f = ctl.number_or("c_f", c.adaptive.c_f, Range::non_negative());

@@ -220,7 +220,21 @@ class ClosedLoop {
   SimulationResult m_res;
   Eigen::Index m_rows = 0;
   Eigen::Vector3d m_accel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d m_filtered_accel = Eigen::Vector3d::Zero();  // what the controller sees
+  bool m_filter_started = false;
+  // Feeds m_accel (after a period of length DT) through the low-pass filter.
+  void filter_acceleration(double dt);
 };
+
+void ClosedLoop::filter_acceleration(double dt) {
+  if (!(m_cfg.acceleration_filter_hz > 0.0) || !m_filter_started) {
+    m_filtered_accel = m_accel;
+    m_filter_started = true;
+    return;
+  }
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * m_cfg.acceleration_filter_hz * dt);
+  m_filtered_accel += alpha * (m_accel - m_filtered_accel);
+}
 
 ControlOutput ClosedLoop::control(const RigidBodyState& s, const FlatReference& ref,
                                   const std::optional<Eigen::Vector3d>& accel) const {
@@ -299,6 +313,7 @@ void ClosedLoop::advance(double t, RigidBodyState& s, const BodyInputs& u) {
     for (int i = 0; i < m_steps.substeps; ++i) s = rk4_step(m_plant, s, u, m_steps.h);
     m_accel = rigid_body_rate(m_plant, s, u).acceleration;
   }
+  filter_acceleration(m_steps.period);
 }
 
 SimulationResult ClosedLoop::run() {
@@ -309,7 +324,8 @@ SimulationResult ClosedLoop::run() {
     const FlatReference ref = m_cfg.reference(t);
     const ControlOutput out = control(
         s, ref,
-        k == 0 || m_steps.continuous ? std::nullopt : std::optional<Eigen::Vector3d>(m_accel));
+        k == 0 || m_steps.continuous ? std::nullopt
+                                     : std::optional<Eigen::Vector3d>(m_filtered_accel));
     const RotorCommand cmd = allocate_rotors(m_cfg.rotors, out.thrust, out.torque);
     record(t, s, ref, out, cmd);
     if (!std::isfinite(out.e_p.norm()) || out.e_p.norm() > m_cfg.divergence_limit) {

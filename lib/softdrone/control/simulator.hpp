@@ -71,6 +71,10 @@ struct SimulationConfig {
   GeometricGains gains;
   AdaptiveGains adaptive;
   bool controller_knows_load = true;  // the thesis' m in (2.17)-(2.19) is base plus gripper
+  // The measured acceleration the controller differentiates its commanded force with, low-pass
+  // filtered at this cut-off (first order, Hz; 0: unfiltered). Contact impulses reach the
+  // measurement unfiltered and, through the desired attitude's derivatives, the torque command.
+  double acceleration_filter_hz = 0.0;
   double control_rate_hz = 100.0;     // 0: control evaluated inside every RK4 stage
   double time_step = 0.001;           // integration step (s); a divisor of the control period
   double duration = 5.0;              // s

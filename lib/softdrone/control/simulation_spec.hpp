@@ -7,7 +7,7 @@
 //     "controller": {"type": "geometric" | "adaptive" | "feedforward", "k_p": 16, "k_v": 5.6,
 //                    "k_r": 8.81, "k_omega": 2.54, "scale_with_mass": true, "knows_load": true,
 //                    "gamma_f": 10, "gamma_tau": 10, "c_f": 2, "c_tau": 2,
-//                    "bound_f": 20, "bound_tau": 2},
+//                    "bound_f": 20, "bound_tau": 2, "acceleration_filter_hz": 0},
 //     "reference": {"type": "setpoint", "position": [x, y, z], "yaw": 0}
 //                | {"type": "trajectory", "file": "trajectory.json"}   // a trajectory spec
 //                | {"type": "lee2010_case1"},

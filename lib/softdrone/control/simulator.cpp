@@ -322,10 +322,10 @@ SimulationResult ClosedLoop::run() {
   for (long k = 0; k <= m_steps.ticks; ++k) {
     const double t = static_cast<double>(k) * m_steps.period;
     const FlatReference ref = m_cfg.reference(t);
-    const ControlOutput out = control(
-        s, ref,
-        k == 0 || m_steps.continuous ? std::nullopt
-                                     : std::optional<Eigen::Vector3d>(m_filtered_accel));
+    const ControlOutput out =
+        control(s, ref,
+                k == 0 || m_steps.continuous ? std::nullopt
+                                             : std::optional<Eigen::Vector3d>(m_filtered_accel));
     const RotorCommand cmd = allocate_rotors(m_cfg.rotors, out.thrust, out.torque);
     record(t, s, ref, out, cmd);
     if (!std::isfinite(out.e_p.norm()) || out.e_p.norm() > m_cfg.divergence_limit) {

@@ -75,9 +75,9 @@ struct SimulationConfig {
   // filtered at this cut-off (first order, Hz; 0: unfiltered). Contact impulses reach the
   // measurement unfiltered and, through the desired attitude's derivatives, the torque command.
   double acceleration_filter_hz = 0.0;
-  double control_rate_hz = 100.0;     // 0: control evaluated inside every RK4 stage
-  double time_step = 0.001;           // integration step (s); a divisor of the control period
-  double duration = 5.0;              // s
+  double control_rate_hz = 100.0;  // 0: control evaluated inside every RK4 stage
+  double time_step = 0.001;        // integration step (s); a divisor of the control period
+  double duration = 5.0;           // s
   RigidBodyState initial;
   Eigen::Vector3d disturbance_force = Eigen::Vector3d::Zero();   // constant, world (N)
   Eigen::Vector3d disturbance_torque = Eigen::Vector3d::Zero();  // constant, body (N m)

@@ -34,6 +34,25 @@ FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& step
   return s;
 }
 
+bool account_frame_jump_step(const FrameJumpStep& r, double now, GripperAdvance& a) {
+  if (!r.placed) {
+    a.converged = false;
+    a.jammed = true;
+    a.jam_time = now;
+    a.failure = r.failure;
+    return false;
+  }
+  ++a.steps;
+  a.substeps += r.report.substeps;
+  a.newton_iterations += r.report.iterations;
+  if (!r.report.solve.converged()) {
+    a.converged = false;
+    a.failure = r.report.solve.report();
+    return false;
+  }
+  return true;
+}
+
 void FingerMomentumBalance::add_finger(Eigen::SparseMatrix<double> mass_lower,
                                        Eigen::VectorXd node_masses,
                                        std::vector<int> contact_nodes) {

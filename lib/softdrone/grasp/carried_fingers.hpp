@@ -12,6 +12,7 @@
 #include "softdrone/control/quadrotor_dynamics.hpp"
 #include "softdrone/dynamics/time_stepper.hpp"
 #include "softdrone/dynamics/world_contact_problem.hpp"
+#include "softdrone/grasp/dynamic_gripper.hpp"
 
 namespace softdrone {
 
@@ -30,13 +31,17 @@ FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& step
                                    const std::function<Eigen::VectorXd(double end)>& place,
                                    const std::function<void()>& restore);
 
+// Adds step R (ended at time NOW) to A: false (A not converged, jammed or with the solver's
+// report) if the advance must stop there.
+bool account_frame_jump_step(const FrameJumpStep& r, double now, GripperAdvance& a);
+
 // The base holds each finger against gravity, contact and its own inertia: the reaction on the
 // base is sum_i (w_i g + f_contact,i - (M a)_i) over the finger's nodes, a the second difference
 // of their world positions over the last two recorded intervals (zero before two; the grippers
 // record once per control tick, as the base's velocity changes at the ticks and a second
 // difference over split steps of a few microseconds would turn that change into a spike), and
-// its moment about the drone's centre likewise. (The springs of reconstructed pin nodes would not do: with stiff pins
-// a small error of a reduced basis there is a large force.)
+// its moment about the drone's centre likewise. (The springs of reconstructed pin nodes would not
+// do: with stiff pins a small error of a reduced basis there is a large force.)
 class FingerMomentumBalance {
  public:
   // A finger: MASS_LOWER its consistent mass (3N, lower), NODE_MASSES its gravity weights (N),

@@ -62,6 +62,23 @@ bool DynamicGripperOptions::is_valid(std::string* error) const {
   return integration.is_valid(error);
 }
 
+GripperWorld make_gripper_world(const NewtonProblem& fingers, const ContactNodeMap& nodes,
+                                const FemScene& scene, double fingers_mass,
+                                const AffineBody& object, const Eigen::Isometry3d& object_pose,
+                                const DynamicGripperOptions& options) {
+  GripperWorld w;
+  w.object =
+      std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
+  w.object->set_gravity(scene.gravity);
+  if (!w.object->admissible(affine_coordinates(object_pose)))
+    throw InputError("grasp: the object starts in or below the ground");
+  w.world = std::make_unique<WorldContactProblem>(fingers, nodes, *w.object, options.finger_object,
+                                                  options.finger_ground, options.ground_height);
+  w.newton = scene.solver;
+  w.newton.force_floor = std::max(w.newton.force_floor, 9.81 * std::max(fingers_mass, object.mass));
+  return w;
+}
+
 DynamicGripper::DynamicGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
                                const AffineBody& object, const Eigen::Isometry3d& object_pose,
                                const DynamicGripperOptions& options)
@@ -96,16 +113,11 @@ DynamicGripper::DynamicGripper(const FemScene& scene, const Eigen::Isometry3d& m
   }
   Eigen::SparseMatrix<double> finger_mass(m_offsets.back(), m_offsets.back());
   finger_mass.setFromTriplets(mass_entries.begin(), mass_entries.end());
-  m_object =
-      std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
-  m_object->set_gravity(scene.gravity);
-  if (!m_object->admissible(affine_coordinates(object_pose)))
-    throw InputError("grasp: the object starts in or below the ground");
-  m_world =
-      std::make_unique<WorldContactProblem>(*m_fingers, *m_nodes, *m_object, options.finger_object,
-                                            options.finger_ground, options.ground_height);
-  NewtonOptions newton = scene.solver;
-  newton.force_floor = std::max(newton.force_floor, 9.81 * std::max(m_fingers_mass, object.mass));
+  GripperWorld w =
+      make_gripper_world(*m_fingers, *m_nodes, scene, m_fingers_mass, object, object_pose, options);
+  m_object = std::move(w.object);
+  m_world = std::move(w.world);
+  const NewtonOptions& newton = w.newton;
   m_stepper = std::make_unique<TimeStepper>(*m_world, m_world->mass_lower(finger_mass),
                                             options.integration, newton);
   // Rayleigh damping of the fingers only (none of the object's flight).

@@ -39,6 +39,22 @@ Vector12d settled_object(RigidObjectProblem& object, const Eigen::Isometry3d& po
 // ground.
 void require_clear_start(const WorldContactProblem& world, const Eigen::VectorXd& y);
 
+struct DynamicGripperOptions;
+
+// What every gripper in time sets up around its fingers: the object on the ground, the contact
+// problem of the fingers' contact NODES with it and the ground, and the Newton options of the
+// steps (SCENE's, the force floor at the heavier of the fingers' and the object's weight).
+// FINGERS and NODES must outlive it. InputError if the object starts in or below the ground.
+struct GripperWorld {
+  std::unique_ptr<RigidObjectProblem> object;
+  std::unique_ptr<WorldContactProblem> world;  // on *object
+  NewtonOptions newton;
+};
+GripperWorld make_gripper_world(const NewtonProblem& fingers, const ContactNodeMap& nodes,
+                                const FemScene& scene, double fingers_mass,
+                                const AffineBody& object, const Eigen::Isometry3d& object_pose,
+                                const DynamicGripperOptions& options);
+
 struct DynamicGripperOptions {
   double time_step = 0.005;  // s (thesis: 0.01 pre-prototype, 0.005 post-prototype)
   TimeIntegrationOptions integration;

@@ -50,16 +50,11 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
   m_nodes = std::make_unique<CombinedNodeMap>(maps);
   Eigen::SparseMatrix<double> soft_mass(offset, offset);
   soft_mass.setFromTriplets(mass_entries.begin(), mass_entries.end());
-  m_object =
-      std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
-  m_object->set_gravity(scene.gravity);
-  if (!m_object->admissible(affine_coordinates(object_pose)))
-    throw InputError("grasp: the object starts in or below the ground");
-  m_world =
-      std::make_unique<WorldContactProblem>(*m_soft, *m_nodes, *m_object, options.finger_object,
-                                            options.finger_ground, options.ground_height);
-  NewtonOptions newton = scene.solver;
-  newton.force_floor = std::max(newton.force_floor, 9.81 * std::max(m_fingers_mass, object.mass));
+  GripperWorld w =
+      make_gripper_world(*m_soft, *m_nodes, scene, m_fingers_mass, object, object_pose, options);
+  m_object = std::move(w.object);
+  m_world = std::move(w.world);
+  NewtonOptions newton = w.newton;
   newton.reuse_factorization = false;  // small dense systems: a factor per iteration is cheap
   m_stepper =
       std::make_unique<TimeStepper>(*m_world, m_world->mass_lower(soft_mass), options.integration,
@@ -165,21 +160,7 @@ GripperAdvance ReducedDynamicGripper::advance_to(
     const FrameJumpStep r =
         step_with_frame_jump(*m_world, *m_stepper, std::min(m_options.time_step, t - time()), place,
                              [&] { restore(start_frames); });
-    if (!r.placed) {
-      a.converged = false;
-      a.jammed = true;
-      a.jam_time = time();
-      a.failure = r.failure;
-      break;
-    }
-    ++a.steps;
-    a.substeps += r.report.substeps;
-    a.newton_iterations += r.report.iterations;
-    if (!r.report.solve.converged()) {
-      a.converged = false;
-      a.failure = r.report.solve.report();
-      break;
-    }
+    if (!account_frame_jump_step(r, time(), a)) break;
   }
   // The inertial reaction from the motion over whole ticks: split steps are too short for a
   // second difference of a base whose velocity changes at the ticks.

@@ -162,18 +162,13 @@ RigidHingedGripper::RigidHingedGripper(const FemScene& scene, const Eigen::Isome
   }
   m_hinges =
       std::make_unique<HingeServoProblem>(m_servos, kOrthogonalityPerServoStiffness * stiffest);
-  m_object =
-      std::make_unique<RigidObjectProblem>(object, options.object_ground, options.ground_height);
-  m_object->set_gravity(scene.gravity);
-  if (!m_object->admissible(affine_coordinates(object_pose)))
-    throw InputError("grasp: the object starts in or below the ground");
-  m_world =
-      std::make_unique<WorldContactProblem>(*m_hinges, *m_nodes, *m_object, options.finger_object,
-                                            options.finger_ground, options.ground_height);
+  GripperWorld w =
+      make_gripper_world(*m_hinges, *m_nodes, scene, m_fingers_mass, object, object_pose, options);
+  m_object = std::move(w.object);
+  m_world = std::move(w.world);
   Eigen::SparseMatrix<double> hinge_mass_lower(2 * hinges, 2 * hinges);
   hinge_mass_lower.setFromTriplets(mass_entries.begin(), mass_entries.end());
-  NewtonOptions newton = scene.solver;
-  newton.force_floor = std::max(newton.force_floor, 9.81 * std::max(m_fingers_mass, object.mass));
+  NewtonOptions newton = w.newton;
   newton.reuse_factorization = false;
   // The servos' damping is the Rayleigh mass term with alpha = 1 on a scaled damping mass.
   TimeIntegrationOptions integration = options.integration;
@@ -276,21 +271,7 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
     };
     const FrameJumpStep r = step_with_frame_jump(
         *m_world, *m_stepper, std::min(m_options.time_step, t - time()), place, restore);
-    if (!r.placed) {
-      a.converged = false;
-      a.jammed = true;
-      a.jam_time = time();
-      a.failure = r.failure;
-      break;
-    }
-    ++a.steps;
-    a.substeps += r.report.substeps;
-    a.newton_iterations += r.report.iterations;
-    if (!r.report.solve.converged()) {
-      a.converged = false;
-      a.failure = r.report.solve.report();
-      break;
-    }
+    if (!account_frame_jump_step(r, time(), a)) break;
   }
   // The inertial reaction from the motion over whole ticks: split steps are too short for a
   // second difference of a base whose velocity changes at the ticks.

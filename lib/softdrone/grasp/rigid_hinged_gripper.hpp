@@ -5,14 +5,15 @@
 // palm (a hinge per pair, so four fingers make two degrees of freedom): each finger turns
 // about an axis through the centroid of its pinned nodes, a designed finger's bending axis
 // (its frame's y; a mesh without a frame: horizontal, across its radial direction), positive
-// angles closing it toward its palm side; fingers closing against each other in one plane pair. A position servo with a stall torque drives each
-// hinge along the open-loop angle schedule (dynamics/hinge_servo_problem.hpp), so a finger that
-// meets the object stops there and pushes with at most that torque rather than squeezing
-// through it. The fingers' inertia is exact (the consistent mass of their meshes through the
-// hinge's affine map), the frame they move in is the drone's (linear acceleration in the
-// effective gravity, rotational fictitious forces held over the step), their surface nodes touch
-// the object and the ground through the barrier contact of WorldContactProblem; fingers do not
-// touch each other. The reaction on the drone is the fingers' momentum balance.
+// angles closing it toward its palm side; fingers closing against each other in one plane pair. A
+// position servo with a stall torque drives each hinge along the open-loop angle schedule
+// (dynamics/hinge_servo_problem.hpp), so a finger that meets the object stops there and pushes with
+// at most that torque rather than squeezing through it. The fingers' inertia is exact (the
+// consistent mass of their meshes through the hinge's affine map), the frame they move in is the
+// drone's (linear acceleration in the effective gravity, rotational fictitious forces held over the
+// step), their surface nodes touch the object and the ground through the barrier contact of
+// WorldContactProblem; fingers do not touch each other. The reaction on the drone is the fingers'
+// momentum balance.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>

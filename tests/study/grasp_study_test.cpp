@@ -109,6 +109,7 @@ TEST(GraspStudy, AGridOfRigidTrialsRunsAndIsSummarised) {
   ASSERT_EQ(table.rows.size(), 4u);
   for (const StudyRow& r : table.rows) {
     ASSERT_EQ(r.status, RowStatus::ok) << r.reason;
+    EXPECT_FALSE(r.reason.empty());  // the outcome's reason in words
     const double success = r.values[2], code = r.values[3];
     EXPECT_TRUE(code == 0 || code == 1 || code == 2 || code == 3) << code;
     EXPECT_EQ(success, code == 0 ? 1.0 : 0.0);

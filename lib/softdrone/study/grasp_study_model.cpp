@@ -68,7 +68,7 @@ GraspVariation grasp_sample_variation(const StudySpec& spec, const std::vector<d
 }
 
 std::vector<double> grasp_study_metrics(const StudySpec& spec, const std::vector<double>& values,
-                                        const Deadline& deadline) {
+                                        const Deadline& deadline, std::string* reason) {
   std::size_t trial = 0;
   const GraspVariation variation = grasp_sample_variation(spec, values, &trial);
   GraspTrialSpec t =
@@ -79,6 +79,7 @@ std::vector<double> grasp_study_metrics(const StudySpec& spec, const std::vector
   const GraspTrialResult r = run_grasp_trial(t);
   if (r.cancelled) throw DeadlineExceeded("the trial did not finish within the time limit");
   if (!r.gripper_converged) throw ComputationError(r.verdict.reason);
+  if (reason) *reason = r.verdict.reason;
   std::vector<double> out;
   for (const StudyMetric& m : spec.metrics) {
     switch (m.kind) {

@@ -11,6 +11,7 @@
 // Soft fingers run on the study's reduced model if it names one ("grasp": {"rom": ...}), else
 // on the full FEM; rigid trials on their hinges. A trial whose gripper step fails is a failed
 // row (no physical outcome); the deadline cancels a trial between control ticks.
+#include <string>
 #include <vector>
 
 #include "softdrone/grasp/grasp_variation.hpp"
@@ -23,10 +24,11 @@ namespace softdrone {
 GraspVariation grasp_sample_variation(const StudySpec& spec, const std::vector<double>& values,
                                       std::size_t* trial = nullptr);
 
-// SPEC.metrics of the trial of sample VALUES. Throws DeadlineExceeded (cancelled at the
-// deadline), InputError (a trial that cannot be built) or ComputationError (a failed gripper
-// step, with its reason).
+// SPEC.metrics of the trial of sample VALUES, and in REASON (if non-null) the outcome's reason
+// in words (the row's reason: "the controller diverged before the fingers reached the
+// object", ...). Throws DeadlineExceeded (cancelled at the deadline), InputError (a trial that
+// cannot be built) or ComputationError (a failed gripper step, with its reason).
 std::vector<double> grasp_study_metrics(const StudySpec& spec, const std::vector<double>& values,
-                                        const Deadline& deadline);
+                                        const Deadline& deadline, std::string* reason = nullptr);
 
 }  // namespace softdrone

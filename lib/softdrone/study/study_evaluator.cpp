@@ -91,8 +91,8 @@ std::vector<double> synthetic_metrics(const StudySpec& spec, const StudyDesign& 
 Evaluation evaluate_grasp_sample(const StudySpec& spec, long long index, const Deadline& deadline) {
   Evaluation out;
   try {
-    out.metrics =
-        grasp_study_metrics(spec, spec.samples.at(static_cast<std::size_t>(index)), deadline);
+    out.metrics = grasp_study_metrics(spec, spec.samples.at(static_cast<std::size_t>(index)),
+                                      deadline, &out.reason);
   } catch (const DeadlineExceeded& e) {
     out = {RowStatus::timeout, std::string("timeout: ") + e.what(), {}};
   } catch (const InputError& e) {

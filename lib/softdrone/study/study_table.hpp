@@ -21,7 +21,9 @@ const char* to_string(RowStatus status);
 struct StudyRow {
   long long index = 0;
   RowStatus status = RowStatus::ok;
-  std::string reason;  // why a design is infeasible (empty when ok); truncated to kReasonBytes-1
+  // why a design is infeasible (empty when ok; a grasp row's: the trial outcome's reason);
+  // truncated to kReasonBytes-1
+  std::string reason;
   double time_s = 0.0;
   std::vector<double> values;  // parameters then metrics (NaN where not computed)
 };

@@ -8,22 +8,15 @@
 #include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/rom_training.hpp"
 #include "softdrone/scene/scene_file.hpp"
-#include "support/design_scene.hpp"
+#include "support/coarse_design2_finger.hpp"
 
 namespace softdrone {
 namespace {
 
 TEST(ContactSnapshots, TheBasisSpansAFingertipPushFarBetter) {
   const test::TempDir dir("softdrone_contact_snapshots");
-  const FemScene scene = load_fem_scene(test::write_design2_scene(
-      dir, R"("fingers": [0], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
-      "0.19, 0.19, 0.208, 0.208"));
-  RomTrainingOptions o;
-  o.samples = 10;
-  o.validation = 0;
-  o.rest_length_min = Eigen::Vector2d(0.195, 0.180);
-  o.rest_length_max = Eigen::Vector2d(0.220, 0.200);
-  o.max_acceleration = 3.0;
+  const FemScene scene = test::coarse_design2_finger(dir);
+  RomTrainingOptions o = test::narrow_training_box(0);
   const ReducedModel plain = train_reduced_model(scene, o);
   o.contact_points = 8;
   o.contact_force = 0.5;

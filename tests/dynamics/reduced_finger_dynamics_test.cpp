@@ -12,7 +12,7 @@
 #include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/rom_training.hpp"
 #include "softdrone/scene/scene_file.hpp"
-#include "support/design_scene.hpp"
+#include "support/coarse_design2_finger.hpp"
 
 namespace softdrone {
 namespace {
@@ -27,16 +27,8 @@ const Fixture& fixture() {
   static const Fixture f = [] {
     const test::TempDir dir("softdrone_reduced_dynamics");
     Fixture x;
-    x.scene = load_fem_scene(test::write_design2_scene(
-        dir, R"("fingers": [0], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
-        "0.19, 0.19, 0.208, 0.208"));
-    RomTrainingOptions o;
-    o.samples = 10;
-    o.validation = 2;
-    o.rest_length_min = Eigen::Vector2d(0.195, 0.180);
-    o.rest_length_max = Eigen::Vector2d(0.220, 0.200);
-    o.max_acceleration = 3.0;
-    x.rom = train_reduced_model(x.scene, o);
+    x.scene = test::coarse_design2_finger(dir);
+    x.rom = train_reduced_model(x.scene, test::narrow_training_box(2));
     return x;
   }();
   return f;

@@ -7,23 +7,15 @@
 #include "softdrone/grasp/reduced_dynamic_gripper.hpp"
 #include "softdrone/rom/rom_training.hpp"
 #include "softdrone/scene/scene_file.hpp"
-#include "support/design_scene.hpp"
+#include "support/coarse_design2_finger.hpp"
 
 namespace softdrone {
 namespace {
 
 TEST(ReducedDynamicGripper, FollowsTheFullFemOnAnAcceleratingBase) {
   const test::TempDir dir("softdrone_reduced_gripper");
-  const FemScene scene = load_fem_scene(test::write_design2_scene(
-      dir, R"("fingers": [0], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
-      "0.19, 0.19, 0.208, 0.208"));
-  RomTrainingOptions o;
-  o.samples = 10;
-  o.validation = 2;
-  o.rest_length_min = Eigen::Vector2d(0.195, 0.180);
-  o.rest_length_max = Eigen::Vector2d(0.220, 0.200);
-  o.max_acceleration = 3.0;
-  const ReducedModel rom = train_reduced_model(scene, o);
+  const FemScene scene = test::coarse_design2_finger(dir);
+  const ReducedModel rom = train_reduced_model(scene, test::narrow_training_box(2));
   RigidShape shape;
   shape.kind = ShapeKind::sphere;
   shape.dimensions = Eigen::Vector3d(0.03, 0, 0);

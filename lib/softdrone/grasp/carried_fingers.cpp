@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "softdrone/io/input_error.hpp"
+
 namespace softdrone {
 namespace {
 constexpr int kMaxFrameHalvings = 6;
@@ -107,6 +109,67 @@ void FingerMomentumBalance::wrench(const Eigen::MatrixXd& contact, const Eigen::
     }
   }
   torque_body = base.rotation.transpose() * torque_world;
+}
+
+CarriedFingersGripper::CarriedFingersGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
+                                             const Eigen::Isometry3d& object_pose,
+                                             const DynamicGripperOptions& options)
+    : m_scene(scene), m_mount(mount), m_options(options), m_object_start(object_pose) {
+  std::string error;
+  if (!options.is_valid(&error)) throw InputError("grasp: " + error);
+}
+
+void CarriedFingersGripper::release_world() {
+  m_stepper.reset();
+  m_world.reset();
+}
+
+void CarriedFingersGripper::record_world_positions(bool reset, double h) {
+  std::vector<Eigen::VectorXd> x;
+  for (std::size_t b = 0; b < finger_count(); ++b) x.push_back(world_positions(b));
+  m_momentum.record(x, reset, h);
+}
+
+void CarriedFingersGripper::estimate_base_acceleration(double t, const RigidBodyState& base) {
+  const double t0 = time();
+  if (t > t0) {
+    m_base_acceleration = (base.velocity - m_base.velocity) / (t - t0);
+    m_base_angular_acceleration = (base.angular_velocity - m_base.angular_velocity) / (t - t0);
+  }
+}
+
+void CarriedFingersGripper::finish_advance(double t0, const RigidBodyState& base) {
+  if (time() > t0) record_world_positions(false, time() - t0);
+  m_base = base;
+}
+
+void CarriedFingersGripper::pin_wrench(Eigen::Vector3d& force_world,
+                                       Eigen::Vector3d& torque_body) const {
+  m_momentum.wrench(m_world->node_contact_forces(m_stepper->state().y), m_scene.gravity, m_base,
+                    force_world, torque_body);
+}
+
+Eigen::Isometry3d CarriedFingersGripper::object_pose() const {
+  return affine_pose(m_world->object_coordinates(m_stepper->state().y));
+}
+
+WorldContactReport CarriedFingersGripper::contact_report() const {
+  return m_world->report(m_stepper->state().y);
+}
+
+Eigen::MatrixXd CarriedFingersGripper::finger_positions() const {
+  std::vector<Eigen::VectorXd> x;
+  Eigen::Index total = 0;
+  for (std::size_t b = 0; b < finger_count(); ++b) {
+    x.push_back(world_positions(b));
+    total += x.back().size() / 3;
+  }
+  Eigen::MatrixXd p(total, 3);
+  Eigen::Index row = 0;
+  for (const Eigen::VectorXd& xb : x)
+    for (Eigen::Index i = 0; i < xb.size() / 3; ++i)
+      p.row(row++) = xb.segment<3>(3 * i).transpose();
+  return p;
 }
 
 }  // namespace softdrone

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,51 @@ class FingerMomentumBalance {
   };
   std::vector<Finger> m_fingers;
   Eigen::Vector2d m_steps = Eigen::Vector2d::Zero();  // the last two steps' lengths
+};
+
+// What the reduced and the rigid gripper share: the gripper carried by the drone, the object and
+// the world contact problem, the stepper, the base's motion and the fingers' momentum balance,
+// and the GripperInTime answers that follow from them. A derived gripper builds m_object,
+// m_world and m_stepper (make_gripper_world), says where its fingers' nodes are
+// (world_positions), and calls release_world() in its destructor: the world and the stepper
+// refer to its own problems, which go before these members would.
+class CarriedFingersGripper : public GripperInTime {
+ public:
+  double time() const final { return m_stepper->time(); }
+  void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const final;
+  Eigen::Isometry3d object_pose() const final;
+  WorldContactReport contact_report() const final;
+  Eigen::MatrixXd finger_positions() const final;
+  double fingers_mass() const final { return m_fingers_mass; }
+
+ protected:
+  // InputError for invalid OPTIONS.
+  CarriedFingersGripper(const FemScene& scene, const Eigen::Isometry3d& mount,
+                        const Eigen::Isometry3d& object_pose, const DynamicGripperOptions& options);
+  void release_world();
+  virtual std::size_t finger_count() const = 0;
+  // Finger B's node positions in the world now (3N).
+  virtual Eigen::VectorXd world_positions(std::size_t b) const = 0;
+  // Records the current world positions (H: the interval that led there; RESET: the only ones).
+  void record_world_positions(bool reset, double h);
+  // Before advancing to T with the drone at BASE: the base's accelerations over the interval.
+  void estimate_base_acceleration(double t, const RigidBodyState& base);
+  // After advancing from T0 to BASE: the interval recorded (whole ticks: split steps are too short
+  // for a second difference of a base whose velocity changes at the ticks), BASE kept.
+  void finish_advance(double t0, const RigidBodyState& base);
+
+  FemScene m_scene;
+  Eigen::Isometry3d m_mount;
+  DynamicGripperOptions m_options;
+  std::unique_ptr<RigidObjectProblem> m_object;
+  std::unique_ptr<WorldContactProblem> m_world;
+  std::unique_ptr<TimeStepper> m_stepper;
+  Eigen::Isometry3d m_object_start;
+  RigidBodyState m_base;                                                  // the drone at time()
+  Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();          // world
+  Eigen::Vector3d m_base_angular_acceleration = Eigen::Vector3d::Zero();  // body
+  double m_fingers_mass = 0.0;
+  FingerMomentumBalance m_momentum;
 };
 
 }  // namespace softdrone

@@ -15,9 +15,7 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
                                              const ReducedModel& rom, const AffineBody& object,
                                              const Eigen::Isometry3d& object_pose,
                                              const DynamicGripperOptions& options)
-    : m_scene(scene), m_mount(mount), m_options(options), m_object_start(object_pose) {
-  std::string error;
-  if (!options.is_valid(&error)) throw InputError("grasp: " + error);
+    : CarriedFingersGripper(scene, mount, object_pose, options) {
   if (scene.bodies.empty()) throw InputError("grasp: the gripper scene has no bodies");
   std::vector<const NewtonProblem*> parts;
   std::vector<Eigen::Triplet<double>> mass_entries;
@@ -64,7 +62,9 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
   m_stepper->set_damping_mass(damping_mass);
 }
 
-ReducedDynamicGripper::~ReducedDynamicGripper() = default;
+ReducedDynamicGripper::~ReducedDynamicGripper() {
+  release_world();
+}
 
 Eigen::Isometry3d ReducedDynamicGripper::finger_pose(std::size_t b,
                                                      const Eigen::Isometry3d& gripper) const {
@@ -116,10 +116,7 @@ GripperAdvance ReducedDynamicGripper::advance_to(
     double t, const RigidBodyState& base, const std::function<Eigen::VectorXd(double)>& schedule) {
   GripperAdvance a;
   const double t0 = time();
-  if (t > t0) {
-    m_base_acceleration = (base.velocity - m_base.velocity) / (t - t0);
-    m_base_angular_acceleration = (base.angular_velocity - m_base.angular_velocity) / (t - t0);
-  }
+  estimate_base_acceleration(t, base);
   const Eigen::Isometry3d from = drone_pose(m_base) * m_mount, to = drone_pose(base) * m_mount;
   while (time() < t - 1e-12) {
     const MotionState& state = m_stepper->state();
@@ -162,10 +159,7 @@ GripperAdvance ReducedDynamicGripper::advance_to(
                              [&] { restore(start_frames); });
     if (!account_frame_jump_step(r, time(), a)) break;
   }
-  // The inertial reaction from the motion over whole ticks: split steps are too short for a
-  // second difference of a base whose velocity changes at the ticks.
-  if (time() > t0) record_world_positions(false, time() - t0);
-  m_base = base;
+  finish_advance(t0, base);
   return a;
 }
 
@@ -176,38 +170,6 @@ Eigen::VectorXd ReducedDynamicGripper::world_positions(std::size_t b) const {
   for (Eigen::Index i = 0; i < y.size() / 3; ++i)
     x.segment<3>(3 * i) = m_frames[b] * Eigen::Vector3d(y.segment<3>(3 * i));
   return x;
-}
-
-void ReducedDynamicGripper::record_world_positions(bool reset, double h) {
-  std::vector<Eigen::VectorXd> x;
-  for (std::size_t b = 0; b < m_fingers.size(); ++b) x.push_back(world_positions(b));
-  m_momentum.record(x, reset, h);
-}
-
-void ReducedDynamicGripper::pin_wrench(Eigen::Vector3d& force_world,
-                                       Eigen::Vector3d& torque_body) const {
-  m_momentum.wrench(m_world->node_contact_forces(m_stepper->state().y), m_scene.gravity, m_base,
-                    force_world, torque_body);
-}
-
-Eigen::Isometry3d ReducedDynamicGripper::object_pose() const {
-  return affine_pose(m_world->object_coordinates(m_stepper->state().y));
-}
-
-WorldContactReport ReducedDynamicGripper::contact_report() const {
-  return m_world->report(m_stepper->state().y);
-}
-
-Eigen::MatrixXd ReducedDynamicGripper::finger_positions() const {
-  Eigen::Index total = 0;
-  for (const auto& f : m_fingers) total += f->model().num_nodes();
-  Eigen::MatrixXd p(total, 3);
-  Eigen::Index row = 0;
-  for (std::size_t b = 0; b < m_fingers.size(); ++b) {
-    const Eigen::VectorXd x = world_positions(b);
-    for (Eigen::Index i = 0; i < x.size() / 3; ++i) p.row(row++) = x.segment<3>(3 * i).transpose();
-  }
-  return p;
 }
 
 }  // namespace softdrone

@@ -18,7 +18,7 @@
 
 namespace softdrone {
 
-class ReducedDynamicGripper final : public GripperInTime {
+class ReducedDynamicGripper final : public CarriedFingersGripper {
  public:
   // ROM: the reduced model of SCENE's finger (its fingerprint is checked, InputError naming
   // both otherwise); the rest as DynamicGripper's.
@@ -32,22 +32,15 @@ class ReducedDynamicGripper final : public GripperInTime {
                           const Eigen::VectorXd& lengths) override;
   GripperAdvance advance_to(double t, const RigidBodyState& base,
                             const std::function<Eigen::VectorXd(double)>& schedule) override;
-  double time() const override { return m_stepper->time(); }
-  void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const override;
-  Eigen::Isometry3d object_pose() const override;
-  WorldContactReport contact_report() const override;
-  Eigen::MatrixXd finger_positions() const override;
-  double fingers_mass() const override { return m_fingers_mass; }
 
  private:
+  std::size_t finger_count() const override { return m_fingers.size(); }
+  Eigen::VectorXd world_positions(std::size_t b) const override;
   // Finger B's frame in the world with the gripper at GRIPPER.
   Eigen::Isometry3d finger_pose(std::size_t b, const Eigen::Isometry3d& gripper) const;
   Eigen::VectorXd finger_lengths(std::size_t b, const Eigen::VectorXd& lengths) const;
   Eigen::VectorXd coordinates(std::size_t b, const Eigen::VectorXd& y) const;
 
-  FemScene m_scene;
-  Eigen::Isometry3d m_mount;
-  DynamicGripperOptions m_options;
   std::vector<std::unique_ptr<ReducedFinger>> m_fingers;
   std::vector<Eigen::SparseMatrix<double>> m_masses;  // each finger's full consistent mass
   std::unique_ptr<StackedProblem> m_soft;
@@ -55,18 +48,6 @@ class ReducedDynamicGripper final : public GripperInTime {
   std::vector<std::vector<int>> m_contact_nodes;  // each finger's surface nodes
   std::vector<Eigen::Isometry3d> m_frames;        // each finger's frame in the world now
   std::unique_ptr<CombinedNodeMap> m_nodes;
-  std::unique_ptr<RigidObjectProblem> m_object;
-  std::unique_ptr<WorldContactProblem> m_world;
-  std::unique_ptr<TimeStepper> m_stepper;
-  Eigen::Isometry3d m_object_start;
-  RigidBodyState m_base;                                                  // the drone at time()
-  Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();          // world
-  Eigen::Vector3d m_base_angular_acceleration = Eigen::Vector3d::Zero();  // body
-  double m_fingers_mass = 0.0;
-  FingerMomentumBalance m_momentum;
-  // Records the current world positions (H: the step that led there; RESET: the only ones).
-  void record_world_positions(bool reset, double h);
-  Eigen::VectorXd world_positions(std::size_t b) const;
 };
 
 }  // namespace softdrone

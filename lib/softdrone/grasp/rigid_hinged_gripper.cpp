@@ -62,13 +62,8 @@ RigidHingedGripper::RigidHingedGripper(const FemScene& scene, const Eigen::Isome
                                        const RigidGripperOptions& rigid, const AffineBody& object,
                                        const Eigen::Isometry3d& object_pose,
                                        const DynamicGripperOptions& options)
-    : m_scene(scene),
-      m_mount(mount),
-      m_rigid(rigid),
-      m_options(options),
-      m_object_start(object_pose) {
+    : CarriedFingersGripper(scene, mount, object_pose, options), m_rigid(rigid) {
   std::string error;
-  if (!options.is_valid(&error)) throw InputError("grasp: " + error);
   if (!rigid.is_valid(&error)) throw InputError("grasp: " + error);
   if (scene.bodies.empty()) throw InputError("grasp: the gripper scene has no bodies");
   const std::size_t count = scene.bodies.size();
@@ -182,7 +177,9 @@ RigidHingedGripper::RigidHingedGripper(const FemScene& scene, const Eigen::Isome
   m_stepper->set_damping_mass(damping_mass);
 }
 
-RigidHingedGripper::~RigidHingedGripper() = default;
+RigidHingedGripper::~RigidHingedGripper() {
+  release_world();
+}
 
 Eigen::VectorXd RigidHingedGripper::world_positions(std::size_t f) const {
   const Finger& finger = m_fingers[f];
@@ -191,12 +188,6 @@ Eigen::VectorXd RigidHingedGripper::world_positions(std::size_t f) const {
   for (Eigen::Index i = 0; i < local.size() / 3; ++i)
     x.segment<3>(3 * i) = m_gripper * Eigen::Vector3d(local.segment<3>(3 * i));
   return x;
-}
-
-void RigidHingedGripper::record_world_positions(bool reset, double h) {
-  std::vector<Eigen::VectorXd> x;
-  for (std::size_t f = 0; f < m_fingers.size(); ++f) x.push_back(world_positions(f));
-  m_momentum.record(x, reset, h);
 }
 
 SolveSummary RigidHingedGripper::initialise(double t, const RigidBodyState& base,
@@ -227,10 +218,7 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
                                               const std::function<Eigen::VectorXd(double)>&) {
   GripperAdvance a;
   const double t0 = time();
-  if (t > t0) {
-    m_base_acceleration = (base.velocity - m_base.velocity) / (t - t0);
-    m_base_angular_acceleration = (base.angular_velocity - m_base.angular_velocity) / (t - t0);
-  }
+  estimate_base_acceleration(t, base);
   const Eigen::Isometry3d from = drone_pose(m_base) * m_mount, to = drone_pose(base) * m_mount;
   while (time() < t - 1e-12) {
     const MotionState& state = m_stepper->state();
@@ -273,37 +261,8 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
         *m_world, *m_stepper, std::min(m_options.time_step, t - time()), place, restore);
     if (!account_frame_jump_step(r, time(), a)) break;
   }
-  // The inertial reaction from the motion over whole ticks: split steps are too short for a
-  // second difference of a base whose velocity changes at the ticks.
-  if (time() > t0) record_world_positions(false, time() - t0);
-  m_base = base;
+  finish_advance(t0, base);
   return a;
-}
-
-void RigidHingedGripper::pin_wrench(Eigen::Vector3d& force_world,
-                                    Eigen::Vector3d& torque_body) const {
-  m_momentum.wrench(m_world->node_contact_forces(m_stepper->state().y), m_scene.gravity, m_base,
-                    force_world, torque_body);
-}
-
-Eigen::Isometry3d RigidHingedGripper::object_pose() const {
-  return affine_pose(m_world->object_coordinates(m_stepper->state().y));
-}
-
-WorldContactReport RigidHingedGripper::contact_report() const {
-  return m_world->report(m_stepper->state().y);
-}
-
-Eigen::MatrixXd RigidHingedGripper::finger_positions() const {
-  Eigen::Index total = 0;
-  for (const Finger& f : m_fingers) total += f.rest.size() / 3;
-  Eigen::MatrixXd p(total, 3);
-  Eigen::Index row = 0;
-  for (std::size_t f = 0; f < m_fingers.size(); ++f) {
-    const Eigen::VectorXd x = world_positions(f);
-    for (Eigen::Index i = 0; i < x.size() / 3; ++i) p.row(row++) = x.segment<3>(3 * i).transpose();
-  }
-  return p;
 }
 
 Eigen::VectorXd RigidHingedGripper::hinge_angles() const {

@@ -23,7 +23,6 @@
 
 #include "softdrone/dynamics/hinge_servo_problem.hpp"
 #include "softdrone/grasp/carried_fingers.hpp"
-#include "softdrone/grasp/dynamic_gripper.hpp"
 
 namespace softdrone {
 
@@ -36,7 +35,7 @@ struct RigidGripperOptions {
   bool is_valid(std::string* error = nullptr) const;
 };
 
-class RigidHingedGripper final : public GripperInTime {
+class RigidHingedGripper final : public CarriedFingersGripper {
  public:
   // SCENE: the gripper whose fingers' meshes, density and pins give the rigid fingers and their
   // hinges (its tendons are not used); the rest as DynamicGripper's. InputError if a finger's
@@ -52,12 +51,6 @@ class RigidHingedGripper final : public GripperInTime {
   // SCHEDULE (rest lengths) is not used: the hinges follow the angle schedule.
   GripperAdvance advance_to(double t, const RigidBodyState& base,
                             const std::function<Eigen::VectorXd(double)>& schedule) override;
-  double time() const override { return m_stepper->time(); }
-  void pin_wrench(Eigen::Vector3d& force_world, Eigen::Vector3d& torque_body) const override;
-  Eigen::Isometry3d object_pose() const override;
-  WorldContactReport contact_report() const override;
-  Eigen::MatrixXd finger_positions() const override;
-  double fingers_mass() const override { return m_fingers_mass; }
 
   int num_hinges() const { return static_cast<int>(m_servos.size()); }
   // Each finger's hinge (index into the hinges).
@@ -75,15 +68,13 @@ class RigidHingedGripper final : public GripperInTime {
     Eigen::SparseMatrix<double> mass;
     int hinge = 0;
   };
-  Eigen::VectorXd world_positions(std::size_t f) const;
+  std::size_t finger_count() const override { return m_fingers.size(); }
+  Eigen::VectorXd world_positions(std::size_t f) const override;
   Eigen::VectorXd hinge_state(std::size_t f, const Eigen::VectorXd& y) const {
     return y.segment<2>(2 * m_fingers[f].hinge);
   }
 
-  FemScene m_scene;
-  Eigen::Isometry3d m_mount;
   RigidGripperOptions m_rigid;
-  DynamicGripperOptions m_options;
   std::vector<Finger> m_fingers;
   std::vector<int> m_finger_hinge;
   std::vector<double> m_inertias;
@@ -91,17 +82,7 @@ class RigidHingedGripper final : public GripperInTime {
   std::unique_ptr<HingeServoProblem> m_hinges;
   std::vector<std::unique_ptr<ReducedNodeMap>> m_maps;
   std::unique_ptr<CombinedNodeMap> m_nodes;
-  std::unique_ptr<RigidObjectProblem> m_object;
-  std::unique_ptr<WorldContactProblem> m_world;
-  std::unique_ptr<TimeStepper> m_stepper;
-  Eigen::Isometry3d m_object_start;
   Eigen::Isometry3d m_gripper = Eigen::Isometry3d::Identity();  // world, now
-  RigidBodyState m_base;
-  Eigen::Vector3d m_base_acceleration = Eigen::Vector3d::Zero();          // world
-  Eigen::Vector3d m_base_angular_acceleration = Eigen::Vector3d::Zero();  // body
-  double m_fingers_mass = 0.0;
-  FingerMomentumBalance m_momentum;
-  void record_world_positions(bool reset, double h);
 };
 
 }  // namespace softdrone

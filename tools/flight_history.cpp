@@ -19,6 +19,8 @@ void write_run_history(Hdf5File& h5, const std::string& g, const SimulationResul
   h5.write(g + "error_omega", r.error_omega);
   h5.write(g + "thrust", r.thrust);
   h5.write(g + "saturated", r.saturated);
+  h5.write(g + "load_force", r.load_force);
+  h5.write(g + "load_torque", r.load_torque);
   if (r.load_solves > 0) {  // one entry per control step that solved the FEM gripper
     h5.write(g + "load_iterations", r.load_iterations);
     h5.write(g + "load_converged", r.load_converged);

@@ -41,5 +41,24 @@ TEST(RotorAllocation, ReportsSaturationAndTheAchievedWrench) {
   EXPECT_LT((rotor_mixer(c) * neg.forces - achieved).norm(), 1e-12);
 }
 
+// A yaw command that no rotor split can give at the commanded thrust is scaled down; the thrust
+// and the roll/pitch torque are kept (without it the collective would surge to make room).
+TEST(RotorAllocation, GivesUpYawBeforeThrust) {
+  RotorConfig c;  // max_force infinite: only min_force = 0 binds
+  const double thrust = 20.0;
+  const Eigen::Vector3d tau(0.2, -0.1, 0.5);  // 0.5 N m of yaw needs 156 N differentials
+  const RotorCommand cmd = allocate_rotors(c, thrust, tau);
+  EXPECT_GT(cmd.saturated, 0);
+  EXPECT_NEAR(cmd.thrust, thrust, 1e-9);
+  EXPECT_LT((cmd.torque.head<2>() - tau.head<2>()).norm(), 1e-9);
+  EXPECT_GT(cmd.torque.z(), 0.0);  // the share that fits, same sign
+  EXPECT_LT(cmd.torque.z(), tau.z());
+  EXPECT_NEAR(cmd.forces.minCoeff(), 0.0, 1e-9);  // the largest share: a rotor at its limit
+  // Roll/pitch beyond what the thrust allows still raises the collective (attitude first).
+  const RotorCommand tilt = allocate_rotors(c, 1.0, Eigen::Vector3d(2.0, 0.0, 0.0));
+  EXPECT_NEAR(tilt.torque.x(), 2.0, 1e-9);
+  EXPECT_GT(tilt.thrust, 1.0);
+}
+
 }  // namespace
 }  // namespace softdrone

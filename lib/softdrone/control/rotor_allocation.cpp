@@ -39,22 +39,26 @@ RotorCommand allocate_rotors(const RotorConfig& c, double thrust, const Eigen::V
     return out;
   }
   // Priorities when the command does not fit: roll/pitch torque (the attitude loop) first, then
-  // yaw (the weakest axis, c_tf << d), then the collective thrust. Each differential is scaled
-  // down only as far as needed for its spread to fit in [min_force, max_force], then the
-  // collective is moved as little as possible to bring all four into range.
+  // the collective thrust, then yaw (the weakest axis, c_tf << d: a yaw differential large
+  // enough to saturate a rotor would otherwise be paid for by a thrust surge; multirotor
+  // autopilots give up yaw first too). Roll/pitch is scaled down only if its spread exceeds
+  // [min_force, max_force]; the collective moves only as far as roll/pitch needs; the yaw
+  // differential keeps the largest share that fits around them.
   const double span = c.max_force - c.min_force;
   if (spread(rp) > span) rp *= span / spread(rp);
+  const double collective = std::clamp(a, c.min_force - rp.minCoeff(), c.max_force - rp.maxCoeff());
   double alpha = 1.0;
-  if (spread(rp + yaw) > span) {
-    double lo = 0.0, hi = 1.0;  // spread(rp + alpha yaw) is convex in alpha, <= span at 0
-    for (int it = 0; it < 40; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (spread(rp + mid * yaw) > span ? hi : lo) = mid;
+  for (int i = 0; i < 4; ++i) {
+    const double base = collective + rp(i);
+    if (yaw(i) > 0.0 && base + yaw(i) > c.max_force) {
+      alpha = std::min(alpha, (c.max_force - base) / yaw(i));
     }
-    alpha = lo;
+    if (yaw(i) < 0.0 && base + yaw(i) < c.min_force) {
+      alpha = std::min(alpha, (c.min_force - base) / yaw(i));
+    }
   }
+  alpha = std::max(alpha, 0.0);
   const Eigen::Vector4d d = rp + alpha * yaw;
-  const double collective = std::clamp(a, c.min_force - d.minCoeff(), c.max_force - d.maxCoeff());
   for (int i = 0; i < 4; ++i) {
     out.forces(i) = std::clamp(collective + d(i), c.min_force, c.max_force);
   }

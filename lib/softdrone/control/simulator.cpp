@@ -159,14 +159,16 @@ void size_result(SimulationResult& res, Eigen::Index n) {
   res.rotor_forces.resize(n, 4);
   res.force_estimate.resize(n, 3);
   res.torque_estimate.resize(n, 3);
+  res.load_force.setZero(n, 3);
+  res.load_torque.setZero(n, 3);
 }
 
 // Trims the matrices to the ROWS recorded and sets the summary errors.
 void finish_result(SimulationResult& res, Eigen::Index rows) {
   const auto conserve = [rows](Eigen::MatrixXd& m) { m.conservativeResize(rows, m.cols()); };
-  for (auto* m :
-       {&res.position, &res.velocity, &res.rotation, &res.angular_velocity, &res.desired_position,
-        &res.desired_velocity, &res.rotor_forces, &res.force_estimate, &res.torque_estimate}) {
+  for (auto* m : {&res.position, &res.velocity, &res.rotation, &res.angular_velocity,
+                  &res.desired_position, &res.desired_velocity, &res.rotor_forces,
+                  &res.force_estimate, &res.torque_estimate, &res.load_force, &res.load_torque}) {
     conserve(*m);
   }
   res.final_position_error = res.error_position.back();
@@ -290,6 +292,8 @@ BodyInputs ClosedLoop::held_inputs(const RotorCommand& cmd, double t, const Rigi
     const LoadWrench w = m_cfg.load.wrench(in);
     u.external_force += w.force;
     u.external_torque += w.torque;
+    m_res.load_force.row(m_rows - 1) = w.force.transpose();
+    m_res.load_torque.row(m_rows - 1) = w.torque.transpose();
     if (w.solve.solved) record_load_solve(m_res, w.solve);
   }
   return u;

@@ -97,6 +97,9 @@ struct SimulationResult {
   Eigen::MatrixXd position, velocity, rotation, angular_velocity;    // N x 3 (rotation N x 9)
   Eigen::MatrixXd desired_position, desired_velocity, rotor_forces;  // N x 3, N x 3, N x 4
   Eigen::MatrixXd force_estimate, torque_estimate;                   // adaptive; else zeros
+  // The load's wrench held over the step from each row's time (world force, body torque about
+  // the centre of mass), N x 3; zeros without a load.
+  Eigen::MatrixXd load_force, load_torque;
   std::vector<double> error_position, error_velocity, error_rotation, error_omega, thrust;
   std::vector<int> saturated;  // rotors at a limit per step
   int saturated_steps = 0;

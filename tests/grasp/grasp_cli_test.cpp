@@ -111,6 +111,22 @@ TEST(GraspCli, BadTrialFilesExitTwoNamingTheFileAndField) {
     EXPECT_EQ(r.exit_code, 2) << plan;
     EXPECT_NE(r.err.find("gripper.plan_schedule"), std::string::npos) << r.err;
   }
+  // A winch speed limit with no schedule to limit.
+  {
+    write_trial(
+        dir.path(), 0.6,
+        R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
+    std::stringstream buffer;
+    buffer << std::ifstream(dir / "trial.json").rdbuf();
+    std::string text = buffer.str();
+    text.replace(text.find(R"("scene": "scene.json")"), 21,
+                 R"("scene": "scene.json", "winch_speed_m_s": 0.2)");
+    write(dir / "trial.json", text);
+    r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" +
+                      (dir / "o").string() + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("gripper.winch_speed_m_s"), std::string::npos) << r.err;
+  }
   write_trial(dir.path(), 0.6,
               R"({"shape": "box", "dimensions": [0.03], "density": 100, "position": [0, 0, 0.1]})");
   r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() +

@@ -67,6 +67,15 @@ TEST(GraspVariation, ChangesTheGrippersModulusAndRefusesWhatItCannotVary) {
   GraspVariation moved;
   moved.start_offset = Eigen::Vector3d(0.1, 0.0, 0.3);
   EXPECT_THROW(vary_grasp_trial(no_trajectory, moved), InputError);
+  // A winch speed limits a tendon schedule; without one there is nothing to limit.
+  GraspVariation winch;
+  winch.winch_speed = 0.3;
+  EXPECT_THROW(vary_grasp_trial(no_trajectory, winch), InputError);
+  GraspTrialSpec scheduled = no_trajectory;
+  scheduled.schedule = [](double) { return Eigen::VectorXd::Constant(2, 0.1); };
+  EXPECT_EQ(vary_grasp_trial(scheduled, winch).winch_speed, 0.3);
+  winch.winch_speed = -1.0;
+  EXPECT_THROW(vary_grasp_trial(scheduled, winch), InputError);
   GraspTrialSpec stops = trial_with_trajectory();
   stops.trajectory->problem.waypoints[1].fixed.resize(1);  // no velocity at the middle waypoint
   GraspVariation fast;

@@ -119,6 +119,12 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
   if (auto s = g.optional_object("tendon_schedule"))
     spec.schedule = read_tendon_schedule(*s, spec.gripper.num_groups);
   if (g.has("plan_schedule")) spec.schedule = read_plan_schedule(g, spec.gripper.num_groups);
+  if (g.has("winch_speed_m_s")) {  // the winches wind the schedule's setpoints at a bounded speed
+    if (!spec.schedule)
+      g.fail("winch_speed_m_s",
+             "limits a tendon schedule: give \"tendon_schedule\" or \"plan_schedule\"");
+    spec.winch_speed = g.number("winch_speed_m_s", Range::positive());
+  }
   g.finish();
 
   JsonReader o = root.object("object");

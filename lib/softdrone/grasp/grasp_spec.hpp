@@ -5,6 +5,7 @@
 //     "gripper": {"scene": "scene.json", "mount_offset": [0, 0, -0.05],
 //                 "tendon_schedule": {"times": [..], "rest_lengths": [[..], ..]}
 //                 | "plan_schedule": "schedule.h5"    // plan-grasp's schedule file
+//                 "winch_speed_m_s": 0.1,             // the winches' speed limit (default none)
 //                 | "rigid": {"times": [..], "angles_deg": [[..], ..], // the rigid comparator
 //                             "bandwidth_hz": 10, "damping_ratio": 1, "max_torque": 1},
 //                 "youngs_modulus": Pa},             // overrides the scene's

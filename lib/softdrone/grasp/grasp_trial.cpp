@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "softdrone/control/winch_schedule.hpp"
 #include "softdrone/grasp/reduced_dynamic_gripper.hpp"
 #include "softdrone/io/input_error.hpp"
 
@@ -54,9 +55,11 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   GripperInTime& gripper = *chosen;
   result.reduced = spec.rom != nullptr && !spec.rigid;
   result.rigid = spec.rigid != nullptr;
-  const auto lengths = [&](double t) {
-    return spec.schedule ? spec.schedule(t) : spec.gripper.rest_lengths;
-  };
+  const std::function<Eigen::VectorXd(double)> schedule =
+      spec.schedule && spec.winch_speed > 0.0
+          ? winch_limited_schedule(spec.schedule, spec.winch_speed, spec.flight.duration)
+          : spec.schedule;
+  const auto lengths = [&](double t) { return schedule ? schedule(t) : spec.gripper.rest_lengths; };
   const SolveSummary start = gripper.initialise(0.0, spec.flight.initial, lengths(0.0));
   if (!start.converged())
     throw ComputationError("grasp: the fingers' starting equilibrium failed: " + start.report());
@@ -72,7 +75,7 @@ GraspTrialResult run_grasp_trial(const GraspTrialSpec& spec) {
   flight.load.wrench = [&, state](const LoadInput& in) {
     if (state->failed) return state->last;
     const auto t0 = std::chrono::steady_clock::now();
-    const GripperAdvance a = gripper.advance_to(in.t, in.state, spec.schedule);
+    const GripperAdvance a = gripper.advance_to(in.t, in.state, schedule);
     result.steps += a.steps;
     result.newton_iterations += a.newton_iterations;
     if (!a.converged) {

@@ -32,6 +32,9 @@ struct GraspTrialSpec {
   FemScene gripper;
   Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();  // gripper frame in the body frame
   std::function<Eigen::VectorXd(double)> schedule;          // rest lengths; empty: the scene's
+  // > 0: the winches wind the schedule's setpoints at most this fast (m/s, winch_schedule.hpp);
+  // 0: the rest lengths are the setpoints. The rigid comparator's servos have their own limits.
+  double winch_speed = 0.0;
   AffineBody object;
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // world, resting or above
   DynamicGripperOptions dynamics;

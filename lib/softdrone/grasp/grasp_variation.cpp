@@ -42,6 +42,15 @@ GraspTrialSpec vary_grasp_trial(const GraspTrialSpec& base, const GraspVariation
       throw InputError("grasp study: the Young's modulus must be > 0");
     spec.gripper.material.youngs_modulus = *variation.youngs_modulus;
   }
+  if (variation.winch_speed) {
+    if (!(*variation.winch_speed > 0.0))
+      throw InputError("grasp study: the winch speed must be > 0 (m/s)");
+    if (!base.schedule && !base.rigid)
+      throw InputError(
+          "grasp study: a winch speed needs a trial with a tendon schedule (\"tendon_schedule\" "
+          "or \"plan_schedule\")");
+    spec.winch_speed = *variation.winch_speed;
+  }
   const bool moves_start = variation.start_offset || variation.start_jitter.squaredNorm() > 0.0;
   if (!moves_start && !variation.grasp_speed) return spec;
   if (!base.trajectory)

@@ -20,6 +20,7 @@ struct GraspVariation {
   // the vertical-to-horizontal ratio kept).
   std::optional<double> grasp_speed;
   std::optional<double> youngs_modulus;  // Pa, the soft fingers'
+  std::optional<double> winch_speed;     // m/s, the soft fingers' winches (GraspTrialSpec)
 };
 
 // The grasp waypoint of a trajectory: the interior waypoint whose velocity is fixed and has the

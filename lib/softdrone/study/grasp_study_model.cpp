@@ -54,6 +54,7 @@ GraspVariation grasp_sample_variation(const StudySpec& spec, const std::vector<d
     if (name == "grasp_speed_m_s") v.grasp_speed = x;
     if (name == "repeat") v.start_jitter = repeat_offset(spec, x);
     if (name == "gripper.youngs_modulus") v.youngs_modulus = x;
+    if (name == "gripper.winch_speed_m_s") v.winch_speed = x;
   }
   if (start[0] || start[1] || start[2]) {
     // The axes not varied are resolved against the trial's own start in vary_grasp_trial: NaN

@@ -44,7 +44,8 @@ const std::vector<std::string> kGraspParameters = {"trial",
                                                    "start.z",
                                                    "grasp_speed_m_s",
                                                    "repeat",
-                                                   "gripper.youngs_modulus"};
+                                                   "gripper.youngs_modulus",
+                                                   "gripper.winch_speed_m_s"};
 
 std::string check_grasp_parameter_name(const std::string& name) {
   if (std::find(kGraspParameters.begin(), kGraspParameters.end(), name) != kGraspParameters.end())

@@ -542,3 +542,28 @@ TEST(StudySummary, WritesTheCsvFrontAndReferences) {
 
 }  // namespace
 }  // namespace softdrone
+
+namespace softdrone {
+namespace {
+
+// Every study file shipped in studies/ loads: a file a user is pointed at must not fail on its
+// own keys (the study files are those with "parameters" and "sampling").
+TEST(ShippedStudies, EveryStudyFileLoads) {
+  int studies = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "studies")) {
+    if (entry.path().extension() != ".json") continue;
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(entry.path()));
+    if (!j.is_object() || !j.contains("parameters") || !j.contains("sampling")) continue;
+    ++studies;
+    try {
+      const StudySpec spec = load_study(entry.path());
+      EXPECT_GT(spec.sample_count, 0) << entry.path();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << entry.path() << ": " << e.what();
+    }
+  }
+  EXPECT_GE(studies, 3);
+}
+
+}  // namespace
+}  // namespace softdrone

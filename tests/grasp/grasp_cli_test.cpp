@@ -96,37 +96,28 @@ TEST(GraspCli, BadTrialFilesExitTwoNamingTheFileAndField) {
     h5.write("schedule/t", std::vector<double>{0.0, 1.0});
     h5.write("schedule/rest_lengths", Eigen::MatrixXd(Eigen::MatrixXd::Constant(2, 4, 0.2)));
   }
-  for (const std::string plan : {"schedule.h5", "missing.h5"}) {
+  // The trial with KEYS added to its gripper section.
+  auto run_with_gripper_keys = [&](const std::string& keys) {
     write_trial(
         dir.path(), 0.6,
         R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
     std::stringstream buffer;
     buffer << std::ifstream(dir / "trial.json").rdbuf();
     std::string text = buffer.str();
-    text.replace(text.find(R"("scene": "scene.json")"), 21,
-                 R"("scene": "scene.json", "plan_schedule": ")" + plan + "\"");
+    text.replace(text.find(R"("scene": "scene.json")"), 21, R"("scene": "scene.json", )" + keys);
     write(dir / "trial.json", text);
-    r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" +
-                      (dir / "o").string() + "'");
+    return test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" +
+                         (dir / "o").string() + "'");
+  };
+  for (const std::string plan : {"schedule.h5", "missing.h5"}) {
+    r = run_with_gripper_keys(R"("plan_schedule": ")" + plan + "\"");
     EXPECT_EQ(r.exit_code, 2) << plan;
     EXPECT_NE(r.err.find("gripper.plan_schedule"), std::string::npos) << r.err;
   }
   // A winch speed limit with no schedule to limit.
-  {
-    write_trial(
-        dir.path(), 0.6,
-        R"({"shape": "sphere", "dimensions": [0.03], "mass": 0.1, "position": [0.5, 0, 0.031]})");
-    std::stringstream buffer;
-    buffer << std::ifstream(dir / "trial.json").rdbuf();
-    std::string text = buffer.str();
-    text.replace(text.find(R"("scene": "scene.json")"), 21,
-                 R"("scene": "scene.json", "winch_speed_m_s": 0.2)");
-    write(dir / "trial.json", text);
-    r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" +
-                      (dir / "o").string() + "'");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("gripper.winch_speed_m_s"), std::string::npos) << r.err;
-  }
+  r = run_with_gripper_keys(R"("winch_speed_m_s": 0.2)");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("gripper.winch_speed_m_s"), std::string::npos) << r.err;
   write_trial(dir.path(), 0.6,
               R"({"shape": "box", "dimensions": [0.03], "density": 100, "position": [0, 0, 0.1]})");
   r = test::run_cli("grasp '" + (dir / "trial.json").string() + "' --out '" + (dir / "o").string() +

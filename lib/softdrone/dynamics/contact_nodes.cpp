@@ -31,10 +31,11 @@ void ReducedNodeMap::set_frame(const Eigen::Isometry3d& world_from_finger) {
 }
 
 Eigen::Vector3d ReducedNodeMap::position(int i, const Eigen::VectorXd& z) const {
+  // Called per node in the contact loops: no temporary, and a coefficient-wise 3 by r product
+  // (a general matrix-vector kernel per node cost more than the product).
   const std::size_t k = static_cast<std::size_t>(i);
-  const Eigen::VectorXd q =
-      z.segment(m_unknowns.front(), static_cast<Eigen::Index>(m_unknowns.size()));
-  return m_frame * Eigen::Vector3d(m_rest[k] + m_rows[k] * q);
+  const auto q = z.segment(m_unknowns.front(), static_cast<Eigen::Index>(m_unknowns.size()));
+  return m_frame * Eigen::Vector3d(m_rest[k] + m_rows[k].lazyProduct(q));
 }
 
 CombinedNodeMap::CombinedNodeMap(std::vector<const ContactNodeMap*> maps)

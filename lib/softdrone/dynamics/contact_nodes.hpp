@@ -60,9 +60,9 @@ class ReducedNodeMap final : public ContactNodeMap {
   }
 
  private:
-  std::vector<Eigen::Vector3d> m_rest;       // x_n, finger frame
-  std::vector<Eigen::MatrixXd> m_rows;       // Phi_n (3 by r)
-  std::vector<Eigen::MatrixXd> m_jacobians;  // R Phi_n
+  std::vector<Eigen::Vector3d> m_rest;                           // x_n, finger frame
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> m_rows;  // Phi_n (3 by r)
+  std::vector<Eigen::MatrixXd> m_jacobians;                      // R Phi_n
   std::vector<int> m_unknowns;
   Eigen::Isometry3d m_frame = Eigen::Isometry3d::Identity();
 };

@@ -540,12 +540,6 @@ TEST(StudySummary, WritesTheCsvFrontAndReferences) {
   EXPECT_EQ(lines, 10);  // header + 9 rows
 }
 
-}  // namespace
-}  // namespace softdrone
-
-namespace softdrone {
-namespace {
-
 // Every study file shipped in studies/ loads: a file a user is pointed at must not fail on its
 // own keys (the study files are those with "parameters" and "sampling").
 TEST(ShippedStudies, EveryStudyFileLoads) {

@@ -32,8 +32,9 @@ Eigen::Matrix4d rotor_mixer(const RotorConfig& config);
 // Exact inverse of the mixer when every force fits in [min_force, max_force]. Otherwise the
 // priorities are roll/pitch torque, then collective thrust, then yaw torque: roll/pitch is
 // scaled down only if it cannot fit at any collective, the collective moves only as far as
-// roll/pitch needs, and the yaw differential is scaled down to fit. SATURATED counts the rotors whose exact force was out of range; the achieved thrust
-// and torque are those of the returned forces.
+// roll/pitch needs, and the yaw differential is scaled down to fit. SATURATED counts the rotors
+// whose exact force was out of range; the achieved thrust and torque are those of the returned
+// forces.
 RotorCommand allocate_rotors(const RotorConfig& config, double thrust,
                              const Eigen::Vector3d& torque);
 

@@ -37,6 +37,7 @@ Action setup(CLI::App& app) {
     std::string study, out, shard = "0/1";
     int threads = 0;
     bool json = false;
+    std::vector<std::string> roms;
     std::vector<std::string> inputs;
     std::string merge_out;
     bool merge_json = false;
@@ -53,6 +54,10 @@ Action setup(CLI::App& app) {
   run->add_option("--shard", a->shard, "Evaluate only samples i with i % N == K (0 <= K < N)");
   run->add_option("--threads", a->threads, "OpenMP threads (0: default)")
       ->check(CLI::Range(0, 1024));
+  run->add_option("--rom", a->roms,
+                  "Grasp studies: reduced model of a soft trial's finger (repeatable, one per "
+                  "finger, e.g. per modulus; instead of the study's \"grasp\": {\"rom\"}; "
+                  "docs/grasping.md)");
   run->add_flag("--json", a->json, "Print one JSON object on stdout");
 
   CLI::App* merge = app.add_subcommand("merge", "Merge shard tables of one study into one table");
@@ -69,7 +74,9 @@ Action setup(CLI::App& app) {
   return [a, run, merge, summary]() {
     if (run->parsed()) {
       const StudyShard shard = StudyShard::parse("--shard", a->shard);
-      const StudySpec spec = load_study(a->study);
+      StudySpec spec = load_study(a->study);
+      if (!a->roms.empty())
+        use_grasp_roms(spec, std::vector<std::filesystem::path>(a->roms.begin(), a->roms.end()));
       StudyRunOptions options;
       options.shard = shard;
       options.threads = a->threads;

@@ -11,6 +11,7 @@
 #include "softdrone/ik/kinematic_gripper_model.hpp"
 #include "softdrone/ik/tendon_schedule.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/trajectory/trajectory_spec.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone::ik {
@@ -188,6 +189,41 @@ TEST(PlanFile, BadPlansGiveClearErrors) {
   plan = base_plan();
   plan["design"] = design_path.string();
   expect_error(plan, "255 mm");
+}
+
+// A plan flies the min-snap trajectory of a trajectory file: it meets the waypoints (position
+// and the fixed velocity at the grasp) and covers [0, grasp_time_s] or is refused.
+TEST(PlanFile, MinSnapTrajectoryMeetsItsWaypoints) {
+  write_text(scratch_dir() / "waypoints.json", R"({"waypoints": [
+    {"t": 0.0, "p": [-0.6, 0.0, 0.5]},
+    {"t": 1.2, "p": [-0.2, 0.1, 0.3]},
+    {"t": 2.0, "p": [0.0, 0.0, 0.2], "v": [0.5, 0.0, -0.125]},
+    {"t": 3.0, "p": [0.4, 0.0, 0.4]}]})");
+  auto plan = base_plan();
+  plan["trajectory"] = {{"min_snap", (scratch_dir() / "waypoints.json").string()}};
+  const GraspPlanSpec spec = load_grasp_plan(write_plan(plan, "min_snap_plan.json"));
+  EXPECT_LT((spec.trajectory->position(0.0) - Eigen::Vector3d(-0.6, 0.0, 0.5)).norm(), 1e-9);
+  EXPECT_LT((spec.trajectory->position(1.2) - Eigen::Vector3d(-0.2, 0.1, 0.3)).norm(), 1e-9);
+  EXPECT_LT((spec.trajectory->position(2.0) - Eigen::Vector3d(0.0, 0.0, 0.2)).norm(), 1e-9);
+  EXPECT_LT((spec.trajectory->velocity(2.0) - Eigen::Vector3d(0.5, 0.0, -0.125)).norm(), 1e-9);
+  // Between the millisecond samples the Hermite interpolation stays on the polynomial.
+  const PiecewisePolynomial exact =
+      solve_trajectory_spec(load_trajectory_spec(scratch_dir() / "waypoints.json")).trajectory;
+  for (double t : {0.0123, 1.0005, 2.7777}) {
+    EXPECT_LT((spec.trajectory->position(t) - exact.evaluate(t).head<3>()).norm(), 1e-9) << t;
+    EXPECT_LT((spec.trajectory->velocity(t) - exact.evaluate(t, 1).head<3>()).norm(), 1e-6) << t;
+  }
+  plan["grasp_time_s"] = 3.5;
+  plan["final_time_s"] = 4.0;
+  try {
+    load_grasp_plan(write_plan(plan, "short_min_snap_plan.json"));
+    ADD_FAILURE() << "accepted a trajectory that ends before the grasp";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectory.min_snap"), std::string::npos) << e.what();
+  }
+  plan = base_plan();
+  plan["trajectory"]["min_snap"] = (scratch_dir() / "waypoints.json").string();
+  EXPECT_THROW(load_grasp_plan(write_plan(plan, "two_trajectories.json")), InputError);
 }
 
 TEST(GraspPlan, KinematicModelEndToEnd) {

@@ -7,9 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/rom/finger_frame.hpp"
+#include "softdrone/rom/reduced_model_file.hpp"
+#include "softdrone/study/grasp_study_model.hpp"
 #include "softdrone/study/study_runner.hpp"
 #include "softdrone/study/study_spec.hpp"
 #include "softdrone/study/study_summary.hpp"
+#include "support/coarse_design2_finger.hpp"
 #include "support/temp_dir.hpp"
 
 namespace softdrone {
@@ -126,6 +130,47 @@ TEST(GraspStudy, AGridOfRigidTrialsRunsAndIsSummarised) {
   EXPECT_EQ(report["outcome_map"]["maps"][0]["cells"], 4);
   EXPECT_TRUE(std::filesystem::exists(dir / "summary" / "outcome_map.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "summary" / "rates.csv"));
+}
+
+// A study of two moduli lists one reduced model per finger; each soft trial takes the one
+// trained on its finger (by fingerprint) and a finger without one is refused by name.
+TEST(GraspStudy, EachSoftTrialUsesTheReducedModelOfItsFinger) {
+  const test::TempDir dir("softdrone_grasp_study_roms");
+  const FemScene soft = test::coarse_design2_finger(dir);
+  RomTrainingOptions options = test::narrow_training_box(0);
+  options.samples = 4;
+  write_reduced_model(dir / "soft.h5", train_reduced_model(soft, options));
+  FemScene stiff = soft;
+  stiff.material.youngs_modulus *= 10.0;
+  ASSERT_NE(scene_body_fingerprint(stiff, 0), scene_body_fingerprint(soft, 0));
+  EXPECT_EQ(grasp_reduced_model_for({dir / "soft.h5"}, soft)->fingerprint,
+            scene_body_fingerprint(soft, 0));
+  try {
+    (void)grasp_reduced_model_for({dir / "soft.h5"}, stiff);
+    ADD_FAILURE() << "the stiff finger took the soft finger's model";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("none of the study's reduced models"), std::string::npos) << what;
+    EXPECT_NE(what.find(scene_body_fingerprint(stiff, 0)), std::string::npos) << what;
+    EXPECT_NE(what.find("soft.h5"), std::string::npos) << what;
+  }
+  write_trial(dir.path());
+  write(dir / "study.json", study_json(R"(, "grasp": {"rom": ["soft.h5", "soft.h5"]})"));
+  EXPECT_EQ(load_study(dir / "study.json").grasp_roms.size(), 2u);
+  write(dir / "study.json", study_json(R"(, "grasp": {"rom": "soft.h5"})"));
+  EXPECT_EQ(load_study(dir / "study.json").grasp_roms.size(), 1u);
+  // study run --rom: the models replace the study's and enter its fingerprint.
+  write(dir / "study.json", study_json(""));
+  StudySpec given = load_study(dir / "study.json");
+  const std::string before = given.fingerprint;
+  use_grasp_roms(given, {dir / "soft.h5"});
+  EXPECT_EQ(given.grasp_roms.size(), 1u);
+  EXPECT_NE(given.fingerprint, before);
+  EXPECT_THROW(use_grasp_roms(given, {dir / "gone.h5"}), InputError);
+  for (const std::string& bad : {std::string(R"([])"), std::string(R"(["soft.h5", "gone.h5"])")}) {
+    write(dir / "study.json", study_json(R"(, "grasp": {"rom": )" + bad + "}"));
+    EXPECT_THROW((void)load_study(dir / "study.json"), InputError) << bad;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "softdrone/ik/grasp_plan.hpp"
 
+#include <algorithm>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <chrono>
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/json_reader.hpp"
+#include "softdrone/trajectory/trajectory_spec.hpp"
 
 namespace softdrone::ik {
 namespace {
@@ -22,6 +24,23 @@ std::string metres(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3f m", value);
   return buffer;
+}
+
+// The min-snap trajectory of FILE (softdrone trajectory's input) sampled every millisecond, so
+// the Hermite interpolation between samples is within ~1e-9 m of the polynomial.
+DroneTrajectory min_snap_trajectory(const std::filesystem::path& file) {
+  const PiecewisePolynomial p = solve_trajectory_spec(load_trajectory_spec(file), file).trajectory;
+  const double t0 = p.start_time(), t1 = p.end_time();
+  const int n = std::max(2, static_cast<int>(std::ceil((t1 - t0) / 1e-3)) + 1);
+  std::vector<double> times(static_cast<std::size_t>(n));
+  Eigen::MatrixXd positions(n, 3), velocities(n, 3);
+  for (int k = 0; k < n; ++k) {
+    const double t = k + 1 == n ? t1 : t0 + (t1 - t0) * k / (n - 1);
+    times[static_cast<std::size_t>(k)] = t;
+    positions.row(k) = p.evaluate(t, 0).head<3>().transpose();
+    velocities.row(k) = p.evaluate(t, 1).head<3>().transpose();
+  }
+  return DroneTrajectory(std::move(times), std::move(positions), std::move(velocities));
 }
 
 }  // namespace
@@ -68,10 +87,21 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   s.final_time = r.number_or("final_time_s", s.grasp_time + 1.0,
                              Range::closed(s.grasp_time, std::numeric_limits<double>::max()));
   JsonReader traj = r.object("trajectory");
-  if (traj.has("csv") == traj.has("straight_line")) {
-    traj.fail("csv", "give exactly one of \"csv\" (a t,x,y,z,vx,vy,vz file) or \"straight_line\"");
+  const int given =
+      int(traj.has("csv")) + int(traj.has("straight_line")) + int(traj.has("min_snap"));
+  if (given != 1) {
+    traj.fail("csv",
+              "give exactly one of \"csv\" (a t,x,y,z,vx,vy,vz file), \"min_snap\" (a "
+              "trajectory file of softdrone trajectory) or \"straight_line\"");
   }
-  if (traj.has("csv")) {
+  if (traj.has("min_snap")) {
+    auto solved = std::make_shared<DroneTrajectory>(min_snap_trajectory(traj.path("min_snap")));
+    if (solved->start_time() > 0.0 || solved->end_time() < s.grasp_time) {
+      traj.fail("min_snap", "the trajectory must cover [0, grasp_time_s] = [0, " +
+                                std::to_string(s.grasp_time) + "] s");
+    }
+    s.trajectory = solved;
+  } else if (traj.has("csv")) {
     auto csv = std::make_shared<DroneTrajectory>(load_trajectory_csv(traj.path("csv")));
     if (csv->start_time() > 0.0 || csv->end_time() < s.grasp_time) {
       traj.fail("csv", "the trajectory must cover [0, grasp_time_s] = [0, " +

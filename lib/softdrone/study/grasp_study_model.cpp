@@ -6,6 +6,7 @@
 
 #include "softdrone/grasp/grasp_spec.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/reduced_model_file.hpp"
 
 namespace softdrone {
@@ -38,6 +39,22 @@ Eigen::Vector3d repeat_offset(const StudySpec& spec, double repeat) {
 }
 
 }  // namespace
+
+std::shared_ptr<const ReducedModel> grasp_reduced_model_for(
+    const std::vector<std::filesystem::path>& files, const FemScene& gripper) {
+  const std::string finger = scene_body_fingerprint(gripper, 0);
+  std::string trained;
+  for (const auto& file : files) {
+    auto model = std::make_shared<const ReducedModel>(read_reduced_model(file));
+    if (model->fingerprint == finger) return model;
+    trained += (trained.empty() ? "" : ", ") + file.string() + " (" + model->fingerprint + ")";
+  }
+  throw InputError(
+      "grasp.rom: none of the study's reduced models was trained on this trial's "
+      "finger (fingerprint " +
+      finger + "; the models: " + trained +
+      "): train one with softdrone rom train on the trial's scene");
+}
 
 GraspVariation grasp_sample_variation(const StudySpec& spec, const std::vector<double>& values,
                                       std::size_t* trial) {
@@ -74,8 +91,8 @@ std::vector<double> grasp_study_metrics(const StudySpec& spec, const std::vector
   const GraspVariation variation = grasp_sample_variation(spec, values, &trial);
   GraspTrialSpec t =
       vary_grasp_trial(load_grasp_trial_spec(spec.grasp_trials.at(trial)), variation);
-  if (!spec.grasp_rom.empty() && !t.rigid)
-    t.rom = std::make_shared<const ReducedModel>(read_reduced_model(spec.grasp_rom));
+  if (!spec.grasp_roms.empty() && !t.rigid)
+    t.rom = grasp_reduced_model_for(spec.grasp_roms, t.gripper);
   t.cancel = [&deadline] { return deadline.expired(); };
   const GraspTrialResult r = run_grasp_trial(t);
   if (r.cancelled) throw DeadlineExceeded("the trial did not finish within the time limit");

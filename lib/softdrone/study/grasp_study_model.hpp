@@ -8,13 +8,18 @@
 //   repeat                      a repetition: the start is offset by a uniform random vector in
 //                               +-jitter_m, from the study's seed and the repeat number
 //   gripper.youngs_modulus      the soft fingers' (Pa)
-// Soft fingers run on the study's reduced model if it names one ("grasp": {"rom": ...}), else
-// on the full FEM; rigid trials on their hinges. A trial whose gripper step fails is a failed
-// row (no physical outcome); the deadline cancels a trial between control ticks.
+// Soft fingers run on the study's reduced model of their finger if it names any ("grasp":
+// {"rom": FILE or [FILE, ...]}, picked by fingerprint, so the soft and the stiffer gripper of
+// one study each find theirs), else on the full FEM; rigid trials on their hinges. A trial whose
+// gripper step fails is a failed row (no physical outcome); the deadline cancels a trial between
+// control ticks.
+#include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "softdrone/grasp/grasp_variation.hpp"
+#include "softdrone/rom/reduced_model.hpp"
 #include "softdrone/study/study_evaluator.hpp"
 #include "softdrone/study/study_spec.hpp"
 
@@ -23,6 +28,11 @@ namespace softdrone {
 // The variation of sample VALUES (SPEC's parameters in order) and which trial it runs.
 GraspVariation grasp_sample_variation(const StudySpec& spec, const std::vector<double>& values,
                                       std::size_t* trial = nullptr);
+
+// The model of FILES trained on the finger of GRIPPER (body 0's fingerprint: mesh, material,
+// tendons, pins); InputError naming the finger's and every file's fingerprint if none is.
+std::shared_ptr<const ReducedModel> grasp_reduced_model_for(
+    const std::vector<std::filesystem::path>& files, const FemScene& gripper);
 
 // SPEC.metrics of the trial of sample VALUES, and in REASON (if non-null) the outcome's reason
 // in words (the row's reason: "the controller diverged before the fingers reached the

@@ -1,5 +1,6 @@
 #include "softdrone/study/study_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -237,9 +238,19 @@ void read_model_options(JsonReader& root, StudySpec& spec) {
     }
     spec.grasp_seed = static_cast<std::uint64_t>(grasp->integer_or("seed", 0, 0, 2'000'000'000));
     if (grasp->has("rom")) {
-      spec.grasp_rom = grasp->path("rom");
-      if (!std::filesystem::exists(spec.grasp_rom))
-        grasp->fail("rom", "no such reduced model file: " + spec.grasp_rom.string());
+      // One file or a list (one per finger the study flies, e.g. per modulus).
+      const nlohmann::json& rom = grasp->raw("rom");
+      if (rom.is_string()) {
+        spec.grasp_roms.push_back(grasp->resolve(rom.get<std::string>()));
+      } else if (rom.is_array() && !rom.empty() &&
+                 std::all_of(rom.begin(), rom.end(), [](const auto& v) { return v.is_string(); })) {
+        for (const auto& v : rom) spec.grasp_roms.push_back(grasp->resolve(v.get<std::string>()));
+      } else {
+        grasp->fail("rom", "expected a reduced model file or a non-empty list of them");
+      }
+      for (const auto& file : spec.grasp_roms)
+        if (!std::filesystem::exists(file))
+          grasp->fail("rom", "no such reduced model file: " + file.string());
     }
     grasp->finish();
   }
@@ -367,6 +378,12 @@ void check_grasp_parameters(JsonReader& root, const StudySpec& spec) {
     root.fail("parameters", "several \"trials\" need the parameter \"trial\" to pick one");
 }
 
+std::string hex16(std::uint64_t hash) {
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0') << hash;
+  return hex.str();
+}
+
 // The fingerprint ignores the summary options: changing a plot must not invalidate results.
 std::string fingerprint(const nlohmann::json& json, const StudySpec& spec) {
   nlohmann::json content = json;
@@ -375,12 +392,23 @@ std::string fingerprint(const nlohmann::json& json, const StudySpec& spec) {
   std::uint64_t hash = fnv1a(content.dump());
   if (!spec.base_design.empty()) hash = fnv1a(read_text(spec.base_design), hash);
   for (const auto& trial : spec.grasp_trials) hash = fnv1a(read_text(trial), hash);
-  std::ostringstream hex;
-  hex << std::hex << std::setw(16) << std::setfill('0') << hash;
-  return hex.str();
+  for (const auto& rom : spec.grasp_roms) hash = fnv1a(read_text(rom), hash);
+  return hex16(hash);
 }
 
 }  // namespace
+
+void use_grasp_roms(StudySpec& spec, const std::vector<std::filesystem::path>& files) {
+  if (spec.model != StudyModel::grasp)
+    throw InputError("--rom: reduced models apply only to a study of \"model\": \"grasp\"");
+  for (const auto& file : files)
+    if (!std::filesystem::exists(file))
+      throw InputError("--rom: no such reduced model file: " + file.string());
+  spec.grasp_roms = files;
+  std::uint64_t hash = fnv1a(spec.fingerprint);
+  for (const auto& rom : files) hash = fnv1a(read_text(rom), hash);
+  spec.fingerprint = hex16(hash);
+}
 
 const char* to_string(StudyModel model) {
   switch (model) {

@@ -76,11 +76,12 @@ struct StudySpec {
   // grasp: the trial files (the parameter "trial" picks one by index; one file: no parameter
   // needed), the random start offsets of the parameter "repeat" (uniform in +-jitter per
   // axis, seeded by the seed and the repeat number, so every grasp speed and gripper sees the
-  // same offsets), and the fingers' reduced model for soft trials (empty: the full FEM).
+  // same offsets), and the fingers' reduced models for soft trials (empty: the full FEM; each
+  // soft trial uses the one trained on its finger, so a study of two moduli lists two).
   std::vector<std::filesystem::path> grasp_trials;
   std::array<double, 3> grasp_jitter_m{0.0, 0.0, 0.0};
   std::uint64_t grasp_seed = 0;
-  std::filesystem::path grasp_rom;
+  std::vector<std::filesystem::path> grasp_roms;
   // synthetic model only (tests): sleep per evaluation, and samples that fail or hang.
   double synthetic_delay_s = 0.0;
   std::vector<long long> synthetic_hang;
@@ -105,6 +106,10 @@ struct StudySpec {
 StudySpec load_study(const std::filesystem::path& path);
 // The same from already-parsed JSON (as stored in a result table); FILE resolves relative paths.
 StudySpec load_study_json(const nlohmann::json& json, const std::filesystem::path& file);
+// A grasp study's soft trials on the reduced models FILES instead of the study's "rom" (each
+// trial takes the one trained on its finger); the fingerprint then covers the files' contents,
+// so a table is resumed only with the same models. InputError for another model or a missing file.
+void use_grasp_roms(StudySpec& spec, const std::vector<std::filesystem::path>& files);
 
 const char* to_string(StudyModel model);
 const char* to_string(SamplingMethod method);

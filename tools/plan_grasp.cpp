@@ -84,6 +84,7 @@ void write_schedule_hdf5(const fs::path& path, const ik::GraspPlanSpec& spec,
     h5.write("target", Eigen::MatrixXd(spec.target.transpose()));
     h5.write_attribute("/", "status", std::string(ik::to_string(plan.status)));
     h5.write_attribute("/", "t_a", plan.approach_time.t_a);
+    h5.write_attribute("/", "approach_setpoint_time", plan.approach_setpoint_time);
     h5.write_attribute("/", "t_g", spec.grasp_time);
     h5.write_attribute("/", "t_f", spec.final_time);
     h5.write_attribute("/", "j_tendon", plan.j_tendon);
@@ -115,8 +116,9 @@ void plot_lengths(const fs::path& png, const ik::GraspPlanSpec& spec, const ik::
     }
     p.series.push_back(s);
   }
-  p.commands.push_back("set arrow from " + std::to_string(plan.approach_time.t_a) +
-                       ", graph 0 to " + std::to_string(plan.approach_time.t_a) +
+  // The approach setpoint's time: t_a, or earlier for winches too slow to close after it.
+  p.commands.push_back("set arrow from " + std::to_string(plan.approach_setpoint_time) +
+                       ", graph 0 to " + std::to_string(plan.approach_setpoint_time) +
                        ", graph 1 nohead dt 2");
   p.commands.push_back("set arrow from " + std::to_string(spec.grasp_time) + ", graph 0 to " +
                        std::to_string(spec.grasp_time) + ", graph 1 nohead dt 2");
@@ -217,6 +219,7 @@ Action setup(CLI::App& app) {
         {"status", ik::to_string(plan.status)},
         {"model", planned.name},
         {"t_a_s", plan.approach_time.t_a},
+        {"approach_setpoint_time_s", plan.approach_setpoint_time},
         {"t_g_s", spec.grasp_time},
         {"t_f_s", spec.final_time},
         {"leading_fingers",

@@ -249,6 +249,34 @@ TEST(GraspPlan, KinematicModelEndToEnd) {
   EXPECT_NO_THROW(encode_schedule(*plan.schedule, spec.stream_rate_hz));
 }
 
+// Winches of a bounded speed: the closing ramp starts early enough to end at t_g, so the
+// schedule's rate stays within the speed; a speed too slow for both ramps is refused by name.
+TEST(GraspPlan, AWinchSpeedMovesTheApproachSetpointEarlier) {
+  const Eigen::Vector4d l0(0.19, 0.19, 0.208, 0.208), la(0.16, 0.19, 0.208, 0.208),
+      lg(0.21, 0.21, 0.16, 0.16);
+  // Closing needs 0.05 m (group 0) at 0.1 m/s = 0.5 s: from t_g = 2 back to 1.5 (t_a = 1.93 is
+  // later).
+  EXPECT_NEAR(winch_approach_time(l0, la, lg, 1.93, 2.0, 0.1), 1.5, 1e-12);
+  // Fast winches keep the thesis' timing.
+  EXPECT_EQ(winch_approach_time(l0, la, lg, 1.93, 2.0, 10.0), 1.93);
+  try {
+    (void)winch_approach_time(l0, la, lg, 1.93, 2.0, 0.03, "plan.json");
+    ADD_FAILURE() << "accepted winches too slow for both ramps";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("winch_speed_m_s"), std::string::npos) << e.what();
+  }
+  auto file = base_plan();
+  file["winch_speed_m_s"] = 0.2;
+  const GraspPlanSpec spec = load_grasp_plan(write_plan(file, "winch_plan.json"));
+  KinematicGripperModel model(spec.design, TendonCoupling::thesis_default(4));
+  const GraspPlan plan = plan_grasp(spec, model);
+  ASSERT_TRUE(plan.schedule.has_value());
+  EXPECT_LE(plan.approach_setpoint_time, plan.approach_time.t_a);
+  EXPECT_LE(plan.j_tendon, 0.2 + 1e-12);
+  EXPECT_TRUE(plan.schedule->at(spec.grasp_time).isApprox(plan.grasp.rest_lengths));
+  EXPECT_TRUE(plan.schedule->at(plan.approach_setpoint_time).isApprox(plan.approach.rest_lengths));
+}
+
 TEST(GraspPlan, BothIksStartFromTheInitialLengths) {
   // Sec. 2.2.1 / 2.3.3: l*(t_a) and l*(t_g) are separate problems from the initial actuation;
   // the grasp does not start where the approach ended.

@@ -142,6 +142,7 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   s.schedule_rate_hz = r.number_or("schedule_rate_hz", 100.0, Range::closed(0.1, 100000.0));
   s.vtu_frames = r.integer_or("vtu_frames", 25, 2, 1000);
   s.max_iterations = r.integer_or("max_iterations", 200, 1, 100000);
+  s.winch_speed = r.number_or("winch_speed_m_s", 0.0, Range::non_negative());
   r.finish();
   // Reach: no fingertip can be farther from the palm centre than half the palm plus a finger.
   const double reach = 0.5 * s.design.palm_width + s.design.length;
@@ -228,6 +229,23 @@ BaseState base_state_at(const DroneTrajectory& trajectory, double t, bool inerti
   return b;
 }
 
+double winch_approach_time(const Eigen::Vector4d& initial, const Eigen::Vector4d& approach,
+                           const Eigen::Vector4d& grasp, double t_a, double t_g, double v,
+                           const std::filesystem::path& file) {
+  const double closing = (grasp - approach).cwiseAbs().maxCoeff() / v;
+  const double opening = (approach - initial).cwiseAbs().maxCoeff() / v;
+  const double at = std::min(t_a, t_g - closing);
+  if (!(at > 0.0) || at < opening) {
+    char buffer[256];
+    std::snprintf(buffer, sizeof buffer,
+                  "winches of %.3g m/s need %.3f s to open to l*(t_a) and %.3f s to close to "
+                  "l*(t_g): more than t_g = %.3f s",
+                  v, opening, closing, t_g);
+    throw InputError(file, "winch_speed_m_s", buffer);
+  }
+  return at;
+}
+
 GraspPlan plan_grasp(const GraspPlanSpec& spec, FingertipModel& model) {
   const auto start = std::chrono::steady_clock::now();
   if (model.num_rest_lengths() != 4) {
@@ -267,8 +285,14 @@ GraspPlan plan_grasp(const GraspPlanSpec& spec, FingertipModel& model) {
   plan.status = plan.approach.converged() && plan.grasp.converged() ? GraspPlanStatus::converged
                 : plan.approach.usable() && plan.grasp.usable()     ? GraspPlanStatus::solvable_edge
                                                                     : GraspPlanStatus::ik_failed;
+  plan.approach_setpoint_time =
+      spec.winch_speed > 0.0
+          ? winch_approach_time(spec.initial_rest_lengths, plan.approach.rest_lengths,
+                                plan.grasp.rest_lengths, plan.approach_time.t_a, spec.grasp_time,
+                                spec.winch_speed, spec.file)
+          : plan.approach_time.t_a;
   plan.schedule.emplace(spec.initial_rest_lengths, plan.approach.rest_lengths,
-                        plan.grasp.rest_lengths, plan.approach_time.t_a, spec.grasp_time,
+                        plan.grasp.rest_lengths, plan.approach_setpoint_time, spec.grasp_time,
                         spec.final_time);
   plan.j_tendon = plan.schedule->max_rate();
   plan.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

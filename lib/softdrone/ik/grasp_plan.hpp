@@ -44,6 +44,10 @@ struct GraspPlanSpec {
   double schedule_rate_hz = 100.0;
   int vtu_frames = 25;
   int max_iterations = 200;
+  // The winches' speed (m/s; 0: unbounded, the thesis' schedule). With a bound the schedule
+  // starts closing early enough that winches of this speed reach l*(t_g) at t_g
+  // (approach_setpoint_time).
+  double winch_speed = 0.0;
 };
 
 // Reads and validates PATH (strict: unknown keys, wrong types and ranges are InputErrors naming
@@ -84,9 +88,20 @@ struct GraspPlan {
   IkResult approach;  // l*(t_a)
   IkResult grasp;     // l*(t_g)
   std::optional<TendonSchedule> schedule;
+  // When the schedule reaches l*(t_a): t_a, or earlier with a winch speed whose closing ramp
+  // |l*(t_g) - l*(t_a)|_inf / v does not fit into [t_a, t_g].
+  double approach_setpoint_time = 0.0;
   double j_tendon = 0.0;  // (2.5), m/s
   double time_s = 0.0;
 };
+
+// When a schedule through APPROACH (reached at T_A by the thesis' timing) and GRASP (at T_G) from
+// INITIAL must reach APPROACH for winches of speed V (m/s, > 0): min(T_A, T_G - closing), closing
+// = |GRASP - APPROACH|_inf / V. InputError naming FILE's "winch_speed_m_s" if the opening
+// |APPROACH - INITIAL|_inf / V does not fit before it.
+double winch_approach_time(const Eigen::Vector4d& initial, const Eigen::Vector4d& approach,
+                           const Eigen::Vector4d& grasp, double t_a, double t_g, double v,
+                           const std::filesystem::path& file = {});
 
 // Plans the grasp of SPEC on MODEL (its rest lengths must be the four coupled lengths).
 GraspPlan plan_grasp(const GraspPlanSpec& spec, FingertipModel& model);

@@ -90,7 +90,7 @@ RigidGripperOptions read_rigid_gripper(JsonReader& r) {
 
 }  // namespace
 
-GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
+GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path, FingerMeshCache* meshes) {
   JsonReader root = JsonReader::from_file(path);
   GraspTrialSpec spec;
   const std::filesystem::path flight_file = root.path("simulation");
@@ -104,7 +104,7 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path) {
   spec.nominal_start = flight.nominal_start;
 
   JsonReader g = root.object("gripper");
-  spec.gripper = load_fem_scene(g.path("scene"));
+  spec.gripper = load_fem_scene(g.path("scene"), meshes);
   spec.mount.translation() = g.vector3_or("mount_offset", Eigen::Vector3d::Zero());
   // "youngs_modulus" overrides the scene's material (the stiffer comparator of Figs. 4-3, 4-4).
   spec.gripper.material.youngs_modulus =

@@ -22,10 +22,13 @@
 #include <filesystem>
 
 #include "softdrone/grasp/grasp_trial.hpp"
+#include "softdrone/scene/finger_mesh_cache.hpp"
 
 namespace softdrone {
 
-// Throws InputError naming the file and field for bad input.
-GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path);
+// Throws InputError naming the file and field for bad input. The gripper's design is meshed
+// through MESHES when given (a study's trials share one cache).
+GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path,
+                                     FingerMeshCache* meshes = nullptr);
 
 }  // namespace softdrone

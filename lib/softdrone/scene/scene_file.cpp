@@ -66,7 +66,7 @@ struct SceneMeshes {
 // (one body per finger, placed on the palm), or {"box": [sx, sy, sz], "cells": [nx, ny, nz],
 // "copies": [{"center": [x, y, z], "yaw_deg": a}, ...]} (one box body per copy, e.g. the
 // thesis' SOFA gripper of four fingers).
-SceneMeshes read_mesh(JsonReader& scene) {
+SceneMeshes read_mesh(JsonReader& scene, FingerMeshCache* meshes) {
   SceneMeshes out;
   const nlohmann::json& value = scene.raw("mesh");
   std::vector<SceneBody>& bodies = out.bodies;
@@ -96,7 +96,7 @@ SceneMeshes read_mesh(JsonReader& scene) {
     for (int f = 0; f < design.finger_count; ++f) fingers[static_cast<std::size_t>(f)] = f;
     if (mesh.has("fingers")) fingers = mesh.indices("fingers", 0, design.finger_count - 1);
     mesh.finish();
-    const FingerMesh finger = mesh_finger(design, options);
+    const FingerMesh finger = meshes ? meshes->mesh(design, options) : mesh_finger(design, options);
     const std::vector<FacingSurfaces> cutouts = find_cutout_faces(design, finger.mesh);
     const auto placements = design.finger_placements();
     for (int f : fingers) {
@@ -365,14 +365,14 @@ void read_solver(JsonReader& scene, NewtonOptions& solver) {
 
 }  // namespace
 
-FemScene load_fem_scene(const std::filesystem::path& path) {
+FemScene load_fem_scene(const std::filesystem::path& path, FingerMeshCache* meshes) {
   JsonReader scene = JsonReader::from_file(path);
-  return read_fem_scene(scene);
+  return read_fem_scene(scene, meshes);
 }
 
-FemScene read_fem_scene(JsonReader& scene) {
+FemScene read_fem_scene(JsonReader& scene, FingerMeshCache* mesh_cache) {
   FemScene out;
-  const SceneMeshes meshes = read_mesh(scene);
+  const SceneMeshes meshes = read_mesh(scene, mesh_cache);
   read_material(scene, out.material);
   for (std::size_t k = 0; k < meshes.bodies.size(); ++k) {
     const SceneBody& b = meshes.bodies[k];

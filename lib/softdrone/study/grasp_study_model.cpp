@@ -89,8 +89,8 @@ std::vector<double> grasp_study_metrics(const StudySpec& spec, const std::vector
                                         const Deadline& deadline, std::string* reason) {
   std::size_t trial = 0;
   const GraspVariation variation = grasp_sample_variation(spec, values, &trial);
-  GraspTrialSpec t =
-      vary_grasp_trial(load_grasp_trial_spec(spec.grasp_trials.at(trial)), variation);
+  GraspTrialSpec t = vary_grasp_trial(
+      load_grasp_trial_spec(spec.grasp_trials.at(trial), spec.grasp_meshes.get()), variation);
   if (!spec.grasp_roms.empty() && !t.rigid)
     t.rom = grasp_reduced_model_for(spec.grasp_roms, t.gripper);
   t.cancel = [&deadline] { return deadline.expired(); };

@@ -4,11 +4,13 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "softdrone/metrics/fem_reach.hpp"
+#include "softdrone/scene/finger_mesh_cache.hpp"
 #include "softdrone/study/design_parameters.hpp"
 
 namespace softdrone {
@@ -82,6 +84,9 @@ struct StudySpec {
   std::array<double, 3> grasp_jitter_m{0.0, 0.0, 0.0};
   std::uint64_t grasp_seed = 0;
   std::vector<std::filesystem::path> grasp_roms;
+  // The trials' finger meshes, shared by the samples of one run (meshing is deterministic, so
+  // every trial of a design gets the same mesh without meshing it again).
+  std::shared_ptr<FingerMeshCache> grasp_meshes = std::make_shared<FingerMeshCache>();
   // synthetic model only (tests): sleep per evaluation, and samples that fail or hang.
   double synthetic_delay_s = 0.0;
   std::vector<long long> synthetic_hang;

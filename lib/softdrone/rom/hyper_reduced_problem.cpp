@@ -23,8 +23,8 @@ void gather(std::span<const int> nodes, const Eigen::VectorXd& y, Eigen::VectorX
 
 // Adds ELEMENTS of TERM (weights W, one per element; empty: all 1) at positions Y (3N, current on
 // the elements' nodes): returns the weighted energy (+inf if an element is undefined there),
-// adds w_e Phi_e^T grad E_e to G and w_e Phi_e^T H_e Phi_e to H where non-null, and the weighted
-// |E_e| to MAGNITUDE.
+// adds w_e Phi_e^T grad E_e to G and w_e Phi_e^T H_e Phi_e to H's lower triangle where non-null,
+// and the weighted |E_e| to MAGNITUDE.
 double add_reduced_elements(const ElementEnergy& term, std::span<const int> elements,
                             std::span<const double> w, const Eigen::VectorXd& y,
                             const RowMatrixXd& basis, Eigen::VectorXd* g, Eigen::MatrixXd* h,
@@ -51,9 +51,9 @@ double add_reduced_elements(const ElementEnergy& term, std::span<const int> elem
     for (std::size_t a = 0; a < nodes.size(); ++a)
       phi.middleRows<3>(3 * static_cast<Eigen::Index>(a)) = basis.middleRows<3>(3 * nodes[a]);
     if (g) g->noalias() += weight * (phi.transpose() * ge);
-    if (h) {  // small blocks: Eigen runs these products on the calling thread
-      hp.noalias() = he * phi;
-      h->noalias() += weight * (phi.transpose() * hp);
+    if (h) {  // small blocks on the calling thread; the lower triangle only (evaluate mirrors it)
+      hp.noalias() = (weight * he) * phi;
+      h->triangularView<Eigen::Lower>() += phi.transpose() * hp;
     }
   }
   return total;
@@ -178,6 +178,10 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
     contact->active_elements(m_y, m_candidates, m_active);
     e += add_reduced_elements(*contact, m_active, {}, m_y, m_basis, g, h, project_psd, m_magnitude);
   }
+  // The element terms filled the lower triangle, the others both (symmetric): mirror it.
+  if (h)
+    for (Eigen::Index j = 1; j < r; ++j)
+      for (Eigen::Index i = 0; i < j; ++i) (*h)(i, j) = (*h)(j, i);
   // Gravity (6.19) with its reference at the rest positions x: -g^T sum_i m_i Phi_i q.
   const Eigen::VectorXd force = m_gravity_map.transpose() * m_model.gravity_energy().gravity();
   const double work = force.dot(q);

@@ -94,20 +94,16 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
               "give exactly one of \"csv\" (a t,x,y,z,vx,vy,vz file), \"min_snap\" (a "
               "trajectory file of softdrone trajectory) or \"straight_line\"");
   }
-  if (traj.has("min_snap")) {
-    auto solved = std::make_shared<DroneTrajectory>(min_snap_trajectory(traj.path("min_snap")));
-    if (solved->start_time() > 0.0 || solved->end_time() < s.grasp_time) {
-      traj.fail("min_snap", "the trajectory must cover [0, grasp_time_s] = [0, " +
-                                std::to_string(s.grasp_time) + "] s");
+  if (traj.has("min_snap") || traj.has("csv")) {
+    // A file's trajectory (the straight line is built over [0, t_g]) must cover the grasp.
+    const std::string key = traj.has("min_snap") ? "min_snap" : "csv";
+    s.trajectory =
+        std::make_shared<DroneTrajectory>(key == "min_snap" ? min_snap_trajectory(traj.path(key))
+                                                            : load_trajectory_csv(traj.path(key)));
+    if (s.trajectory->start_time() > 0.0 || s.trajectory->end_time() < s.grasp_time) {
+      traj.fail(key, "the trajectory must cover [0, grasp_time_s] = [0, " +
+                         std::to_string(s.grasp_time) + "] s");
     }
-    s.trajectory = solved;
-  } else if (traj.has("csv")) {
-    auto csv = std::make_shared<DroneTrajectory>(load_trajectory_csv(traj.path("csv")));
-    if (csv->start_time() > 0.0 || csv->end_time() < s.grasp_time) {
-      traj.fail("csv", "the trajectory must cover [0, grasp_time_s] = [0, " +
-                           std::to_string(s.grasp_time) + "] s");
-    }
-    s.trajectory = csv;
   } else {
     JsonReader line = traj.object("straight_line");
     const Eigen::Vector3d start = line.vector3("start_m");

@@ -8,13 +8,13 @@
 #include <set>
 
 #include "softdrone/fem/dual2.hpp"
+#include "softdrone/fem/node_triangle_invariants.hpp"
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
 namespace {
 
-using D = Dual2<12>;
-using V3 = DualPoint<12>;
+using D = Dual2<6>;
 
 // Signed distance of the node from the triangle's plane and the barycentric coordinates of its
 // projection, in plain doubles (the cheap test of whether a pair is active).
@@ -133,23 +133,34 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
     for (double l : geometry.lambda) w *= blend_value(l, beta);
     return m_stiffness / 3.0 * overlap * overlap * overlap * w;
   }
-  // Value, gradient and Hessian by second-order forward differentiation of the same formulas.
-  const auto [p, a, b, c] = dual_points<12>(x);
-  const V3 normal = cross(sub(b, a), sub(c, a));
-  const D nn = dot(normal, normal);
+  // Value, gradient and Hessian: the same formulas in the six invariants s of the pair
+  // (node_triangle_invariants.hpp), differentiated forward in s, then chained to the 12
+  // coordinates. With nn = |n|^2 = s0 s1 - s2^2: d = s5 / |n|, and the weights of b and c are
+  // (s3 s1 - s4 s2) / nn and (s4 s0 - s3 s2) / nn.
+  const NodeTriangleInvariants si = node_triangle_invariants(x);
+  std::array<D, 6> s;
+  for (int k = 0; k < 6; ++k)
+    s[static_cast<std::size_t>(k)] = D::variable(si[static_cast<std::size_t>(k)], k);
+  const D nn = s[0] * s[1] - s[2] * s[2];
   const D inv_nn = chain(nn, 1.0 / nn.v, -1.0 / (nn.v * nn.v), 2.0 / (nn.v * nn.v * nn.v));
   const double r = 1.0 / std::sqrt(nn.v);
   const D inv_norm = chain(nn, r, -0.5 * r * r * r, 0.75 * r * r * r * r * r);
-  const D distance = dot(sub(p, a), normal) * inv_norm;
-  const D l0 = dot(normal, cross(sub(b, p), sub(c, p))) * inv_nn;
-  const D l1 = dot(normal, cross(sub(c, p), sub(a, p))) * inv_nn;
-  const D l2 = D::constant(1.0) - l0 - l1;
+  const D distance = s[5] * inv_norm;
+  const D l1 = (s[3] * s[1] - s[4] * s[2]) * inv_nn;
+  const D l2 = (s[4] * s[0] - s[3] * s[2]) * inv_nn;
+  const D l0 = D::constant(1.0) - l1 - l2;
   // P(d) = k/3 (margin - d)^3: dP/dd = -k (margin - d)^2, d2P/dd2 = 2 k (margin - d).
   const double u = m_margin - distance.v;
   const D penalty =
       chain(distance, m_stiffness / 3.0 * u * u * u, -m_stiffness * u * u, 2.0 * m_stiffness * u);
   const D energy = penalty * (blend(l0, beta) * blend(l1, beta) * blend(l2, beta));
-  store_derivatives(energy, gradient, hessian, project_psd);
+  node_triangle_chain(x, energy.g, 0.5 * (energy.h + energy.h.transpose()), gradient, hessian);
+  if (hessian && project_psd) {
+    Eigen::Map<Eigen::Matrix<double, 12, 12>> h(hessian);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(h);
+    h = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+        eig.eigenvectors().transpose();
+  }
   return energy.v;
 }
 

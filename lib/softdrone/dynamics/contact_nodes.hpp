@@ -21,6 +21,11 @@ class ContactNodeMap {
   // The unknowns x_i depends on (ascending) and dx_i/dz on them (3 by their count).
   virtual const std::vector<int>& unknowns(int i) const = 0;
   virtual const Eigen::MatrixXd& jacobian(int i) const = 0;
+  // An upper bound on |x_i(Z) - x_i(Z_REF)| over every node (m), valid while frame_version()
+  // stays what it was at Z_REF (the contact loops skip nodes that cannot have come near).
+  virtual double motion_bound(const Eigen::VectorXd& z, const Eigen::VectorXd& z_ref) const = 0;
+  // Changes whenever the map itself moves (a reduced finger's frame).
+  virtual long frame_version() const { return 0; }
 };
 
 // Node-major world positions (the full FEM): node NODES[i] is unknowns 3 n .. 3 n + 2.
@@ -38,6 +43,8 @@ class PositionNodeMap final : public ContactNodeMap {
     return m_unknowns[static_cast<std::size_t>(i)];
   }
   const Eigen::MatrixXd& jacobian(int) const override { return m_identity; }
+  // Exact: the largest node displacement.
+  double motion_bound(const Eigen::VectorXd& z, const Eigen::VectorXd& z_ref) const override;
 
  private:
   std::vector<std::vector<int>> m_unknowns;
@@ -58,6 +65,9 @@ class ReducedNodeMap final : public ContactNodeMap {
   const Eigen::MatrixXd& jacobian(int i) const override {
     return m_jacobians[static_cast<std::size_t>(i)];
   }
+  // rho |q - q_ref|, rho the largest Frobenius norm of a node's rows Phi_n (T is rigid).
+  double motion_bound(const Eigen::VectorXd& z, const Eigen::VectorXd& z_ref) const override;
+  long frame_version() const override { return m_frame_version; }
 
  private:
   std::vector<Eigen::Vector3d> m_rest;                           // x_n, finger frame
@@ -65,6 +75,8 @@ class ReducedNodeMap final : public ContactNodeMap {
   std::vector<Eigen::MatrixXd> m_jacobians;                      // R Phi_n
   std::vector<int> m_unknowns;
   Eigen::Isometry3d m_frame = Eigen::Isometry3d::Identity();
+  double m_rho = 0.0;
+  long m_frame_version = 0;
 };
 
 // Several maps' nodes as one list (the fingers of a gripper), in the order given.
@@ -85,6 +97,8 @@ class CombinedNodeMap final : public ContactNodeMap {
     const auto& [m, j] = m_index[static_cast<std::size_t>(i)];
     return m_maps[static_cast<std::size_t>(m)]->jacobian(j);
   }
+  double motion_bound(const Eigen::VectorXd& z, const Eigen::VectorXd& z_ref) const override;
+  long frame_version() const override;
 
  private:
   std::vector<const ContactNodeMap*> m_maps;

@@ -110,7 +110,7 @@ double WorldContactProblem::contact_terms(const Eigen::VectorXd& y, Eigen::Vecto
     for (std::size_t a = 0; a < unknowns.size(); ++a)
       (*g)[unknowns[a]] += local[static_cast<Eigen::Index>(a)];
   };
-  for (int i = 0; i < m_nodes.num_nodes(); ++i) {
+  for (const int i : nodes_in_reach(y)) {
     const Eigen::Vector3d x = m_nodes.position(i, y);
     const std::vector<int>& cols = m_nodes.unknowns(i);
     const Eigen::MatrixXd& j = m_nodes.jacobian(i);
@@ -364,9 +364,34 @@ void WorldContactProblem::hessian(const Eigen::VectorXd& y, bool project_psd, bo
 }
 
 double WorldContactProblem::load_scale(const Eigen::VectorXd& y) const {
-  const WorldContactReport r = report(y);
+  WorldContactReport r;  // the largest contact force: the nodes in reach suffice
+  for (const int i : nodes_in_reach(y)) add_node_report(i, y, r);
   return std::max({m_soft.load_scale(y.head(m_soft.num_dofs())), m_object.load_scale(y.tail<12>()),
                    r.max_contact_force});
+}
+
+bool WorldContactProblem::within_reach_reference(const Eigen::VectorXd& y) const {
+  const Eigen::VectorXd& ref = m_reach.reference;
+  if (ref.size() != y.size() || m_reach.frame_version != m_nodes.frame_version()) return false;
+  const double object = (y.tail<12>().head<3>() - ref.tail<12>().head<3>()).norm();
+  return object + m_nodes.motion_bound(y, ref) <= kReachSlack;
+}
+
+const std::vector<int>& WorldContactProblem::nodes_in_reach(const Eigen::VectorXd& y) const {
+  if (within_reach_reference(y)) return m_reach.nodes;
+  // A node left out is more than the slack beyond the object's reach (near_object) and the
+  // ground's barrier: after a relative motion below the slack it is still beyond both.
+  const Vector12d q = y.tail<12>();
+  m_reach.nodes.clear();
+  for (int i = 0; i < m_nodes.num_nodes(); ++i) {
+    const Eigen::Vector3d x = m_nodes.position(i, y);
+    if (x.z() - m_ground < m_ground_contact.distance + kReachSlack ||
+        near_object(x, q, kReachSlack))
+      m_reach.nodes.push_back(i);
+  }
+  m_reach.reference = y;
+  m_reach.frame_version = m_nodes.frame_version();
+  return m_reach.nodes;
 }
 
 WorldContactReport WorldContactProblem::report(const Eigen::VectorXd& y) const {
@@ -375,28 +400,32 @@ WorldContactReport WorldContactProblem::report(const Eigen::VectorXd& y) const {
   r.min_ground_gap = kInfinity;
   const Vector12d q = y.tail<12>();
   for (const double d : m_object.ground_gaps(q)) r.min_ground_gap = std::min(r.min_ground_gap, d);
-  Eigen::Matrix<double, 15, 1> g15;
-  for (int i = 0; i < m_nodes.num_nodes(); ++i) {
-    const Eigen::Vector3d x = m_nodes.position(i, y);
-    const double dg = x.z() - m_ground;
-    r.min_ground_gap = std::min(r.min_ground_gap, dg);
-    const double fg = -contact_barrier(dg, m_ground_contact).first;
-    if (fg > 0.0) {
-      ++r.ground_contacts;
-      r.max_contact_force = std::max(r.max_contact_force, fg);
-    }
-    if (!near_object(x, q, 0.0)) continue;
-    const double d = object_gap(x, q, &g15, nullptr);
-    r.min_object_gap = std::min(r.min_object_gap, d);
-    const double f = -contact_barrier(d, m_object_contact).first;
-    if (f > 0.0) {
-      ++r.object_contacts;
-      r.max_contact_force = std::max(r.max_contact_force, f);
-      // The barrier's force on the object: -dB/dp = f dd/dp.
-      r.force_on_object += f * g15.segment<3>(3);
-    }
-  }
+  for (int i = 0; i < m_nodes.num_nodes(); ++i) add_node_report(i, y, r);
   return r;
+}
+
+void WorldContactProblem::add_node_report(int i, const Eigen::VectorXd& y,
+                                          WorldContactReport& r) const {
+  const Vector12d q = y.tail<12>();
+  const Eigen::Vector3d x = m_nodes.position(i, y);
+  const double dg = x.z() - m_ground;
+  r.min_ground_gap = std::min(r.min_ground_gap, dg);
+  const double fg = -contact_barrier(dg, m_ground_contact).first;
+  if (fg > 0.0) {
+    ++r.ground_contacts;
+    r.max_contact_force = std::max(r.max_contact_force, fg);
+  }
+  if (!near_object(x, q, 0.0)) return;
+  Eigen::Matrix<double, 15, 1> g15;
+  const double d = object_gap(x, q, &g15, nullptr);
+  r.min_object_gap = std::min(r.min_object_gap, d);
+  const double f = -contact_barrier(d, m_object_contact).first;
+  if (f > 0.0) {
+    ++r.object_contacts;
+    r.max_contact_force = std::max(r.max_contact_force, f);
+    // The barrier's force on the object: -dB/dp = f dd/dp.
+    r.force_on_object += f * g15.segment<3>(3);
+  }
 }
 
 Eigen::MatrixXd WorldContactProblem::node_contact_forces(const Eigen::VectorXd& y) const {
@@ -455,12 +484,20 @@ double WorldContactProblem::max_step_fraction(const Eigen::VectorXd& y,
   const double object_motion =
       dq.head<3>().norm() + dq.tail<9>().norm() * m_object.body().shape.circumradius();
   const Eigen::VectorXd end = y + step;
-  for (int i = 0; i < m_nodes.num_nodes(); ++i) {
+  auto limit = [&](int i) {
     const Eigen::Vector3d x0 = m_nodes.position(i, y), x1 = m_nodes.position(i, end);
     t = std::min(t, gap_step_fraction(x0.z() - m_ground, x1.z() - m_ground));
     if (near_object(x0, q0, (x1 - x0).norm() + object_motion))
       t = std::min(t, object_step_fraction(i, y, step));
-  }
+  };
+  // The nodes out of reach at both ends stay out along the straight path (positions are affine
+  // in the unknowns, so the motion bound is convex): they can meet neither the object nor the
+  // ground's barrier.
+  const std::vector<int>& near = nodes_in_reach(y);
+  if (within_reach_reference(end))
+    for (const int i : near) limit(i);
+  else
+    for (int i = 0; i < m_nodes.num_nodes(); ++i) limit(i);
   return t;
 }
 

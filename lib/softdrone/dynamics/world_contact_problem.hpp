@@ -102,6 +102,21 @@ class WorldContactProblem final : public NewtonProblem {
   const Pattern& pattern(bool low_rank) const;
   // The largest step fraction of node I's path against the object (conservative advancement).
   double object_step_fraction(int i, const Eigen::VectorXd& y, const Eigen::VectorXd& step) const;
+  // Node I's part of REPORT at Y (gaps, contacts, forces).
+  void add_node_report(int i, const Eigen::VectorXd& y, WorldContactReport& report) const;
+  // The contact nodes that may be within the barrier distance of the object or the ground at Y
+  // (the others' barriers are zero there): those within kReachSlack of either at a reference
+  // state, renewed at Y when a node or the object's centre may have moved farther than the slack
+  // since (ContactNodeMap::motion_bound) or a finger frame has moved.
+  const std::vector<int>& nodes_in_reach(const Eigen::VectorXd& y) const;
+  bool within_reach_reference(const Eigen::VectorXd& y) const;
+  static constexpr double kReachSlack = 0.02;  // m
+  struct Reach {
+    Eigen::VectorXd reference;
+    long frame_version = -1;
+    std::vector<int> nodes;
+  };
+  mutable Reach m_reach;
 
   const NewtonProblem& m_soft;
   const ContactNodeMap& m_nodes;

@@ -15,7 +15,7 @@ using Matrix9d = Eigen::Matrix<double, 9, 9>;
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
 // Shape-function gradients: row a is grad N_a, so that F = sum_a x_a grad N_a^T.
-Eigen::Matrix<double, 4, 3> shape_gradients(const Eigen::Matrix3d& dm_inv) {
+Eigen::Matrix<double, 4, 3> shape_gradients_of(const Eigen::Matrix3d& dm_inv) {
   Eigen::Matrix<double, 4, 3> grad;
   grad.bottomRows<3>() = dm_inv;
   grad.row(0) = -dm_inv.colwise().sum();
@@ -64,6 +64,10 @@ NeoHookeanEnergy::NeoHookeanEnergy(const TetMesh& mesh, const Material& material
   }
 }
 
+Eigen::Matrix<double, 4, 3> NeoHookeanEnergy::shape_gradients(int e) const {
+  return shape_gradients_of(m_dm_inv[static_cast<std::size_t>(e)]);
+}
+
 Eigen::Matrix3d NeoHookeanEnergy::deformation_gradient(int e, const double* x) const {
   const Eigen::Map<const Eigen::Matrix<double, 3, 4>> nodes(x);
   Eigen::Matrix3d ds;
@@ -85,7 +89,8 @@ double NeoHookeanEnergy::element_eval(int e, const double* x, double* gradient, 
   if (!gradient && !hessian) return energy;
 
   const Eigen::Matrix3d a = F.inverse().transpose();  // F^-T
-  const Eigen::Matrix<double, 4, 3> grad_n = shape_gradients(m_dm_inv[static_cast<std::size_t>(e)]);
+  const Eigen::Matrix<double, 4, 3> grad_n =
+      shape_gradients_of(m_dm_inv[static_cast<std::size_t>(e)]);
   if (gradient) {
     const Eigen::Matrix3d p = m_mu * (F - a) + m_lambda * log_j * a;  // (6.6)
     Eigen::Map<Eigen::Matrix<double, 3, 4>> g(gradient);

@@ -31,6 +31,10 @@ class NeoHookeanEnergy final : public ElementEnergy {
   // Deformation gradient of element E at local coordinates X (12).
   Eigen::Matrix3d deformation_gradient(int e, const double* x) const;
   double rest_volume(int e) const { return m_rest_volume[static_cast<std::size_t>(e)]; }
+  // Row a: grad N_a of element E's shape functions, so that F = sum_a x_a grad N_a^T.
+  Eigen::Matrix<double, 4, 3> shape_gradients(int e) const;
+  double mu() const { return m_mu; }  // Lame parameters, Pa
+  double lambda() const { return m_lambda; }
   // Lumped nodal masses (6.19): each tet gives a quarter of rho V_t to each of its nodes (kg).
   Eigen::VectorXd lumped_masses(int num_nodes, double density) const;
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "softdrone/fem/fem_newton_problem.hpp"
+#include "softdrone/fem/neo_hookean_energy.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/dense_lower.hpp"
 
@@ -124,17 +125,27 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
     if (e < 0 || e >= elastic.num_elements())
       throw InputError("hyper-reduced problem: sampled element " + std::to_string(e) +
                        " outside the mesh's " + std::to_string(elastic.num_elements()));
-  add_nodes(elastic, m_sample.elements, m_nodes);
+  if (const auto* tets = dynamic_cast<const NeoHookeanEnergy*>(&elastic)) {
+    m_linear_tets = std::make_unique<ReducedLinearTets>(*tets, m_rest, basis, m_sample);
+    add_nodes(elastic, m_sample.elements, m_elastic_nodes);
+    std::sort(m_elastic_nodes.begin(), m_elastic_nodes.end());
+    m_elastic_nodes.erase(std::unique(m_elastic_nodes.begin(), m_elastic_nodes.end()),
+                          m_elastic_nodes.end());
+  } else {
+    add_nodes(elastic, m_sample.elements, m_nodes);
+  }
   add_nodes(model.tendon_energy(), m_all_tendons, m_nodes);
   m_nodes.insert(m_nodes.end(), model.body().pins.begin(), model.body().pins.end());
   if (const SelfContactEnergy* contact = model.self_contact()) {
     const std::vector<int> pairs = all_elements(*contact);
-    std::vector<int> contact_nodes;
-    add_nodes(*contact, pairs, contact_nodes);
-    for (int n : contact_nodes)
+    add_nodes(*contact, pairs, m_contact_nodes);
+    std::sort(m_contact_nodes.begin(), m_contact_nodes.end());
+    m_contact_nodes.erase(std::unique(m_contact_nodes.begin(), m_contact_nodes.end()),
+                          m_contact_nodes.end());
+    for (int n : m_contact_nodes)
       m_contact_rho = std::max(m_contact_rho, m_basis.middleRows<3>(3 * n).norm());
     m_contact_slack = std::max(contact->margin(), 0.25 * contact->edge_length());
-    m_nodes.insert(m_nodes.end(), contact_nodes.begin(), contact_nodes.end());
+    m_nodes.insert(m_nodes.end(), m_contact_nodes.begin(), m_contact_nodes.end());
   }
   std::sort(m_nodes.begin(), m_nodes.end());
   m_nodes.erase(std::unique(m_nodes.begin(), m_nodes.end()), m_nodes.end());
@@ -147,6 +158,8 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
     m_gravity_map += masses[i] * m_basis.middleRows<3>(3 * i);
 }
 
+HyperReducedProblem::~HyperReducedProblem() = default;
+
 Eigen::VectorXd HyperReducedProblem::reconstruct(const Eigen::VectorXd& q) const {
   return m_rest + m_basis * q;
 }
@@ -155,20 +168,28 @@ Eigen::VectorXd HyperReducedProblem::project(const Eigen::VectorXd& y) const {
   return m_basis.transpose() * (y - m_rest);
 }
 
-void HyperReducedProblem::update_positions(const Eigen::VectorXd& q) const {
-  for (int n : m_nodes)
+void HyperReducedProblem::update_positions(const std::vector<int>& nodes,
+                                           const Eigen::VectorXd& q) const {
+  for (int n : nodes)
     m_y.segment<3>(3 * n) = m_rest.segment<3>(3 * n) + m_basis.middleRows<3>(3 * n) * q;
 }
 
 double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* g,
                                      Eigen::MatrixXd* h, bool project_psd) const {
-  update_positions(q);
+  update_positions(m_nodes, q);
   const Eigen::Index r = num_dofs();
   if (g) *g = Eigen::VectorXd::Zero(r);
   if (h) *h = Eigen::MatrixXd::Zero(r, r);
   m_magnitude = 0.0;
-  double e = add_reduced_elements(m_model.elastic_energy(), m_sample.elements, m_sample.weights,
-                                  m_y, m_basis, g, h, project_psd, m_magnitude);
+  double e = 0.0;
+  if (m_linear_tets && !(h && project_psd)) {
+    e = m_linear_tets->evaluate(q, g, h, m_magnitude);
+  } else {
+    update_positions(m_elastic_nodes, q);
+    e = add_reduced_elements(m_model.elastic_energy(), m_sample.elements, m_sample.weights, m_y,
+                             m_basis, g, h, project_psd, m_magnitude);
+  }
+  if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
   e += add_reduced_elements(m_model.tendon_energy(), m_all_tendons, {}, m_y, m_basis, g, nullptr,
                             false, m_magnitude);
   if (h) add_reduced_tendon_hessians(m_model.tendon_energy(), m_y, m_basis, *h);
@@ -190,13 +211,26 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
   return e - work;
 }
 
+bool HyperReducedProblem::contact_nodes_within_slack() const {
+  const double slack2 = m_contact_slack * m_contact_slack;
+  for (std::size_t a = 0; a < m_contact_nodes.size(); ++a)
+    if ((m_y.segment<3>(3 * m_contact_nodes[a]) -
+         m_candidate_positions.segment<3>(3 * static_cast<Eigen::Index>(a)))
+            .squaredNorm() > slack2)
+      return false;
+  return true;
+}
+
 void HyperReducedProblem::update_contact_candidates(const Eigen::VectorXd& q) const {
+  // m_y is current at the contact nodes (update_positions).
   if (m_candidates_at.size() == q.size() &&
-      m_contact_rho * (q - m_candidates_at).norm() <= m_contact_slack)
+      (m_contact_rho * (q - m_candidates_at).norm() <= m_contact_slack ||
+       contact_nodes_within_slack()))
     return;
   const SelfContactEnergy& contact = *m_model.self_contact();
   contact.near_pairs(m_y, contact.margin() + 2.0 * m_contact_slack, m_candidates);
   m_candidates_at = q;
+  gather(m_contact_nodes, m_y, m_candidate_positions);
 }
 
 double HyperReducedProblem::pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g,
@@ -246,7 +280,7 @@ double HyperReducedProblem::gradient(const Eigen::VectorXd& q, Eigen::VectorXd& 
 }
 
 Eigen::MatrixXd HyperReducedProblem::rest_length_mixed_derivative(const Eigen::VectorXd& q) const {
-  update_positions(q);
+  update_positions(m_nodes, q);
   const TendonEnergy& tendons = m_model.tendon_energy();
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(num_dofs(), m_model.num_groups());
   Eigen::VectorXd x, dgamma;
@@ -279,7 +313,7 @@ bool HyperReducedProblem::admissible(const Eigen::VectorXd& q) const {
 }
 
 double HyperReducedProblem::load_scale(const Eigen::VectorXd& q) const {
-  update_positions(q);
+  update_positions(m_nodes, q);
   const ForceScales f = m_model.force_scales(m_y);
   return std::max({f.external, f.tendon, f.pin});
 }

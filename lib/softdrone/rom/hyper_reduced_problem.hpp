@@ -14,11 +14,13 @@
 // the one the reference was taken at (the ROM works in the finger frame, rom_model.hpp).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <memory>
 #include <vector>
 
 #include "softdrone/fem/fem_model.hpp"
 #include "softdrone/fem/newton_problem.hpp"
 #include "softdrone/rom/ecsw.hpp"
+#include "softdrone/rom/reduced_linear_tets.hpp"
 
 namespace softdrone {
 
@@ -30,6 +32,7 @@ class HyperReducedProblem final : public NewtonProblem {
   // model.rest_positions(); SAMPLE: elements and weights of model.elastic_energy(). InputError
   // for mismatched sizes or element indices.
   HyperReducedProblem(const FemModel& model, const Eigen::MatrixXd& basis, ElementSample sample);
+  ~HyperReducedProblem() override;
 
   int num_dofs() const override { return static_cast<int>(m_basis.cols()); }
   const FemModel& model() const { return m_model; }
@@ -41,7 +44,7 @@ class HyperReducedProblem final : public NewtonProblem {
   // Phi^T d2E/dY dl (r by the model's groups) at Q: the tendons' mixed derivative (6.20),
   // reduced on their via nodes.
   Eigen::MatrixXd rest_length_mixed_derivative(const Eigen::VectorXd& q) const;
-  // Nodes the hyper-reduced terms touch (ascending).
+  // Nodes whose positions the hyper-reduced terms read (ascending).
   const std::vector<int>& evaluated_nodes() const { return m_nodes; }
 
   double energy(const Eigen::VectorXd& q) const override;
@@ -64,14 +67,18 @@ class HyperReducedProblem final : public NewtonProblem {
                   bool project_psd) const;
   // The pins' energy (6.18) at Q, quadratic: adds k (P q + c) to G and k P to H where non-null.
   double pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g, Eigen::MatrixXd* h) const;
-  // m_y at m_nodes from Q.
-  void update_positions(const Eigen::VectorXd& q) const;
+  // m_y at NODES from Q.
+  void update_positions(const std::vector<int>& nodes, const Eigen::VectorXd& q) const;
 
   const FemModel& m_model;
   Eigen::VectorXd m_rest;  // x (3N)
   RowMatrixXd m_basis;     // Phi (3N by r), rows gathered per element
   ElementSample m_sample;
-  std::vector<int> m_nodes;
+  // Linear neo-Hookean tets: the sample's exact reduced terms without node positions
+  // (reduced_linear_tets.hpp); its element-by-element evaluation then only serves the
+  // PSD-projected Hessian, on m_elastic_nodes. Otherwise null, and m_nodes holds those nodes.
+  std::unique_ptr<ReducedLinearTets> m_linear_tets;
+  std::vector<int> m_nodes, m_elastic_nodes;
   Eigen::MatrixXd m_gravity_map;  // M_Phi (3 by r)
   Eigen::MatrixXd m_pin_gram;     // P = sum_p Phi_p^T Phi_p (r by r)
   std::vector<int> m_all_tendons;
@@ -80,12 +87,15 @@ class HyperReducedProblem final : public NewtonProblem {
   mutable Eigen::VectorXd m_y;  // 3N, current at m_nodes only
   mutable std::vector<int> m_active;
   // Self-contact: the pairs near at m_candidates_at (SelfContactEnergy::near_pairs with the
-  // margin plus twice m_contact_slack); valid while rho |q - m_candidates_at| <= slack, rho the
-  // largest norm of a contact node's rows of Phi (its motion per unit of q).
+  // margin plus twice m_contact_slack); valid while no contact node has moved more than the slack
+  // from where it was then (m_candidate_positions), which rho |q - m_candidates_at| <= slack
+  // guarantees without looking (rho the largest norm of a contact node's rows of Phi).
   void update_contact_candidates(const Eigen::VectorXd& q) const;
+  bool contact_nodes_within_slack() const;
   double m_contact_rho = 0.0, m_contact_slack = 0.0;
+  std::vector<int> m_contact_nodes;
   mutable std::vector<int> m_candidates;
-  mutable Eigen::VectorXd m_candidates_at;
+  mutable Eigen::VectorXd m_candidates_at, m_candidate_positions;
   mutable double m_magnitude = 0.0;
   // The line search's energy() also computes the gradient there, for the gradient() the loop
   // asks for at the accepted point next (same Q, same loads: see m_cached_loads).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "softdrone/fem/parallel_bodies.hpp"
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
@@ -32,24 +33,32 @@ StackedProblem::StackedProblem(std::vector<const NewtonProblem*> parts)
   for (const NewtonProblem* p : m_parts) m_offsets.push_back(m_offsets.back() + p->num_dofs());
 }
 
+// The parts are independent objects: each is evaluated on a worker of its own (for_each_body,
+// as many as OpenMP would use; one inside a study's parallel region), the results combined in
+// part order, so they do not depend on the thread count.
 double StackedProblem::energy(const Eigen::VectorXd& y) const {
-  double e = 0.0;
-  for (std::size_t k = 0; k < m_parts.size(); ++k) {
-    e += m_parts[k]->energy(part(y, k));
-    if (!std::isfinite(e)) return e;
-  }
-  return e;
+  std::vector<double> e(m_parts.size());
+  for_each_body(num_parts(), [&](int k, int) {
+    e[static_cast<std::size_t>(k)] =
+        m_parts[static_cast<std::size_t>(k)]->energy(part(y, static_cast<std::size_t>(k)));
+  });
+  double total = 0.0;
+  for (const double ek : e) total += ek;
+  return total;
 }
 
 double StackedProblem::gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const {
   g.resize(num_dofs());
-  double e = 0.0;
-  Eigen::VectorXd gk;
-  for (std::size_t k = 0; k < m_parts.size(); ++k) {
-    e += m_parts[k]->gradient(part(y, k), gk);
-    g.segment(m_offsets[k], gk.size()) = gk;
-  }
-  return e;
+  std::vector<double> e(m_parts.size());
+  for_each_body(num_parts(), [&](int k, int) {
+    const auto b = static_cast<std::size_t>(k);
+    Eigen::VectorXd gk;
+    e[b] = m_parts[b]->gradient(part(y, b), gk);
+    g.segment(m_offsets[b], gk.size()) = gk;
+  });
+  double total = 0.0;
+  for (const double ek : e) total += ek;
+  return total;
 }
 
 double StackedProblem::last_energy_magnitude() const {
@@ -85,8 +94,11 @@ void StackedProblem::hessian(const Eigen::VectorXd& y, bool project_psd, bool lo
   std::vector<LowRankHessian> parts(m_parts.size());
   std::vector<const Eigen::SparseMatrix<double>*> blocks;
   Eigen::Index columns = 0;
+  for_each_body(num_parts(), [&](int k, int) {
+    const auto b = static_cast<std::size_t>(k);
+    m_parts[b]->hessian(part(y, b), project_psd, low_rank, parts[b]);
+  });
   for (std::size_t k = 0; k < m_parts.size(); ++k) {
-    m_parts[k]->hessian(part(y, k), project_psd, low_rank, parts[k]);
     blocks.push_back(&parts[k].k);
     columns += parts[k].u.cols();
   }

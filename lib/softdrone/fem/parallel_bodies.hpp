@@ -19,9 +19,10 @@
 
 namespace softdrone {
 
-// The number of workers for_each_body uses for BODIES bodies here.
+// The number of workers for_each_body uses for BODIES bodies here: one inside any enclosing
+// OpenMP region, also a team of one (a study run with --threads 1 means one thread a sample).
 inline int body_workers(int bodies) {
-  return omp_in_parallel() ? 1 : std::max(1, std::min(bodies, omp_get_max_threads()));
+  return omp_get_level() > 0 ? 1 : std::max(1, std::min(bodies, omp_get_max_threads()));
 }
 
 // Runs TASK(b, w) for every body b on worker w < body_workers(BODIES) (a worker runs one body

@@ -1,10 +1,10 @@
 #include "softdrone/dynamics/world_contact_problem.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "softdrone/fem/dual2.hpp"
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
@@ -21,13 +21,6 @@ Eigen::Matrix<double, 3, 2> tangent_basis(const Eigen::Vector3d& n) {
   t.col(0) = (a - n * n.dot(a)).normalized();
   t.col(1) = n.cross(t.col(0));
   return t;
-}
-
-template <int N>
-Eigen::Matrix<double, N, N> projected(const Eigen::Matrix<double, N, N>& h) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(h);
-  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
-         eig.eigenvectors().transpose();
 }
 
 // The body-frame point A^T (x - p) the object's gap is measured at.
@@ -143,7 +136,7 @@ double WorldContactProblem::contact_terms(const Eigen::VectorXd& y, Eigen::Vecto
     if (g) scatter_gradient(unknowns, c.transpose() * (b.first * g15));
     if (add) {
       Eigen::Matrix<double, 15, 15> local = b.second * g15 * g15.transpose() + b.first * h15;
-      if (project_psd) local = projected<15>(local);
+      if (project_psd) local = psd_projected<15>(local);
       (*add)(unknowns, c.transpose() * local * c);
     }
   }

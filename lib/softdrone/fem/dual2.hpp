@@ -77,6 +77,14 @@ Dual2<N> chain(const Dual2<N>& a, double f, double f1, double f2) {
   return r;
 }
 
+// The symmetric H (N by N) with its negative eigenvalues clamped to zero: the nearest PSD matrix.
+template <int N>
+Eigen::Matrix<double, N, N> psd_projected(const Eigen::Matrix<double, N, N>& h) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(h);
+  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+         eig.eigenvectors().transpose();
+}
+
 // Writes A's gradient (N) and symmetrised Hessian (N by N, column-major) where non-null; with
 // PROJECT_PSD the Hessian's negative eigenvalues are clamped to zero.
 template <int N>
@@ -86,11 +94,7 @@ void store_derivatives(const Dual2<N>& a, double* gradient, double* hessian, boo
   if (!hessian) return;
   Eigen::Map<Matrix> h{hessian};
   h = 0.5 * (a.h + a.h.transpose());
-  if (project_psd) {
-    const Eigen::SelfAdjointEigenSolver<Matrix> eig(h);
-    h = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
-        eig.eigenvectors().transpose();
-  }
+  if (project_psd) h = psd_projected<N>(h);
 }
 
 // A point of dual numbers, and the vector algebra of the geometric kernels on it.

@@ -157,9 +157,7 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
   node_triangle_chain(x, energy.g, 0.5 * (energy.h + energy.h.transpose()), gradient, hessian);
   if (hessian && project_psd) {
     Eigen::Map<Eigen::Matrix<double, 12, 12>> h(hessian);
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(h);
-    h = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
-        eig.eigenvectors().transpose();
+    h = psd_projected<12>(h);
   }
   return energy.v;
 }

@@ -91,6 +91,12 @@ void add_reduced_tendon_hessians(const TendonEnergy& tendons, const Eigen::Vecto
   }
 }
 
+// NODES sorted, each once.
+void sort_unique(std::vector<int>& nodes) {
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+}
+
 void add_nodes(const ElementEnergy& term, std::span<const int> elements, std::vector<int>& nodes) {
   for (int e : elements)
     for (int n : term.element_nodes(e)) nodes.push_back(n);
@@ -128,9 +134,7 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
   if (const auto* tets = dynamic_cast<const NeoHookeanEnergy*>(&elastic)) {
     m_linear_tets = std::make_unique<ReducedLinearTets>(*tets, m_rest, basis, m_sample);
     add_nodes(elastic, m_sample.elements, m_elastic_nodes);
-    std::sort(m_elastic_nodes.begin(), m_elastic_nodes.end());
-    m_elastic_nodes.erase(std::unique(m_elastic_nodes.begin(), m_elastic_nodes.end()),
-                          m_elastic_nodes.end());
+    sort_unique(m_elastic_nodes);
   } else {
     add_nodes(elastic, m_sample.elements, m_nodes);
   }
@@ -139,16 +143,13 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
   if (const SelfContactEnergy* contact = model.self_contact()) {
     const std::vector<int> pairs = all_elements(*contact);
     add_nodes(*contact, pairs, m_contact_nodes);
-    std::sort(m_contact_nodes.begin(), m_contact_nodes.end());
-    m_contact_nodes.erase(std::unique(m_contact_nodes.begin(), m_contact_nodes.end()),
-                          m_contact_nodes.end());
+    sort_unique(m_contact_nodes);
     for (int n : m_contact_nodes)
       m_contact_rho = std::max(m_contact_rho, m_basis.middleRows<3>(3 * n).norm());
     m_contact_slack = std::max(contact->margin(), 0.25 * contact->edge_length());
     m_nodes.insert(m_nodes.end(), m_contact_nodes.begin(), m_contact_nodes.end());
   }
-  std::sort(m_nodes.begin(), m_nodes.end());
-  m_nodes.erase(std::unique(m_nodes.begin(), m_nodes.end()), m_nodes.end());
+  sort_unique(m_nodes);
   m_pin_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
   for (int n : model.body().pins)
     m_pin_gram.noalias() += m_basis.middleRows<3>(3 * n).transpose() * m_basis.middleRows<3>(3 * n);

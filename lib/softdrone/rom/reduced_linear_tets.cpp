@@ -43,20 +43,18 @@ double ReducedLinearTets::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* g,
   if (g) m_p.resize(9 * count);
   double total = 0.0;
   for (Eigen::Index k = 0; k < count; ++k) {
-    const Eigen::Map<const Eigen::Matrix3d> f(m_f.data() + 9 * k);  // column-major: vec F
-    const double j = f.determinant();
-    if (!(j > 0.0)) return std::numeric_limits<double>::infinity();
-    const double log_j = std::log(j), volume = m_volume[k];
-    const double e = volume * (0.5 * m_mu * (f.squaredNorm() - 3.0) - m_mu * log_j +
-                               0.5 * m_lambda * log_j * log_j);  // (6.5)
+    const Eigen::Matrix3d f = Eigen::Map<const Eigen::Matrix3d>(m_f.data() + 9 * k);  // vec F
+    const double volume = m_volume[k];
+    const double e = volume * neo_hookean_density(f, m_mu, m_lambda);  // (6.5); inf if inverted
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
     total += e;
     magnitude += std::abs(e);
-    if (!g && !h) continue;
-    const Eigen::Matrix3d a = f.inverse().transpose();  // F^-T
-    if (g)                                              // (6.6)
+    if (g)  // (6.6)
       Eigen::Map<Eigen::Matrix3d>(m_p.data() + 9 * k) =
-          volume * (m_mu * (f - a) + m_lambda * log_j * a);
+          volume * neo_hookean_stress(f, m_mu, m_lambda);
     if (!h) continue;
+    const Eigen::Matrix3d a = f.inverse().transpose();  // F^-T
+    const double log_j = std::log(f.determinant());
     const double shear = volume * (m_mu - m_lambda * log_j);
     const auto g_e = m_g.middleRows(9 * k, 9);
     // X's rows: vec M_j (M_j(:, col) = A^T dF_j(:, col)); Y's: vec M_j^T, i.e. row m + 3 n

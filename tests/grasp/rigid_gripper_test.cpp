@@ -1,8 +1,9 @@
 // The rigid hinged comparator on the two-finger fixture: the opposing fingers share one hinge
 // whose inertia is the box's about its top edge; its servo holds a commanded angle against
 // gravity with the torque of the fingers' weight and the drone carries their weight; closing on
-// a sphere the servo stalls at its torque with the fingers outside it; and a whole trial with it
-// grasps and lifts the sphere.
+// a sphere the servo stalls at its torque with the fingers outside it; rising fast it carries
+// the sphere it holds through the frames' jumps; and a whole trial with it grasps and lifts the
+// sphere.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -103,6 +104,41 @@ TEST(RigidGripper, ServoStallsAtItsTorqueOnASphereBetweenTheFingers) {
   EXPECT_GT(closest, 0.0);
   // The sphere stays between the fingers, on the ground.
   EXPECT_LT(g.object_pose().translation().head<2>().norm(), 2e-3);
+}
+
+TEST(RigidGripper, CarriesTheHeldSphereThroughFrameJumpsWithoutSplittingTheSteps) {
+  // Closed on the sphere on the ground, the gripper moves sideways at 0.5 m/s: each 5 ms step
+  // moves the trailing finger 2.5 mm into the gap of a fraction of a millimetre to the sphere.
+  // The steps start with the sphere carried along (none split), and it goes with the gripper,
+  // never entered.
+  const double radius = 0.025, z0 = kFingerLength + 0.008, speed = 0.5;
+  DynamicGripperOptions options;
+  options.finger_object.friction = 0.8;
+  RigidHingedGripper g(
+      test::two_finger_scene(), Eigen::Isometry3d::Identity(),
+      servo_to([](double t) { return Eigen::VectorXd::Constant(1, 0.3 * std::min(1.0, t / 0.3)); },
+               0.2),
+      test::sphere(radius, 300.0),
+      Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, radius + 0.5e-3)), options);
+  RigidBodyState base = test::hovering_at(z0);
+  g.initialise(0.0, base, Eigen::VectorXd());
+  for (int k = 1; k <= 50; ++k) ASSERT_TRUE(g.advance_to(0.01 * k, base, {}).converged);
+  ASSERT_GT(g.contact_report().object_contacts, 0);
+  base.velocity.x() = speed;
+  int carried = 0;
+  for (int k = 1; k <= 20; ++k) {
+    base.position.x() = speed * 0.01 * k;
+    const GripperAdvance a = g.advance_to(0.5 + 0.01 * k, base, {});
+    ASSERT_TRUE(a.converged) << a.failure;
+    EXPECT_EQ(a.steps, 2) << "t = " << 0.5 + 0.01 * k;  // two whole 5 ms steps a tick
+    EXPECT_EQ(a.substeps, 2);
+    carried += a.carried_steps;
+    EXPECT_GT(g.contact_report().min_object_gap, 0.0);
+  }
+  EXPECT_GT(carried, 20);
+  const Eigen::Vector3d ball = g.object_pose().translation();
+  EXPECT_NEAR(ball.x(), base.position.x(), 0.01) << "the sphere at " << ball.transpose();
+  EXPECT_GT(ball.z(), radius);  // on the ground, not in it
 }
 
 TEST(RigidGripper, RefusesAnAngleScheduleOfTheWrongWidth) {

@@ -87,6 +87,14 @@ Vector12d affine_coordinates(const Eigen::Isometry3d& pose) {
   return q;
 }
 
+Vector12d affine_moved(const Vector12d& q, const Eigen::Isometry3d& motion) {
+  Vector12d moved;
+  moved.head<3>() = motion * Eigen::Vector3d(q.head<3>());
+  for (int c = 0; c < 3; ++c)
+    moved.segment<3>(3 + 3 * c) = motion.linear() * q.segment<3>(3 + 3 * c);
+  return moved;
+}
+
 Eigen::Isometry3d affine_pose(const Vector12d& q) {
   Eigen::Matrix3d a;
   for (int c = 0; c < 3; ++c) a.col(c) = q.segment<3>(3 + 3 * c);

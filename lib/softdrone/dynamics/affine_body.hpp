@@ -40,6 +40,8 @@ struct AffineBody {
 Vector12d affine_coordinates(const Eigen::Isometry3d& pose);
 // The rotation nearest to A (polar decomposition) with p: the pose to report.
 Eigen::Isometry3d affine_pose(const Vector12d& q);
+// The coordinates of the body at Q moved rigidly by MOTION (world): (R p + t, R a_0, R a_1, R a_2).
+Vector12d affine_moved(const Vector12d& q, const Eigen::Isometry3d& motion);
 // x = p + A X.
 Eigen::Vector3d affine_point(const Vector12d& q, const Eigen::Vector3d& body_point);
 // dx/dq (3 by 12) of the body point X: [I, X_0 I, X_1 I, X_2 I].

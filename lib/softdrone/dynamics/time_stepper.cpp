@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "softdrone/io/input_error.hpp"
 
@@ -29,15 +30,17 @@ void TimeStepper::reset(const MotionState& state, double t) {
 }
 
 bool TimeStepper::try_step(double h, const Eigen::VectorXd& external,
-                           const Eigen::VectorXd& frame_velocity, StepReport& report) {
+                           const Eigen::VectorXd& frame_velocity, const Eigen::VectorXd& from,
+                           StepReport& report) {
   const bool history = m_previous_h > 0.0 && std::abs(m_previous_h - h) <= 1e-12 * h;
   m_potential.begin_step(h, m_state, history ? &m_previous : nullptr, external, frame_velocity);
   // Start at the prediction, or as far towards it as the collision filter lets the straight
-  // path from y_n go (a start beyond an obstacle would skip it: tunnelling).
-  const Eigen::VectorXd toward = m_potential.predicted() - m_state.y;
-  const double reach = std::clamp(m_potential.max_step_fraction(m_state.y, toward), 0.0, 1.0);
-  Eigen::VectorXd start = m_state.y + reach * toward;
-  if (!m_potential.admissible(start)) start = m_state.y;
+  // path from FROM (y_n by default) go (a start beyond an obstacle would skip it: tunnelling).
+  const Eigen::VectorXd& base = from.size() == m_state.y.size() ? from : m_state.y;
+  const Eigen::VectorXd toward = m_potential.predicted() - base;
+  const double reach = std::clamp(m_potential.max_step_fraction(base, toward), 0.0, 1.0);
+  Eigen::VectorXd start = base + reach * toward;
+  if (!m_potential.admissible(start)) start = base;
   report.solve = m_loop->solve(start);
   report.iterations += report.solve.iterations;
   if (!report.solve.converged()) return false;
@@ -51,10 +54,13 @@ bool TimeStepper::try_step(double h, const Eigen::VectorXd& external,
 }
 
 StepReport TimeStepper::step(double h, const Eigen::VectorXd& external,
-                             const Eigen::VectorXd& frame_velocity) {
+                             const Eigen::VectorXd& frame_velocity, const Eigen::VectorXd& start) {
   if (m_state.y.size() == 0) throw ComputationError("time stepper: step() before reset()");
+  if (start.size() != 0 && start.size() != m_state.y.size())
+    throw ComputationError("time stepper: a start of " + std::to_string(start.size()) +
+                           " coordinates for a state of " + std::to_string(m_state.y.size()));
   StepReport report;
-  if (try_step(h, external, frame_velocity, report)) return report;
+  if (try_step(h, external, frame_velocity, start, report)) return report;
   // Halve until the substeps converge; the remaining interval is then covered at that step.
   const double end = m_time + h;
   for (int halvings = 1; halvings <= kMaxHalvings; ++halvings) {
@@ -62,7 +68,8 @@ StepReport TimeStepper::step(double h, const Eigen::VectorXd& external,
     const double sub = h / pieces;
     report.substeps = pieces;
     bool ok = true;
-    while (ok && m_time < end - 0.5 * sub) ok = try_step(sub, external, frame_velocity, report);
+    while (ok && m_time < end - 0.5 * sub)
+      ok = try_step(sub, external, frame_velocity, Eigen::VectorXd(), report);
     if (ok) {
       m_time = end;  // no drift from summing the substeps
       return report;

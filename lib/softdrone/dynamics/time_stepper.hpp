@@ -30,9 +30,12 @@ class TimeStepper {
   // Starts from STATE at time T (forgets the history BDF2 uses).
   void reset(const MotionState& state, double t = 0.0);
   // Advances by H under the external force EXTERNAL (empty: none) held over the step, the
-  // damping acting on the velocity relative to FRAME_VELOCITY (empty: zero).
+  // damping acting on the velocity relative to FRAME_VELOCITY (empty: zero). START (empty: y_n):
+  // an admissible point the step's first solve starts from instead of y_n (the state and the
+  // potential stay y_n's; the retried half steps start from their own y_n).
   StepReport step(double h, const Eigen::VectorXd& external = Eigen::VectorXd(),
-                  const Eigen::VectorXd& frame_velocity = Eigen::VectorXd());
+                  const Eigen::VectorXd& frame_velocity = Eigen::VectorXd(),
+                  const Eigen::VectorXd& start = Eigen::VectorXd());
   void set_damping_mass(Eigen::SparseMatrix<double> lower) {
     m_potential.set_damping_mass(std::move(lower));
   }
@@ -45,7 +48,7 @@ class TimeStepper {
  private:
   // One step of H with the scheme's history if it was taken at the same H; false if it failed.
   bool try_step(double h, const Eigen::VectorXd& external, const Eigen::VectorXd& frame_velocity,
-                StepReport& report);
+                const Eigen::VectorXd& from, StepReport& report);
 
   IncrementalPotential m_potential;
   std::unique_ptr<NewtonLoop> m_loop;

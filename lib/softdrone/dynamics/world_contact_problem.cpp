@@ -387,6 +387,13 @@ const std::vector<int>& WorldContactProblem::nodes_in_reach(const Eigen::VectorX
   return m_reach.nodes;
 }
 
+Eigen::VectorXd WorldContactProblem::with_object_moved(const Eigen::VectorXd& y,
+                                                       const Eigen::Isometry3d& motion) const {
+  Eigen::VectorXd moved = y;
+  moved.tail<12>() = affine_moved(object_coordinates(y), motion);
+  return moved;
+}
+
 WorldContactReport WorldContactProblem::report(const Eigen::VectorXd& y) const {
   WorldContactReport r;
   r.min_object_gap = kInfinity;

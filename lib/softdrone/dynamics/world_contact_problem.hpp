@@ -54,6 +54,9 @@ class WorldContactProblem final : public NewtonProblem {
   Eigen::MatrixXd node_contact_forces(const Eigen::VectorXd& y) const;
   int num_soft_dofs() const { return m_soft.num_dofs(); }
   Vector12d object_coordinates(const Eigen::VectorXd& y) const { return y.tail<12>(); }
+  // Y with the object moved rigidly by MOTION (world).
+  Eigen::VectorXd with_object_moved(const Eigen::VectorXd& y,
+                                    const Eigen::Isometry3d& motion) const;
 
   int num_dofs() const override { return m_soft.num_dofs() + 12; }
   double energy(const Eigen::VectorXd& y) const override;

@@ -1,8 +1,9 @@
 #pragma once
-// Forward-mode second-order dual numbers: a value with its gradient and Hessian with respect to
-// N variables, propagated exactly through +, -, * and smooth scalar functions by the chain rule.
-// Used for the small geometric kernels (self-contact) whose hand-written Hessians would be long
-// and error-prone; every use is still checked against finite differences in tests/fem.
+// Forward-mode dual numbers: a value with its gradient and Hessian (Dual2) or its gradient only
+// (Dual1) with respect to N variables, propagated exactly through +, -, * and smooth scalar
+// functions by the chain rule. Used for the small geometric kernels (self-contact) whose
+// hand-written Hessians would be long and error-prone; every use is still checked against finite
+// differences in tests/fem.
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <array>
@@ -75,6 +76,52 @@ Dual2<N> chain(const Dual2<N>& a, double f, double f1, double f2) {
   r.g = f1 * a.g;
   r.h = f1 * a.h + f2 * a.g * a.g.transpose();
   return r;
+}
+
+// The first-order counterpart: a value with its gradient only, for the evaluations that need no
+// Hessian. The same formulas run on either type; chain takes (and ignores) F2 so they can.
+template <int N>
+struct Dual1 {
+  using Vector = Eigen::Matrix<double, N, 1>;
+  double v = 0.0;
+  Vector g = Vector::Zero();
+
+  static Dual1 constant(double value) {
+    Dual1 d;
+    d.v = value;
+    return d;
+  }
+  static Dual1 variable(double value, int i) {
+    Dual1 d;
+    d.v = value;
+    d.g[i] = 1.0;
+    return d;
+  }
+};
+
+template <int N>
+Dual1<N> operator+(const Dual1<N>& a, const Dual1<N>& b) {
+  return {a.v + b.v, a.g + b.g};
+}
+
+template <int N>
+Dual1<N> operator-(const Dual1<N>& a, const Dual1<N>& b) {
+  return {a.v - b.v, a.g - b.g};
+}
+
+template <int N>
+Dual1<N> operator*(const Dual1<N>& a, const Dual1<N>& b) {
+  return {a.v * b.v, a.v * b.g + b.v * a.g};
+}
+
+template <int N>
+Dual1<N> operator*(double s, const Dual1<N>& a) {
+  return {s * a.v, s * a.g};
+}
+
+template <int N>
+Dual1<N> chain(const Dual1<N>& a, double f, double f1, double /*f2*/) {
+  return {f, f1 * a.g};
 }
 
 // The symmetric H (N by N) with its negative eigenvalues clamped to zero: the nearest PSD matrix.

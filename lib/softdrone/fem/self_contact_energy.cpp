@@ -14,8 +14,6 @@
 namespace softdrone {
 namespace {
 
-using D = Dual2<6>;
-
 // Signed distance of the node from the triangle's plane and the barycentric coordinates of its
 // projection, in plain doubles (the cheap test of whether a pair is active).
 struct PairGeometry {
@@ -48,6 +46,7 @@ bool beyond_margin(const double* x, double margin) {
 }
 
 // C2 smoothstep of the barycentric blend: 0 for l <= -beta, 1 for l >= beta.
+template <class D>
 D blend(const D& l, double beta) {
   const double w = 2.0 * beta;
   const double t = (l.v + beta) / w;
@@ -62,6 +61,29 @@ D blend(const D& l, double beta) {
 double blend_value(double l, double beta) {
   const double t = std::clamp((l + beta) / (2.0 * beta), 0.0, 1.0);
   return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+}
+
+// The pair's energy k/3 (margin - d)^3 w(l0) w(l1) w(l2) as a function of its six invariants S
+// (node_triangle_invariants.hpp), on dual numbers D of the six. With nn = |n|^2 = s0 s1 - s2^2:
+// d = s5 / |n|, and the weights of b and c are (s3 s1 - s4 s2) / nn and (s4 s0 - s3 s2) / nn.
+template <class D>
+D pair_energy(const NodeTriangleInvariants& si, double margin, double stiffness, double beta) {
+  std::array<D, 6> s;
+  for (int k = 0; k < 6; ++k)
+    s[static_cast<std::size_t>(k)] = D::variable(si[static_cast<std::size_t>(k)], k);
+  const D nn = s[0] * s[1] - s[2] * s[2];
+  const D inv_nn = chain(nn, 1.0 / nn.v, -1.0 / (nn.v * nn.v), 2.0 / (nn.v * nn.v * nn.v));
+  const double r = 1.0 / std::sqrt(nn.v);
+  const D inv_norm = chain(nn, r, -0.5 * r * r * r, 0.75 * r * r * r * r * r);
+  const D distance = s[5] * inv_norm;
+  const D l1 = (s[3] * s[1] - s[4] * s[2]) * inv_nn;
+  const D l2 = (s[4] * s[0] - s[3] * s[2]) * inv_nn;
+  const D l0 = D::constant(1.0) - l1 - l2;
+  // P(d) = k/3 (margin - d)^3: dP/dd = -k (margin - d)^2, d2P/dd2 = 2 k (margin - d).
+  const double u = margin - distance.v;
+  const D penalty =
+      chain(distance, stiffness / 3.0 * u * u * u, -stiffness * u * u, 2.0 * stiffness * u);
+  return penalty * (blend(l0, beta) * blend(l1, beta) * blend(l2, beta));
 }
 
 }  // namespace
@@ -133,27 +155,15 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
     for (double l : geometry.lambda) w *= blend_value(l, beta);
     return m_stiffness / 3.0 * overlap * overlap * overlap * w;
   }
-  // Value, gradient and Hessian: the same formulas in the six invariants s of the pair
-  // (node_triangle_invariants.hpp), differentiated forward in s, then chained to the 12
-  // coordinates. With nn = |n|^2 = s0 s1 - s2^2: d = s5 / |n|, and the weights of b and c are
-  // (s3 s1 - s4 s2) / nn and (s4 s0 - s3 s2) / nn.
+  // The energy differentiated forward in the pair's six invariants (first order only when no
+  // Hessian is asked for), then chained to the 12 coordinates.
   const NodeTriangleInvariants si = node_triangle_invariants(x);
-  std::array<D, 6> s;
-  for (int k = 0; k < 6; ++k)
-    s[static_cast<std::size_t>(k)] = D::variable(si[static_cast<std::size_t>(k)], k);
-  const D nn = s[0] * s[1] - s[2] * s[2];
-  const D inv_nn = chain(nn, 1.0 / nn.v, -1.0 / (nn.v * nn.v), 2.0 / (nn.v * nn.v * nn.v));
-  const double r = 1.0 / std::sqrt(nn.v);
-  const D inv_norm = chain(nn, r, -0.5 * r * r * r, 0.75 * r * r * r * r * r);
-  const D distance = s[5] * inv_norm;
-  const D l1 = (s[3] * s[1] - s[4] * s[2]) * inv_nn;
-  const D l2 = (s[4] * s[0] - s[3] * s[2]) * inv_nn;
-  const D l0 = D::constant(1.0) - l1 - l2;
-  // P(d) = k/3 (margin - d)^3: dP/dd = -k (margin - d)^2, d2P/dd2 = 2 k (margin - d).
-  const double u = m_margin - distance.v;
-  const D penalty =
-      chain(distance, m_stiffness / 3.0 * u * u * u, -m_stiffness * u * u, 2.0 * m_stiffness * u);
-  const D energy = penalty * (blend(l0, beta) * blend(l1, beta) * blend(l2, beta));
+  if (!hessian) {
+    const auto energy = pair_energy<Dual1<6>>(si, m_margin, m_stiffness, beta);
+    node_triangle_chain(x, energy.g, Eigen::Matrix<double, 6, 6>::Zero(), gradient, nullptr);
+    return energy.v;
+  }
+  const auto energy = pair_energy<Dual2<6>>(si, m_margin, m_stiffness, beta);
   node_triangle_chain(x, energy.g, 0.5 * (energy.h + energy.h.transpose()), gradient, hessian);
   if (hessian && project_psd) {
     Eigen::Map<Eigen::Matrix<double, 12, 12>> h(hessian);

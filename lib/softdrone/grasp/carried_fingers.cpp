@@ -10,16 +10,23 @@ constexpr int kMaxFrameHalvings = 6;
 }
 
 FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& stepper, double h,
-                                   const std::function<Eigen::VectorXd(double end)>& place,
+                                   const std::function<FramePlacement(double end)>& place,
                                    const std::function<void()>& restore) {
   FrameJumpStep s;
   const MotionState& state = stepper.state();
-  Eigen::VectorXd external;
+  FramePlacement placed;
+  Eigen::VectorXd start;
   for (int halving = 0;; ++halving) {
     restore();
     world.begin_step(state.y, state.v, h);  // friction lagged with the start frames
-    external = place(stepper.time() + h);
+    placed = place(stepper.time() + h);
     if (world.admissible(state.y)) break;
+    start = world.with_object_moved(state.y, placed.motion);
+    if (world.admissible(start)) {
+      s.carried = true;
+      break;
+    }
+    start.resize(0);
     if (halving == kMaxFrameHalvings) {
       restore();
       s.placed = false;
@@ -32,7 +39,7 @@ FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& step
     h *= 0.5;
   }
   s.h = h;
-  s.report = stepper.step(h, external);
+  s.report = stepper.step(h, placed.external, Eigen::VectorXd(), start);
   return s;
 }
 
@@ -45,6 +52,7 @@ bool account_frame_jump_step(const FrameJumpStep& r, double now, GripperAdvance&
     return false;
   }
   ++a.steps;
+  if (r.carried) ++a.carried_steps;
   a.substeps += r.report.substeps;
   a.newton_iterations += r.report.iterations;
   if (!r.report.solve.converged()) {

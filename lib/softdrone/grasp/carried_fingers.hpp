@@ -18,18 +18,28 @@
 namespace softdrone {
 
 struct FrameJumpStep {
-  bool placed = true;  // false: even 1/64 of the step put a node inside the object or ground
-  double h = 0.0;      // the step taken (s)
+  bool placed = true;    // false: even 1/64 of the step put a node inside the object or ground
+  bool carried = false;  // the solve started with the object carried along by the frames' jump
+  double h = 0.0;        // the step taken (s)
   StepReport report;
   std::string failure;  // why it was not placed
 };
 
+// Where PLACE put the fingers' frames: the external force held over the step and the frames'
+// rigid motion from the step's start (world; all fingers' frames move with the gripper).
+struct FramePlacement {
+  Eigen::VectorXd external;
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+};
+
 // One step of STEPPER on WORLD of at most H. The fingers' frames jump to the step's end before
 // it (the collision filter sweeps the unknowns, not the frames): RESTORE puts them back at the
-// step's start, PLACE(END) moves them to time END and returns the external force held over the
-// step. A jump that would put a node inside the object or the ground is split, down to 1/64.
+// step's start, PLACE(END) moves them to time END. Where the jump puts a node inside the object
+// (the fingers holding it), the solve starts from y_n with the object moved by the same rigid
+// motion: its place among the fingers is y_n's, and only the ground can stop it. A jump neither
+// start admits is split, down to 1/64 of the step.
 FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& stepper, double h,
-                                   const std::function<Eigen::VectorXd(double end)>& place,
+                                   const std::function<FramePlacement(double end)>& place,
                                    const std::function<void()>& restore);
 
 // Adds step R (ended at time NOW) to A: false (A not converged, jammed or with the solver's

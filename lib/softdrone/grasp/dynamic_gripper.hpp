@@ -68,6 +68,9 @@ struct DynamicGripperOptions {
 // What a stretch of steps did.
 struct GripperAdvance {
   int steps = 0, substeps = 0, newton_iterations = 0;
+  // Steps whose frames' jump pressed the fingers into the object they hold, started with the
+  // object carried along (carried_fingers.hpp) rather than split.
+  int carried_steps = 0;
   bool converged = true;  // false: a step failed even halved; the state stops there
   // With converged false: not a solver failure but fingers carried in rigid frames (the reduced
   // or the rigid gripper) that the drone's motion presses into the object or the ground, an

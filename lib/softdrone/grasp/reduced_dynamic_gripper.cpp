@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "softdrone/dynamics/mass_matrix.hpp"
-#include "softdrone/dynamics/reduced_finger_dynamics.hpp"
+#include "softdrone/dynamics/reduced_fictitious_forces.hpp"
 #include "softdrone/fem/dense_cholesky_solver.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
@@ -33,6 +33,8 @@ ReducedDynamicGripper::ReducedDynamicGripper(const FemScene& scene, const Eigen:
     for (Eigen::Index j = 0; j < reduced.cols(); ++j)
       for (Eigen::Index i = j; i < reduced.rows(); ++i)
         mass_entries.emplace_back(offset + i, offset + j, 0.5 * (reduced(i, j) + reduced(j, i)));
+    m_fictitious.push_back(std::make_unique<ReducedFictitiousForces>(m_masses.back(), rom.basis,
+                                                                     f.model().rest_positions()));
     m_contact_nodes.push_back(surface_nodes(f.model().body()));
     m_maps.push_back(std::make_unique<ReducedNodeMap>(
         m_contact_nodes.back(), f.model().rest_positions(), rom.basis, offset));
@@ -128,7 +130,8 @@ GripperAdvance ReducedDynamicGripper::advance_to(
       const Eigen::Vector3d omega_body =
           (1.0 - s) * m_base.angular_velocity + s * base.angular_velocity;
       const Eigen::VectorXd l = schedule ? schedule(end) : m_scene.rest_lengths;
-      Eigen::VectorXd external = Eigen::VectorXd::Zero(state.y.size());
+      FramePlacement placed;
+      placed.external = Eigen::VectorXd::Zero(state.y.size());
       for (std::size_t b = 0; b < m_fingers.size(); ++b) {
         const Eigen::Isometry3d pose = finger_pose(b, gripper);
         const Eigen::Matrix3d body_to_finger =
@@ -143,12 +146,13 @@ GripperAdvance ReducedDynamicGripper::advance_to(
         ReducedFinger& f = *m_fingers[b];
         f.set_loads(finger_lengths(b, l), motion.effective_gravity);
         const Eigen::VectorXd q = coordinates(b, state.y), qdot = coordinates(b, state.v);
-        external.segment(m_soft->offsets()[b], q.size()) = rotational_fictitious_force(
-            m_masses[b], f.rom().basis, f.problem().reconstruct(q), f.rom().basis * qdot, motion);
+        placed.external.segment(m_soft->offsets()[b], q.size()) =
+            m_fictitious[b]->force(q, qdot, motion);
         m_maps[b]->set_frame(pose);
         m_frames[b] = pose;
       }
-      return external;
+      placed.motion = m_frames[0] * start_frames[0].inverse();  // one rigid gripper
+      return placed;
     };
     auto restore = [&](const std::vector<Eigen::Isometry3d>& frames) {
       for (std::size_t b = 0; b < m_fingers.size(); ++b) m_maps[b]->set_frame(frames[b]);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "softdrone/dynamics/reduced_fictitious_forces.hpp"
 #include "softdrone/dynamics/stacked_problem.hpp"
 #include "softdrone/grasp/carried_fingers.hpp"
 #include "softdrone/grasp/dynamic_gripper.hpp"
@@ -43,6 +44,7 @@ class ReducedDynamicGripper final : public CarriedFingersGripper {
 
   std::vector<std::unique_ptr<ReducedFinger>> m_fingers;
   std::vector<Eigen::SparseMatrix<double>> m_masses;  // each finger's full consistent mass
+  std::vector<std::unique_ptr<ReducedFictitiousForces>> m_fictitious;  // each finger's
   std::unique_ptr<StackedProblem> m_soft;
   std::vector<std::unique_ptr<ReducedNodeMap>> m_maps;
   std::vector<std::vector<int>> m_contact_nodes;  // each finger's surface nodes

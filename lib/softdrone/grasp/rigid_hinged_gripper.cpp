@@ -239,7 +239,9 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
       motion.angular_velocity = body_to_gripper * omega_body;
       motion.angular_acceleration = body_to_gripper * m_base_angular_acceleration;
       motion.rotation_centre = m_mount.inverse().translation();
-      Eigen::VectorXd external = Eigen::VectorXd::Zero(state.y.size());
+      FramePlacement placed;
+      placed.external = Eigen::VectorXd::Zero(state.y.size());
+      placed.motion = m_gripper * start.inverse();
       for (std::size_t f = 0; f < m_fingers.size(); ++f) {
         const Finger& finger = m_fingers[f];
         const Eigen::Vector2d z = hinge_state(f, state.y), zdot = hinge_state(f, state.v);
@@ -247,11 +249,11 @@ GripperAdvance RigidHingedGripper::advance_to(double t, const RigidBodyState& ba
         Eigen::VectorXd gravity(x.size());
         for (Eigen::Index i = 0; i < x.size() / 3; ++i)
           gravity.segment<3>(3 * i) = motion.effective_gravity;
-        external.segment<2>(2 * finger.hinge) +=
+        placed.external.segment<2>(2 * finger.hinge) +=
             finger.basis.transpose() * (finger.mass.selfadjointView<Eigen::Lower>() * gravity) +
             rotational_fictitious_force(finger.mass, finger.basis, x, finger.basis * zdot, motion);
       }
-      return external;
+      return placed;
     };
     auto restore = [&] {
       m_gripper = start;

@@ -60,16 +60,34 @@ double add_reduced_elements(const ElementEnergy& term, std::span<const int> elem
   return total;
 }
 
+// Per segment k of each tendon between via points a and b, Phi_b - Phi_a: the rows D_t (3K by r)
+// the tendon's Hessian is reduced with (constant: the basis rows of fixed via points).
+std::vector<Eigen::MatrixXd> tendon_segment_differences(const TendonEnergy& tendons,
+                                                        const RowMatrixXd& basis) {
+  std::vector<Eigen::MatrixXd> differences;
+  for (int t = 0; t < tendons.num_elements(); ++t) {
+    const auto nodes = tendons.element_nodes(t);
+    const auto segments = static_cast<Eigen::Index>(nodes.size()) - 1;
+    Eigen::MatrixXd d(3 * std::max<Eigen::Index>(segments, 0), basis.cols());
+    for (Eigen::Index k = 0; k < segments; ++k)
+      d.middleRows<3>(3 * k) = basis.middleRows<3>(3 * nodes[static_cast<std::size_t>(k + 1)]) -
+                               basis.middleRows<3>(3 * nodes[static_cast<std::size_t>(k)]);
+    differences.push_back(std::move(d));
+  }
+  return differences;
+}
+
 // The tendons' Hessian (6.15)-(6.17) reduced by its structure: the rank-one term
-// sigma' (Phi_t^T dgamma)(Phi_t^T dgamma)^T and, per segment k between via points a and b,
-// (Phi_b - Phi_a)^T B_k (Phi_b - Phi_a) (no dense 3n by 3n block; Eigen would run that product
-// as a parallel GEMM for the ~100 via points of a tendon).
+// sigma' (Phi_t^T dgamma)(Phi_t^T dgamma)^T and D_t^T blockdiag(B_k) D_t over the segments
+// (DIFFERENCES: tendon_segment_differences; one product per tendon, no dense 3n by 3n block).
 void add_reduced_tendon_hessians(const TendonEnergy& tendons, const Eigen::VectorXd& y,
-                                 const RowMatrixXd& basis, Eigen::MatrixXd& h) {
+                                 const RowMatrixXd& basis,
+                                 const std::vector<Eigen::MatrixXd>& differences,
+                                 Eigen::MatrixXd& h) {
   const Eigen::Index r = basis.cols();
   std::vector<Eigen::Matrix3d> segments;
   Eigen::VectorXd x, dgamma;
-  Eigen::MatrixXd d(3, r);
+  Eigen::MatrixXd bd;
   for (int t = 0; t < tendons.num_elements(); ++t) {
     const auto nodes = tendons.element_nodes(t);
     gather(nodes, y, x);
@@ -84,10 +102,12 @@ void add_reduced_tendon_hessians(const TendonEnergy& tendons, const Eigen::Vecto
       h.noalias() += law.tension_derivative * v * v.transpose();
     }
     if (law.tension == 0.0) continue;
-    for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
-      d = basis.middleRows<3>(3 * nodes[k + 1]) - basis.middleRows<3>(3 * nodes[k]);
-      h.noalias() += d.transpose() * (segments[k] * d);
-    }
+    const Eigen::MatrixXd& d = differences[static_cast<std::size_t>(t)];
+    bd.resize(d.rows(), r);
+    for (Eigen::Index k = 0; k < d.rows() / 3; ++k)
+      bd.middleRows<3>(3 * k).noalias() =
+          segments[static_cast<std::size_t>(k)] * d.middleRows<3>(3 * k);
+    h.noalias() += d.transpose() * bd;
   }
 }
 
@@ -117,6 +137,7 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
       m_basis(basis),
       m_sample(std::move(sample)),
       m_all_tendons(all_elements(model.tendon_energy())),
+      m_tendon_differences(tendon_segment_differences(model.tendon_energy(), m_basis)),
       m_energy_noise(FemNewtonProblem(model).energy_noise()),
       m_pattern(dense_lower_pattern(basis.cols())),
       m_y(m_rest) {
@@ -193,7 +214,8 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
   if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
   e += add_reduced_elements(m_model.tendon_energy(), m_all_tendons, {}, m_y, m_basis, g, nullptr,
                             false, m_magnitude);
-  if (h) add_reduced_tendon_hessians(m_model.tendon_energy(), m_y, m_basis, *h);
+  if (h)
+    add_reduced_tendon_hessians(m_model.tendon_energy(), m_y, m_basis, m_tendon_differences, *h);
   e += pin_terms(q, g, h);
   if (const SelfContactEnergy* contact = m_model.self_contact()) {
     update_contact_candidates(q);
@@ -264,6 +286,10 @@ Eigen::VectorXd HyperReducedProblem::current_loads() const {
 }
 
 double HyperReducedProblem::energy(const Eigen::VectorXd& q) const {
+  if (cached_at(q)) {
+    m_magnitude = m_cached.magnitude;
+    return m_cached.energy;
+  }
   m_cached.q = q;
   m_cached.loads = current_loads();
   m_cached.energy = evaluate(q, &m_cached.g, nullptr, false);
@@ -271,13 +297,15 @@ double HyperReducedProblem::energy(const Eigen::VectorXd& q) const {
   return m_cached.energy;
 }
 
+bool HyperReducedProblem::cached_at(const Eigen::VectorXd& q) const {
+  return q.size() == m_cached.q.size() && q == m_cached.q && current_loads() == m_cached.loads;
+}
+
 double HyperReducedProblem::gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
-  if (q.size() == m_cached.q.size() && q == m_cached.q && current_loads() == m_cached.loads) {
-    g = m_cached.g;
-    m_magnitude = m_cached.magnitude;
-    return m_cached.energy;
-  }
-  return evaluate(q, &g, nullptr, false);
+  if (!cached_at(q)) energy(q);
+  g = m_cached.g;
+  m_magnitude = m_cached.magnitude;
+  return m_cached.energy;
 }
 
 Eigen::MatrixXd HyperReducedProblem::rest_length_mixed_derivative(const Eigen::VectorXd& q) const {
@@ -310,7 +338,14 @@ void HyperReducedProblem::hessian(const Eigen::VectorXd& q, bool project_psd, bo
 }
 
 bool HyperReducedProblem::admissible(const Eigen::VectorXd& q) const {
-  return std::isfinite(energy(q));
+  // The solve asks at points it has just evaluated (the step's start, the frames' jump): the
+  // cache answers, whatever the loads since (rest lengths and gravity enter finite terms only:
+  // finiteness depends on Q alone); elsewhere the energy alone (no gradient) does.
+  if (q.size() == m_cached.q.size() && q == m_cached.q) return std::isfinite(m_cached.energy);
+  const double magnitude = m_magnitude;
+  const bool finite = std::isfinite(evaluate(q, nullptr, nullptr, false));
+  m_magnitude = magnitude;
+  return finite;
 }
 
 double HyperReducedProblem::load_scale(const Eigen::VectorXd& q) const {

@@ -82,6 +82,7 @@ class HyperReducedProblem final : public NewtonProblem {
   Eigen::MatrixXd m_gravity_map;  // M_Phi (3 by r)
   Eigen::MatrixXd m_pin_gram;     // P = sum_p Phi_p^T Phi_p (r by r)
   std::vector<int> m_all_tendons;
+  std::vector<Eigen::MatrixXd> m_tendon_differences;  // per tendon, its segments' basis rows
   double m_energy_noise = 0.0;
   Eigen::SparseMatrix<double> m_pattern;
   mutable Eigen::VectorXd m_y;  // 3N, current at m_nodes only
@@ -106,6 +107,8 @@ class HyperReducedProblem final : public NewtonProblem {
   };
   mutable Cached m_cached;
   Eigen::VectorXd current_loads() const;
+  // Whether m_cached holds Q's energy and gradient under the current loads.
+  bool cached_at(const Eigen::VectorXd& q) const;
 };
 
 }  // namespace softdrone

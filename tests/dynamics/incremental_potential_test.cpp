@@ -119,6 +119,29 @@ TEST_P(IncrementalPotentialScheme, FreeParticlesFallAtExactlyGravityAsTheSchemes
   EXPECT_NEAR(stepper.time(), steps * h, 1e-12);
 }
 
+TEST(TimeStepper, AStepStartedElsewhereEndsWhereTheStepFromYnEnds) {
+  // The start only moves Newton's first iterate: the state and the potential stay y_n's, so on
+  // this convex potential both solves meet at its one minimiser. A start of the wrong size is
+  // refused.
+  const ParticlesUnderGravity particles(Eigen::Vector3d(0.1, 0.5, 2.0),
+                                        Eigen::Vector3d(0.0, 0.0, -9.81));
+  Eigen::VectorXd y0(9), v0(9), elsewhere(9);
+  y0 << 0, 0, 1, 0.5, 0, 2, -1, 0.3, 0;
+  v0 << 0.5, 0, 0, 0, -1, 2, 0, 0, -3;
+  elsewhere << 0.2, -0.1, 1.3, 0.4, 0.1, 2.2, -1.1, 0.5, 0.2;
+  TimeStepper plain(particles, particles.mass_lower(), {}),
+      moved(particles, particles.mass_lower(), {});
+  plain.reset({y0, v0});
+  moved.reset({y0, v0});
+  ASSERT_TRUE(plain.step(0.01).solve.converged());
+  const StepReport r = moved.step(0.01, Eigen::VectorXd(), Eigen::VectorXd(), elsewhere);
+  ASSERT_TRUE(r.solve.converged());
+  EXPECT_LT((moved.state().y - plain.state().y).norm(), 1e-10);
+  EXPECT_LT((moved.state().v - plain.state().v).norm(), 1e-8);
+  EXPECT_THROW(moved.step(0.01, Eigen::VectorXd(), Eigen::VectorXd(), Eigen::VectorXd::Zero(3)),
+               ComputationError);
+}
+
 INSTANTIATE_TEST_SUITE_P(Schemes, IncrementalPotentialScheme,
                          ::testing::Values(TimeScheme::backward_euler, TimeScheme::bdf2),
                          [](const auto& p) { return std::string(to_string(p.param)); });

@@ -61,15 +61,17 @@ StepReport TimeStepper::step(double h, const Eigen::VectorXd& external,
                            " coordinates for a state of " + std::to_string(m_state.y.size()));
   StepReport report;
   if (try_step(h, external, frame_velocity, start, report)) return report;
-  // Halve until the substeps converge; the remaining interval is then covered at that step.
-  const double end = m_time + h;
+  // Halve until the substeps converge; the remaining interval is then covered at that step. A
+  // substep from the step's own y_n starts from START too.
+  const double begin = m_time, end = m_time + h;
   for (int halvings = 1; halvings <= kMaxHalvings; ++halvings) {
     const int pieces = 1 << halvings;
     const double sub = h / pieces;
     report.substeps = pieces;
     bool ok = true;
     while (ok && m_time < end - 0.5 * sub)
-      ok = try_step(sub, external, frame_velocity, Eigen::VectorXd(), report);
+      ok = try_step(sub, external, frame_velocity, m_time == begin ? start : Eigen::VectorXd(),
+                    report);
     if (ok) {
       m_time = end;  // no drift from summing the substeps
       return report;

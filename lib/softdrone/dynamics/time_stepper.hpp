@@ -31,8 +31,8 @@ class TimeStepper {
   void reset(const MotionState& state, double t = 0.0);
   // Advances by H under the external force EXTERNAL (empty: none) held over the step, the
   // damping acting on the velocity relative to FRAME_VELOCITY (empty: zero). START (empty: y_n):
-  // an admissible point the step's first solve starts from instead of y_n (the state and the
-  // potential stay y_n's; the retried half steps start from their own y_n).
+  // an admissible point the solves from y_n start from instead (the step's, and a retried first
+  // substep's; the state and the potential stay y_n's).
   StepReport step(double h, const Eigen::VectorXd& external = Eigen::VectorXd(),
                   const Eigen::VectorXd& frame_velocity = Eigen::VectorXd(),
                   const Eigen::VectorXd& start = Eigen::VectorXd());

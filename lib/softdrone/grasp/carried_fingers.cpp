@@ -12,35 +12,39 @@ constexpr int kMaxFrameHalvings = 6;
 FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& stepper, double h,
                                    const std::function<FramePlacement(double end)>& place,
                                    const std::function<void()>& restore) {
-  FrameJumpStep s;
   const MotionState& state = stepper.state();
-  FramePlacement placed;
-  Eigen::VectorXd start;
-  for (int halving = 0;; ++halving) {
+  const double t0 = stepper.time(), smallest = h / (1 << kMaxFrameHalvings);
+  int spent = 0;  // Newton iterations of carried attempts that did not converge
+  for (;; h *= 0.5) {
+    FrameJumpStep s;
     restore();
     world.begin_step(state.y, state.v, h);  // friction lagged with the start frames
-    placed = place(stepper.time() + h);
-    if (world.admissible(state.y)) break;
-    start = world.with_object_moved(state.y, placed.motion);
-    if (world.admissible(start)) {
-      s.carried = true;
-      break;
+    const FramePlacement placed = place(t0 + h);
+    Eigen::VectorXd start;
+    if (!world.admissible(state.y)) {
+      start = world.with_object_moved(state.y, placed.motion);
+      s.carried = world.admissible(start);
+      if (!s.carried) {
+        if (h > smallest) continue;
+        restore();
+        s.placed = false;
+        s.failure =
+            "the fingers' frames cannot move on without a node entering the object or the "
+            "ground, even in 1/" +
+            std::to_string(1 << kMaxFrameHalvings) + " of a step";
+        return s;
+      }
     }
-    start.resize(0);
-    if (halving == kMaxFrameHalvings) {
-      restore();
-      s.placed = false;
-      s.failure =
-          "the fingers' frames cannot move on without a node entering the object or the "
-          "ground, even in 1/" +
-          std::to_string(1 << kMaxFrameHalvings) + " of a step";
+    s.h = h;
+    s.report =
+        stepper.step(h, placed.external, Eigen::VectorXd(), s.carried ? start : Eigen::VectorXd());
+    s.report.iterations += spent;
+    // A carried start that did not converge even in substeps, the state not moved: split the
+    // jump instead, as without the carry.
+    if (!s.carried || s.report.solve.converged() || stepper.time() != t0 || !(h > smallest))
       return s;
-    }
-    h *= 0.5;
+    spent = s.report.iterations;
   }
-  s.h = h;
-  s.report = stepper.step(h, placed.external, Eigen::VectorXd(), start);
-  return s;
 }
 
 bool account_frame_jump_step(const FrameJumpStep& r, double now, GripperAdvance& a) {

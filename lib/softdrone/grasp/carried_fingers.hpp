@@ -37,7 +37,7 @@ struct FramePlacement {
 // step's start, PLACE(END) moves them to time END. Where the jump puts a node inside the object
 // (the fingers holding it), the solve starts from y_n with the object moved by the same rigid
 // motion: its place among the fingers is y_n's, and only the ground can stop it. A jump neither
-// start admits is split, down to 1/64 of the step.
+// start admits, or a carried start that does not converge, is split, down to 1/64 of the step.
 FrameJumpStep step_with_frame_jump(WorldContactProblem& world, TimeStepper& stepper, double h,
                                    const std::function<FramePlacement(double end)>& place,
                                    const std::function<void()>& restore);

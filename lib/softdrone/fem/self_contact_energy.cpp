@@ -165,7 +165,7 @@ double SelfContactEnergy::element_eval(int /*e*/, const double* x, double* gradi
   }
   const auto energy = pair_energy<Dual2<6>>(si, m_margin, m_stiffness, beta);
   node_triangle_chain(x, energy.g, 0.5 * (energy.h + energy.h.transpose()), gradient, hessian);
-  if (hessian && project_psd) {
+  if (project_psd) {
     Eigen::Map<Eigen::Matrix<double, 12, 12>> h(hessian);
     h = psd_projected<12>(h);
   }

@@ -297,8 +297,12 @@ double HyperReducedProblem::energy(const Eigen::VectorXd& q) const {
   return m_cached.energy;
 }
 
+bool HyperReducedProblem::cached_point(const Eigen::VectorXd& q) const {
+  return q.size() == m_cached.q.size() && q == m_cached.q;
+}
+
 bool HyperReducedProblem::cached_at(const Eigen::VectorXd& q) const {
-  return q.size() == m_cached.q.size() && q == m_cached.q && current_loads() == m_cached.loads;
+  return cached_point(q) && current_loads() == m_cached.loads;
 }
 
 double HyperReducedProblem::gradient(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
@@ -340,10 +344,11 @@ void HyperReducedProblem::hessian(const Eigen::VectorXd& q, bool project_psd, bo
 bool HyperReducedProblem::admissible(const Eigen::VectorXd& q) const {
   // The solve asks at points it has just evaluated (the step's start, the frames' jump): the
   // cache answers, whatever the loads since (rest lengths and gravity enter finite terms only:
-  // finiteness depends on Q alone); elsewhere the energy alone (no gradient) does.
-  if (q.size() == m_cached.q.size() && q == m_cached.q) return std::isfinite(m_cached.energy);
+  // finiteness depends on Q alone). Elsewhere energy() fills the cache: a new start is asked
+  // for its gradient next.
+  if (cached_point(q)) return std::isfinite(m_cached.energy);
   const double magnitude = m_magnitude;
-  const bool finite = std::isfinite(evaluate(q, nullptr, nullptr, false));
+  const bool finite = std::isfinite(energy(q));
   m_magnitude = magnitude;
   return finite;
 }

@@ -107,7 +107,9 @@ class HyperReducedProblem final : public NewtonProblem {
   };
   mutable Cached m_cached;
   Eigen::VectorXd current_loads() const;
-  // Whether m_cached holds Q's energy and gradient under the current loads.
+  // Whether m_cached was evaluated at Q; cached_at: and under the current loads (so holds Q's
+  // energy and gradient now).
+  bool cached_point(const Eigen::VectorXd& q) const;
   bool cached_at(const Eigen::VectorXd& q) const;
 };
 

@@ -5,6 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cli=$(realpath "${1:-build/bin/softdrone}")
 mkdir -p results
+# The reduced models of `--rom auto` (docs/rom.md) are cached under results/ too: trained at the
+# first demo, reused by the next ones while the designs stay the same.
+export XDG_CACHE_HOME="$PWD/results/cache"
 echo "== design: validate the shipped designs"
 for d in geometry/design1.json geometry/design2.json geometry/even60.json; do "$cli" design "$d"; done
 shopt -s nullglob

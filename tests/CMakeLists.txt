@@ -7,6 +7,7 @@ set(test_link_mesh softdrone_mesher)
 set(test_link_mold softdrone_moldmaker)
 set(test_link_fem softdrone_scene)
 set(test_link_rom softdrone_scene softdrone_ik)  # finger ROMs of a meshed Design 2 scene, the IK model
+set(test_link_control softdrone_scene)  # the Design 2 scenes of the reduced-model loads
 set(test_link_dynamics softdrone_scene)  # the Design 2 finger of the ringing test
 set(test_link_runtime softdrone_fem)  # tools/runtime's test uses the FEM's serial scope  # the Design 2 scene files of the P2 and low-rank tests
 # Per-test time limits (s); the sanitizers slow the FEM several times over.

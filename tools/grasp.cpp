@@ -210,8 +210,9 @@ int run(const Options& o) {
                      "--rom is for soft fingers; this gripper is rigid");
   if (spec.rigid) log_info("grasp: the rigid hinged comparator (the trial's gripper.rigid)");
   if (!rom.empty()) {
-    spec.rom = std::make_shared<const ReducedModel>(read_reduced_model(rom));
-    log_info("grasp: the fingers on the reduced model " + rom);
+    const LoadedRom loaded = load_rom(rom, spec.gripper, log_info);
+    spec.rom = loaded.model;
+    log_info("grasp: the fingers on the reduced model " + loaded.file);
   }
   const double duration = spec.flight.duration;
   double next_report = 0.0;

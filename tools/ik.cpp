@@ -192,13 +192,14 @@ int run(const IkArgs& a) {
     r = ik::solve_tendon_ik(*fem, problem, options);
     newton_iterations = fem->newton_iterations();
   } else {
-    const ReducedModel model = read_reduced_model(rom_file);
+    const LoadedRom loaded = load_rom(rom_file, scene, log_info);
+    const ReducedModel& model = *loaded.model;
     ik::RomFingertipModel rom(scene, model);
     log_info("ik: " + a.objective + " with " + a.method + " on " + scene_path.string() +
-             " on the reduced model " + rom_file);
+             " on the reduced model " + loaded.file);
     r = ik::solve_tendon_ik(rom, problem, options);
     newton_iterations = rom.newton_iterations();
-    rom_report = rom_report_json(rom_file, model, rom.certificates(), rom.extrapolated());
+    rom_report = rom_report_json(loaded.file, model, rom.certificates(), rom.extrapolated());
     if (a.polish && r.usable()) {
       EquilibriumSolver full(scene);
       if (const auto p = ik::polish_on_full_model(scene, full, problem, r.rest_lengths, rom)) {

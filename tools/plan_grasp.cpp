@@ -204,14 +204,15 @@ Action setup(CLI::App& app) {
       log_info("plan-grasp: no \"scene\" in the plan, using the closed-form kinematic stand-in");
     }
     ik::choose_plan_rom(spec, scene, *full);
-    std::optional<ReducedModel> rom;
-    if (spec.rom_path) rom = read_reduced_model(*spec.rom_path);
-    const ik::GraspPlanModel planned = ik::grasp_plan_model(spec, scene, rom ? &*rom : nullptr);
+    std::optional<LoadedRom> rom;
+    if (spec.rom_path) rom = load_rom(spec.rom_path->string(), *scene, log_info);
+    const ik::GraspPlanModel planned =
+        ik::grasp_plan_model(spec, scene, rom ? rom->model.get() : nullptr);
     ik::FingertipModel& model = *planned.model;
     const ik::GraspPlan plan = ik::plan_grasp(spec, model);
     nlohmann::json rom_report;  // the certificate of the grasp IK's answer, its last solve
     if (planned.reduced)
-      rom_report = rom_report_json(spec.rom_path->string(), *rom, planned.reduced->certificates(),
+      rom_report = rom_report_json(rom->file, *rom->model, planned.reduced->certificates(),
                                    planned.reduced->extrapolated());
     log_info("plan-grasp: t_a = " + std::to_string(plan.approach_time.t_a) + " s; approach " +
              plan.approach.brief_report() + "; grasp " + plan.grasp.brief_report());

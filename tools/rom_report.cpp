@@ -6,12 +6,6 @@
 
 namespace softdrone::cli {
 
-std::string chosen_rom(const std::string& option, bool full, const FemScene& scene) {
-  if (full && !option.empty()) throw InputError("", "--full", "excludes --rom");
-  if (full) return {};
-  return option.empty() ? scene.rom.string() : option;
-}
-
 nlohmann::json rom_report_json(const std::string& path, const ReducedModel& model,
                                const std::vector<RomCertificate>& certificates, bool extrapolated) {
   if (extrapolated)

@@ -89,11 +89,16 @@ struct Options {
   std::string out;
   bool json = false;
   bool no_plots = false;
+  ModelChoice model;  // --rom / --full of an FEM load
 };
 
 void declare_options(CLI::App& app, Options& o) {
   app.add_option("SIM", o.spec_path, "Simulation file (JSON)")->required();
   app.add_option("--out", o.out, "Output folder")->required();
+  app.add_option("--rom", o.model.rom,
+                 "An FEM load on a reduced model: ROM.h5 or auto (default: the load's or its "
+                 "scene's \"rom\")");
+  app.add_flag("--full", o.model.full, "An FEM load on the full FEM, whatever the files say");
   app.add_flag("--no-plots", o.no_plots, "Skip the gnuplot PNGs");
   app.add_flag("--json", o.json, "Print one JSON object on stdout");
 }
@@ -257,7 +262,7 @@ void print_summary(std::size_t runs, const RunTotals& s, double wall,
 }
 
 int run(const Options& o) {
-  const SimulationSpec spec = load_simulation_spec(o.spec_path);
+  const SimulationSpec spec = load_simulation_spec(o.spec_path, o.model);
   double wall = 0.0;
   const std::vector<SimulationResult> runs = simulate_all(spec, wall);
   const std::filesystem::path dir(o.out);
@@ -271,10 +276,22 @@ int run(const Options& o) {
     totals.add(runs[k]);
     per_run.push_back(run_json(runs[k], k, spec));
   }
+  // The load's own report (an FEM load on a reduced model: its certificate, "rom").
+  const nlohmann::json load_report =
+      spec.config.load.report ? spec.config.load.report() : nlohmann::json::object();
   if (o.json) {
-    print_json(summary_json(spec, runs.size(), totals, wall, per_run, dir));
+    nlohmann::json summary = summary_json(spec, runs.size(), totals, wall, per_run, dir);
+    summary.update(load_report);
+    print_json(summary);
   } else {
     print_summary(runs.size(), totals, wall, dir);
+    if (load_report.contains("rom")) {
+      const nlohmann::json& r = load_report["rom"];
+      std::cout << "reduced model " << r["file"].get<std::string>() << ": "
+                << r["certified_answers"] << " answers certified, worst residual "
+                << r["certificate_residual"]
+                << (r["extrapolated"].get<bool>() ? ", EXTRAPOLATED" : "") << "\n";
+    }
   }
   return totals.diverged || totals.load_failed ? 1 : 0;
 }

@@ -57,10 +57,10 @@ nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& 
 // The scene solved on the reduced model in ROM_PATH, with its certificate in REPORT.
 EquilibriumAnswer reduced_answer(const FemScene& scene, const std::string& rom_path,
                                  nlohmann::json& report) {
-  const ReducedModel rom = read_reduced_model(rom_path);
-  ReducedScene reduced(scene, rom);  // the scene's body acceleration included
+  const LoadedRom rom = load_rom(rom_path, scene, log_info);
+  ReducedScene reduced(scene, *rom.model);  // the scene's body acceleration included
   const SolveSummary s = reduced.solve(scene.rest_lengths, scene.base_pose);
-  report = rom_report_json(rom_path, rom, reduced.certificates(), reduced.extrapolated());
+  report = rom_report_json(rom.file, *rom.model, reduced.certificates(), reduced.extrapolated());
   return {reduced.positions(), reduced.tendon_tensions(), s, false};
 }
 
@@ -75,8 +75,8 @@ Action setup(CLI::App& app) {
   app.add_option("--out", *out, "Result file (HDF5; layout: docs/architecture.md)")->required();
   app.add_option("--vtu", *vtu, "Also write the deformed mesh for ParaView (.vtu)");
   app.add_option("--rom", *rom_option,
-                 "Solve on this reduced model (ROM file of softdrone rom train, docs/rom.md; "
-                 "default: the scene's \"rom\")");
+                 "Solve on this reduced model (ROM file of softdrone rom train, or auto: trained "
+                 "once and cached; docs/rom.md; default: the scene's \"rom\")");
   app.add_flag("--full", *full, "Solve on the full FEM even if the scene names a reduced model");
   app.add_flag("--json", *json, "Print one JSON object on stdout");
   return [=]() {

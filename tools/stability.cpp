@@ -57,6 +57,10 @@ Action setup(CLI::App& app) {
   app.add_option("--inertia", o->given.inertia, "Pitch inertia J, kg m^2 (> 0)");
   app.add_option("--mL", o->given.m_L, "Load first moment of mass m_L, kg m (>= 0)");
   app.add_option("--load", o->given.load, "rigid | soft:S (S >= 0) | table:FILE | fem:SCENE.json");
+  app.add_option("--rom", o->given.model.rom,
+                 "fem:SCENE on a reduced model: ROM.h5 or auto (default: the scene's \"rom\")");
+  app.add_flag("--full", o->given.model.full,
+               "fem:SCENE on the full FEM, whatever the scene's \"rom\"");
   app.add_option("--theta-d", o->given.theta_d, "Desired angle theta_d, rad, |theta_d| < pi/2");
   app.add_option("--theta0", o->given.theta0, "Initial angle, rad, |theta0| < pi/2");
   app.add_option("--duration", o->given.duration, "Simulated time, s (> 0)");
@@ -98,6 +102,14 @@ Action setup(CLI::App& app) {
       print_json(out);
     } else {
       print_text(report, answer.load);
+      if (answer.load_report.contains("rom")) {
+        const nlohmann::json& r = answer.load_report["rom"];
+        std::cout << "  reduced model " << r["file"].get<std::string>()
+                  << ": worst certificate residual " << r["certificate_residual"]
+                  << (r["extrapolated"].get<bool>() ? ", EXTRAPOLATED (loads left the training box)"
+                                                    : "")
+                  << "\n";
+      }
     }
     return report.ok() ? 0 : 1;
   };

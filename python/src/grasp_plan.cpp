@@ -39,7 +39,7 @@ Plan plan_grasp(const std::filesystem::path& path, bool full) {
   }
   ik::choose_plan_rom(p.spec, scene, full);
   std::shared_ptr<RomHandle> rom;
-  if (p.spec.rom_path) rom = read_rom(*p.spec.rom_path);
+  if (p.spec.rom_path) rom = read_rom(*p.spec.rom_path, scene ? &*scene : nullptr);
   std::vector<RomCertificate> certificates;
   bool extrapolated = false;
   p.plan = run_interruptible([&](std::function<bool()> cancel) {

@@ -57,7 +57,7 @@ IkAnswer run_ik(SceneState& state, const IkArgs& a) {
   if (a.max_iterations < 1) throw InputError("", "max_iterations", "must be >= 1");
   options.max_iterations = a.max_iterations;
   if (const std::optional<RomArgument> chosen = state.chosen_rom(a.rom, a.full)) {
-    const std::shared_ptr<RomHandle> rom = rom_handle(*chosen);
+    const std::shared_ptr<RomHandle> rom = rom_handle(*chosen, &state.scene);
     std::vector<RomCertificate> certificates;
     bool extrapolated = false;
     IkAnswer answer = run_interruptible([&](std::function<bool()> cancel) {

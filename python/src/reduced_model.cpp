@@ -14,23 +14,34 @@
 #include "json_value.hpp"
 #include "rom_handle.hpp"
 #include "scene_state.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
 #include "softdrone/rom/reduced_model_file.hpp"
+#include "softdrone/rom/rom_choice.hpp"
 #include "softdrone/rom/rom_report.hpp"
 #include "softdrone/rom/rom_training.hpp"
 
 namespace softdrone::python {
 
-std::shared_ptr<RomHandle> read_rom(const std::filesystem::path& path) {
+std::shared_ptr<RomHandle> read_rom(const std::filesystem::path& path, const FemScene* scene) {
   auto handle = std::make_shared<RomHandle>();
-  handle->path = path;
   const py::gil_scoped_release release;
+  if (path == kAutoRom) {
+    if (scene == nullptr)
+      throw InputError("", "rom", "\"auto\" needs the scene whose finger the model is for");
+    LoadedRom loaded = load_rom(kAutoRom, *scene, log_info);
+    handle->path = loaded.file;
+    handle->model = std::move(loaded.model);
+    return handle;
+  }
+  handle->path = path;
   handle->model = std::make_shared<const ReducedModel>(read_reduced_model(path));
   return handle;
 }
 
-std::shared_ptr<RomHandle> rom_handle(const RomArgument& rom) {
+std::shared_ptr<RomHandle> rom_handle(const RomArgument& rom, const FemScene* scene) {
   if (const auto* handle = std::get_if<std::shared_ptr<RomHandle>>(&rom)) return *handle;
-  return read_rom(std::get<std::filesystem::path>(rom));
+  return read_rom(std::get<std::filesystem::path>(rom), scene);
 }
 
 nlohmann::json rom_report(const RomHandle& rom, const std::vector<RomCertificate>& certificates,
@@ -105,8 +116,9 @@ void bind_reduced_model(py::module_& m) {
   using Ref = py::return_value_policy;
   py::class_<RomHandle, std::shared_ptr<RomHandle>>(
       m, "ReducedModel", "A finger's reduced-order model (a ROM file of `softdrone rom train`)")
-      .def_static("load", &read_rom, py::arg("path"),
-                  "Reads a ROM file (docs/rom.md); ValueError names the file")
+      .def_static(
+          "load", [](const std::filesystem::path& path) { return read_rom(path); }, py::arg("path"),
+          "Reads a ROM file (docs/rom.md); ValueError names the file")
       .def_property_readonly("path", [](const RomHandle& h) { return h.path; })
       .def_property_readonly("modes", [](const RomHandle& h) { return h.model->modes(); })
       .def_property_readonly(

@@ -106,7 +106,7 @@ Equilibrium solve(const std::shared_ptr<SceneState>& state,
   e.state = state;
   e.rest_lengths = l;
   if (rom) {
-    reduced_answer(state, *rom_handle(*rom), l, pose, a, e);
+    reduced_answer(state, *rom_handle(*rom, &state->scene), l, pose, a, e);
   } else {
     full_answer(state, l, pose, a, warm_start, e);
   }

@@ -44,7 +44,7 @@ std::optional<RomArgument> SceneState::chosen_rom(const std::optional<RomArgumen
   if (full) return std::nullopt;
   if (rom) return rom;
   if (scene.rom.empty()) return std::nullopt;
-  if (!scene_rom) scene_rom = read_rom(scene.rom);
+  if (!scene_rom) scene_rom = read_rom(scene.rom, &scene);
   return RomArgument(scene_rom);
 }
 

@@ -156,3 +156,19 @@ def test_the_scene_key_rom_is_the_default_and_full_overrides_it(tmp_path, traine
                                        rom.path, "--full")
     with pytest.raises(ValueError, match="full"):
         scene.solve(rom=rom, full=True)
+
+
+def test_auto_reads_the_cached_model_of_the_scenes_finger(tmp_path, trained, monkeypatch):
+    """rom="auto" is the model cached under $XDG_CACHE_HOME/softdrone/rom/<fingerprint>.h5
+    (placed there by hand: no training here), as `solve --rom auto`."""
+    path, _, rom, _ = trained
+    cached = tmp_path / "cache" / "softdrone" / "rom" / f"{rom.fingerprint}.h5"
+    cached.parent.mkdir(parents=True)
+    cached.write_bytes(rom.path.read_bytes())
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    scene = softdrone.Scene.load(path)
+    e = scene.solve(rom="auto")
+    assert e.model == "rom"
+    assert e.rom["file"] == str(cached)
+    direct = softdrone.Scene.load(path).solve(rom=rom)
+    np.testing.assert_array_equal(e.fingertips, direct.fingertips)

@@ -19,3 +19,16 @@ for load in rigid soft:0.5; do
 done
 "$cli" stability --study studies/theorem2_gains.json --out "$out/study" --json > "$out/study.json"
 echo "   stability: $(ls "$out"/*.json | wc -l) JSON reports, table in $out/study/summary.md"
+# The real gains with the Design 2 gripper's FEM torque curve on its reduced model (stage 15);
+# the study above solves the same curve on the full FEM. The curve tilts gravity to 90 degrees,
+# beyond the default model's 5 m/s^2 box: the report says "extrapolated".
+"$cli" stability "${real[@]}" --load fem:geometry/design2_scene.json --rom auto --theta-d 0.4 \
+  --theta0 -0.2 --json > "$out/real_fem_rom.json" || true
+python3 - "$out/real_fem_rom.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+rom = r["load_report"]["rom"]
+print(f"   real gains, FEM curve on the reduced model: {r['status']}, "
+      f"{r['load_report']['solve_s']:.1f} s for 31 angles, worst certificate residual "
+      f"{rom['certificate_residual']:.3g}, extrapolated {rom['extrapolated']}")
+PY

@@ -11,4 +11,8 @@ mkdir -p "$OUT"
 "$CLI" simulate studies/sim_fig4_1_unit_circle.json --out "$OUT/fig4_1" --json > "$OUT/fig4_1.json"
 "$CLI" simulate studies/sim_lee2010_case2.json --out "$OUT/lee2010_case2" --json > "$OUT/lee2010_case2.json"
 "$CLI" simulate studies/sim_grasp_trajectory.json --out "$OUT/grasp" --json > "$OUT/grasp.json"
+# A 10 s flight with the Design 2 FEM gripper re-solved at every control step, on its reduced
+# model (stage 15; the full FEM takes minutes: BENCHMARKS.md).
+"$CLI" simulate studies/sim_fem_design2_10s.json --rom auto --out "$OUT/fem_design2_rom" --json \
+  --no-plots > "$OUT/fem_design2_rom.json"
 echo "flight: results in $OUT"

@@ -14,17 +14,13 @@
 #include "softdrone/rom/reduced_scene.hpp"
 #include "softdrone/rom/rom_training.hpp"
 #include "softdrone/scene/scene_file.hpp"
-#include "support/design_scene.hpp"
+#include "support/coarse_facing_fingers.hpp"
 
 namespace softdrone {
 namespace {
 
 FemScene coarse_fingers(const test::TempDir& dir) {
-  FemScene scene = load_fem_scene(test::write_design2_scene(
-      dir, R"("fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
-      "0.19, 0.19, 0.208, 0.208"));
-  scene.finger_contact.enabled = false;  // the reduced model has no contact between fingers
-  return scene;
+  return test::coarse_facing_fingers(dir, "0.19, 0.19, 0.208, 0.208");
 }
 
 RomTrainingOptions narrow_box() {

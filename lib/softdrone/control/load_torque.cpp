@@ -163,7 +163,8 @@ std::unique_ptr<TableLoad> load_torque_table(const std::filesystem::path& path,
 std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double first_moment,
                                              double gravity, const std::filesystem::path& base_dir,
                                              const std::string& option,
-                                             const std::function<bool()>& cancel) {
+                                             const std::function<bool()>& cancel,
+                                             const ModelChoice& model) {
   if (spec == "rigid") return std::make_unique<RigidLoad>(first_moment, gravity);
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);
@@ -194,7 +195,9 @@ std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double fir
     if (p.is_relative()) p = base_dir / p;
     FemLoadOptions options;
     options.cancel = cancel;
-    return make_fem_load_torque(load_fem_scene(p), options, "fem:" + p.string());
+    FemScene scene = load_fem_scene(p);
+    scene.rom = chosen_rom(model, scene);
+    return make_fem_load_torque(scene, options, "fem:" + p.string());
   }
   throw InputError(
       "", option,

@@ -7,9 +7,12 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "softdrone/rom/rom_choice.hpp"
 
 namespace softdrone {
 
@@ -28,6 +31,9 @@ class LoadTorque {
   virtual std::string describe() const = 0;
   // The angles where the model is defined (rad); the whole of (-pi/2, pi/2) unless a table.
   virtual std::pair<double, double> domain() const;
+  // What the model reports beside its description (the FEM gripper on a reduced model: the
+  // certificate, rom_answer_report); null if nothing.
+  virtual nlohmann::json report() const { return nullptr; }
   double gravity() const { return m_gravity; }
 
  protected:
@@ -82,6 +88,8 @@ class TableLoad final : public LoadTorque {
   std::pair<double, double> domain() const override;
   const std::vector<double>& angles() const { return m_angles; }
   const std::vector<double>& torques() const { return m_torques; }
+  nlohmann::json report() const override { return m_report; }
+  void set_report(nlohmann::json report) { m_report = std::move(report); }
 
  private:
   std::size_t segment(double theta) const;
@@ -92,6 +100,7 @@ class TableLoad final : public LoadTorque {
   double m_integral_at_zero = 0.0;
   double m_first_moment;
   std::string m_source;
+  nlohmann::json m_report;
 };
 
 // Reads a table file: {"theta": [rad...], "torque": [N m...], "first_moment": kg m (optional;
@@ -105,9 +114,11 @@ std::unique_ptr<TableLoad> load_torque_table(const std::filesystem::path& path,
 // unless absolute) into a load model with first moment FIRST_MOMENT (a table's own
 // first_moment and the FEM gripper's mass take precedence). OPTION names the flag or field in
 // messages. CANCEL (optional) is polled by the FEM gripper's solves (FemLoadOptions::cancel).
+// MODEL: the command's --rom / --full for the FEM gripper (else its scene's "rom").
 std::unique_ptr<LoadTorque> make_load_torque(const std::string& spec, double first_moment,
                                              double gravity, const std::filesystem::path& base_dir,
                                              const std::string& option = "load",
-                                             const std::function<bool()>& cancel = {});
+                                             const std::function<bool()>& cancel = {},
+                                             const ModelChoice& model = {});
 
 }  // namespace softdrone

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,9 @@ struct FemTorqueCurve {
   std::vector<double> torque;  // N m
   double first_moment = 0.0;   // m_L, kg m
   double gripper_mass = 0.0;   // kg
-  // max over angles of |sum of pin forces - gripper weight| / weight: equilibrium check.
+  // max over angles of |sum of pin forces - gripper weight| / weight: equilibrium check (on a
+  // reduced model it measures how well the basis resolves the pins, not the answer: its torque
+  // is the weight's moment).
   double max_force_balance_error = 0.0;
   // max over angles of |pin-reaction torque - gravity torque of the deformed mass| / (m g L):
   // the two must agree at a quasi-static equilibrium.
@@ -38,9 +41,13 @@ struct FemTorqueCurve {
   bool converged = true;     // every solve converged
   std::string worst_status;  // a non-converged solve's report, if any
   double solve_seconds = 0.0;
+  // On the scene's reduced model (FemScene::rom): rom_answer_report over every answer of the
+  // curve (each certified by the full model), else null.
+  nlohmann::json rom;
 };
 
-// Solves SCENE at every grid angle (warm-started outward from theta = 0).
+// Solves SCENE at every grid angle (warm-started outward from theta = 0), on its reduced model
+// if it names one (FemScene::rom: a file or "auto"), else on the full FEM.
 FemTorqueCurve fem_load_torque_curve(const FemScene& scene, const FemLoadOptions& options = {});
 
 // The curve as a load model; throws ComputationError if a solve did not converge.

@@ -162,8 +162,12 @@ std::function<Eigen::VectorXd(double)> read_tendon_schedule(JsonReader& sch, int
 namespace {
 
 // The quasi-static FEM gripper; BODY is the base (its weight scales the force tolerance).
-LoadModel read_fem_load(JsonReader& load, const RigidBodyParams& body) {
+LoadModel read_fem_load(JsonReader& load, const RigidBodyParams& body, const ModelChoice& model) {
   FemScene scene = load_fem_scene(load.path("scene"));
+  // "rom": the reduced model to fly on (a file relative to this file, or "auto"); the command's
+  // --rom / --full decide first, the scene's own "rom" last.
+  if (load.has("rom")) scene.rom = load.path_or_keyword("rom", kAutoRom);
+  scene.rom = chosen_rom(model, scene);
   // "density" overrides the scene's material (Fig. 4-2 flies one gripper at three densities).
   scene.material.density = load.number_or("density", scene.material.density, Range::non_negative());
   Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
@@ -183,7 +187,7 @@ Eigen::Vector3d read_load_offset(JsonReader& load) {
   return load.vector3_or("offset", Eigen::Vector3d(0.0, 0.0, -0.1));
 }
 
-void read_load(JsonReader& load, SimulationSpec& spec) {
+void read_load(JsonReader& load, SimulationSpec& spec, const ModelChoice& model) {
   SimulationConfig& c = spec.config;
   spec.load_type = load.one_of("type", {"none", "point_mass", "rigid_gripper", "fem"});
   if (spec.load_type == "point_mass") {
@@ -194,7 +198,7 @@ void read_load(JsonReader& load, SimulationSpec& spec) {
     c.load = point_mass_load(density * volume, read_load_offset(load));
     c.load.name = "rigid_gripper";
   } else if (spec.load_type == "fem") {
-    c.load = read_fem_load(load, c.body);
+    c.load = read_fem_load(load, c.body, model);
   }
   load.finish();
 }
@@ -225,7 +229,7 @@ std::vector<Eigen::Vector3d> read_targets(JsonReader& t, const std::string& refe
 
 }  // namespace
 
-SimulationSpec load_simulation_spec(const std::filesystem::path& path) {
+SimulationSpec load_simulation_spec(const std::filesystem::path& path, const ModelChoice& model) {
   JsonReader root = JsonReader::from_file(path);
   SimulationSpec spec;
   SimulationConfig& c = spec.config;
@@ -236,7 +240,7 @@ SimulationSpec load_simulation_spec(const std::filesystem::path& path) {
   JsonReader ref = root.object("reference");
   read_reference(ref, spec);
   if (auto init = root.optional_object("initial")) read_initial(*init, spec);
-  if (auto load = root.optional_object("load")) read_load(*load, spec);
+  if (auto load = root.optional_object("load")) read_load(*load, spec, model);
   if (auto d = root.optional_object("disturbance")) read_disturbance(*d, c);
   if (auto t = root.optional_object("targets"))
     spec.targets = read_targets(*t, spec.reference_type);

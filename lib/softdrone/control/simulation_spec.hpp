@@ -28,6 +28,7 @@
 
 #include "softdrone/control/simulator.hpp"
 #include "softdrone/io/json_reader.hpp"
+#include "softdrone/rom/rom_choice.hpp"
 #include "softdrone/trajectory/trajectory_spec.hpp"
 
 namespace softdrone {
@@ -44,8 +45,10 @@ struct SimulationSpec {
   int vtu_stride = 10;
 };
 
-// Throws InputError naming the file and field for bad input.
-SimulationSpec load_simulation_spec(const std::filesystem::path& path);
+// Throws InputError naming the file and field for bad input. MODEL: the command's --rom / --full
+// for an FEM load (else the load's "rom", else its scene's).
+SimulationSpec load_simulation_spec(const std::filesystem::path& path,
+                                    const ModelChoice& model = {});
 
 // A "tendon_schedule" object: strictly increasing "times" (s), one row of NUM_GROUPS
 // "rest_lengths" (m) per time, linear in between and held at the ends (linear_schedule).

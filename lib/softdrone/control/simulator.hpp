@@ -10,6 +10,7 @@
 // FEM gripper re-solves its equilibrium under gravity and the base acceleration (warm-started).
 #include <Eigen/Core>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,9 @@ struct LoadModel {
   double carried_mass = 0.0;
   Eigen::Matrix3d carried_inertia = Eigen::Matrix3d::Zero();
   Eigen::MatrixXd points_body;  // optional #points by 3 (body frame) drawn in the VTU series
+  // Optional: what the load reports at the end of a run (the FEM load on a reduced model: its
+  // certificate, "rom"), merged into the run's JSON.
+  std::function<nlohmann::json()> report;
 };
 
 // A rigid point mass at OFFSET (body frame, m from the base CoM): its mass and parallel-axis

@@ -4,14 +4,15 @@
 #include <algorithm>
 #include <limits>
 
-#include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/io/log.hpp"
+
+#include "softdrone/rom/gripper_equilibrium.hpp"
 
 namespace softdrone {
 namespace {
 
 struct FemLoadState {
-  explicit FemLoadState(const FemScene& s) : solver(s) {}
-  EquilibriumSolver solver;
+  std::unique_ptr<GripperEquilibrium> solver;
   Eigen::MatrixXd warm;  // last converged equilibrium (body frame), empty before the first
   LoadWrench last;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // the scene's gravity
@@ -19,8 +20,17 @@ struct FemLoadState {
   Eigen::MatrixXd pin_rest;                           // #pins by 3, gripper frame
   double stiffness = 0.0;
   double mass = 0.0;
+  Eigen::VectorXd masses;  // lumped nodal masses, assembled
   Eigen::VectorXd rest_lengths;
+  int solves = 0;
+  int certified_at = -1;  // the solve count when the last reduced answer was certified
+  bool last_converged = false;
 };
+
+constexpr std::size_t kDrawnNodes = 2000;
+
+// A reduced answer is certified every kCertifyEvery solves (from the first) and at the end.
+constexpr int kCertifyEvery = 100;
 
 // Lumped nodal masses (6.19): a quarter of density * volume of every tet on each of its nodes.
 Eigen::VectorXd nodal_masses(const FemBody& body, double density) {
@@ -53,7 +63,9 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
     tuned.solver.tolerance = scene.solver.tolerance * force_scale / weight;
   }
   if (stats) stats->tolerance = tuned.solver.tolerance;
-  auto st = std::make_shared<FemLoadState>(tuned);
+  auto st = std::make_shared<FemLoadState>();
+  st->solver = make_gripper_equilibrium(tuned, tuned.rom.string(),
+                                        [](const std::string& line) { log_info(line); });
   st->stiffness = scene.pin_stiffness;
   st->gravity = scene.gravity;
   st->rest_lengths = scene.rest_lengths;
@@ -63,11 +75,13 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
   load.name = "fem_gripper";
   std::vector<Eigen::Vector3d> pin_rest;
   std::vector<Eigen::Vector3d> points;
-  const std::vector<int>& offsets = st->solver.body_offsets();
+  int offset = 0;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const FemBody& body = scene.bodies[b];
     const Eigen::MatrixXd& x = body.mesh.nodes;
     const Eigen::VectorXd m = nodal_masses(body, scene.material.density);
+    st->masses.conservativeResize(st->masses.size() + m.size());
+    st->masses.tail(m.size()) = m;
     for (Eigen::Index i = 0; i < x.rows(); ++i) {
       const Eigen::Vector3d r = mount * Eigen::Vector3d(x.row(i).transpose());
       load.mass += m(i);
@@ -75,18 +89,22 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
       points.push_back(r);
     }
     for (int p : body.pins) {
-      st->pins.push_back(offsets[b] + p);
+      st->pins.push_back(offset + p);
       pin_rest.push_back(x.row(p).transpose());
     }
+    offset += static_cast<int>(x.rows());
   }
   st->mass = load.mass;
   st->pin_rest.resize(static_cast<Eigen::Index>(pin_rest.size()), 3);
   for (std::size_t i = 0; i < pin_rest.size(); ++i) {
     st->pin_rest.row(static_cast<Eigen::Index>(i)) = pin_rest[i].transpose();
   }
-  load.points_body.resize(static_cast<Eigen::Index>(points.size()), 3);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    load.points_body.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  // The drone's VTU frames draw the gripper's rest shape: every node up to kDrawnNodes, else
+  // every k-th (a 10-node-tet gripper has ~50000, which made the frames the run's cost).
+  const std::size_t stride = (points.size() + kDrawnNodes - 1) / kDrawnNodes;
+  load.points_body.resize(static_cast<Eigen::Index>((points.size() + stride - 1) / stride), 3);
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    load.points_body.row(static_cast<Eigen::Index>(i / stride)) = points[i].transpose();
   }
   load.wrench = [st, mount, schedule, stats](const LoadInput& in) {
     // The equilibrium is solved in the body frame (thesis Sec. 2.3.2: the gripper in the body
@@ -98,9 +116,14 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
     // gripper's size wherever the drone flies.
     const Eigen::Matrix3d& r = in.state.rotation;
     const Eigen::Vector3d g_body = r.transpose() * (in.gravity - in.acceleration);
-    st->solver.set_body_acceleration(st->gravity - g_body);  // effective gravity = g_body
+    st->solver->set_body_acceleration(st->gravity - g_body);  // effective gravity = g_body
     const Eigen::VectorXd l = schedule ? schedule(in.t) : st->rest_lengths;
-    const SolveSummary s = st->solver.solve(l, mount, st->warm.size() ? &st->warm : nullptr);
+    const SolveSummary s = st->solver->solve(l, mount, st->warm.size() ? &st->warm : nullptr);
+    st->last_converged = s.converged();
+    if (st->solves++ % kCertifyEvery == 0 && s.converged()) {
+      st->solver->certify();
+      st->certified_at = st->solves;
+    }
     if (stats) {
       ++stats->solves;
       stats->newton_iterations += s.iterations;
@@ -123,16 +146,27 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
       held.solve = info;
       return held;
     }
-    st->warm = st->solver.positions();
-    // Pin springs (6.18), quadratic reading: force kappa (y - x) on the base at pin point x.
+    st->warm = st->solver->positions();
     Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < st->pins.size(); ++i) {
-      const Eigen::Vector3d x =
-          mount * Eigen::Vector3d(st->pin_rest.row(static_cast<Eigen::Index>(i)).transpose());
-      const Eigen::Vector3d y = st->warm.row(st->pins[i]).transpose();
-      const Eigen::Vector3d f = st->stiffness * (y - x);
-      force += f;
-      torque += x.cross(f);  // body frame, about the base centre of mass (the body origin)
+    if (st->solver->reduced()) {
+      // Equal to the pin reactions at any equilibrium (the tendons are internal): the weight
+      // of the deformed mass, sum m_i g_body at the nodes y_i. The reduced model's pin
+      // displacements (micrometres behind a 1e6 N/m spring) are not resolved, its positions are.
+      for (Eigen::Index i = 0; i < st->warm.rows(); ++i) {
+        const Eigen::Vector3d f = st->masses[i] * g_body;
+        force += f;
+        torque += Eigen::Vector3d(st->warm.row(i).transpose()).cross(f);
+      }
+    } else {
+      // Pin springs (6.18), quadratic reading: force kappa (y - x) on the base at pin point x.
+      for (std::size_t i = 0; i < st->pins.size(); ++i) {
+        const Eigen::Vector3d x =
+            mount * Eigen::Vector3d(st->pin_rest.row(static_cast<Eigen::Index>(i)).transpose());
+        const Eigen::Vector3d y = st->warm.row(st->pins[i]).transpose();
+        const Eigen::Vector3d f = st->stiffness * (y - x);
+        force += f;
+        torque += x.cross(f);  // body frame, about the base centre of mass (the body origin)
+      }
     }
     LoadWrench w;
     w.force = r * (force - st->mass * g_body);  // world; the weight m_L (g - a) is lumped
@@ -141,6 +175,15 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
     st->last = w;
     return w;
   };
+  if (st->solver->reduced()) {
+    load.report = [st] {
+      if (st->certified_at != st->solves && st->last_converged) {
+        st->solver->certify();  // the last answer
+        st->certified_at = st->solves;
+      }
+      return nlohmann::json{{"rom", st->solver->rom_report()}};
+    };
+  }
   return load;
 }
 

@@ -8,6 +8,9 @@
 // lumped into the base (as for point_mass_load), so the returned force is the pin resultant
 // minus m_L (g - a) (zero at exact equilibrium) and the torque is the full pin moment about the
 // base centre of mass, in the body frame. Tendon rest lengths follow SCHEDULE open loop.
+// On the scene's reduced model (FemScene::rom: a file or "auto") the same wrench comes from the
+// weight of the deformed mass (equal to the pin reactions at any equilibrium), every 100th
+// answer and the last are certified by the full model, and LoadModel::report gives the worst.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>

@@ -36,12 +36,14 @@ Theorem2Inputs read_theorem2_inputs(const std::filesystem::path& config,
     in.load = *o.load;
     in.load_base_dir = std::filesystem::current_path();
   }
+  in.model = o.model;
   return in;
 }
 
 nlohmann::json Theorem2Answer::to_json() const {
   nlohmann::json out = report.to_json();
   out["load"] = load;
+  if (!load_report.is_null()) out["load_report"] = load_report;
   const PlanarParams& p = setup.params;
   out["params"] = {{"k_v", p.k_v},           {"k_r", p.k_r},
                    {"k_omega", p.k_omega},   {"mass", p.mass},
@@ -58,10 +60,11 @@ Theorem2Answer analyze_theorem2(const Theorem2Inputs& inputs, const std::string&
   a.setup = inputs.setup;
   const std::unique_ptr<LoadTorque> model =
       make_load_torque(inputs.load, a.setup.params.m_L, a.setup.params.gravity,
-                       inputs.load_base_dir, load_option, cancel);
+                       inputs.load_base_dir, load_option, cancel, inputs.model);
   // A model that knows its own first moment (a table or the FEM gripper) sets m_L.
   a.setup.params.m_L = model->first_moment();
   a.load = model->describe();
+  a.load_report = model->report();
   a.report = analyze_theorem2(a.setup, *model);
   return a;
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "softdrone/control/theorem2_analysis.hpp"
+#include "softdrone/rom/rom_choice.hpp"
 
 namespace softdrone {
 
@@ -16,12 +17,14 @@ namespace softdrone {
 struct Theorem2Overrides {
   std::optional<double> k_v, k_r, k_omega, mass, inertia, m_L, theta_d, theta0, duration;
   std::optional<std::string> load;  // a load spec (make_load_torque); paths from the working dir
+  ModelChoice model;                // --rom / --full of an FEM load
 };
 
 struct Theorem2Inputs {
   Theorem2Setup setup;  // not validated yet
   std::string load = "rigid";
   std::filesystem::path load_base_dir;  // of relative paths in LOAD
+  ModelChoice model;                    // of an FEM load: --rom / --full (else its scene's)
 };
 
 // CONFIG (empty: none) read with read_theorem2_setup plus its "load" key (errors name the file),
@@ -30,8 +33,9 @@ Theorem2Inputs read_theorem2_inputs(const std::filesystem::path& config,
                                     const Theorem2Overrides& overrides);
 
 struct Theorem2Answer {
-  Theorem2Setup setup;  // as analysed: m_L is the load model's own first moment
-  std::string load;     // the load model's description
+  Theorem2Setup setup;         // as analysed: m_L is the load model's own first moment
+  std::string load;            // the load model's description
+  nlohmann::json load_report;  // LoadTorque::report(): "load_report" in the JSON if not null
   Theorem2Report report;
   // The report's object with "load" and "params" (the `stability --json` object).
   nlohmann::json to_json() const;

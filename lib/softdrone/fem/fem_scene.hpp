@@ -30,8 +30,9 @@ struct FemScene {
   ContactOptions finger_contact;
   // The design file a design scene's fingers were meshed from (empty for other meshes).
   std::filesystem::path design;
-  // "rom": a reduced model of the scene's finger (docs/rom.md) that solve, ik and plan-grasp
-  // use unless told --full; empty: the full FEM.
+  // "rom": a reduced model of the scene's finger (docs/rom.md), a file or "auto", that the
+  // loops (solve, ik, plan-grasp, simulate, stability, reach) use unless told --full; empty:
+  // the full FEM.
   std::filesystem::path rom;
 };
 

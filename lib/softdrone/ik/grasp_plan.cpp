@@ -67,7 +67,7 @@ GraspPlanSpec load_grasp_plan(const std::filesystem::path& path) {
   if (r.has("rom")) {
     if (!s.scene_path)
       throw InputError(path, "rom", "a reduced model needs the plan's \"scene\" (its finger)");
-    s.rom_path = r.path("rom");
+    s.rom_path = r.path_or_keyword("rom", "auto");  // a file or "auto" (docs/rom.md)
   }
   if (s.design.finger_count != 4) {
     throw InputError(s.design_path, "placement.finger_count",

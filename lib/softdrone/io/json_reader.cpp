@@ -199,6 +199,12 @@ std::filesystem::path JsonReader::path(const std::string& key) {
   return resolve(string(key));
 }
 
+std::filesystem::path JsonReader::path_or_keyword(const std::string& key,
+                                                  const std::string& keyword) {
+  const std::string s = string(key);
+  return s == keyword ? std::filesystem::path(keyword) : resolve(s);
+}
+
 JsonReader JsonReader::nested(const nlohmann::json& element, const std::string& field_path) const {
   return JsonReader(element, m_file, field_path);
 }

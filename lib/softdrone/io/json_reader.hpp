@@ -63,6 +63,8 @@ class JsonReader {
   std::vector<int> indices(const std::string& key, int lo, int hi);
   // A path relative to this file's folder (paths inside JSON are file-relative).
   std::filesystem::path path(const std::string& key);
+  // The same, or KEYWORD itself where the string is KEYWORD (e.g. "rom": "auto").
+  std::filesystem::path path_or_keyword(const std::string& key, const std::string& keyword);
   std::filesystem::path resolve(const std::filesystem::path& relative) const;
 
   JsonReader object(const std::string& key);

@@ -385,7 +385,8 @@ FemScene read_fem_scene(JsonReader& scene, FingerMeshCache* mesh_cache) {
     out.bodies.push_back(std::move(body));
   }
   out.design = meshes.design;
-  if (scene.has("rom")) out.rom = scene.path("rom");
+  // "rom": a ROM file (relative to the scene) or "auto" (rom_choice.hpp).
+  if (scene.has("rom")) out.rom = scene.path_or_keyword("rom", "auto");
   read_self_contact(scene, meshes.from_design, out.self_contact);
   read_contact(scene, "finger_contact", out.finger_contact);
   out.pin_stiffness = scene.number_or("pin_stiffness", out.pin_stiffness, Range::positive());

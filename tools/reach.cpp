@@ -30,6 +30,7 @@ struct Options {
   bool fem_gravity = false;
   double edge_length = 0.0;
   int element_order = 0;  // 0: the study's (or the default)
+  std::string rom;        // the FEM sweep on a reduced model: a file or "auto"
   std::string out;
   bool json = false;
 };
@@ -65,6 +66,10 @@ ReachStudy build_study(const Options& o) {
   if (o.fem_gravity) study.fem.gravity = true;
   if (o.edge_length != 0.0) study.fem.meshing.edge_length = o.edge_length;
   if (o.element_order != 0) study.fem.element_order = o.element_order;
+  if (!o.rom.empty()) {
+    if (study.model != "fem") throw InputError("", "--rom", "is for --model fem");
+    study.fem.rom = o.rom;
+  }
   study.fem.contact_clearance = study.options.contact_clearance;
   study.fem.stop_at_contact = study.options.stop_at_contact;
   if (study.model == "fem") {
@@ -104,6 +109,9 @@ Action setup(CLI::App& app) {
          "--element-order", o->element_order,
          "FEM: 1 linear or 2 10-node tets (default " + std::to_string(kDefaultElementOrder) + ")")
       ->check(CLI::Range(1, 2));
+  app.add_option("--rom", o->rom,
+                 "FEM: sweep on the finger's reduced model: auto (trained once over the sweep's "
+                 "loads and cached; docs/rom.md) or a ROM file of that finger");
   app.add_option("--out", o->out, "Output folder (JSON, CSV, PNG plots)")->required();
   app.add_flag("--json", o->json, "Print one JSON object on stdout");
   return [o]() {

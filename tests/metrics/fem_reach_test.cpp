@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <numbers>
 
 #include "softdrone/io/input_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace softdrone {
 namespace {
@@ -246,6 +249,47 @@ TEST(FemReach, DefaultQuadraticTetsCloseTheFingerLikeTheLinearModel) {
   // 5.51 N/m; README mesh table).
   EXPECT_GT(q.fingertip_stiffness, 0.0);
   EXPECT_LT(q.fingertip_stiffness, r.fingertip_stiffness);
+}
+
+// The sweep on the finger's reduced model (FemReachOptions::rom = "auto"): trained once over the
+// sweep's own loads into the cache folder (here a temporary XDG_CACHE_HOME), it follows the
+// full sweep within 1 mm at every step, is certified and not extrapolated, and the second sweep
+// reads the cached file instead of training again. The fingertip stiffness needs the full FEM.
+TEST(FemReach, ReducedModelSweepFollowsTheFullSweep) {
+  const test::TempDir dir("softdrone_reach_rom");
+  const std::filesystem::path cache = dir / "cache";
+  ASSERT_EQ(::setenv("XDG_CACHE_HOME", cache.c_str(), 1), 0);
+  MeshingOptions m;
+  m.edge_length = 0.012;
+  const FingerMesh mesh = mesh_finger(design2(), m);
+  FemReachOptions o = linear_options();
+  o.steps = 8;
+  o.flexor_rest_length_end = 0.172;
+  const FemReachResult full = fem_reach(design2(), mesh, o);
+  ASSERT_EQ(full.status, FemReachStatus::ok);
+  EXPECT_TRUE(full.rom.is_null());
+  o.rom = "auto";
+  const FemReachResult reduced = fem_reach(design2(), mesh, o);
+  ASSERT_EQ(reduced.status, FemReachStatus::ok);
+  ASSERT_EQ(reduced.steps.size(), full.steps.size());
+  for (std::size_t i = 0; i < full.steps.size(); ++i) {
+    EXPECT_EQ(reduced.steps[i].flexor_rest_length, full.steps[i].flexor_rest_length);
+    EXPECT_LT((reduced.steps[i].tip - full.steps[i].tip).norm(), 1e-3) << "step " << i;
+  }
+  EXPECT_GT(full.steps.back().joint_angles[0], 20 * kDeg);  // the comparison is not trivial
+  ASSERT_FALSE(reduced.rom.is_null());
+  EXPECT_FALSE(reduced.rom["extrapolated"].get<bool>());
+  EXPECT_GT(reduced.rom["certificate_min_volume_ratio"].get<double>(), 0.0);
+  const std::filesystem::path file = reduced.rom["file"].get<std::string>();
+  ASSERT_TRUE(std::filesystem::exists(file));
+  EXPECT_EQ(file.parent_path(), cache / "softdrone" / "rom");
+  const auto written = std::filesystem::last_write_time(file);
+  const FemReachResult again = fem_reach(design2(), mesh, o);
+  EXPECT_EQ(std::filesystem::last_write_time(file), written);
+  EXPECT_EQ(again.steps.back().tip, reduced.steps.back().tip);
+  o.fingertip_stiffness = true;
+  EXPECT_THROW(fem_reach(design2(), mesh, o), InputError);
+  ::unsetenv("XDG_CACHE_HOME");
 }
 
 }  // namespace

@@ -13,6 +13,9 @@
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/mesh/cutout_faces.hpp"
+#include "softdrone/rom/reduced_scene.hpp"
+#include "softdrone/rom/rom_choice.hpp"
+#include "softdrone/rom/rom_report.hpp"
 
 namespace softdrone {
 namespace {
@@ -108,6 +111,8 @@ bool FemReachOptions::is_valid(std::string* error) const {
   if (!solver.is_valid(&why)) return fail("solver: " + why);
   if (element_order != 1 && element_order != 2) return fail("element_order must be 1 or 2");
   if (!self_contact.is_valid(&why)) return fail("self_contact: " + why);
+  if (!rom.empty() && fingertip_stiffness)
+    return fail("fingertip_stiffness needs the full FEM (no rom)");
   if (!(intermediate_tolerance >= 0.0 && intermediate_tolerance < 1.0))
     return fail("intermediate_tolerance must be in [0, 1)");
   return true;
@@ -128,6 +133,7 @@ void read_fem_reach_options(JsonReader& reader, FemReachOptions& options) {
   options.intermediate_tolerance = reader.number_or(
       "intermediate_tolerance", options.intermediate_tolerance, Range{0.0, 1.0, false, true});
   options.self_contact.enabled = reader.boolean_or("self_contact", options.self_contact.enabled);
+  if (reader.has("rom")) options.rom = reader.path_or_keyword("rom", "auto").string();
 }
 
 std::vector<double> FemReachResult::joint1() const {
@@ -220,6 +226,8 @@ SweepBody make_sweep_body(const FingerDesign& design, const FingerMesh& finger,
         (placement * Eigen::Vector3d(finger.mesh.nodes.row(n).transpose())).transpose();
   body.pins = finger.pins;
   body.fingertips = finger.fingertips;
+  body.frame = placement;  // the finger as meshed, in its own frame (its reduced model's)
+  body.frame_nodes = finger.mesh.nodes;
   if (options.self_contact.enabled) body.contact_surfaces = find_cutout_faces(design, finger.mesh);
   for (const auto& t : finger.tendons) {
     Tendon tendon;
@@ -259,6 +267,20 @@ FemScene make_sweep_scene(FemBody body, const FemReachOptions& options) {
   return scene;
 }
 
+// The reduced model of a sweep's finger: a file, or "auto": trained once over this sweep's
+// loads (the flexors from the end length to slack, the extensors slack, the sweep's gravity
+// within 1 m/s^2) and cached as <fingerprint>-reach.h5 (rom_choice.hpp).
+LoadedRom sweep_rom(const FemScene& scene, const std::string& choice, double l_end,
+                    const Eigen::VectorXd& slack_lengths) {
+  if (choice != kAutoRom) return load_rom(choice, scene);
+  RomTrainingOptions o;
+  o.rest_length_min = Eigen::Vector2d(l_end, slack_lengths[1]);
+  o.rest_length_max = slack_lengths;
+  o.max_acceleration = 1.0;
+  o.progress = [](const std::string& line) { log_info(line); };
+  return cached_rom(auto_rom_path(scene, "reach"), scene, o);
+}
+
 // The sweep: the straight finger, then the flexor rest length shortened in equal steps to
 // L_END by continuation (predictor, halved sub-steps on failure), each equilibrium recorded.
 class FemReachSweep {
@@ -273,20 +295,33 @@ class FemReachSweep {
         m_inverse(placement.inverse()),
         m_flexors(std::move(body.flexors)),
         m_flexor_slack(body.flexor_slack),
-        m_l_end(l_end),
-        m_solver(make_sweep_scene(std::move(body.body), options)) {
-    m_out.nodes = m_solver.model(0).num_nodes();
-    m_out.tets = static_cast<int>(finger.mesh.tets.rows());
-    if (const SelfContactEnergy* contact = m_solver.model(0).self_contact())
-      m_out.contact_candidates = contact->num_elements();
-    m_out.base = placement * Eigen::Vector3d(0.0, 0.0, 0.5 * design.thickness);
+        m_l_end(l_end) {
     // The extensors stay slack (1 m of extra rest length): only the flexors close the finger.
     m_rest_lengths.resize(2);
     m_rest_lengths << m_flexor_slack, body.extensor_slack + 1.0;
+    const FemScene scene = make_sweep_scene(std::move(body.body), options);
+    if (options.rom.empty()) {
+      m_solver = std::make_unique<EquilibriumSolver>(scene);
+    } else {
+      const LoadedRom rom = sweep_rom(scene, options.rom, l_end, m_rest_lengths);
+      m_reduced = std::make_unique<ReducedScene>(scene, *rom.model);
+      m_rom_file = rom.file;
+      m_rom = rom.model;
+    }
+    m_out.nodes = model().num_nodes();
+    m_out.tets = static_cast<int>(finger.mesh.tets.rows());
+    if (const SelfContactEnergy* contact = model().self_contact())
+      m_out.contact_candidates = contact->num_elements();
+    m_out.base = placement * Eigen::Vector3d(0.0, 0.0, 0.5 * design.thickness);
   }
 
   // Whether the straight finger was solved (else the result holds no step).
   bool started() const { return m_started; }
+  // The reduced model's report of the sweep's last answer (certified now), else null.
+  nlohmann::json rom_report() {
+    if (!m_reduced) return nullptr;
+    return rom_answer_report(m_rom_file, *m_rom, m_reduced->certificates(), m_extrapolated);
+  }
 
   FemReachResult run() {
     if (!solve_straight_finger()) return std::move(m_out);
@@ -317,6 +352,14 @@ class FemReachSweep {
   }
 
  private:
+  // The full model of the finger (the reduced one's own, in its frame, on the reduced model).
+  const FemModel& model() const {
+    return m_solver ? m_solver->model(0) : m_reduced->finger().model();
+  }
+  Eigen::MatrixXd positions() const {
+    return m_solver ? m_solver->positions() : m_reduced->positions();
+  }
+
   // Every equilibrium solve of the sweep goes through here (counts, cancellation); false if
   // the sweep was cancelled.
   bool solve(const Eigen::MatrixXd* guess) {
@@ -324,9 +367,11 @@ class FemReachSweep {
       m_cancelled = true;
       return false;
     }
-    m_summary = m_solver.solve(m_rest_lengths, Eigen::Isometry3d::Identity(), guess);
+    m_summary = m_solver ? m_solver->solve(m_rest_lengths, Eigen::Isometry3d::Identity(), guess)
+                         : m_reduced->solve(m_rest_lengths);
     ++m_out.solves;
     m_out.newton_iterations += m_summary.iterations;
+    if (m_reduced) m_extrapolated = m_extrapolated || m_reduced->extrapolated();
     return true;
   }
 
@@ -341,7 +386,8 @@ class FemReachSweep {
     NewtonOptions o = m_options.solver;
     if (!final_point && m_options.intermediate_tolerance > 0.0)
       o.tolerance = std::max(m_options.intermediate_tolerance, m_options.solver.tolerance);
-    if (o.tolerance != m_solver.options().tolerance) m_solver.set_options(o);
+    // The reduced model solves every step to the scene's tolerance (its Newton is cheap).
+    if (m_solver && o.tolerance != m_solver->options().tolerance) m_solver->set_options(o);
   }
 
   bool solve_straight_finger() {
@@ -357,7 +403,7 @@ class FemReachSweep {
     }
     record(m_flexor_slack, m_out.newton_iterations - m_summary.iterations);
     if (m_options.fingertip_stiffness) m_out.fingertip_stiffness = tip_face_stiffness();
-    m_warm = m_solver.positions();
+    m_warm = positions();
     m_current = m_flexor_slack;
     return true;
   }
@@ -367,13 +413,13 @@ class FemReachSweep {
   // mesh-independent stiffness (the local indentation grows as the mesh is refined). With
   // 10-node tets the face's edge nodes share the force too.
   double tip_face_stiffness() {
-    const Eigen::MatrixXd rest = m_solver.rest_positions();
+    const Eigen::MatrixXd rest = m_solver->rest_positions();
     std::vector<int> face;
     for (Eigen::Index n = 0; n < rest.rows(); ++n)
       if ((m_inverse * Eigen::Vector3d(rest.row(n).transpose())).x() >= m_design.length - 1e-6)
         face.push_back(static_cast<int>(n));
     if (face.empty()) face = m_finger.fingertips;
-    return fingertip_stiffness(m_solver, m_placement, face);
+    return fingertip_stiffness(*m_solver, m_placement, face);
   }
 
   // From the equilibrium m_warm at m_current to TARGET: each sub-step starts from the
@@ -389,7 +435,7 @@ class FemReachSweep {
         if (!solve_from(guess, from)) return false;  // cancelled
         ok = m_summary.converged();
         if (ok) {
-          guess = m_solver.positions();
+          guess = positions();
           from = m_rest_lengths[0];
         }
       }
@@ -419,14 +465,15 @@ class FemReachSweep {
   // none).
   void update_tangent() {
     m_tangent.resize(0, 0);
-    if (!m_options.tangent_predictor) return;
+    // The reduced model predicts along its own tangent dq/dl (ReducedScene).
+    if (!m_options.tangent_predictor || !m_solver) return;
     if (m_options.secant_predictor && m_previous.size() > 0) {
       m_tangent = (m_warm - m_previous) / (m_current - m_previous_length);
       ++m_out.secant_predictions;
       return;
     }
     try {
-      const Eigen::VectorXd j = m_solver.actuator_jacobian().col(0);
+      const Eigen::VectorXd j = m_solver->actuator_jacobian().col(0);
       ++m_out.predictor_solves;
       if (j.lpNorm<Eigen::Infinity>() > 0.0)
         m_tangent = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
@@ -445,13 +492,13 @@ class FemReachSweep {
       stop = FemReachStop::contact;
     // Without self-contact, once a cutout's faces meet (equivalent angle = wedge angle) the
     // model is no longer the finger (and the tendon span across the closed gap degenerates).
-    if (stop == FemReachStop::none && m_solver.model(0).self_contact() == nullptr)
+    if (stop == FemReachStop::none && model().self_contact() == nullptr)
       for (std::size_t j = 0; j < 3; ++j)
         if (last.joint_angles[static_cast<Eigen::Index>(j)] >= m_design.joints[j].wedge_angle)
           stop = FemReachStop::joint_limit;
     if (stop == FemReachStop::none) return false;
     m_out.stop_reason = stop;
-    if (m_solver.options().tolerance != m_options.solver.tolerance) {
+    if (m_solver && m_solver->options().tolerance != m_options.solver.tolerance) {
       set_tolerance(true);
       if (solve(&m_warm) && m_summary.converged()) {
         m_out.steps.pop_back();
@@ -466,14 +513,18 @@ class FemReachSweep {
   void record(double flexor_length, int iterations_before) {
     FemReachStep step;
     step.flexor_rest_length = flexor_length;
-    step.summary = m_solver.summary();
+    step.summary = m_summary;
     step.newton_iterations = m_out.newton_iterations - iterations_before;
-    step.tip = m_solver.fingertip_positions().colwise().mean().transpose();
+    step.tip = (m_solver ? m_solver->fingertip_positions() : m_reduced->fingertip_positions())
+                   .colwise()
+                   .mean()
+                   .transpose();
     step.reach = (step.tip - m_out.base).norm();
-    const Eigen::MatrixXd y = m_solver.positions();
-    const Eigen::VectorXd yv = flatten(y);
-    step.min_volume_ratio = m_solver.model(0).min_volume_ratio(yv);
-    if (const SelfContactEnergy* contact = m_solver.model(0).self_contact()) {
+    const Eigen::MatrixXd y = positions();
+    // The checks in model()'s frame: the reduced finger's own (det F and contact are invariant).
+    const Eigen::VectorXd yv = m_solver ? flatten(y) : m_reduced->finger_positions(0);
+    step.min_volume_ratio = model().min_volume_ratio(yv);
+    if (const SelfContactEnergy* contact = model().self_contact()) {
       const SelfContactState state = contact->state(yv);
       step.contact_pairs = state.active_pairs;
       step.contact_min_distance = state.min_distance;
@@ -483,7 +534,8 @@ class FemReachSweep {
     for (Eigen::Index n = 0; n < vertices; ++n)
       deformed.row(n) = (m_inverse * Eigen::Vector3d(y.row(n).transpose())).transpose();
     step.joint_angles = equivalent_joint_angles(m_design, m_finger.mesh.nodes, deformed);
-    const Eigen::VectorXd tension = m_solver.tendon_tensions();
+    const Eigen::VectorXd tension =
+        m_solver ? m_solver->tendon_tensions() : m_reduced->tendon_tensions();
     for (int i : m_flexors)
       step.flexor_tension += tension[i] / static_cast<double>(m_flexors.size());
     m_out.steps.push_back(step);
@@ -507,11 +559,15 @@ class FemReachSweep {
   const Eigen::Isometry3d m_placement, m_inverse;
   const std::vector<int> m_flexors;
   const double m_flexor_slack, m_l_end;
-  EquilibriumSolver m_solver;
+  std::unique_ptr<EquilibriumSolver> m_solver;  // the full FEM, or
+  std::unique_ptr<ReducedScene> m_reduced;      // the finger's reduced model (options.rom)
+  std::string m_rom_file;
+  std::shared_ptr<const ReducedModel> m_rom;
   Eigen::VectorXd m_rest_lengths;
   SolveSummary m_summary;
   bool m_cancelled = false;
   bool m_started = false;
+  bool m_extrapolated = false;  // a reduced solve's loads left the training box
   FemReachResult m_out;
   Eigen::MatrixXd m_warm;  // the last equilibrium, at flexor rest length m_current
   double m_current = 0.0;
@@ -572,6 +628,7 @@ FemReachResult fem_reach(const FingerDesign& design, const FingerMesh& finger,
   FemReachResult out = sweep.run();
   if (!sweep.started()) return out;  // the straight finger was cancelled or did not converge
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.rom = sweep.rom_report();
   compare_with_kinematic_model(design, out);
   return out;
 }

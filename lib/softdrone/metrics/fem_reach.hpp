@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,10 @@ struct FemReachOptions {
   // Also compute FemReachResult::fingertip_stiffness at the straight finger (one extra
   // factorisation).
   bool fingertip_stiffness = false;
+  // The finger's reduced model (docs/rom.md): empty, the full FEM; "auto", the model of this
+  // sweep's finger trained once over its loads and cached (<fingerprint>-reach.h5 in the
+  // user's cache folder); or such a file. Every step is solved on it, the last is certified.
+  std::string rom;
   // Polled before every equilibrium solve; returning true ends the sweep with status
   // "cancelled" (a study's per-evaluation time limit).
   std::function<bool()> cancelled;
@@ -109,6 +114,9 @@ struct FemReachResult {
   double fingertip_stiffness = std::numeric_limits<double>::quiet_NaN();
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // mounting-face centre, gripper frame
   std::vector<FemReachStep> steps;                 // converged steps, the straight rest state first
+  // On the reduced model (FemReachOptions::rom): rom_answer_report of the last step (the full
+  // model's certificate) with "extrapolated" if any step left the training box; else null.
+  nlohmann::json rom;
 
   // Area swept by the base-to-tip segment (m^2): the fan of triangles (base, tip_i, tip_i+1),
   // i.e. the exact swept area of the piecewise-linear tip path between the equilibria.

@@ -199,28 +199,31 @@ nlohmann::json fem_reach_json(const FemReachResult& fem) {
     tension.push_back(s.flexor_tension);
     iterations.push_back(s.summary.iterations);
   }
-  return {{"status", to_string(fem.status)},
-          {"stop_reason", to_string(fem.stop_reason)},
-          {"nodes", fem.nodes},
-          {"tets", fem.tets},
-          {"seconds", fem.seconds},
-          {"flexor_rest_length_m", rest},
-          {"joint1_deg", joint1},
-          {"joint_angles_deg", joints},
-          {"reach_m", reach},
-          {"tip_path_m", path},
-          {"flexor_tension_n", tension},
-          {"newton_iterations", iterations},
-          {"contact_pairs", pairs},
-          {"contact_min_distance_m", gap},
-          {"min_volume_ratio", volume},
-          {"contact_candidates", fem.contact_candidates},
-          {"workspace_m2", fem.workspace},
-          {"stop_joint1_deg", fem.final_joint1 / kDeg},
-          {"max_path_distance_m", fem.max_path_distance},
-          {"rms_path_distance_m", fem.rms_path_distance},
-          {"max_reach_difference_m", fem.max_reach_difference},
-          {"max_tip_offplane_m", fem.max_tip_offplane}};
+  nlohmann::json out = {{"status", to_string(fem.status)},
+                        {"model", fem.rom.is_null() ? "fem" : "rom"},
+                        {"stop_reason", to_string(fem.stop_reason)},
+                        {"nodes", fem.nodes},
+                        {"tets", fem.tets},
+                        {"seconds", fem.seconds},
+                        {"flexor_rest_length_m", rest},
+                        {"joint1_deg", joint1},
+                        {"joint_angles_deg", joints},
+                        {"reach_m", reach},
+                        {"tip_path_m", path},
+                        {"flexor_tension_n", tension},
+                        {"newton_iterations", iterations},
+                        {"contact_pairs", pairs},
+                        {"contact_min_distance_m", gap},
+                        {"min_volume_ratio", volume},
+                        {"contact_candidates", fem.contact_candidates},
+                        {"workspace_m2", fem.workspace},
+                        {"stop_joint1_deg", fem.final_joint1 / kDeg},
+                        {"max_path_distance_m", fem.max_path_distance},
+                        {"rms_path_distance_m", fem.rms_path_distance},
+                        {"max_reach_difference_m", fem.max_reach_difference},
+                        {"max_tip_offplane_m", fem.max_tip_offplane}};
+  if (!fem.rom.is_null()) out["rom"] = fem.rom;
+  return out;
 }
 
 nlohmann::json reach_designs_json(const std::vector<ReachEvaluation>& evaluations,

@@ -39,6 +39,29 @@ TEST(EnergyProperties, ZeroEnergyAndForceAtRestWithoutLoads) {
   EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-8);
 }
 
+// The Hessian's maps are built at its first use only (gradients never need them), and the
+// Hessian assembled after gradients equals one from an assembler whose pattern came first.
+TEST(EnergyProperties, HessianMapsAreBuiltAtTheFirstHessianOnly) {
+  const TetMesh mesh = structured_box_mesh({0.05, 0.02, 0.01}, {5, 2, 2});
+  const NeoHookeanEnergy energy(mesh, Material{});
+  const int n = static_cast<int>(mesh.nodes.rows());
+  const SparseAssembler lazy(n, {&energy}), eager(n, {&energy});
+  const Eigen::VectorXd y = test::perturbed(test::flat(mesh.nodes), 4e-4, 5);
+  EXPECT_GT(eager.pattern().nonZeros(), 0);
+  EXPECT_TRUE(eager.hessian_maps_built());
+  Eigen::VectorXd g;
+  lazy.gradient(y, g);
+  lazy.energy(y);
+  EXPECT_FALSE(lazy.hessian_maps_built());
+  Eigen::SparseMatrix<double> a, b;
+  lazy.hessian(y, false, a);
+  EXPECT_TRUE(lazy.hessian_maps_built());
+  eager.hessian(y, false, b);
+  ASSERT_EQ(a.nonZeros(), b.nonZeros());
+  EXPECT_EQ((a - b).norm(), 0.0);
+  EXPECT_GT(a.norm(), 0.0);
+}
+
 TEST(EnergyProperties, InvariantToRigidMotions) {
   const TetMesh mesh = structured_box_mesh({0.05, 0.02, 0.01}, {5, 2, 2});
   const NeoHookeanEnergy energy(mesh, Material{});

@@ -52,6 +52,24 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
   if (contact.enabled && !m_body.contact_surfaces.empty())
     m_contact = std::make_unique<SelfContactEnergy>(m_body.mesh.nodes, m_body.contact_surfaces,
                                                     material.youngs_modulus, contact);
+  for (int t = 0; t < m_tendons->num_elements(); ++t) m_all_tendons.push_back(t);
+  m_reference_force = material.mu() * std::pow(std::abs(mesh_volume(m_body.mesh)), 2.0 / 3.0);
+  m_group_rest_lengths = Eigen::VectorXd::Zero(num_groups);
+  set_base(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.0, 0.0, -9.81));
+  // Default rest lengths: the routed rest lengths (every tendon just taut) of group's first.
+  const Eigen::VectorXd rest = rest_positions();
+  for (int g = 0; g < num_groups; ++g)
+    for (int t = 0; t < m_tendons->num_elements(); ++t)
+      if (m_body.tendons[static_cast<std::size_t>(t)].group == g) {
+        m_group_rest_lengths[g] = m_tendons->routed_length(t, local(*m_tendons, t, rest).data());
+        break;
+      }
+  set_rest_lengths(m_group_rest_lengths);
+}
+
+void FemModel::build_patterns() const {
+  if (m_patterns_ready) return;
+  m_patterns_ready = true;
   // The full pattern couples all via points of a tendon (6.15); the low-rank one only
   // consecutive via points (6.16)-(6.17).
   std::vector<std::span<const int>> full_sets, segment_sets;
@@ -71,19 +89,6 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
   if (!segment_sets.empty())
     m_low_rank.pattern =
         pattern_with_couplings(m_assembler->pattern(), segment_sets, m_low_rank.base_to_union);
-  for (int t = 0; t < m_tendons->num_elements(); ++t) m_all_tendons.push_back(t);
-  m_reference_force = material.mu() * std::pow(std::abs(mesh_volume(m_body.mesh)), 2.0 / 3.0);
-  m_group_rest_lengths = Eigen::VectorXd::Zero(num_groups);
-  set_base(Eigen::Isometry3d::Identity(), Eigen::Vector3d(0.0, 0.0, -9.81));
-  // Default rest lengths: the routed rest lengths (every tendon just taut) of group's first.
-  const Eigen::VectorXd rest = rest_positions();
-  for (int g = 0; g < num_groups; ++g)
-    for (int t = 0; t < m_tendons->num_elements(); ++t)
-      if (m_body.tendons[static_cast<std::size_t>(t)].group == g) {
-        m_group_rest_lengths[g] = m_tendons->routed_length(t, local(*m_tendons, t, rest).data());
-        break;
-      }
-  set_rest_lengths(m_group_rest_lengths);
 }
 
 double FemModel::contact_terms(const Eigen::VectorXd& y, Eigen::VectorXd* g,
@@ -164,6 +169,7 @@ double FemModel::hessian(const Eigen::VectorXd& y, bool project_psd, LowRankHess
 double FemModel::assemble_hessian(const Eigen::VectorXd& y, bool project_psd,
                                   const ExtendedPattern& pattern, Eigen::SparseMatrix<double>& h,
                                   LowRankHessian* split, Eigen::VectorXd* g) const {
+  build_patterns();
   m_contact_magnitude = 0.0;
   double e = 0.0;
   if (pattern.base_to_union.empty()) {

@@ -135,8 +135,11 @@ class FemModel {
     std::vector<int> base_to_union;
   };
   const Eigen::SparseMatrix<double>& pattern(const ExtendedPattern& p) const {
+    build_patterns();
     return p.base_to_union.empty() ? m_assembler->pattern() : p.pattern;
   }
+  // m_full and m_low_rank, at the first Hessian or pattern (SparseAssembler's maps likewise).
+  void build_patterns() const;
   // Energy, gradient (if non-null) and Hessian on PATTERN; with SPLIT the tendons' rank-one
   // terms go to SPLIT's U and D instead of H (then H is SPLIT->k and PATTERN m_low_rank).
   double assemble_hessian(const Eigen::VectorXd& y, bool project_psd,
@@ -164,9 +167,10 @@ class FemModel {
   std::unique_ptr<GravityEnergy> m_gravity;
   std::unique_ptr<SelfContactEnergy> m_contact;
   std::unique_ptr<SparseAssembler> m_assembler;  // tets, pins, gravity
-  ExtendedPattern m_full;          // + every tendon's via points with each other, contact pairs
-  ExtendedPattern m_low_rank;      // + consecutive via points only, contact pairs
-  std::vector<int> m_all_tendons;  // 0, 1, ..., #tendons - 1
+  mutable bool m_patterns_ready = false;
+  mutable ExtendedPattern m_full;      // + every tendon's via points with each other, contact pairs
+  mutable ExtendedPattern m_low_rank;  // + consecutive via points only, contact pairs
+  std::vector<int> m_all_tendons;      // 0, 1, ..., #tendons - 1
   mutable Eigen::SparseMatrix<double> m_base_hessian;
   mutable std::vector<int> m_active;
   mutable double m_contact_magnitude = 0.0, m_tendon_magnitude = 0.0;

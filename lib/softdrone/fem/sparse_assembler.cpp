@@ -32,7 +32,7 @@ SparseAssembler::SparseAssembler(int num_nodes, std::vector<const ElementEnergy*
   }
   m_energy_buffer.resize(m_elements.size());
   m_grad_buffer.resize(static_cast<std::size_t>(grad_offset));
-  m_hess_buffer.resize(static_cast<std::size_t>(hess_offset));
+  m_hess_size = hess_offset;
   const int n = num_dofs();
 
   // Gradient gather lists, by counting sort on the global dof (element order kept).
@@ -54,7 +54,13 @@ SparseAssembler::SparseAssembler(int num_nodes, std::vector<const ElementEnergy*
             el.grad_offset + p;
       }
   }
+}
 
+void SparseAssembler::build_hessian_maps() const {
+  if (m_hessian_ready) return;
+  m_hessian_ready = true;
+  const int n = num_dofs();
+  m_hess_buffer.resize(static_cast<std::size_t>(m_hess_size));
   // Hessian: every lower-triangle (row >= col) local entry, bucketed by column, then sorted by
   // row within the column (stable, so contributions keep the element order).
   struct Entry {
@@ -173,6 +179,7 @@ double SparseAssembler::gradient(const Eigen::VectorXd& positions,
 double SparseAssembler::hessian(const Eigen::VectorXd& positions, bool project_psd,
                                 Eigen::SparseMatrix<double>& hessian,
                                 Eigen::VectorXd* gradient) const {
+  build_hessian_maps();
   const double e = evaluate(positions, gradient != nullptr, true, project_psd);
   if (gradient) gather_gradient(*gradient);
   if (hessian.nonZeros() != m_pattern.nonZeros() || hessian.rows() != m_pattern.rows())

@@ -27,8 +27,14 @@ class SparseAssembler {
   // the fixed pattern; resized on first use). PROJECT_PSD projects every element Hessian.
   double hessian(const Eigen::VectorXd& positions, bool project_psd,
                  Eigen::SparseMatrix<double>& hessian, Eigen::VectorXd* gradient = nullptr) const;
-  // The pattern (lower triangle, values zero).
-  const Eigen::SparseMatrix<double>& pattern() const { return m_pattern; }
+  // The pattern (lower triangle, values zero). The Hessian's gather maps and buffers are built
+  // at the first pattern() or hessian() (a model that only needs energies and gradients, e.g.
+  // a reduced model's certificate, never pays for them); not thread-safe before that.
+  const Eigen::SparseMatrix<double>& pattern() const {
+    build_hessian_maps();
+    return m_pattern;
+  }
+  bool hessian_maps_built() const { return m_hessian_ready; }
   // Sum of |element energy| of the last evaluation (J): the scale of its round-off.
   double last_energy_magnitude() const { return m_energy_magnitude; }
 
@@ -45,6 +51,7 @@ class SparseAssembler {
   double evaluate(const Eigen::VectorXd& positions, bool want_gradient, bool want_hessian,
                   bool project_psd) const;
   void gather_gradient(Eigen::VectorXd& gradient) const;
+  void build_hessian_maps() const;
 
   int m_num_nodes;
   std::vector<Element> m_elements;
@@ -53,8 +60,10 @@ class SparseAssembler {
   // gradient dof r sums m_grad_buffer[m_grad_src[m_grad_ptr[r] .. m_grad_ptr[r+1])]
   std::vector<int> m_grad_ptr, m_grad_src;
   // Hessian nonzero k sums m_hess_buffer[m_hess_src[m_hess_ptr[k] .. m_hess_ptr[k+1])]
-  std::vector<long> m_hess_ptr, m_hess_src;
-  Eigen::SparseMatrix<double> m_pattern;
+  long m_hess_size = 0;  // local Hessian entries over all elements
+  mutable bool m_hessian_ready = false;
+  mutable std::vector<long> m_hess_ptr, m_hess_src;
+  mutable Eigen::SparseMatrix<double> m_pattern;
   mutable double m_energy_magnitude = 0.0;
   mutable std::vector<double> m_energy_buffer, m_grad_buffer, m_hess_buffer;
 };

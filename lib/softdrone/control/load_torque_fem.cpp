@@ -3,48 +3,13 @@
 #include <chrono>
 #include <cmath>
 
+#include "softdrone/control/fem_gripper_nodes.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 #include "softdrone/rom/gripper_equilibrium.hpp"
 
 namespace softdrone {
 namespace {
-
-// Lumped node masses (rho V / 4 per tet corner), assembled over the scene's bodies.
-Eigen::VectorXd node_masses(const FemScene& scene) {
-  int n = 0;
-  for (const auto& b : scene.bodies) n += static_cast<int>(b.mesh.nodes.rows());
-  Eigen::VectorXd m = Eigen::VectorXd::Zero(n);
-  int offset = 0;
-  for (const auto& b : scene.bodies) {
-    for (int t = 0; t < b.mesh.tets.rows(); ++t) {
-      const Eigen::Vector3d a = b.mesh.nodes.row(b.mesh.tets(t, 0)).transpose();
-      const Eigen::Matrix3d e =
-          (Eigen::Matrix3d() << b.mesh.nodes.row(b.mesh.tets(t, 1)) - a.transpose(),
-           b.mesh.nodes.row(b.mesh.tets(t, 2)) - a.transpose(),
-           b.mesh.nodes.row(b.mesh.tets(t, 3)) - a.transpose())
-              .finished();
-      const double volume = std::abs(e.determinant()) / 6.0;
-      for (int k = 0; k < 4; ++k)
-        m[offset + b.mesh.tets(t, k)] += scene.material.density * volume / 4;
-    }
-    offset += static_cast<int>(b.mesh.nodes.rows());
-  }
-  return m;
-}
-
-// The scene's rest positions (base frame), assembled.
-Eigen::MatrixXd rest_positions(const FemScene& scene) {
-  Eigen::Index n = 0;
-  for (const auto& b : scene.bodies) n += b.mesh.nodes.rows();
-  Eigen::MatrixXd x(n, 3);
-  Eigen::Index offset = 0;
-  for (const auto& b : scene.bodies) {
-    x.middleRows(offset, b.mesh.nodes.rows()) = b.mesh.nodes;
-    offset += b.mesh.nodes.rows();
-  }
-  return x;
-}
 
 // World from base with the base pitched by THETA (b_z = [-sin, 0, cos], b_x = [cos, 0, sin]).
 Eigen::Isometry3d pitched(const FemScene& scene, double theta) {
@@ -64,11 +29,11 @@ FemTorqueCurve fem_load_torque_curve(const FemScene& scene, const FemLoadOptions
   FemTorqueCurve out;
   FemScene cancellable = scene;
   if (o.cancel) cancellable.solver.cancel = o.cancel;
-  const std::unique_ptr<GripperEquilibrium> solver = make_gripper_equilibrium(
-      cancellable, scene.rom.string(), [](const std::string& line) { log_info(line); });
-  const Eigen::VectorXd mass = node_masses(scene);
+  const std::unique_ptr<GripperEquilibrium> solver =
+      make_gripper_equilibrium(cancellable, scene.rom.string(), log_info);
+  const Eigen::VectorXd mass = lumped_node_masses(scene);
   out.gripper_mass = mass.sum();
-  const Eigen::MatrixXd rest = rest_positions(scene);  // base frame
+  const Eigen::MatrixXd rest = rest_node_positions(scene);  // base frame
   const double g = scene.gravity.norm();
   const int half = o.angles / 2;
   out.theta.assign(static_cast<std::size_t>(o.angles), 0.0);

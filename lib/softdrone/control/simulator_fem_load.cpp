@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "softdrone/control/fem_gripper_nodes.hpp"
 #include "softdrone/io/log.hpp"
-
 #include "softdrone/rom/gripper_equilibrium.hpp"
 
 namespace softdrone {
@@ -32,20 +32,6 @@ constexpr std::size_t kDrawnNodes = 2000;
 // A reduced answer is certified every kCertifyEvery solves (from the first) and at the end.
 constexpr int kCertifyEvery = 100;
 
-// Lumped nodal masses (6.19): a quarter of density * volume of every tet on each of its nodes.
-Eigen::VectorXd nodal_masses(const FemBody& body, double density) {
-  const Eigen::MatrixXd& x = body.mesh.nodes;
-  Eigen::VectorXd m = Eigen::VectorXd::Zero(x.rows());
-  for (Eigen::Index e = 0; e < body.mesh.tets.rows(); ++e) {
-    const Eigen::Vector3d a = x.row(body.mesh.tets(e, 0)).transpose();
-    Eigen::Matrix3d d;
-    for (int k = 0; k < 3; ++k) d.col(k) = x.row(body.mesh.tets(e, k + 1)).transpose() - a;
-    const double v = std::abs(d.determinant()) / 6.0;
-    for (int k = 0; k < 4; ++k) m(body.mesh.tets(e, k)) += density * v / 4.0;
-  }
-  return m;
-}
-
 }  // namespace
 
 LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount,
@@ -54,18 +40,20 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
   // The FEM's load scale is at least |g| |m|_2 (nodal weights) of each body; a FORCE_SCALE above
   // it loosens the relative tolerance so that tolerance * load scale >= tolerance * FORCE_SCALE.
   FemScene tuned = scene;
+  const Eigen::VectorXd masses = lumped_node_masses(scene);
   double weight = std::numeric_limits<double>::infinity();
+  Eigen::Index first = 0;
   for (const FemBody& body : scene.bodies) {
-    weight =
-        std::min(weight, scene.gravity.norm() * nodal_masses(body, scene.material.density).norm());
+    const Eigen::Index n = body.mesh.nodes.rows();
+    weight = std::min(weight, scene.gravity.norm() * masses.segment(first, n).norm());
+    first += n;
   }
   if (force_scale > 0.0 && weight > 0.0 && force_scale > weight) {
     tuned.solver.tolerance = scene.solver.tolerance * force_scale / weight;
   }
   if (stats) stats->tolerance = tuned.solver.tolerance;
   auto st = std::make_shared<FemLoadState>();
-  st->solver = make_gripper_equilibrium(tuned, tuned.rom.string(),
-                                        [](const std::string& line) { log_info(line); });
+  st->solver = make_gripper_equilibrium(tuned, tuned.rom.string(), log_info);
   st->stiffness = scene.pin_stiffness;
   st->gravity = scene.gravity;
   st->rest_lengths = scene.rest_lengths;
@@ -75,13 +63,12 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
   load.name = "fem_gripper";
   std::vector<Eigen::Vector3d> pin_rest;
   std::vector<Eigen::Vector3d> points;
+  st->masses = masses;
   int offset = 0;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const FemBody& body = scene.bodies[b];
     const Eigen::MatrixXd& x = body.mesh.nodes;
-    const Eigen::VectorXd m = nodal_masses(body, scene.material.density);
-    st->masses.conservativeResize(st->masses.size() + m.size());
-    st->masses.tail(m.size()) = m;
+    const auto m = st->masses.segment(offset, x.rows());
     for (Eigen::Index i = 0; i < x.rows(); ++i) {
       const Eigen::Vector3d r = mount * Eigen::Vector3d(x.row(i).transpose());
       load.mass += m(i);

@@ -277,7 +277,7 @@ LoadedRom sweep_rom(const FemScene& scene, const std::string& choice, double l_e
   o.rest_length_min = Eigen::Vector2d(l_end, slack_lengths[1]);
   o.rest_length_max = slack_lengths;
   o.max_acceleration = 1.0;
-  o.progress = [](const std::string& line) { log_info(line); };
+  o.progress = log_info;
   return cached_rom(auto_rom_path(scene, "reach"), scene, o);
 }
 

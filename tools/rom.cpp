@@ -68,6 +68,10 @@ Action setup(CLI::App& app) {
       ->add_option("--ecsw-tolerance", a->options.ecsw_tolerance,
                    "Relative error of the sampled elastic forces")
       ->capture_default_str();
+  train->add_flag("--tangent-snapshots", a->options.tangent_snapshots,
+                  "Add each training state's tangents dY/dl, dY/dg to the POD snapshots");
+  train->add_flag("--energy-norm-pod", a->options.energy_norm_pod,
+                  "Choose the POD modes in the energy norm of the stiffness at rest");
   train->add_option("--rest-length-range", a->length_range,
                     "MIN,MAX (m): rest lengths trained over (default: the design's winch travel)");
   train->add_flag("--json", a->json, "Print one JSON object on stdout");

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "softdrone/fem/equilibrium_solver.hpp"
+#include "softdrone/fem/parallel_bodies.hpp"
+#include "softdrone/fem/serial_openmp_scope.hpp"
 #include "softdrone/ik/rom_fingertip_model.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
@@ -96,6 +98,31 @@ TEST(FingerRom, AnswersCloseToTheFullFemForBothCopiesAndIsCertified) {
   // Outside the box of rest lengths: still answered, but flagged.
   reduced.solve(Eigen::Vector4d(0.205, 0.214, 0.170, 0.200), base);
   EXPECT_TRUE(reduced.extrapolated());
+}
+
+// Two workers solve the training samples side by side (parallel_bodies.hpp) in an order that
+// depends on which solve ends first; the snapshots are equilibria to the solver's tolerance
+// whatever their start, so the model answers as the one trained on one thread.
+TEST(FingerRom, TrainingOnOneOrTwoWorkersGivesTheSameAnswers) {
+  if (body_workers(2) < 2) GTEST_SKIP() << "one thread here: no second worker to compare";
+  const test::TempDir dir("softdrone_finger_rom_workers");
+  const FemScene scene = coarse_fingers(dir);
+  const ReducedModel& two = trained(scene);
+  ReducedModel one;
+  {
+    const SerialOpenMpScope serial;  // body_workers(2) == 1 inside
+    ASSERT_EQ(body_workers(2), 1);
+    one = train_reduced_model(scene, narrow_box());
+  }
+  EXPECT_EQ(one.modes(), two.modes());
+  EXPECT_EQ(one.errors.training_samples, two.errors.training_samples);
+  const Eigen::Vector4d lengths(0.204, 0.212, 0.194, 0.199);
+  ReducedScene a(scene, one), b(scene, two);
+  ASSERT_TRUE(a.solve(lengths, Eigen::Isometry3d::Identity()).converged());
+  ASSERT_TRUE(b.solve(lengths, Eigen::Isometry3d::Identity()).converged());
+  const double moved =
+      (a.fingertip_positions() - b.fingertip_positions()).rowwise().norm().maxCoeff();
+  EXPECT_LT(moved, 1e-6) << "fingertips of the two models " << moved << " m apart";
 }
 
 TEST(FingerRom, IkModelJacobianMatchesFiniteDifferences) {

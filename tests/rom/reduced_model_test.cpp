@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <vector>
 
 #include "fem/fem_test_util.hpp"
 #include "rom/rom_test_util.hpp"
@@ -40,6 +41,37 @@ TEST(PodBasis, RankSpectrumAndTolerance) {
   EXPECT_EQ(pod_basis(s, 0.5, 0, 2).size(), 2);
   EXPECT_THROW(pod_basis(Eigen::MatrixXd(0, 0), 0.0), InputError);
   EXPECT_THROW(pod_basis(s, 1.0), InputError);
+}
+
+TEST(PodBasis, EnergyNormChoosesTheStiffDirectionFirst) {
+  // Two uncorrelated snapshot directions: displacements of 1 along e0 and of 0.01-0.02 along e1,
+  // which the inner product weighs 1e6 times more (energies 2 and 500).
+  const int n = 12;
+  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(n, 4);
+  s(0, 0) = 1.0;
+  s(0, 1) = -1.0;
+  s(1, 2) = 0.01;
+  s(1, 3) = 0.02;
+  std::vector<Eigen::Triplet<double>> k;
+  for (int i = 0; i < n; ++i) k.emplace_back(i, i, i == 1 ? 1e6 : 1.0);
+  Eigen::SparseMatrix<double> inner(n, n);
+  inner.setFromTriplets(k.begin(), k.end());
+  // One mode: the Euclidean POD keeps e0, the energy-norm one e1.
+  const PodBasis euclid = pod_basis(s, 0.0, 0, 1), energy = pod_basis(s, inner, 0.0, 0, 1);
+  EXPECT_GT(std::abs(euclid.modes(0, 0)), 0.99);
+  EXPECT_GT(std::abs(energy.modes(1, 0)), 0.99);
+  // All modes: the same span as the snapshots, orthonormal, the K-norm spectrum.
+  const PodBasis all = pod_basis(s, inner, 0.0);
+  ASSERT_EQ(all.size(), 2);
+  EXPECT_LT((all.modes.transpose() * all.modes - Eigen::Matrix2d::Identity()).norm(), 1e-12);
+  EXPECT_LT((s - all.modes * (all.modes.transpose() * s)).norm(), 1e-12 * s.norm());
+  const Eigen::MatrixXd ks = inner * s;
+  EXPECT_NEAR(all.singular_values.squaredNorm(), (s.transpose() * ks).trace(), 1e-9);
+  // The tolerance against the soft direction's share of the energy (2 of 502).
+  const double soft = 2.0 / (s.transpose() * ks).trace();
+  EXPECT_EQ(pod_basis(s, inner, 2.0 * soft).size(), 1);
+  EXPECT_EQ(pod_basis(s, inner, 0.5 * soft).size(), 2);
+  EXPECT_THROW(pod_basis(s, Eigen::SparseMatrix<double>(3, 3), 0.0), InputError);
 }
 
 // A 100 x 10 x 10 mm beam clamped at x = 0 with a tendon along its bottom row, under gravity.

@@ -181,6 +181,13 @@ T read_scalar_attribute(hid_t id, const std::string& object, const std::string& 
 }
 }  // namespace
 
+bool Hdf5File::has_attribute(const std::string& object, const std::string& name) const {
+  const hid_t id = open_object(object);
+  const htri_t found = H5Aexists(id, name.c_str());
+  H5Oclose(id);
+  return found > 0;
+}
+
 double Hdf5File::read_double_attribute(const std::string& object, const std::string& name) const {
   return read_scalar_attribute<double>(open_object(object), object, name, H5T_NATIVE_DOUBLE);
 }

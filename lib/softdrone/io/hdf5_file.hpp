@@ -34,6 +34,8 @@ class Hdf5File {
                        const std::string& value);
 
   bool exists(const std::string& name) const;
+  // Whether the object OBJECT (which must exist) has the attribute NAME.
+  bool has_attribute(const std::string& object, const std::string& name) const;
   Eigen::MatrixXd read_matrix(const std::string& name) const;
   Eigen::MatrixXi read_int_matrix(const std::string& name) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;

@@ -5,6 +5,7 @@
 // singular vectors, as many as capture all but ENERGY_TOLERANCE of sum sigma_i^2 (the
 // snapshots' squared Frobenius norm), or a given count.
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 namespace softdrone {
 
@@ -21,5 +22,12 @@ struct PodBasis {
 // tolerance out of range.
 PodBasis pod_basis(const Eigen::MatrixXd& snapshots, double energy_tolerance, int max_modes = 0,
                    int modes = 0);
+
+// The same in the inner product <u, v> = u^T K v of INNER (lower triangle of a symmetric
+// positive semi-definite 3N by 3N K, e.g. the stiffness at rest): the modes capture all but
+// ENERGY_TOLERANCE of the snapshots' summed squared K-norm; returned orthonormal in the
+// Euclidean inner product (the same span), singular_values the K-norm ones.
+PodBasis pod_basis(const Eigen::MatrixXd& snapshots, const Eigen::SparseMatrix<double>& inner,
+                   double energy_tolerance, int max_modes = 0, int modes = 0);
 
 }  // namespace softdrone

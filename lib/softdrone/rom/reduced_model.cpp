@@ -29,6 +29,7 @@ nlohmann::json ReducedModel::summary() const {
           {"validation_fingertip_error_m", e.validation_fingertip_error},
           {"validation_position_error_m", e.validation_position_error},
           {"validation_residual", e.validation_residual},
+          {"validation_projection_error_m", e.validation_projection_error},
           {"training_s", e.training_seconds}};
 }
 

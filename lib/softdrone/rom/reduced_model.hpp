@@ -35,6 +35,10 @@ struct RomErrors {
   double validation_fingertip_error = 0.0;
   double validation_position_error = 0.0;
   double validation_residual = 0.0;
+  // The largest fingertip distance of a validation answer of the full model from its projection
+  // on the basis (m): what the basis alone misses; the rest of validation_fingertip_error is the
+  // reduction's (Galerkin and ECSW). NaN in files written before it was recorded.
+  double validation_projection_error = 0.0;
   double training_seconds = 0.0;  // wall, snapshots to file
 };
 

@@ -1,5 +1,6 @@
 #include "softdrone/rom/reduced_model_file.hpp"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ void write_errors(Hdf5File& f, const RomErrors& e) {
   f.write_attribute(o, "validation_fingertip_error_m", e.validation_fingertip_error);
   f.write_attribute(o, "validation_position_error_m", e.validation_position_error);
   f.write_attribute(o, "validation_residual", e.validation_residual);
+  f.write_attribute(o, "validation_projection_error_m", e.validation_projection_error);
   f.write_attribute(o, "training_seconds", e.training_seconds);
 }
 
@@ -42,6 +44,9 @@ RomErrors read_errors(const Hdf5File& f) {
   e.validation_fingertip_error = f.read_double_attribute(o, "validation_fingertip_error_m");
   e.validation_position_error = f.read_double_attribute(o, "validation_position_error_m");
   e.validation_residual = f.read_double_attribute(o, "validation_residual");
+  e.validation_projection_error = f.has_attribute(o, "validation_projection_error_m")
+                                      ? f.read_double_attribute(o, "validation_projection_error_m")
+                                      : std::numeric_limits<double>::quiet_NaN();
   e.training_seconds = f.read_double_attribute(o, "training_seconds");
   return e;
 }

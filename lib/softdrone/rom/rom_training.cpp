@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "softdrone/fem/dense_cholesky_solver.hpp"
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/fem/newton_loop.hpp"
+#include "softdrone/fem/parallel_bodies.hpp"
 #include "softdrone/geometry/finger_design.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/mesh/surface_topology.hpp"
@@ -21,6 +23,7 @@
 #include "softdrone/rom/load_samples.hpp"
 #include "softdrone/rom/pod_basis.hpp"
 #include "softdrone/rom/reduced_finger.hpp"
+#include "softdrone/rom/reduced_problem.hpp"
 
 namespace softdrone {
 namespace {
@@ -51,6 +54,19 @@ class FullFinger {
   Eigen::MatrixXd tangent() {
     try {
       return m_solver.actuator_jacobian();
+    } catch (const ComputationError&) {
+      return {};
+    }
+  }
+  // dY/dg (3N by 3) at the last, converged solve: H^-1 (m_i e_d) for the effective gravity's
+  // three components (the gravity term (6.19) is -sum m_i g^T y_i); empty if it cannot be had.
+  Eigen::MatrixXd gravity_tangent() {
+    const Eigen::VectorXd& m = m_solver.model(0).gravity_energy().masses();
+    Eigen::MatrixXd f = Eigen::MatrixXd::Zero(3 * m.size(), 3);
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+      for (int d = 0; d < 3; ++d) f(3 * i + d, d) = m[i];
+    try {
+      return respond(f);
     } catch (const ComputationError&) {
       return {};
     }
@@ -102,13 +118,16 @@ struct FittedBasis {
   ElementSample sample;
 };
 FittedBasis fit(const FemModel& model, const std::vector<Eigen::VectorXd>& states,
-                const RomTrainingOptions& o) {
+                const RomTrainingOptions& o, const Eigen::SparseMatrix<double>& inner) {
   const Eigen::VectorXd rest = model.rest_positions();
   Eigen::MatrixXd u(rest.size(), static_cast<Eigen::Index>(states.size()));
   for (std::size_t s = 0; s < states.size(); ++s)
     u.col(static_cast<Eigen::Index>(s)) = states[s] - rest;
   FittedBasis f;
-  f.pod = pod_basis(u, o.energy_tolerance, o.max_modes, o.modes);
+  if (inner.rows() > 0)
+    f.pod = pod_basis(u, inner, o.energy_tolerance, o.max_modes, o.modes);
+  else
+    f.pod = pod_basis(u, o.energy_tolerance, o.max_modes, o.modes);
   f.sample = ecsw_sample(model.elastic_energy(), f.pod.modes, states, o.ecsw_tolerance);
   return f;
 }
@@ -118,6 +137,7 @@ struct Solved {
   std::vector<LoadSample> samples;
   std::vector<Eigen::VectorXd> states;
   std::vector<Eigen::MatrixXd> tangents;
+  std::vector<Eigen::MatrixXd> gravity_tangents;  // dY/dg (3N by 3), empty if unknown
 };
 
 // The start of a solve of SAMPLE from solved state K: the tangent predictor
@@ -141,7 +161,7 @@ class RomPredictor {
   RomPredictor(FemModel& model, const RomTrainingOptions& o) : m_model(model), m_options(o) {}
   void update(const std::vector<Eigen::VectorXd>& states) {
     if (states.size() < 4 || states.size() < 2 * m_fitted) return;
-    FittedBasis f = fit(m_model, states, m_options);
+    FittedBasis f = fit(m_model, states, m_options, {});
     m_problem = std::make_unique<HyperReducedProblem>(m_model, f.pod.modes, std::move(f.sample));
     NewtonOptions options;
     options.reuse_factorization = false;
@@ -170,21 +190,33 @@ class RomPredictor {
   std::size_t m_fitted = 0;
 };
 
-// Solves SAMPLES, each from the nearest solved one (the first from rest: the one nearest to the
-// finger's slack lengths), adding them to SOLVED.
-void solve_samples(FullFinger& full, const std::vector<LoadSample>& samples,
+// The full finger of each worker of the training (one, or two side by side).
+using FullFingers = std::vector<std::unique_ptr<FullFinger>>;
+
+// Solves SAMPLES on the workers' full fingers side by side, adding them to SOLVED in the order
+// they finish. A free worker takes the unsolved sample nearest to a solved one (while none is
+// solved, the one nearest to the finger's slack lengths, from rest) and starts it from the
+// predictor's answer, else from the tangent predictor of that neighbour. With one worker the
+// order is the greedy one; with two it depends on which solve ends first, but every snapshot
+// is an equilibrium to the solver's tolerance whatever its start, so the model does not.
+void solve_samples(FullFingers& fulls, const std::vector<LoadSample>& samples,
                    const RomTrainingBox& box, const RomTrainingOptions& o, const char* stage,
                    RomPredictor& predictor, Solved& solved) {
-  std::vector<char> done(samples.size(), 0);
+  std::mutex mutex;  // guards everything below, SOLVED and PREDICTOR
+  std::vector<char> taken(samples.size(), 0);
+  std::size_t finished = 0;
+  bool stop = false;  // a worker failed or was cancelled: the others take nothing more
   LoadSample slack;
-  slack.lengths = full.slack_lengths();
+  slack.lengths = fulls.front()->slack_lengths();
   slack.g_finger = samples.empty() ? Eigen::Vector3d::Zero() : samples.front().g_finger;
-  for (std::size_t count = 0; count < samples.size(); ++count) {
-    // The unsolved sample nearest to a solved one (or to the slack state if none is solved).
-    std::size_t next = 0, from = 0;
+  // The next sample and its start, under the lock; false when none is left.
+  auto take = [&](FullFinger& full, std::size_t& next, Eigen::VectorXd& start, const char*& how) {
+    if (stop) return false;
+    if (o.cancel && o.cancel()) throw ComputationError("rom train: cancelled");
+    std::size_t from = 0;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < samples.size(); ++i) {
-      if (done[i]) continue;
+      if (taken[i]) continue;
       if (solved.samples.empty()) {
         if (const double d = distance(samples[i], slack, box); d < best) {
           best = d;
@@ -199,12 +231,10 @@ void solve_samples(FullFinger& full, const std::vector<LoadSample>& samples,
           from = j;
         }
     }
-    done[next] = 1;
-    if (o.cancel && o.cancel()) throw ComputationError("rom train: cancelled");
-    Eigen::VectorXd y;
-    SolveSummary s;
-    Eigen::VectorXd start;
-    const char* how = "from rest";
+    if (!(best < std::numeric_limits<double>::infinity())) return false;
+    taken[next] = 1;
+    start.resize(0);
+    how = "from rest";
     if (!solved.samples.empty()) {
       start = predictor.predict(samples[next], solved.states[from]);
       how = "from the reduced model's answer";
@@ -213,27 +243,65 @@ void solve_samples(FullFinger& full, const std::vector<LoadSample>& samples,
         how = "from the nearest solved sample";
       }
     }
-    const bool ok = full.solve(samples[next], start, y, s);
-    if (s.status == SolveStatus::cancelled) throw ComputationError("rom train: cancelled");
-    report(o, std::string("rom train: ") + stage + " " + std::to_string(count + 1) + "/" +
-                  std::to_string(samples.size()) + " (" + how + "): " + s.report());
-    if (!ok) continue;
-    solved.samples.push_back(samples[next]);
-    solved.states.push_back(std::move(y));
-    solved.tangents.push_back(full.tangent());
-    predictor.update(solved.states);
-  }
+    return true;
+  };
+  const int workers = static_cast<int>(fulls.size());
+  for_each_body(workers, [&](int, int w) {
+    FullFinger& full = *fulls[static_cast<std::size_t>(w)];
+    try {
+      for (;;) {
+        std::size_t next = 0;
+        Eigen::VectorXd start, y;
+        const char* how = nullptr;
+        {
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (!take(full, next, start, how)) return;
+        }
+        SolveSummary s;
+        const bool ok = full.solve(samples[next], start, y, s);
+        if (s.status == SolveStatus::cancelled) throw ComputationError("rom train: cancelled");
+        Eigen::MatrixXd tangent = ok ? full.tangent() : Eigen::MatrixXd();
+        Eigen::MatrixXd gravity_tangent =
+            ok && o.tangent_snapshots ? full.gravity_tangent() : Eigen::MatrixXd();
+        const std::lock_guard<std::mutex> lock(mutex);
+        report(o, std::string("rom train: ") + stage + " " + std::to_string(++finished) + "/" +
+                      std::to_string(samples.size()) + " (" + how + "): " + s.report());
+        if (!ok) continue;
+        solved.samples.push_back(samples[next]);
+        solved.states.push_back(std::move(y));
+        solved.tangents.push_back(std::move(tangent));
+        solved.gravity_tangents.push_back(std::move(gravity_tangent));
+        predictor.update(solved.states);
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      stop = true;
+      throw;
+    }
+  });
+}
+
+// Full fingers for the training's workers: two side by side where two threads are available
+// (parallel_bodies.hpp), else one.
+FullFingers full_fingers(const FemScene& scene, const FemBody& finger,
+                         const std::function<bool()>& cancel) {
+  FullFingers fulls;
+  for (int w = 0; w < body_workers(2); ++w)
+    fulls.push_back(std::make_unique<FullFinger>(scene, finger, cancel));
+  return fulls;
 }
 
 // The errors of ROM on the held-out VALIDATION samples: each solved by the full model (from the
 // training's predictor) and by ROM (from its nearest training state), into rom.errors.
 void validate(const FemScene& scene, const FemBody& finger,
-              const std::vector<LoadSample>& validation, FullFinger& full, RomPredictor& predictor,
-              const Solved& solved, const RomTrainingOptions& o, ReducedModel& rom) {
+              const std::vector<LoadSample>& validation, FullFingers& fulls,
+              RomPredictor& predictor, const Solved& solved, const RomTrainingOptions& o,
+              ReducedModel& rom) {
   ReducedFinger reduced(finger, scene.material, scene.pin_stiffness, scene.self_contact, rom,
                         scene.solver);
+  const Eigen::VectorXd rest = reduced.model().rest_positions();
   Solved checked = solved;
-  solve_samples(full, validation, rom.box, o, "validation sample", predictor, checked);
+  solve_samples(fulls, validation, rom.box, o, "validation sample", predictor, checked);
   for (std::size_t v = solved.states.size(); v < checked.states.size(); ++v) {
     const LoadSample& s = checked.samples[v];
     const SolveSummary r = reduced.solve(s.lengths, s.g_finger, s.g_base);
@@ -243,13 +311,22 @@ void validate(const FemScene& scene, const FemBody& finger,
       node = std::max(node, diff.segment<3>(3 * i).norm());
     for (int f : finger.fingertips) tip = std::max(tip, diff.segment<3>(3 * f).norm());
     const RomCertificate c = reduced.certificate();
+    // What the basis alone misses: the full answer against its projection on the basis.
+    const Eigen::VectorXd u = checked.states[v] - rest;
+    const Eigen::VectorXd missed = rom.basis * (rom.basis.transpose() * u) - u;
+    double projection = 0.0;
+    for (int f : finger.fingertips)
+      projection = std::max(projection, missed.segment<3>(3 * f).norm());
+    rom.errors.validation_projection_error =
+        std::max(rom.errors.validation_projection_error, projection);
     rom.errors.validation_fingertip_error = std::max(rom.errors.validation_fingertip_error, tip);
     rom.errors.validation_position_error = std::max(rom.errors.validation_position_error, node);
     rom.errors.validation_residual = std::max(rom.errors.validation_residual, c.residual);
     ++rom.errors.validation_samples;
     report(o, "rom train: validation: fingertip error " + num(1e3 * tip) + " mm, largest node " +
-                  num(1e3 * node) + " mm, certificate residual " + num(c.residual) +
-                  ", reduced solve " + num(1e3 * r.solve_seconds) + " ms (" + r.report() + ")");
+                  num(1e3 * node) + " mm (the basis' projection " + num(1e3 * projection) +
+                  " mm), certificate residual " + num(c.residual) + ", reduced solve " +
+                  num(1e3 * r.solve_seconds) + " ms (" + r.report() + ")");
   }
 }
 
@@ -392,19 +469,40 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   for (int k = 0; k < o.validation; ++k)
     validation.push_back(halton_sample(1000 + 7 * k, rom.box, frames));
 
-  FullFinger full(scene, finger, o.cancel);
+  FullFingers fulls = full_fingers(scene, finger, o.cancel);
   FemModel model(finger, scene.material, scene.pin_stiffness, tendons, scene.self_contact);
+  // The energy norm of the POD: the Hessian at rest with every tendon slack (elastic and pins).
+  Eigen::SparseMatrix<double> inner;
+  if (o.energy_norm_pod) {
+    model.set_rest_lengths(fulls.front()->slack_lengths() +
+                           Eigen::VectorXd::Constant(tendons, 0.01));
+    model.hessian(model.rest_positions(), false, inner);
+  }
   RomPredictor predictor(model, o);
   Solved solved;
-  solve_samples(full, training, rom.box, o, "training sample", predictor, solved);
+  solve_samples(fulls, training, rom.box, o, "training sample", predictor, solved);
   const std::vector<Eigen::VectorXd>& states = solved.states;
   if (states.size() < 2)
     throw ComputationError("rom train: only " + std::to_string(states.size()) + " of " +
                            std::to_string(training.size()) + " training samples converged");
   std::vector<Eigen::VectorXd> snapshots = states;
-  for (Eigen::VectorXd& c : contact_snapshots(finger, full, solved, o))
+  if (o.tangent_snapshots) {
+    // Each state moved along its tangents by a quarter of the box's lengths and by the largest
+    // acceleration: y_k + h dY/dl, y_k + a dY/dg (first-order neighbours of the state).
+    const Eigen::VectorXd h = 0.25 * (o.rest_length_max - o.rest_length_min);
+    const double a = std::max(o.max_acceleration, 1.0);
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      const Eigen::MatrixXd& t = solved.tangents[k];
+      if (t.cols() == h.size())
+        for (Eigen::Index c = 0; c < t.cols(); ++c)
+          snapshots.push_back(states[k] + h[c] * t.col(c));
+      const Eigen::MatrixXd& tg = solved.gravity_tangents[k];
+      for (Eigen::Index c = 0; c < tg.cols(); ++c) snapshots.push_back(states[k] + a * tg.col(c));
+    }
+  }
+  for (Eigen::VectorXd& c : contact_snapshots(finger, *fulls.front(), solved, o))
     snapshots.push_back(std::move(c));
-  FittedBasis fitted = fit(model, snapshots, o);
+  FittedBasis fitted = fit(model, snapshots, o, inner);
   const PodBasis& pod = fitted.pod;
   rom.basis = pod.modes;
   rom.singular_values = pod.singular_values;
@@ -429,7 +527,7 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   rom.errors.pod_captured = pod.captured;
   rom.errors.ecsw_training_error = rom.sample.training_error;
 
-  validate(scene, finger, validation, full, predictor, solved, o, rom);
+  validate(scene, finger, validation, fulls, predictor, solved, o, rom);
   rom.errors.training_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return rom;

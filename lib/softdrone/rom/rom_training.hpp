@@ -33,6 +33,12 @@ struct RomTrainingOptions {
   // join the snapshots. 0: none.
   int contact_points = 0;
   double contact_force = 1.0;
+  // Each training state's tangents join the POD snapshots: y + h dY/dl (h a quarter of the
+  // box's lengths) and y + a dY/dg (a the largest acceleration), from the state's own factor.
+  bool tangent_snapshots = false;
+  // The POD in the energy norm of the stiffness at rest (pod_basis with an inner product)
+  // instead of the Euclidean one: the modes are chosen by the strain energy they carry.
+  bool energy_norm_pod = false;
   // One line per solved sample and stage (stderr in the CLI); empty: quiet.
   std::function<void(const std::string&)> progress;
   // Polled by the full solves (NewtonOptions::cancel) and before each sample: once true, the

@@ -40,8 +40,13 @@ def test_training_equals_cli(tmp_path, trained):
     cli = cli_json("rom", "train", path, "--out", tmp_path / "cli.rom.h5", "--samples", 8,
                    "--validation", 1, "--rest-length-range", "0.185,0.22")
     summary = rom.summary
+    # Two workers solve the samples in the order they finish: the same model to the solver's
+    # tolerance, not bit for bit (docs/rom.md "Training").
     for key in set(cli) - {"out", "training_s"}:
-        assert summary[key] == cli[key], key
+        if isinstance(cli[key], float):
+            assert summary[key] == pytest.approx(cli[key], rel=1e-6, abs=1e-12), key
+        else:
+            assert summary[key] == cli[key], key
     assert 2 <= rom.modes == summary["modes"]
     assert rom.basis.shape == (3 * summary["nodes"], rom.modes)
     box = rom.training_box

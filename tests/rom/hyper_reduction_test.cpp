@@ -47,6 +47,39 @@ TEST(Nnls, RecoversANonNegativeSolutionAndMeetsKkt) {
   EXPECT_THROW(nnls(a, Eigen::VectorXd::Zero(3), 1e-6), InputError);
 }
 
+// Large enough that the passive set's QR factorisation grows to dozens of columns and is
+// refactored after drops: still the KKT point of a right-hand side outside the cone, and the
+// exact non-negative solution of one inside it.
+TEST(Nnls, BatchesOfColumnsReachTheKktPointOfALargeProblem) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Index m = 400, n = 300;
+  Eigen::MatrixXd a(m, n);
+  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = u(rng);
+  Eigen::VectorXd b(m);
+  for (Eigen::Index i = 0; i < m; ++i) b[i] = u(rng);
+  const NnlsResult kkt = nnls(a, b, 0.0);
+  ASSERT_TRUE(kkt.converged);
+  EXPECT_GE(kkt.x.minCoeff(), 0.0);
+  int positive = 0;
+  const Eigen::VectorXd w = a.transpose() * (b - a * kkt.x);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (kkt.x[j] > 0.0) {
+      ++positive;
+      EXPECT_NEAR(w[j], 0.0, 1e-9) << j;
+    } else {
+      EXPECT_LE(w[j], 1e-9) << j;
+    }
+  }
+  EXPECT_GT(positive, 32);
+  Eigen::VectorXd truth = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index j = 0; j < n; j += 4) truth[j] = 1.0 + 0.01 * static_cast<double>(j);
+  const NnlsResult exact = nnls(a, a * truth, 1e-12);
+  ASSERT_TRUE(exact.converged) << exact.iterations << " " << exact.relative_residual;
+  EXPECT_LT((a * exact.x - a * truth).norm(), 1e-10 * (a * truth).norm());
+  EXPECT_GE(exact.x.minCoeff(), 0.0);
+}
+
 TEST(Ecsw, FewWeightedElementsReproduceTheReducedElasticForces) {
   const FemScene scene = test::box_scene({0.1, 0.01, 0.01}, {10, 2, 2}, true, 0);
   EquilibriumSolver solver(scene);

@@ -1,8 +1,10 @@
 #include "softdrone/rom/nnls.hpp"
 
-#include <Eigen/QR>
+#include <algorithm>
+#include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "softdrone/io/input_error.hpp"
@@ -10,17 +12,69 @@
 namespace softdrone {
 namespace {
 
-// The least-squares solution on the columns PASSIVE of A (the others zero), as a full vector.
-Eigen::VectorXd passive_solution(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
-                                 const std::vector<int>& passive) {
-  Eigen::MatrixXd ap(a.rows(), static_cast<Eigen::Index>(passive.size()));
-  for (std::size_t k = 0; k < passive.size(); ++k)
-    ap.col(static_cast<Eigen::Index>(k)) = a.col(passive[k]);
-  const Eigen::VectorXd zp = ap.colPivHouseholderQr().solve(b);
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(a.cols());
-  for (std::size_t k = 0; k < passive.size(); ++k) z[passive[k]] = zp[static_cast<Eigen::Index>(k)];
-  return z;
-}
+// The thin QR factorisation A_P = Q R of the passive columns, grown one column at a time by
+// classical Gram-Schmidt with one reorthogonalisation (CGS2, orthogonal to working precision),
+// so that each least-squares solve on the passive set costs O(m k) for the new column and a
+// k by k triangular solve, not a fresh O(m k^2) factorisation (Lawson and Hanson's own
+// algorithm updates its factorisation the same way).
+class GrowingQr {
+ public:
+  GrowingQr(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) : m_a(a), m_b(b) {}
+
+  // Appends column J; false (and nothing appended) if it is numerically in the span of those.
+  bool add(int j) {
+    const auto k = static_cast<Eigen::Index>(m_columns.size());
+    if (k == m_q.cols()) reserve(std::max<Eigen::Index>(16, 2 * k));
+    Eigen::VectorXd v = m_a.col(j);
+    const double original = v.norm();
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(k);
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::VectorXd c = m_q.leftCols(k).transpose() * v;
+      v.noalias() -= m_q.leftCols(k) * c;
+      r += c;
+    }
+    const double rho = v.norm();
+    if (!(rho > 1e-10 * original)) return false;
+    m_q.col(k) = v / rho;
+    m_r.col(k).head(k) = r;
+    m_r(k, k) = rho;
+    m_qtb[k] = m_q.col(k).dot(m_b);
+    m_columns.push_back(j);
+    return true;
+  }
+  // Refactors from scratch on COLUMNS (dropping any that have become dependent).
+  void reset(const std::vector<int>& columns) {
+    m_columns.clear();
+    for (int j : columns) add(j);
+  }
+  const std::vector<int>& columns() const { return m_columns; }
+  // b - A_P z_P at the least-squares solution z on columns(): b - Q Q^T b.
+  Eigen::VectorXd residual() const {
+    const auto k = static_cast<Eigen::Index>(m_columns.size());
+    return m_b - m_q.leftCols(k) * m_qtb.head(k);
+  }
+  // The least-squares coefficients on columns() (in their order), as a full vector of N.
+  Eigen::VectorXd solution(Eigen::Index n) const {
+    const auto k = static_cast<Eigen::Index>(m_columns.size());
+    const Eigen::VectorXd zp =
+        m_r.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(m_qtb.head(k));
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 0; i < k; ++i) z[m_columns[static_cast<std::size_t>(i)]] = zp[i];
+    return z;
+  }
+
+ private:
+  void reserve(Eigen::Index capacity) {
+    m_q.conservativeResize(m_a.rows(), capacity);
+    m_r.conservativeResize(capacity, capacity);
+    m_qtb.conservativeResize(capacity);
+  }
+  const Eigen::MatrixXd& m_a;
+  const Eigen::VectorXd& m_b;
+  Eigen::MatrixXd m_q, m_r;
+  Eigen::VectorXd m_qtb;  // Q^T b
+  std::vector<int> m_columns;
+};
 
 }  // namespace
 
@@ -39,8 +93,10 @@ NnlsResult nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, double toler
     r.converged = true;
     return r;
   }
-  std::vector<char> in_passive(static_cast<std::size_t>(n), 0);
-  std::vector<int> passive;
+  const double a_norm = a.norm();
+  // 0: active (x_j = 0), 1: passive, 2: left out (dependent on the passive columns when tried).
+  std::vector<char> state(static_cast<std::size_t>(n), 0);
+  GrowingQr qr(a, b);
   Eigen::VectorXd residual = b;
   while (true) {
     r.relative_residual = residual.norm() / b_norm;
@@ -54,45 +110,53 @@ NnlsResult nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, double toler
     Eigen::Index best = -1;
     double largest = 0.0;
     for (Eigen::Index j = 0; j < n; ++j)
-      if (!in_passive[static_cast<std::size_t>(j)] && w[j] > largest) {
+      if (state[static_cast<std::size_t>(j)] == 0 && w[j] > largest) {
         largest = w[j];
         best = j;
       }
     // KKT: no column with a positive dual; round-off keeps a tiny positive one from looping.
-    if (best < 0 || largest <= 1e-14 * a.norm() * residual.norm()) {
+    if (best < 0 || largest <= 1e-14 * a_norm * residual.norm()) {
       r.converged = true;
       break;
     }
-    in_passive[static_cast<std::size_t>(best)] = 1;
-    passive.push_back(static_cast<int>(best));
     ++r.iterations;
+    if (!qr.add(static_cast<int>(best))) {
+      state[static_cast<std::size_t>(best)] = 2;
+      continue;
+    }
+    state[static_cast<std::size_t>(best)] = 1;
     // Inner loop: move towards the passive least-squares solution, dropping columns whose
     // coefficients would turn negative.
     while (true) {
-      const Eigen::VectorXd z = passive_solution(a, b, passive);
+      const Eigen::VectorXd z = qr.solution(n);
       bool feasible = true;
-      for (int j : passive) feasible = feasible && z[j] > 0.0;
+      for (int j : qr.columns()) feasible = feasible && z[j] > 0.0;
       if (feasible) {
         r.x = z;
         break;
       }
       double alpha = std::numeric_limits<double>::infinity();
-      for (int j : passive)
+      for (int j : qr.columns())
         if (z[j] <= 0.0) alpha = std::min(alpha, r.x[j] / (r.x[j] - z[j]));
       r.x += alpha * (z - r.x);
       std::vector<int> kept;
-      for (int j : passive) {
+      for (int j : qr.columns()) {
         if (r.x[j] > 1e-15 * r.x.cwiseAbs().maxCoeff()) {
           kept.push_back(j);
         } else {
           r.x[j] = 0.0;
-          in_passive[static_cast<std::size_t>(j)] = 0;
+          state[static_cast<std::size_t>(j)] = 0;
         }
       }
-      passive = std::move(kept);
-      if (passive.empty()) break;
+      qr.reset(kept);
+      for (int j : kept)
+        if (std::find(qr.columns().begin(), qr.columns().end(), j) == qr.columns().end()) {
+          r.x[j] = 0.0;  // dependent once the others are gone: leave it out from now on
+          state[static_cast<std::size_t>(j)] = 2;
+        }
+      if (qr.columns().empty()) break;
     }
-    residual = b - a * r.x;
+    residual = qr.columns().empty() ? b : qr.residual();
   }
   return r;
 }

@@ -2,8 +2,9 @@
 // Non-negative least squares, min |A x - b| subject to x >= 0, by the active-set method of
 // Lawson and Hanson (Solving Least Squares Problems, 1974, Ch. 23), stopped as soon as the
 // residual is within a relative tolerance: started from x = 0 it adds one column at a time, so
-// a loose tolerance gives a sparse x (the element sampling of energy-conserving hyper-reduction
-// uses exactly that).
+// a loose tolerance gives a sparse x (the element sampling of energy-conserving
+// hyper-reduction uses exactly that). The passive least squares are solved on a QR
+// factorisation grown column by column (O(m k) a column), not refactored.
 #include <Eigen/Core>
 
 namespace softdrone {

@@ -502,7 +502,10 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   }
   for (Eigen::VectorXd& c : contact_snapshots(finger, *fulls.front(), solved, o))
     snapshots.push_back(std::move(c));
+  const auto fit_start = std::chrono::steady_clock::now();
   FittedBasis fitted = fit(model, snapshots, o, inner);
+  const double fit_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
   const PodBasis& pod = fitted.pod;
   rom.basis = pod.modes;
   rom.singular_values = pod.singular_values;
@@ -511,7 +514,7 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
                 num(1.0 - pod.captured) + " of the snapshots; ECSW keeps " +
                 std::to_string(rom.sample.elements.size()) + " of " +
                 std::to_string(rom.sample.num_elements) + " elements (training error " +
-                num(rom.sample.training_error) + ")");
+                num(rom.sample.training_error) + "), " + num(fit_seconds) + " s");
   const Eigen::VectorXd rest = model.rest_positions();
   const auto n = static_cast<Eigen::Index>(states.size());
   rom.training_lengths.resize(n, tendons);

@@ -68,6 +68,13 @@ Action setup(CLI::App& app) {
       ->add_option("--ecsw-tolerance", a->options.ecsw_tolerance,
                    "Relative error of the sampled elastic forces")
       ->capture_default_str();
+  train
+      ->add_option("--sample-time-limit", a->options.sample_time_limit_s,
+                   "s: a sample's full solve unfinished by then is left out")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train->add_flag("--ecsw-per-snapshot", a->options.ecsw_per_snapshot,
+                  "Weigh each snapshot's forces by their own size in ECSW's tolerance");
   train->add_flag("--tangent-snapshots", a->options.tangent_snapshots,
                   "Add each training state's tangents dY/dl, dY/dg to the POD snapshots");
   train->add_flag("--energy-norm-pod", a->options.energy_norm_pod,

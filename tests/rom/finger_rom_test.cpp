@@ -6,6 +6,9 @@
 // the fingertip Jacobian of its own finite differences.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "softdrone/fem/equilibrium_solver.hpp"
 #include "softdrone/fem/parallel_bodies.hpp"
 #include "softdrone/fem/serial_openmp_scope.hpp"
@@ -123,6 +126,32 @@ TEST(FingerRom, TrainingOnOneOrTwoWorkersGivesTheSameAnswers) {
   const double moved =
       (a.fingertip_positions() - b.fingertip_positions()).rowwise().norm().maxCoeff();
   EXPECT_LT(moved, 1e-6) << "fingertips of the two models " << moved << " m apart";
+}
+
+// A sample whose full solve outlasts sample_time_limit_s is left out: with a limit of a
+// microsecond none is solved, and the training says so instead of returning a model.
+TEST(FingerRom, SamplesBeyondTheTimeLimitAreLeftOut) {
+  const test::TempDir dir("softdrone_finger_rom_time_limit");
+  const FemScene scene = coarse_fingers(dir);
+  RomTrainingOptions o = narrow_box();
+  o.samples = 3;
+  o.validation = 0;
+  o.sample_time_limit_s = 1e-6;
+  std::vector<std::string> lines;
+  o.progress = [&](const std::string& line) { lines.push_back(line); };
+  try {
+    train_reduced_model(scene, o);
+    ADD_FAILURE() << "trained a model from samples that were never solved";
+  } catch (const ComputationError& e) {
+    EXPECT_NE(std::string(e.what()).find("only 0 of 3 training samples converged"),
+              std::string::npos)
+        << e.what();
+  }
+  ASSERT_EQ(lines.size(), 3u);
+  for (const std::string& line : lines)
+    EXPECT_NE(line.find("time_limit"), std::string::npos) << line;
+  o.sample_time_limit_s = 0.0;
+  EXPECT_THROW(train_reduced_model(scene, o), InputError);
 }
 
 TEST(FingerRom, IkModelJacobianMatchesFiniteDifferences) {

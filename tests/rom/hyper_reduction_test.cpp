@@ -119,6 +119,18 @@ TEST(Ecsw, FewWeightedElementsReproduceTheReducedElasticForces) {
   const Eigen::VectorXd full = full_reduced_force(elastic, basis.modes, y);
   EXPECT_LT((sampled_reduced_force(elastic, sample, basis.modes, y) - full).norm(),
             0.05 * full.norm());
+  // Per snapshot: the root mean square of each snapshot's own relative error is within the
+  // tolerance (the stacked error above lets the small-force snapshots be off far more).
+  const ElementSample each = ecsw_sample(elastic, basis.modes, training, tolerance, true);
+  EXPECT_LE(each.training_error, tolerance);
+  double relative2 = 0.0;
+  for (const Eigen::VectorXd& t : training) {
+    const Eigen::VectorXd f = full_reduced_force(elastic, basis.modes, t);
+    relative2 +=
+        (sampled_reduced_force(elastic, each, basis.modes, t) - f).squaredNorm() / f.squaredNorm();
+  }
+  EXPECT_LE(std::sqrt(relative2 / static_cast<double>(training.size())), 1.001 * tolerance);
+  EXPECT_GE(each.elements.size(), sample.elements.size());
 }
 
 }  // namespace

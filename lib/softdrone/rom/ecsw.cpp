@@ -27,7 +27,8 @@ Eigen::VectorXd element_reduced_force(const ElementEnergy& term, int e,
 }  // namespace
 
 ElementSample ecsw_sample(const ElementEnergy& term, const Eigen::MatrixXd& basis,
-                          const std::vector<Eigen::VectorXd>& snapshots, double tolerance) {
+                          const std::vector<Eigen::VectorXd>& snapshots, double tolerance,
+                          bool per_snapshot) {
   if (snapshots.empty() || basis.cols() == 0) throw InputError("ECSW: no snapshots or no basis");
   if (!(tolerance > 0.0 && tolerance < 1.0)) throw InputError("ECSW: tolerance outside (0, 1)");
   for (const Eigen::VectorXd& y : snapshots)
@@ -43,7 +44,15 @@ ElementSample ecsw_sample(const ElementEnergy& term, const Eigen::MatrixXd& basi
     for (Eigen::Index k = 0; k < s; ++k)
       g.col(e).segment(k * r, r) =
           element_reduced_force(term, e, basis, snapshots[static_cast<std::size_t>(k)]);
-  const Eigen::VectorXd b = g.rowwise().sum();
+  Eigen::VectorXd b = g.rowwise().sum();
+  if (per_snapshot)
+    for (Eigen::Index k = 0; k < s; ++k) {
+      const double norm = b.segment(k * r, r).norm();
+      if (norm > 0.0) {
+        g.middleRows(k * r, r) /= norm;
+        b.segment(k * r, r) /= norm;
+      }
+    }
   const NnlsResult fit = nnls(g, b, tolerance);
   ElementSample sample;
   sample.num_elements = n;

@@ -21,9 +21,12 @@ struct ElementSample {
 };
 
 // TERM over positions SNAPSHOTS (each 3N, node-major) and BASIS (3N by r); TOLERANCE in (0, 1).
+// PER_SNAPSHOT: each snapshot's forces divided by their own norm first, so that the tolerance
+// speaks of every snapshot alike (else the snapshots of the largest forces take most of it).
 // InputError for empty or mismatched input.
 ElementSample ecsw_sample(const ElementEnergy& term, const Eigen::MatrixXd& basis,
-                          const std::vector<Eigen::VectorXd>& snapshots, double tolerance);
+                          const std::vector<Eigen::VectorXd>& snapshots, double tolerance,
+                          bool per_snapshot = false);
 
 // sum_e w_e Phi_e^T g_e(Y) over SAMPLE (r), and the full Phi^T g(Y) over every element, for
 // checks.

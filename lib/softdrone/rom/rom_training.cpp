@@ -31,10 +31,12 @@ namespace {
 // The full equilibrium solver of the finger alone, in its frame.
 class FullFinger {
  public:
-  FullFinger(const FemScene& scene, const FemBody& finger_body, std::function<bool()> cancel)
+  FullFinger(const FemScene& scene, const FemBody& finger_body, std::function<bool()> cancel,
+             double time_limit_s)
       : m_scene(one_finger(scene, finger_body)), m_solver(m_scene) {
     NewtonOptions options = m_solver.options();
     options.cancel = std::move(cancel);
+    options.time_limit_s = std::min(options.time_limit_s, time_limit_s);
     m_solver.set_options(options);
   }
 
@@ -128,7 +130,8 @@ FittedBasis fit(const FemModel& model, const std::vector<Eigen::VectorXd>& state
     f.pod = pod_basis(u, inner, o.energy_tolerance, o.max_modes, o.modes);
   else
     f.pod = pod_basis(u, o.energy_tolerance, o.max_modes, o.modes);
-  f.sample = ecsw_sample(model.elastic_energy(), f.pod.modes, states, o.ecsw_tolerance);
+  f.sample = ecsw_sample(model.elastic_energy(), f.pod.modes, states, o.ecsw_tolerance,
+                         o.ecsw_per_snapshot);
   return f;
 }
 
@@ -284,10 +287,10 @@ void solve_samples(FullFingers& fulls, const std::vector<LoadSample>& samples,
 // Full fingers for the training's workers: two side by side where two threads are available
 // (parallel_bodies.hpp), else one.
 FullFingers full_fingers(const FemScene& scene, const FemBody& finger,
-                         const std::function<bool()>& cancel) {
+                         const RomTrainingOptions& o) {
   FullFingers fulls;
   for (int w = 0; w < body_workers(2); ++w)
-    fulls.push_back(std::make_unique<FullFinger>(scene, finger, cancel));
+    fulls.push_back(std::make_unique<FullFinger>(scene, finger, o.cancel, o.sample_time_limit_s));
   return fulls;
 }
 
@@ -406,6 +409,7 @@ bool RomTrainingOptions::is_valid(int tendons, std::string* error) const {
   if (!(max_acceleration >= 0.0 && std::isfinite(max_acceleration)))
     return fail("max_acceleration must be >= 0 m/s^2");
   if (contact_points < 0) return fail("contact_points must be >= 0");
+  if (!(sample_time_limit_s > 0.0)) return fail("sample_time_limit_s must be positive (s)");
   if (!(contact_force > 0.0 && std::isfinite(contact_force)))
     return fail("contact_force must be positive and finite (N)");
   if (rest_length_min.size() != tendons || rest_length_max.size() != tendons)
@@ -469,7 +473,7 @@ ReducedModel train_reduced_model(const FemScene& scene, const RomTrainingOptions
   for (int k = 0; k < o.validation; ++k)
     validation.push_back(halton_sample(1000 + 7 * k, rom.box, frames));
 
-  FullFingers fulls = full_fingers(scene, finger, o.cancel);
+  FullFingers fulls = full_fingers(scene, finger, o);
   FemModel model(finger, scene.material, scene.pin_stiffness, tendons, scene.self_contact);
   // The energy norm of the POD: the Hessian at rest with every tendon slack (elastic and pins).
   Eigen::SparseMatrix<double> inner;

@@ -24,9 +24,13 @@ struct RomTrainingOptions {
   int max_modes = 40;              // cap of the energy criterion
   double energy_tolerance = 1e-8;  // uncaptured fraction of the snapshots' squared norm
   double ecsw_tolerance = 1e-3;    // relative error of the sampled reduced elastic forces
+  bool ecsw_per_snapshot = false;  // that error relative to each snapshot's own forces
   // Per tendon of the finger (body order), m: the training box's rest lengths.
   Eigen::VectorXd rest_length_min, rest_length_max;
   double max_acceleration = 5.0;  // m/s^2, see RomTrainingBox
+  // Wall time of one full solve of a sample (s; the scene's solver.time_limit_s if smaller):
+  // a sample not solved by then is left out, as one that does not converge.
+  double sample_time_limit_s = 60.0;
   // Contact deformations in the basis (the dynamic grasp): at up to four training states (the
   // box's corners first), the static responses H^-1 f to a force of CONTACT_FORCE (N) in each
   // direction at CONTACT_POINTS surface nodes spread over the finger (farthest-point sampling)

@@ -57,7 +57,7 @@ namespace {
 
 struct TrainArgs {
   int samples, validation, modes;
-  double max_acceleration, ecsw_tolerance;
+  double max_acceleration, ecsw_tolerance, sample_time_limit_s;
   bool ecsw_per_snapshot, tangent_snapshots, energy_norm_pod;
   std::optional<std::pair<double, double>> rest_length_range;
   std::optional<std::function<void(const std::string&)>> progress;
@@ -73,6 +73,7 @@ std::shared_ptr<RomHandle> train(const SceneState& scene, const std::filesystem:
   o.max_acceleration = a.max_acceleration;
   o.ecsw_tolerance = a.ecsw_tolerance;
   o.ecsw_per_snapshot = a.ecsw_per_snapshot;
+  o.sample_time_limit_s = a.sample_time_limit_s;
   o.tangent_snapshots = a.tangent_snapshots;
   o.energy_norm_pod = a.energy_norm_pod;
   set_rest_length_box(o, scene.scene, a.rest_length_range, "rest_length_range");
@@ -150,25 +151,25 @@ void bind_rom_training(py::module_& m) {
       "train_rom",
       [](const SceneState& scene, const std::filesystem::path& out, int samples, int validation,
          int modes, double max_acceleration, double ecsw_tolerance, bool ecsw_per_snapshot,
-         bool tangent_snapshots, bool energy_norm_pod,
+         bool tangent_snapshots, bool energy_norm_pod, double sample_time_limit_s,
          std::optional<std::pair<double, double>> rest_length_range,
          std::optional<std::function<void(const std::string&)>> progress) {
-        return train(
-            scene, out,
-            {samples, validation, modes, max_acceleration, ecsw_tolerance, ecsw_per_snapshot,
-             tangent_snapshots, energy_norm_pod, rest_length_range, std::move(progress)});
+        return train(scene, out,
+                     {samples, validation, modes, max_acceleration, ecsw_tolerance,
+                      sample_time_limit_s, ecsw_per_snapshot, tangent_snapshots, energy_norm_pod,
+                      rest_length_range, std::move(progress)});
       },
       py::arg("scene"), py::arg("out"), py::arg("samples") = 32, py::arg("validation") = 8,
       py::arg("modes") = 0, py::arg("max_acceleration") = 5.0, py::arg("ecsw_tolerance") = 1e-3,
       py::arg("ecsw_per_snapshot") = false, py::arg("tangent_snapshots") = false,
-      py::arg("energy_norm_pod") = false, py::arg("rest_length_range") = py::none(),
-      py::arg("progress") = py::none(),
+      py::arg("energy_norm_pod") = false, py::arg("sample_time_limit_s") = 60.0,
+      py::arg("rest_length_range") = py::none(), py::arg("progress") = py::none(),
       "Trains the reduced model of SCENE's finger (`softdrone rom train`) and writes it to OUT: "
       "SAMPLES training and VALIDATION held-out full equilibria over REST_LENGTH_RANGE ((min, "
       "max), m; default the design's winch travel) and base accelerations up to "
       "MAX_ACCELERATION (m/s^2); MODES POD modes (0: by energy); ECSW_PER_SNAPSHOT, "
       "TANGENT_SNAPSHOTS, ENERGY_NORM_POD as `rom train --ecsw-per-snapshot --tangent-snapshots "
-      "--energy-norm-pod`. PROGRESS(line) per "
+      "--energy-norm-pod`; SAMPLE_TIME_LIMIT_S as `--sample-time-limit`. PROGRESS(line) per "
       "sample. "
       "Releases the GIL; Ctrl-C raises KeyboardInterrupt and writes nothing.");
 }

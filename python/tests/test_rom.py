@@ -145,6 +145,16 @@ def test_a_scene_without_design_needs_a_range(tmp_path, trained):
     assert not (tmp_path / "x.rom.h5").exists()
 
 
+def test_options_reach_the_training(tmp_path, trained):
+    _, scene, _, _ = trained
+    with pytest.raises(ValueError, match="sample_time_limit_s"):
+        softdrone.train_rom(scene, tmp_path / "x.rom.h5", sample_time_limit_s=0.0, **TRAINING)
+    with pytest.raises(RuntimeError, match="only 0 of 2 training samples converged"):
+        softdrone.train_rom(scene, tmp_path / "x.rom.h5", sample_time_limit_s=1e-6,
+                            **dict(TRAINING, samples=2))
+    assert not (tmp_path / "x.rom.h5").exists()
+
+
 def test_the_scene_key_rom_is_the_default_and_full_overrides_it(tmp_path, trained):
     _, _, rom, _ = trained
     with_rom = coarse_gripper(tmp_path, "with_rom.json", rom=str(rom.path))

@@ -154,6 +154,47 @@ TEST(FingerRom, SamplesBeyondTheTimeLimitAreLeftOut) {
   EXPECT_THROW(train_reduced_model(scene, o), InputError);
 }
 
+// The four fingers of Design 2: fingers 1 and 3 have the groups and the frame rotation of 0 and
+// 2 (moved sideways along the palm edge), so the reduced scene gives them their answers instead
+// of solving them again; each is what a solve of its own loads gives, placed by its own frame.
+TEST(FingerRom, TwinFingersTakeTheAnswerTheirOwnSolveWouldGive) {
+  const test::TempDir dir("softdrone_finger_rom_twins");
+  const FemScene two = coarse_fingers(dir);
+  const ReducedModel& rom = trained(two);
+  const test::TempDir dir4("softdrone_finger_rom_twins4");
+  FemScene four = load_fem_scene(test::write_design2_scene(
+      dir4, R"("fingers": [0, 1, 2, 3], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
+      "0.19, 0.19, 0.208, 0.208"));
+  four.finger_contact.enabled = false;
+  ASSERT_EQ(four.bodies.size(), 4u);
+  ReducedScene reduced(four, rom);
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d(1.0, 0.5, 0.0).normalized()).matrix();
+  const Eigen::Vector4d lengths(0.204, 0.213, 0.193, 0.199);
+  ASSERT_TRUE(reduced.solve(lengths, base).converged());
+  for (int b = 0; b < 4; ++b) {
+    // Body B's own loads in its frame, solved alone from the nearest training state.
+    ReducedFinger alone(finger_frame_body(four.bodies[static_cast<std::size_t>(b)]), four.material,
+                        four.pin_stiffness, four.self_contact, rom, four.solver);
+    const std::vector<int>& groups = reduced.groups(b);
+    const Eigen::Vector2d own(lengths[groups[0]], lengths[groups[1]]);
+    const Eigen::Vector3d g_base = base.linear().transpose() * four.gravity;
+    const Eigen::Vector3d g_finger =
+        four.bodies[static_cast<std::size_t>(b)].frame.linear().transpose() * g_base;
+    ASSERT_TRUE(alone.solve(own, g_finger, g_base).converged());
+    EXPECT_LT((alone.positions() - reduced.finger_positions(b)).cwiseAbs().maxCoeff(), 1e-12)
+        << "body " << b;
+    EXPECT_TRUE(
+        reduced.placement(b).isApprox(base * four.bodies[static_cast<std::size_t>(b)].frame))
+        << "body " << b;
+  }
+  // Twins, moved sideways: the same finger-frame answer, different world fingertips.
+  EXPECT_EQ(reduced.finger_positions(1), reduced.finger_positions(0));
+  EXPECT_GT((reduced.placement(1).translation() - reduced.placement(0).translation()).norm(), 0.01);
+  ASSERT_EQ(reduced.certificates().size(), 4u);
+  EXPECT_EQ(reduced.certificates()[3].residual, reduced.certificates()[2].residual);
+}
+
 TEST(FingerRom, IkModelJacobianMatchesFiniteDifferences) {
   const test::TempDir dir("softdrone_finger_rom_ik");
   const FemScene scene = coarse_fingers(dir);

@@ -50,7 +50,7 @@ TEST(Nnls, RecoversANonNegativeSolutionAndMeetsKkt) {
 // Large enough that the passive set's QR factorisation grows to dozens of columns and is
 // refactored after drops: still the KKT point of a right-hand side outside the cone, and the
 // exact non-negative solution of one inside it.
-TEST(Nnls, BatchesOfColumnsReachTheKktPointOfALargeProblem) {
+TEST(Nnls, AGrownFactorisationReachesTheKktPointOfALargeProblem) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const Eigen::Index m = 400, n = 300;

@@ -29,7 +29,27 @@ ReducedScene::ReducedScene(const FemScene& scene, ReducedModel rom)
       require_trained_finger(trained, scene_body_fingerprint(scene, b),
                              "the scene's body " + std::to_string(b));
     m_bodies.push_back({scene_groups(body), body.frame, body.fingertips});
+    for (std::size_t a = 0; a < b; ++a)
+      if (m_bodies[a].twin < 0 && m_bodies[a].groups == m_bodies.back().groups &&
+          m_bodies[a].frame.linear() == body.frame.linear()) {
+        m_bodies.back().twin = static_cast<int>(a);
+        break;
+      }
   }
+  for (std::size_t b = 0; b < m_bodies.size(); ++b)
+    if (m_bodies[b].twin < 0) m_solved_bodies.push_back(static_cast<int>(b));
+}
+
+void ReducedScene::copy_twin(Body& b, const Eigen::Isometry3d& base_pose) {
+  const Body& a = m_bodies[static_cast<std::size_t>(b.twin)];
+  b.q = a.q;
+  b.dq_dl = a.dq_dl;
+  b.y = a.y;
+  b.tensions = a.tensions;
+  b.lengths = a.lengths;
+  b.g_finger = a.g_finger;
+  b.extrapolated = a.extrapolated;
+  b.placement = base_pose * b.frame;
 }
 
 void ReducedScene::add_fingers(int workers) {
@@ -82,14 +102,17 @@ SolveSummary ReducedScene::solve(const Eigen::VectorXd& rest_lengths,
   const auto start = std::chrono::steady_clock::now();
   m_certificates.clear();
   const Eigen::Vector3d g_base = base_pose.linear().transpose() * (m_gravity - m_acceleration);
-  add_fingers(body_workers(num_bodies()));
-  std::vector<SolveSummary> summaries(m_bodies.size());
-  for_each_body(num_bodies(), [&](int b, int worker) {
+  const auto solved = static_cast<int>(m_solved_bodies.size());
+  add_fingers(body_workers(solved));
+  std::vector<SolveSummary> summaries(m_solved_bodies.size());
+  for_each_body(solved, [&](int i, int worker) {
     ReducedFinger& finger = *m_fingers[static_cast<std::size_t>(worker)];
-    const auto k = static_cast<std::size_t>(b);
-    summaries[k] = solve_body(m_bodies[k], finger, rest_lengths, g_base, base_pose);
-    m_bodies[k].extrapolated = finger.extrapolated();
+    Body& b = m_bodies[static_cast<std::size_t>(m_solved_bodies[static_cast<std::size_t>(i)])];
+    summaries[static_cast<std::size_t>(i)] = solve_body(b, finger, rest_lengths, g_base, base_pose);
+    b.extrapolated = finger.extrapolated();
   });
+  for (Body& b : m_bodies)
+    if (b.twin >= 0) copy_twin(b, base_pose);
   m_summary = combine_body_summaries(summaries);
   m_summary.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -98,13 +121,18 @@ SolveSummary ReducedScene::solve(const Eigen::VectorXd& rest_lengths,
 
 const std::vector<RomCertificate>& ReducedScene::certificates() {
   if (!m_certificates.empty() || m_bodies.front().y.size() == 0) return m_certificates;
-  add_fingers(body_workers(num_bodies()));
+  const auto solved = static_cast<int>(m_solved_bodies.size());
+  add_fingers(body_workers(solved));
   std::vector<RomCertificate> certificates(m_bodies.size());
-  for_each_body(num_bodies(), [&](int b, int worker) {
+  for_each_body(solved, [&](int i, int worker) {
+    const int b = m_solved_bodies[static_cast<std::size_t>(i)];
     const Body& x = body(b);
     certificates[static_cast<std::size_t>(b)] =
         m_fingers[static_cast<std::size_t>(worker)]->certificate(x.lengths, x.g_finger, x.y);
   });
+  for (std::size_t b = 0; b < m_bodies.size(); ++b)
+    if (m_bodies[b].twin >= 0)
+      certificates[b] = certificates[static_cast<std::size_t>(m_bodies[b].twin)];
   m_certificates = std::move(certificates);
   return m_certificates;
 }

@@ -4,8 +4,12 @@
 // (effective gravity g_f = (X F_b)^T (g - a), its own rest lengths by its tendon groups), each
 // is solved from its previous answer moved along its tangent dq/dl to the new lengths (or the
 // nearest training state), and the answers are placed back by X F_b. The fingers are solved
-// side by side (parallel_bodies.hpp), one ReducedFinger per worker. Contact between fingers is
-// not part of the reduced model: the full EquilibriumSolver has it.
+// side by side (parallel_bodies.hpp), one ReducedFinger per worker. A copy with the tendon groups
+// and the frame rotation of an earlier one (Design 2's fingers 1 and 3: the same edge and groups
+// as 0 and 2, moved sideways) has that one's loads in its frame at every solve, hence its
+// answer bit for bit: it is not solved again but given it (a Design 2 gripper solves two fingers,
+// not four). Contact between fingers is not part of the reduced model: the full
+// EquilibriumSolver has it.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>
@@ -67,7 +71,10 @@ class ReducedScene {
     Eigen::Vector3d g_finger = Eigen::Vector3d::Zero();
     Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();  // world from finger frame
     bool extrapolated = false;  // its loads left the training box in the last solve
+    int twin = -1;  // an earlier body of the same groups and frame rotation, whose answer it takes
   };
+  // Body B given its twin's last answer, placed by its own frame at BASE_POSE.
+  void copy_twin(Body& b, const Eigen::Isometry3d& base_pose);
   const Body& body(int b) const { return m_bodies.at(static_cast<std::size_t>(b)); }
   // Body B's equilibrium for REST_LENGTHS and the base-frame effective gravity G_BASE on FINGER.
   SolveSummary solve_body(Body& b, ReducedFinger& finger, const Eigen::VectorXd& rest_lengths,
@@ -77,6 +84,7 @@ class ReducedScene {
   std::function<std::unique_ptr<ReducedFinger>()> m_make_finger;
   std::vector<std::unique_ptr<ReducedFinger>> m_fingers;  // one per worker
   std::vector<Body> m_bodies;
+  std::vector<int> m_solved_bodies;  // the bodies without a twin, each solved by a worker
   Eigen::Vector3d m_gravity;
   Eigen::Vector3d m_acceleration;
   int m_num_groups = 0;

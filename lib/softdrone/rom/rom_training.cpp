@@ -23,7 +23,6 @@
 #include "softdrone/rom/load_samples.hpp"
 #include "softdrone/rom/pod_basis.hpp"
 #include "softdrone/rom/reduced_finger.hpp"
-#include "softdrone/rom/reduced_problem.hpp"
 
 namespace softdrone {
 namespace {

@@ -1,10 +1,8 @@
 #include "softdrone/rom/nnls.hpp"
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "softdrone/io/input_error.hpp"
@@ -42,15 +40,19 @@ class GrowingQr {
     m_columns.push_back(j);
     return true;
   }
-  // Refactors from scratch on COLUMNS (dropping any that have become dependent).
-  void reset(const std::vector<int>& columns) {
+  // Refactors from scratch on COLUMNS; returns those left out as dependent on the others.
+  std::vector<int> reset(const std::vector<int>& columns) {
     m_columns.clear();
-    for (int j : columns) add(j);
+    std::vector<int> dependent;
+    for (int j : columns)
+      if (!add(j)) dependent.push_back(j);
+    return dependent;
   }
   const std::vector<int>& columns() const { return m_columns; }
-  // b - A_P z_P at the least-squares solution z on columns(): b - Q Q^T b.
+  // b - A_P z_P at the least-squares solution z on columns(): b - Q Q^T b (b if none).
   Eigen::VectorXd residual() const {
     const auto k = static_cast<Eigen::Index>(m_columns.size());
+    if (k == 0) return m_b;
     return m_b - m_q.leftCols(k) * m_qtb.head(k);
   }
   // The least-squares coefficients on columns() (in their order), as a full vector of N.
@@ -148,15 +150,13 @@ NnlsResult nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, double toler
           state[static_cast<std::size_t>(j)] = 0;
         }
       }
-      qr.reset(kept);
-      for (int j : kept)
-        if (std::find(qr.columns().begin(), qr.columns().end(), j) == qr.columns().end()) {
-          r.x[j] = 0.0;  // dependent once the others are gone: leave it out from now on
-          state[static_cast<std::size_t>(j)] = 2;
-        }
+      for (int j : qr.reset(kept)) {
+        r.x[j] = 0.0;  // dependent once the others are gone: leave it out from now on
+        state[static_cast<std::size_t>(j)] = 2;
+      }
       if (qr.columns().empty()) break;
     }
-    residual = qr.columns().empty() ? b : qr.residual();
+    residual = qr.residual();
   }
   return r;
 }

@@ -112,8 +112,8 @@ std::string num(double value, int digits = 3) {
   return out.str();
 }
 
-// The POD basis of STATES' displacements from MODEL's rest positions and the ECSW sample of its
-// elastic term on them.
+// The POD basis of STATES' displacements from MODEL's rest positions (in the inner product
+// INNER, or the Euclidean one if INNER is empty) and the ECSW sample of its elastic term on them.
 struct FittedBasis {
   PodBasis pod;
   ElementSample sample;

@@ -194,11 +194,13 @@ Action setup(CLI::App& app) {
   app.add_option("--facet-distance", args->facet_distance,
                  "Largest distance of boundary facets from the surface in m (default " +
                      std::to_string(kDefaultFacetDistance) + ")");
-  app.add_flag("--no-optimize", args->no_optimize, "Skip sliver perturbation and exudation");
-  app.add_option("--sliver-bound-deg", args->sliver_bound_deg,
-                 "Dihedral angle the sliver perturbation and exudation aim above, degrees "
-                 "[0, 70) (default " +
-                     std::to_string(kDefaultSliverBoundDeg) + ")");
+  app.add_flag("--no-optimize", args->no_optimize,
+               "Skip sliver perturbation and our sliver removal (exudation always runs)");
+  app.add_option(
+      "--sliver-bound-deg", args->sliver_bound_deg,
+      "Dihedral angle the sliver perturbation, exudation and sliver removal aim above, degrees "
+      "[0, 70) (default " +
+          std::to_string(kDefaultSliverBoundDeg) + ")");
   app.add_flag("--lloyd", args->lloyd, "Lloyd smoothing before the sliver optimisers (slow)");
   app.add_flag("--odt", args->odt, "ODT smoothing before the sliver optimisers (slow)");
   app.add_flag("--json", args->json, "Print one JSON object on stdout");

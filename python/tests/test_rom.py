@@ -100,14 +100,17 @@ def test_reduced_jacobian_matches_differences(trained):
 
 def test_ik_on_the_rom_equals_cli(trained):
     path, scene, rom, _ = trained
-    code, out, err = run_cli("ik", path, "--objective", "grasp", "--target", "0,0,-0.15",
+    # A target the two facing fingertips reach without meeting: at 0,0,-0.15 the IK pulls the
+    # flexors to the winch minimum (150 mm), where the full FEM of the fingers pressed
+    # together stalls near 1e-6 (docs/fem.md "Contact between fingers").
+    code, out, err = run_cli("ik", path, "--objective", "grasp", "--target", "0,0,-0.2",
                              "--rom", rom.path, "--max-iterations", 20, "--polish", "--json",
                              check=False)
     assert code in (0, 1), err
     cli = json.loads(out)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        r = softdrone.ik(softdrone.Scene.load(path), [0, 0, -0.15], max_iterations=20, rom=rom,
+        r = softdrone.ik(softdrone.Scene.load(path), [0, 0, -0.2], max_iterations=20, rom=rom,
                          polish=True)
     # Warned exactly when the answer's loads left the training box.
     assert any("training box" in str(w.message) for w in caught) == r.rom["extrapolated"]

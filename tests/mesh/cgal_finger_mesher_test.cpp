@@ -33,8 +33,25 @@ TEST(MeshFinger, EveryTetIsPositivelyOrientedAndInsideTheSolid) {
   }
   const MeshQuality q = mesh_quality(m.mesh);
   EXPECT_GT(q.min_tet_volume, 0.0);
-  EXPECT_GT(q.min_dihedral_deg, 1.0);
+  EXPECT_GE(q.min_dihedral_deg, kMinDihedralDeg);
   EXPECT_LT(q.max_dihedral_deg, 179.0);
+}
+
+// The shipped designs at the default edge length: no sliver (sliver removal moves the vertices
+// CGAL's optimisers keep, the tendon and edge ones along their lines), the features and the
+// volume as before.
+TEST(MeshFinger, ShippedDesignsHaveNoDihedralAngleBelowTenDegrees) {
+  for (const char* file : {"design1.json", "design2.json"}) {
+    const FingerDesign d = load_finger_design(test::kGeometry / file);
+    const FingerMesh m = mesh_finger(d);
+    const MeshQuality q = mesh_quality(m.mesh);
+    EXPECT_GE(q.min_dihedral_deg, kMinDihedralDeg) << file;
+    EXPECT_EQ(q.tets_below_10_deg, 0) << file;
+    EXPECT_NEAR(q.volume, d.volume(), 0.001 * d.volume()) << file;
+    EXPECT_GT(q.min_tet_volume, 0.0) << file;
+    ASSERT_EQ(m.tendons.size(), 4u) << file;
+    for (const auto& tendon : m.tendons) EXPECT_GE(tendon.nodes.size(), 10u) << file;
+  }
 }
 
 TEST(MeshFinger, BoundaryIsClosedManifoldAndOutward) {

@@ -16,7 +16,9 @@
 #include <CGAL/make_mesh_3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -24,6 +26,9 @@
 
 #include "softdrone/geometry/finger_surface.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
+#include "softdrone/mesh/mesh_quality.hpp"
+#include "softdrone/mesh/sliver_removal.hpp"
 
 namespace softdrone {
 namespace {
@@ -38,6 +43,23 @@ using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
 using Polyline = std::vector<Point>;
 using PolylineWithContext =
     CGAL::Mesh_3::Polyline_with_context<Domain::Surface_patch_index, Domain::Curve_index, Polyline>;
+
+// The facet and cell size bound: the edge length, and near each place where slivers could not
+// be removed a size that grows from that place's own (CENTRES, SIZES) by half the distance.
+struct LocalSizing {
+  double edge_length = 0.0;
+  std::vector<Eigen::Vector3d> centres;
+  std::vector<double> sizes;
+
+  template <class Index>
+  double operator()(const Point& p, int /*dimension*/, const Index& /*index*/) const {
+    double size = edge_length;
+    const Eigen::Vector3d x(p.x(), p.y(), p.z());
+    for (std::size_t i = 0; i < centres.size(); ++i)
+      size = std::min(size, sizes[i] + 0.5 * (x - centres[i]).norm());
+    return size;
+  }
+};
 
 Polyhedron to_polyhedron(const TriMesh& surface) {
   std::vector<Point> points;
@@ -117,29 +139,87 @@ MeshingOptions read_meshing_options(JsonReader& reader) {
 
 namespace {
 
-// Tendon spans inside material as interior 1D features (incident to no surface patch).
-void add_tendon_features(Domain& domain, const FingerDesign& design,
-                         const std::vector<TendonPath>& paths) {
-  std::vector<PolylineWithContext> tendon_features;
+// The parts of the tendon paths inside material.
+std::vector<FeatureLine> tendon_lines(const FingerDesign& design,
+                                      const std::vector<TendonPath>& paths) {
+  std::vector<FeatureLine> lines;
   for (const TendonPath& path : paths) {
     for (const auto& span : tendon_material_spans(design, path)) {
-      PolylineWithContext feature;
-      feature.polyline_content = {Point(span[0], path.attachment.y(), path.attachment.z()),
-                                  Point(span[1], path.attachment.y(), path.attachment.z())};
-      tendon_features.push_back(feature);
+      lines.push_back({{span[0], path.attachment.y(), path.attachment.z()},
+                       {span[1], path.attachment.y(), path.attachment.z()}});
     }
+  }
+  return lines;
+}
+
+// Tendon spans inside material as interior 1D features (incident to no surface patch).
+void add_tendon_features(Domain& domain, const std::vector<FeatureLine>& lines) {
+  std::vector<PolylineWithContext> tendon_features;
+  for (const FeatureLine& line : lines) {
+    PolylineWithContext feature;
+    feature.polyline_content = {Point(line.from.x(), line.from.y(), line.from.z()),
+                                Point(line.to.x(), line.to.y(), line.to.z())};
+    tendon_features.push_back(feature);
   }
   domain.add_features_with_context(tendon_features.begin(), tendon_features.end());
 }
 
+// Our sliver removal after CGAL's (which keeps every feature vertex in place); the fingertip
+// node stays where it is.
+SliverRemovalReport remove_finger_slivers(TetMesh& mesh, const FingerDesign& design,
+                                          const std::vector<FeatureLine>& lines,
+                                          const MeshingOptions& options) {
+  Eigen::Index tip = 0;
+  (mesh.nodes.rowwise() - design.fingertip_point().transpose())
+      .rowwise()
+      .squaredNorm()
+      .minCoeff(&tip);
+  SliverRemovalOptions o;
+  o.target_deg = options.sliver_bound_deg;
+  o.tolerance = 1e-9 * std::max({design.length, design.width, design.thickness});
+  const auto start = std::chrono::steady_clock::now();
+  const SliverRemovalReport r = remove_slivers(mesh, lines, {static_cast<int>(tip)}, o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  log_info("sliver removal on " + design.name + ": smallest dihedral angle " +
+           std::to_string(r.min_dihedral_before_deg) + " -> " +
+           std::to_string(r.min_dihedral_after_deg) + " deg, tets below " +
+           std::to_string(o.target_deg) + " deg " + std::to_string(r.slivers_before) + " -> " +
+           std::to_string(r.slivers_after) + ", " + std::to_string(r.moved_vertices) +
+           " vertices moved in " + std::to_string(r.sweeps) + " sweeps, " +
+           std::to_string(seconds) + " s");
+  return r;
+}
+
+// Where tets stay below the dihedral angle bound after sliver removal (typically a tendon
+// chain sampled far finer than the cells beside it): each such tet's centroid, and its
+// shortest edge as the size the cells around it should have.
+void add_sizing_at_slivers(LocalSizing& sizing, const TetMesh& mesh, double bound_deg) {
+  const Eigen::VectorXd angles = tet_min_dihedral_deg(mesh);
+  for (Eigen::Index t = 0; t < mesh.tets.rows(); ++t) {
+    if (angles[t] >= bound_deg) continue;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double shortest = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 4; ++a) {
+      centre += 0.25 * mesh.nodes.row(mesh.tets(t, a)).transpose();
+      for (int b = a + 1; b < 4; ++b)
+        shortest = std::min(
+            shortest, (mesh.nodes.row(mesh.tets(t, a)) - mesh.nodes.row(mesh.tets(t, b))).norm());
+    }
+    sizing.centres.push_back(centre);
+    sizing.sizes.push_back(shortest);
+  }
+}
+
 // Delaunay refinement and the optional optimisers; NAME is for the error message.
-C3t3 refine_mesh(const Domain& domain, const MeshingOptions& options, const std::string& name) {
+C3t3 refine_mesh(const Domain& domain, const MeshingOptions& options, const LocalSizing& sizing,
+                 const std::string& name) {
   namespace params = CGAL::parameters;
   const double h = options.edge_length;
   Criteria criteria(params::edge_size = h, params::facet_angle = options.facet_angle_deg,
-                    params::facet_size = h, params::facet_distance = options.facet_distance,
+                    params::facet_size = sizing, params::facet_distance = options.facet_distance,
                     params::cell_radius_edge_ratio = options.cell_radius_edge_ratio,
-                    params::cell_size = h);
+                    params::cell_size = sizing);
   C3t3 c3t3;
   try {
     // Explicit time limits of 0 (none): CGAL's defaults tie the optimisers' time budget to the
@@ -246,10 +326,20 @@ FingerMesh mesh_finger(const FingerDesign& design, const MeshingOptions& options
   Domain domain(to_polyhedron(finger_surface(design)), &domain_random);
   domain.detect_features(feature_angle_deg(design));
   const auto paths = design.tendon_paths();
-  add_tendon_features(domain, design, paths);
+  const auto lines = tendon_lines(design, paths);
+  add_tendon_features(domain, lines);
   FingerMesh out;
-  out.mesh = tet_mesh_of(refine_mesh(domain, options, design.name));
-  orient_and_check_tets(out.mesh, design.name);
+  LocalSizing sizing{options.edge_length, {}, {}};
+  for (int pass = 0;; ++pass) {
+    out.mesh = tet_mesh_of(refine_mesh(domain, options, sizing, design.name));
+    orient_and_check_tets(out.mesh, design.name);
+    if (!options.optimize) break;
+    const SliverRemovalReport r = remove_finger_slivers(out.mesh, design, lines, options);
+    if (r.min_dihedral_after_deg >= kMinDihedralDeg || pass == 2) break;
+    add_sizing_at_slivers(sizing, out.mesh, kMinDihedralDeg);
+    log_info("meshing " + design.name + " again, finer where tets stay below " +
+             std::to_string(kMinDihedralDeg) + " deg");
+  }
   mark_nodes(out, design, paths);
   return out;
 }

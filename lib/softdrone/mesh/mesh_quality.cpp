@@ -8,19 +8,23 @@
 #include <numbers>
 
 namespace softdrone {
-namespace {
-std::array<Eigen::Vector3d, 4> corners(const TetMesh& mesh, int t) {
+std::array<Eigen::Vector3d, 4> tet_corners(const TetMesh& mesh, int t) {
   std::array<Eigen::Vector3d, 4> x;
   for (int k = 0; k < 4; ++k) x[static_cast<std::size_t>(k)] = mesh.nodes.row(mesh.tets(t, k));
   return x;
 }
-}  // namespace
 
 Eigen::Matrix<double, 6, 1> tet_dihedral_angles(const TetMesh& mesh, int t) {
-  const auto x = corners(mesh, t);
+  return tet_dihedral_angles(tet_corners(mesh, t));
+}
+
+namespace {
+// The cosines of the six dihedral angles of the tet with corners X, at edges 01, 02, 03, 12, 13,
+// 23.
+Eigen::Matrix<double, 6, 1> dihedral_cosines(const std::array<Eigen::Vector3d, 4>& x) {
   static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
                                        {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
-  Eigen::Matrix<double, 6, 1> angles;
+  Eigen::Matrix<double, 6, 1> cosines;
   for (int e = 0; e < 6; ++e) {
     const auto& a = x[static_cast<std::size_t>(kEdges[e][0])];
     const auto& b = x[static_cast<std::size_t>(kEdges[e][1])];
@@ -29,14 +33,22 @@ Eigen::Matrix<double, 6, 1> tet_dihedral_angles(const TetMesh& mesh, int t) {
     // The normals of the faces (a, b, c) and (a, b, d) turn the parts of c - a and d - a
     // perpendicular to the edge by the same quarter turn, so their angle is the dihedral angle.
     const Eigen::Vector3d n1 = (b - a).cross(c - a), n2 = (b - a).cross(d - a);
-    const double cosine = n1.dot(n2) / (n1.norm() * n2.norm());
-    angles[e] = std::acos(std::clamp(cosine, -1.0, 1.0));
+    cosines[e] = std::clamp(n1.dot(n2) / (n1.norm() * n2.norm()), -1.0, 1.0);
   }
-  return angles;
+  return cosines;
+}
+}  // namespace
+
+Eigen::Matrix<double, 6, 1> tet_dihedral_angles(const std::array<Eigen::Vector3d, 4>& x) {
+  return dihedral_cosines(x).array().acos();
+}
+
+double smallest_dihedral_angle(const std::array<Eigen::Vector3d, 4>& x) {
+  return std::acos(dihedral_cosines(x).maxCoeff());
 }
 
 double tet_radius_edge_ratio(const TetMesh& mesh, int t) {
-  const auto x = corners(mesh, t);
+  const auto x = tet_corners(mesh, t);
   const Eigen::Vector3d a = x[1] - x[0], b = x[2] - x[0], c = x[3] - x[0];
   const Eigen::Vector3d centre =
       (a.squaredNorm() * b.cross(c) + b.squaredNorm() * c.cross(a) + c.squaredNorm() * a.cross(b)) /

@@ -21,8 +21,14 @@ struct MeshQuality {
 
 MeshQuality mesh_quality(const TetMesh& mesh);
 
+// The corner positions of tet T of MESH.
+std::array<Eigen::Vector3d, 4> tet_corners(const TetMesh& mesh, int t);
 // The six dihedral angles (rad) of tet T, at edges 01, 02, 03, 12, 13, 23.
 Eigen::Matrix<double, 6, 1> tet_dihedral_angles(const TetMesh& mesh, int t);
+// The same for a tet with corners X.
+Eigen::Matrix<double, 6, 1> tet_dihedral_angles(const std::array<Eigen::Vector3d, 4>& x);
+// The smallest of them (rad), with one arc cosine.
+double smallest_dihedral_angle(const std::array<Eigen::Vector3d, 4>& x);
 // The smallest dihedral angle of every tet (degrees), for a per-cell field.
 Eigen::VectorXd tet_min_dihedral_deg(const TetMesh& mesh);
 // Circumradius over shortest edge of tet T.

@@ -11,7 +11,10 @@
 #include "softdrone/fem/gravity_energy.hpp"
 #include "softdrone/fem/neo_hookean_energy.hpp"
 #include "softdrone/fem/pin_energy.hpp"
+#include "softdrone/fem/tendon_anchor_energy.hpp"
 #include "softdrone/fem/tendon_energy.hpp"
+#include "softdrone/io/input_error.hpp"
+#include "softdrone/mesh/structured_box_mesh.hpp"
 
 namespace softdrone {
 namespace {
@@ -174,6 +177,48 @@ TEST(PinAndGravity, DerivativesMatchFiniteDifferences) {
   EXPECT_TRUE(g.isApprox(2.5e4 * (x - Eigen::Vector3d(0.01, -0.02, 0.03))));
 }
 
+// A tendon anchor on a structured box: centred weights, finite-difference derivatives at a
+// random deformation, zero energy at rest and under rigid motions, a PSD Hessian.
+TEST(TendonAnchor, IsCentredOnItsAttachmentAndItsDerivativesMatchFiniteDifferences) {
+  const TetMesh box = structured_box_mesh({0.02, 0.02, 0.02}, {2, 2, 2});
+  const int attachment = 1 + 3 * (1 + 3 * 1);  // the centre node
+  const TendonAnchor a = anchor_around(box.nodes, box.tets, attachment, 0.0105);
+  ASSERT_EQ(a.nodes.size(), 6u);  // the six face centres 10 mm away
+  double total = 0.0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    total += a.weights[i];
+    centre += a.weights[i] * box.nodes.row(a.nodes[i]).transpose();
+  }
+  EXPECT_NEAR(total, 1.0, 1e-14);
+  EXPECT_LT((centre - box.nodes.row(attachment).transpose()).norm(), 1e-15);
+  // Closer than any node: the nodes of its own tets instead, at most a cell diagonal away.
+  const TendonAnchor ring = anchor_around(box.nodes, box.tets, attachment, 0.005);
+  EXPECT_GT(ring.nodes.size(), a.nodes.size());
+  for (const int n : ring.nodes)
+    EXPECT_LE((box.nodes.row(n) - box.nodes.row(attachment)).norm(), std::sqrt(3.0) * 0.01 + 1e-12);
+
+  const TendonAnchorEnergy energy({a}, 3.0e4);
+  const auto nodes = energy.element_nodes(0);
+  Eigen::VectorXd rest(3 * static_cast<Eigen::Index>(nodes.size()));
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    rest.segment<3>(3 * static_cast<Eigen::Index>(k)) = box.nodes.row(nodes[k]).transpose();
+  EXPECT_NEAR(energy.element_eval(0, rest.data(), nullptr, nullptr, false), 0.0, 1e-20);
+  const Eigen::Matrix3d r = test::random_rotation(4);
+  Eigen::VectorXd moved(rest.size());
+  for (Eigen::Index k = 0; k < rest.size() / 3; ++k)
+    moved.segment<3>(3 * k) = r * rest.segment<3>(3 * k) + Eigen::Vector3d(0.3, -0.1, 0.2);
+  EXPECT_NEAR(energy.element_eval(0, moved.data(), nullptr, nullptr, false), 0.0, 1e-15);
+  const Eigen::VectorXd x = test::perturbed(rest, 2e-3, 9);
+  DerivativeCheckOptions options;
+  options.step = 1e-7;
+  const DerivativeCheckResult result = check_derivatives(element_function(energy, 0), x, options);
+  EXPECT_TRUE(result.ok) << result.report();
+  Eigen::MatrixXd h(x.size(), x.size());
+  energy.element_eval(0, x.data(), nullptr, h.data(), false);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(h).eigenvalues().minCoeff(), -1e-9);
+}
+
 TEST(FemModel, AssembledDerivativesMatchFiniteDifferences) {
   // The whole model (mesh + taut tendon + pins + gravity) on a small beam: checks assembly.
   FemScene scene = test::box_scene({0.04, 0.01, 0.01}, {4, 1, 1}, true);
@@ -186,6 +231,15 @@ TEST(FemModel, AssembledDerivativesMatchFiniteDifferences) {
   options.step = 1e-7;
   const DerivativeCheckResult r = check_derivatives(f, y, options);
   EXPECT_TRUE(r.ok) << r.report();
+  // The same with the tendon's attachment anchored to the nodes within 15 mm.
+  scene.bodies[0].tendons[0].anchor_radius = 0.015;
+  FemModel anchored(scene.bodies[0], scene.material, scene.pin_stiffness, 1);
+  ASSERT_NE(anchored.anchor_energy(), nullptr);
+  anchored.set_base(Eigen::Isometry3d(Eigen::Translation3d(0.1, 0.2, 0.3)), {0.0, 0.0, -9.81});
+  anchored.set_rest_lengths(Eigen::VectorXd::Constant(1, 0.039));
+  const DerivativeCheckResult ra =
+      check_derivatives(test::model_energy_function(anchored), y, options);
+  EXPECT_TRUE(ra.ok) << ra.report();
 }
 
 TEST(FemModel, MixedDerivativeMatchesFiniteDifferencesOfTheGradient) {

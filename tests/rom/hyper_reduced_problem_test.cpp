@@ -25,8 +25,11 @@ namespace {
 
 using test::flat;
 
-FemScene beam() {
-  return test::box_scene({0.1, 0.01, 0.01}, {10, 2, 2}, true, 0);
+// ANCHOR_RADIUS > 0: the tendon's attachment anchored to the nodes that close (m).
+FemScene beam(double anchor_radius = 0.0) {
+  FemScene scene = test::box_scene({0.1, 0.01, 0.01}, {10, 2, 2}, true, 0);
+  scene.bodies[0].tendons[0].anchor_radius = anchor_radius;
+  return scene;
 }
 
 // Full equilibria at the rest lengths LENGTHS (3N each).
@@ -60,31 +63,39 @@ SolveSummary reduced_solve(const NewtonProblem& problem, Eigen::VectorXd& q) {
 }
 
 TEST(HyperReducedProblem, EveryModeAndElementIsTheFullModel) {
-  const FemScene scene = beam();
-  const double length = 0.097;
-  const Eigen::VectorXd y_full = equilibria(scene, {length}).front();
-  FemModel model(scene.bodies[0], scene.material, scene.pin_stiffness, 1);
-  model.set_rest_lengths(Eigen::VectorXd::Constant(1, length));
-  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(model.num_dofs(), model.num_dofs());
-  const HyperReducedProblem problem(model, identity, every_element(model.elastic_energy()));
-  // Energy and forces equal the full model's at a bent state (gravity's constant aside).
-  const Eigen::VectorXd q = y_full - model.rest_positions();
-  Eigen::VectorXd g_reduced, g_full;
-  problem.gradient(q, g_reduced);
-  model.gradient(y_full, g_full);
-  EXPECT_LT((g_reduced - g_full).norm(),
-            1e-12 * g_full.lpNorm<Eigen::Infinity>() * 10 + 1e-14 * model.reference_force());
-  Eigen::VectorXd q_solved;
-  const SolveSummary s = reduced_solve(problem, q_solved);
-  ASSERT_TRUE(s.converged()) << s.report();
-  const Eigen::VectorXd y = problem.reconstruct(q_solved);
-  const double deflection = (y_full - model.rest_positions()).norm();
-  EXPECT_LT((y - y_full).norm(), 1e-8 * deflection);
-  EXPECT_LT(certify(model, y).residual, 1e-9);
+  for (const double anchor_radius : {0.0, 0.012}) {
+    SCOPED_TRACE(anchor_radius);
+    const FemScene scene = beam(anchor_radius);
+    const double length = 0.097;
+    const Eigen::VectorXd y_full = equilibria(scene, {length}).front();
+    FemModel model(scene.bodies[0], scene.material, scene.pin_stiffness, 1);
+    model.set_rest_lengths(Eigen::VectorXd::Constant(1, length));
+    const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(model.num_dofs(), model.num_dofs());
+    const HyperReducedProblem problem(model, identity, every_element(model.elastic_energy()));
+    // Energy and forces equal the full model's at a bent state (gravity's constant aside).
+    const Eigen::VectorXd q = y_full - model.rest_positions();
+    Eigen::VectorXd g_reduced, g_full;
+    problem.gradient(q, g_reduced);
+    model.gradient(y_full, g_full);
+    // (The anchor's stiff spring adds its round-off, k times that of the positions.)
+    const double anchor_roundoff =
+        model.anchor_energy()
+            ? 1e-15 * model.anchor_energy()->stiffness() * y_full.lpNorm<Eigen::Infinity>()
+            : 0.0;
+    EXPECT_LT((g_reduced - g_full).norm(), 1e-12 * g_full.lpNorm<Eigen::Infinity>() * 10 +
+                                               1e-14 * model.reference_force() + anchor_roundoff);
+    Eigen::VectorXd q_solved;
+    const SolveSummary s = reduced_solve(problem, q_solved);
+    ASSERT_TRUE(s.converged()) << s.report();
+    const Eigen::VectorXd y = problem.reconstruct(q_solved);
+    const double deflection = (y_full - model.rest_positions()).norm();
+    EXPECT_LT((y - y_full).norm(), 1e-8 * deflection);
+    EXPECT_LT(certify(model, y).residual, 1e-9);
+  }
 }
 
 TEST(HyperReducedProblem, DerivativesMatchFiniteDifferences) {
-  const FemScene scene = beam();
+  const FemScene scene = beam(0.012);  // with a tendon anchor, which the reduced model keeps exact
   const std::vector<Eigen::VectorXd> y = equilibria(scene, {0.099, 0.097, 0.095});
   FemModel model(scene.bodies[0], scene.material, scene.pin_stiffness, 1);
   const Eigen::VectorXd rest = model.rest_positions();

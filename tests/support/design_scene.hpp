@@ -10,9 +10,11 @@
 namespace softdrone::test {
 
 // Writes DIR/design2_scene.json: MESH_KEYS added to its "mesh" object (e.g. "\"fingers\": [0, 2]"),
-// element order ORDER and the four REST_LENGTHS ("0.19, 0.19, 0.208, 0.208", m).
+// element order ORDER, the four REST_LENGTHS ("0.19, 0.19, 0.208, 0.208", m) and TENDON_KEYS
+// added to its "tendons" object (e.g. "\"anchor_radius_m\": 0.003").
 inline std::filesystem::path write_design2_scene(const TempDir& dir, const std::string& mesh_keys,
-                                                 int order, const std::string& rest_lengths) {
+                                                 int order, const std::string& rest_lengths,
+                                                 const std::string& tendon_keys = "") {
   const auto path = dir / "design2_scene.json";
   const std::string design =
       (std::filesystem::path(SOFTDRONE_SOURCE_DIR) / "geometry/design2.json").string();
@@ -23,7 +25,8 @@ inline std::filesystem::path write_design2_scene(const TempDir& dir, const std::
     "material": {"youngs_modulus": 1.0e6, "poisson_ratio": 0.25, "density": 1000},
     "pins": "mount", "pin_stiffness": 1.0e6,
     "tendons": {"routing": "design", "stiffness": 1.0e4, "rest_lengths": [)"
-                      << rest_lengths << "]}}";
+                      << rest_lengths << "]" << (tendon_keys.empty() ? "" : ", " + tendon_keys)
+                      << "}}";
   return path;
 }
 

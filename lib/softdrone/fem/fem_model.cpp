@@ -11,6 +11,10 @@
 #include "softdrone/io/input_error.hpp"
 
 namespace softdrone {
+namespace {
+// Tendon anchor stiffness over E times the anchor radius.
+constexpr double kAnchorStiffnessScale = 1000.0;
+}  // namespace
 
 FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness, int num_groups,
                    const ContactOptions& contact)
@@ -47,8 +51,24 @@ FemModel::FemModel(FemBody body, const Material& material, double pin_stiffness,
   m_gravity = std::make_unique<GravityEnergy>(
       m_mesh_p2 ? m_mesh_p2->consistent_load_weights(n, material.density)
                 : m_mesh->lumped_masses(n, material.density));
-  m_assembler = std::make_unique<SparseAssembler>(
-      n, std::vector<const ElementEnergy*>{&elastic_energy(), m_pins.get(), m_gravity.get()});
+  std::vector<const ElementEnergy*> assembled{&elastic_energy(), m_pins.get(), m_gravity.get()};
+  std::vector<TendonAnchor> anchors;
+  double anchor_radius = 0.0;
+  for (const Tendon& t : m_body.tendons)
+    if (t.anchor_radius > 0.0) {
+      anchors.push_back(
+          anchor_around(m_body.mesh.nodes,
+                        m_body.quadratic_tets.size() > 0 ? m_body.quadratic_tets : m_body.mesh.tets,
+                        t.nodes.front(), t.anchor_radius));
+      anchor_radius = std::max(anchor_radius, t.anchor_radius);
+    }
+  if (!anchors.empty()) {
+    // Stiff against the material around it (E r per node), so the nodes carry the tension.
+    m_anchors = std::make_unique<TendonAnchorEnergy>(
+        std::move(anchors), kAnchorStiffnessScale * material.youngs_modulus * anchor_radius);
+    assembled.push_back(m_anchors.get());
+  }
+  m_assembler = std::make_unique<SparseAssembler>(n, assembled);
   if (contact.enabled && !m_body.contact_surfaces.empty())
     m_contact = std::make_unique<SelfContactEnergy>(m_body.mesh.nodes, m_body.contact_surfaces,
                                                     material.youngs_modulus, contact);

@@ -17,6 +17,7 @@
 #include "softdrone/fem/pin_energy.hpp"
 #include "softdrone/fem/self_contact_energy.hpp"
 #include "softdrone/fem/sparse_assembler.hpp"
+#include "softdrone/fem/tendon_anchor_energy.hpp"
 #include "softdrone/fem/tendon_energy.hpp"
 #include "softdrone/mesh/cutout_faces.hpp"
 #include "softdrone/mesh_data/tet_mesh.hpp"
@@ -83,6 +84,8 @@ class FemModel {
   const TendonEnergy& tendon_energy() const { return *m_tendons; }
   const PinEnergy& pin_energy() const { return *m_pins; }
   const GravityEnergy& gravity_energy() const { return *m_gravity; }
+  // The tendon anchors, or null when no tendon has an anchor radius.
+  const TendonAnchorEnergy* anchor_energy() const { return m_anchors.get(); }
   // The self-contact term, or nullptr when the body has none.
   const SelfContactEnergy* self_contact() const { return m_contact.get(); }
 
@@ -165,8 +168,9 @@ class FemModel {
   std::unique_ptr<TendonEnergy> m_tendons;
   std::unique_ptr<PinEnergy> m_pins;
   std::unique_ptr<GravityEnergy> m_gravity;
+  std::unique_ptr<TendonAnchorEnergy> m_anchors;  // tendons with an anchor radius; else null
   std::unique_ptr<SelfContactEnergy> m_contact;
-  std::unique_ptr<SparseAssembler> m_assembler;  // tets, pins, gravity
+  std::unique_ptr<SparseAssembler> m_assembler;  // tets, pins, gravity, anchors
   mutable bool m_patterns_ready = false;
   mutable ExtendedPattern m_full;      // + every tendon's via points with each other, contact pairs
   mutable ExtendedPattern m_low_rank;  // + consecutive via points only, contact pairs

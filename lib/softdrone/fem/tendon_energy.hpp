@@ -18,6 +18,9 @@ struct Tendon {
   double stiffness = 0.0;  // kappa_t (N/m), >= 0
   double smoothing = 0.0;  // epsilon of (6.12) (m), >= 0
   int group = 0;           // actuator (rest-length) index this tendon is coupled to
+  // > 0: the attachment (nodes[0]) is anchored to the nodes this close (m), which carry its
+  // tension (tendon_anchor_energy.hpp); 0: a point load on the attachment node.
+  double anchor_radius = 0.0;
 };
 
 // The rest length at and above which TENDON is slack at the positions NODES (rows: nodes, its

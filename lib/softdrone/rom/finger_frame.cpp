@@ -83,6 +83,7 @@ std::string body_fingerprint(const FemBody& finger_body, const Material& materia
     h.add_real(t.stiffness, 1e-9);
     h.add_real(t.smoothing, 1e-12);
     h.add_int(t.group);
+    if (t.anchor_radius > 0.0) h.add_real(t.anchor_radius, 1e-12);  // point attachments: as before
   }
   h.add_int(static_cast<long long>(finger_body.contact_surfaces.size()));
   for (const FacingSurfaces& s : finger_body.contact_surfaces) {

@@ -174,6 +174,22 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
   m_pin_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
   for (int n : model.body().pins)
     m_pin_gram.noalias() += m_basis.middleRows<3>(3 * n).transpose() * m_basis.middleRows<3>(3 * n);
+  if (const TendonAnchorEnergy* anchors = model.anchor_energy()) {
+    const auto count = static_cast<Eigen::Index>(anchors->anchors().size());
+    m_anchor_rest = Eigen::VectorXd::Zero(3 * count);
+    m_anchor_map = Eigen::MatrixXd::Zero(3 * count, basis.cols());
+    for (Eigen::Index a = 0; a < count; ++a) {
+      const TendonAnchor& anchor = anchors->anchors()[static_cast<std::size_t>(a)];
+      m_anchor_rest.segment<3>(3 * a) = m_rest.segment<3>(3 * anchor.attachment);
+      m_anchor_map.middleRows<3>(3 * a) = m_basis.middleRows<3>(3 * anchor.attachment);
+      for (std::size_t i = 0; i < anchor.nodes.size(); ++i) {
+        m_anchor_rest.segment<3>(3 * a) -=
+            anchor.weights[i] * m_rest.segment<3>(3 * anchor.nodes[i]);
+        m_anchor_map.middleRows<3>(3 * a) -=
+            anchor.weights[i] * m_basis.middleRows<3>(3 * anchor.nodes[i]);
+      }
+    }
+  }
   const Eigen::VectorXd& masses = model.gravity_energy().masses();
   m_gravity_map = Eigen::MatrixXd::Zero(3, basis.cols());
   for (int i = 0; i < model.num_nodes(); ++i)
@@ -217,6 +233,7 @@ double HyperReducedProblem::evaluate(const Eigen::VectorXd& q, Eigen::VectorXd* 
   if (h)
     add_reduced_tendon_hessians(m_model.tendon_energy(), m_y, m_basis, m_tendon_differences, *h);
   e += pin_terms(q, g, h);
+  if (m_anchor_map.rows() > 0) e += anchor_terms(q, g, h);
   if (const SelfContactEnergy* contact = m_model.self_contact()) {
     update_contact_candidates(q);
     contact->active_elements(m_y, m_candidates, m_active);
@@ -254,6 +271,17 @@ void HyperReducedProblem::update_contact_candidates(const Eigen::VectorXd& q) co
   contact.near_pairs(m_y, contact.margin() + 2.0 * m_contact_slack, m_candidates);
   m_candidates_at = q;
   gather(m_contact_nodes, m_y, m_candidate_positions);
+}
+
+double HyperReducedProblem::anchor_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g,
+                                         Eigen::MatrixXd* h) const {
+  const double k = m_model.anchor_energy()->stiffness();
+  const Eigen::VectorXd r = m_anchor_rest + m_anchor_map * q;
+  const double e = 0.5 * k * r.squaredNorm();
+  m_magnitude += e;
+  if (g) g->noalias() += k * (m_anchor_map.transpose() * r);
+  if (h) h->noalias() += k * (m_anchor_map.transpose() * m_anchor_map);
+  return e;
 }
 
 double HyperReducedProblem::pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g,

@@ -67,6 +67,8 @@ class HyperReducedProblem final : public NewtonProblem {
                   bool project_psd) const;
   // The pins' energy (6.18) at Q, quadratic: adds k (P q + c) to G and k P to H where non-null.
   double pin_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g, Eigen::MatrixXd* h) const;
+  // The tendon anchors, exact: k/2 |b + M q|^2 (linear in the positions).
+  double anchor_terms(const Eigen::VectorXd& q, Eigen::VectorXd* g, Eigen::MatrixXd* h) const;
   // m_y at NODES from Q.
   void update_positions(const std::vector<int>& nodes, const Eigen::VectorXd& q) const;
 
@@ -81,6 +83,9 @@ class HyperReducedProblem final : public NewtonProblem {
   std::vector<int> m_nodes, m_elastic_nodes;
   Eigen::MatrixXd m_gravity_map;  // M_Phi (3 by r)
   Eigen::MatrixXd m_pin_gram;     // P = sum_p Phi_p^T Phi_p (r by r)
+  // Per anchor a, r_a = y_att - sum_i w_i y_i = b_a + M_a q: B stacked (3A), M stacked (3A by r).
+  Eigen::VectorXd m_anchor_rest;
+  Eigen::MatrixXd m_anchor_map;
   std::vector<int> m_all_tendons;
   std::vector<Eigen::MatrixXd> m_tendon_differences;  // per tendon, its segments' basis rows
   double m_energy_noise = 0.0;

@@ -248,6 +248,7 @@ void read_design_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene&
   t.one_of("routing", {"design"});
   const double stiffness = t.number("stiffness", Range::non_negative());
   const double smoothing = t.number_or("smoothing", 0.0, Range::non_negative());
+  const double anchor_radius = t.number_or("anchor_radius_m", 0.0, Range::non_negative());
   const std::vector<double> lengths = t.numbers("rest_lengths", Range::positive());
   const int pairs = std::max(1, meshes.finger_count / 2);
   std::vector<int> groups;
@@ -269,6 +270,7 @@ void read_design_tendons(JsonReader& scene, const SceneMeshes& meshes, FemScene&
       tendon.nodes = mt.nodes;
       tendon.stiffness = stiffness;
       tendon.smoothing = smoothing;
+      tendon.anchor_radius = anchor_radius;
       const int side = mt.side == TendonSide::extensor ? 0 : 1;
       tendon.group = explicit_groups ? groups[static_cast<std::size_t>(k)]
                                      : side * pairs + meshes.bodies[b].finger / 2;

@@ -198,13 +198,12 @@ void add_sizing_at_slivers(LocalSizing& sizing, const TetMesh& mesh, double boun
   const Eigen::VectorXd angles = tet_min_dihedral_deg(mesh);
   for (Eigen::Index t = 0; t < mesh.tets.rows(); ++t) {
     if (angles[t] >= bound_deg) continue;
+    const auto x = tet_corners(mesh, static_cast<int>(t));
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     double shortest = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 4; ++a) {
-      centre += 0.25 * mesh.nodes.row(mesh.tets(t, a)).transpose();
-      for (int b = a + 1; b < 4; ++b)
-        shortest = std::min(
-            shortest, (mesh.nodes.row(mesh.tets(t, a)) - mesh.nodes.row(mesh.tets(t, b))).norm());
+    for (std::size_t a = 0; a < 4; ++a) {
+      centre += 0.25 * x[a];
+      for (std::size_t b = a + 1; b < 4; ++b) shortest = std::min(shortest, (x[a] - x[b]).norm());
     }
     sizing.centres.push_back(centre);
     sizing.sizes.push_back(shortest);

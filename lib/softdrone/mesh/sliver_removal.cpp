@@ -85,11 +85,9 @@ Freedom freedom_of(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>&
 // The positions of tet T's corners with vertex V at P.
 std::array<Eigen::Vector3d, 4> corners_with(const TetMesh& mesh, int t, int v,
                                             const Eigen::Vector3d& p) {
-  std::array<Eigen::Vector3d, 4> x;
-  for (int k = 0; k < 4; ++k) {
-    const int node = mesh.tets(t, k);
-    x[static_cast<std::size_t>(k)] = node == v ? p : Eigen::Vector3d(mesh.nodes.row(node));
-  }
+  std::array<Eigen::Vector3d, 4> x = tet_corners(mesh, t);
+  for (int k = 0; k < 4; ++k)
+    if (mesh.tets(t, k) == v) x[static_cast<std::size_t>(k)] = p;
   return x;
 }
 
@@ -125,11 +123,11 @@ class SliverRemoval {
 
   SliverRemovalReport run() {
     SliverRemovalReport report;
-    report.min_dihedral_before_deg = mesh_quality(m_mesh).min_dihedral_deg;
-    report.slivers_before = static_cast<int>(slivers().size());
+    report.min_dihedral_before_deg = tet_min_dihedral_deg(m_mesh).minCoeff();
     // Sweeps over the slivers left, worst first, while they become fewer or the worst of them
     // better by a hundredth of a degree.
     auto bad = slivers();
+    report.slivers_before = static_cast<int>(bad.size());
     while (!bad.empty() && report.sweeps < m_options.max_sweeps) {
       ++report.sweeps;
       std::vector<char> visited(static_cast<std::size_t>(m_mesh.nodes.rows()), 0);
@@ -145,8 +143,8 @@ class SliverRemoval {
       bad = std::move(left);
       if (!fewer && !better) break;
     }
-    report.min_dihedral_after_deg = mesh_quality(m_mesh).min_dihedral_deg;
-    report.slivers_after = static_cast<int>(slivers().size());
+    report.min_dihedral_after_deg = tet_min_dihedral_deg(m_mesh).minCoeff();
+    report.slivers_after = static_cast<int>(bad.size());  // the last sweep's count
     for (Eigen::Index v = 0; v < m_mesh.nodes.rows(); ++v)
       if (m_mesh.nodes.row(v) != m_original.row(v)) ++report.moved_vertices;
     return report;

@@ -189,6 +189,7 @@ HyperReducedProblem::HyperReducedProblem(const FemModel& model, const Eigen::Mat
             anchor.weights[i] * m_basis.middleRows<3>(3 * anchor.nodes[i]);
       }
     }
+    m_anchor_gram = m_anchor_map.transpose() * m_anchor_map;
   }
   const Eigen::VectorXd& masses = model.gravity_energy().masses();
   m_gravity_map = Eigen::MatrixXd::Zero(3, basis.cols());
@@ -280,7 +281,7 @@ double HyperReducedProblem::anchor_terms(const Eigen::VectorXd& q, Eigen::Vector
   const double e = 0.5 * k * r.squaredNorm();
   m_magnitude += e;
   if (g) g->noalias() += k * (m_anchor_map.transpose() * r);
-  if (h) h->noalias() += k * (m_anchor_map.transpose() * m_anchor_map);
+  if (h) *h += k * m_anchor_gram;
   return e;
 }
 

@@ -86,6 +86,7 @@ class HyperReducedProblem final : public NewtonProblem {
   // Per anchor a, r_a = y_att - sum_i w_i y_i = b_a + M_a q: B stacked (3A), M stacked (3A by r).
   Eigen::VectorXd m_anchor_rest;
   Eigen::MatrixXd m_anchor_map;
+  Eigen::MatrixXd m_anchor_gram;  // M^T M (r by r), the constant Hessian over k
   std::vector<int> m_all_tendons;
   std::vector<Eigen::MatrixXd> m_tendon_differences;  // per tendon, its segments' basis rows
   double m_energy_noise = 0.0;

@@ -165,22 +165,6 @@ TEST(BodyContactEnergy, CandidatesActivityAndPenetrationOfTwoBoxes) {
   EXPECT_EQ(overlapping.penetrating_nodes(y), 2 * 15);
 }
 
-// Two cantilevers of 100 x 20 x 20 mm clamped at x = 0, one GAP above the other, each with a
-// tendon along its inner face (the lower's top row, the upper's bottom row), both in group 0:
-// pulling bends them into each other.
-FemScene facing_beams(double gap) {
-  const Eigen::Vector3d size{0.1, 0.02, 0.02};
-  const Eigen::Vector3i cells{10, 2, 2};
-  FemScene lower = test::box_scene(size, cells, true, cells.z());
-  FemScene upper = test::box_scene(size, cells, true, 0);
-  upper.bodies[0].mesh.nodes.col(2).array() += size.z() + gap;
-  FemScene scene = lower;
-  scene.bodies.push_back(upper.bodies[0]);
-  scene.gravity.setZero();
-  for (FemBody& b : scene.bodies) b.tendons[0].stiffness = 2e3;
-  return scene;
-}
-
 // The contact force each body gets: minus the gradient of its own energy at the answer.
 Eigen::Vector3d contact_force_on(const EquilibriumSolver& solver, int body) {
   const FemModel& model = solver.model(body);
@@ -197,7 +181,7 @@ Eigen::Vector3d contact_force_on(const EquilibriumSolver& solver, int body) {
 
 TEST(FacingBeams, PassThroughEachOtherWithoutContactAndMeetWithIt) {
   const double gap = 0.004, pulled = 0.094;
-  FemScene scene = facing_beams(gap);
+  FemScene scene = test::facing_beams(gap);
   const Eigen::VectorXd lengths = Eigen::VectorXd::Constant(1, pulled);
 
   scene.finger_contact.enabled = false;
@@ -242,7 +226,7 @@ TEST(FacingBeams, PassThroughEachOtherWithoutContactAndMeetWithIt) {
 }
 
 TEST(FacingBeams, ActuatorJacobianInContactMatchesFiniteDifferences) {
-  FemScene scene = facing_beams(0.004);
+  FemScene scene = test::facing_beams(0.004);
   scene.solver.tolerance = 1e-11;
   EquilibriumSolver solver(scene);
   const double l = 0.094, h = 2e-5;
@@ -267,7 +251,7 @@ TEST(FacingBeams, ActuatorJacobianInContactMatchesFiniteDifferences) {
 }
 
 TEST(CoupledBodiesProblem, DirectionalDerivativesMatchFiniteDifferencesInContact) {
-  FemScene scene = facing_beams(0.004);
+  FemScene scene = test::facing_beams(0.004);
   EquilibriumSolver solver(scene);
   ASSERT_TRUE(solver.solve(Eigen::VectorXd::Constant(1, 0.094)).converged());
   ASSERT_TRUE(solver.solved_in_contact());
@@ -305,7 +289,7 @@ TEST(CoupledBodiesProblem, DirectionalDerivativesMatchFiniteDifferencesInContact
 }
 
 TEST(FingerContact, OffForBodiesThatOverlapAtRest) {
-  FemScene scene = facing_beams(-0.002);  // the beams overlap by 2 mm at rest
+  FemScene scene = test::facing_beams(-0.002);  // the beams overlap by 2 mm at rest
   EquilibriumSolver solver(scene);
   ASSERT_TRUE(solver.solve(Eigen::VectorXd::Constant(1, 0.099)).converged());
   EXPECT_FALSE(solver.solved_in_contact());

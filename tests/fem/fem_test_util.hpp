@@ -46,6 +46,22 @@ inline FemScene box_scene(const Eigen::Vector3d& size, const Eigen::Vector3i& ce
   return scene;
 }
 
+// Two cantilevers of 100 x 20 x 20 mm clamped at x = 0, one GAP above the other, each with a
+// tendon along its inner face (the lower's top row, the upper's bottom row), both in group 0:
+// pulling bends them into each other.
+inline FemScene facing_beams(double gap) {
+  const Eigen::Vector3d size{0.1, 0.02, 0.02};
+  const Eigen::Vector3i cells{10, 2, 2};
+  FemScene lower = box_scene(size, cells, true, cells.z());
+  FemScene upper = box_scene(size, cells, true, 0);
+  upper.bodies[0].mesh.nodes.col(2).array() += size.z() + gap;
+  FemScene scene = lower;
+  scene.bodies.push_back(upper.bodies[0]);
+  scene.gravity.setZero();
+  for (FemBody& b : scene.bodies) b.tendons[0].stiffness = 2e3;
+  return scene;
+}
+
 // X plus uniform noise of AMPLITUDE (seeded).
 // MODEL's total energy as the derivative checker's function (the Hessian from the assembled
 // lower triangle).

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "softdrone/fem/parallel_bodies.hpp"
+#include "softdrone/fem/translated_twins.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/io/log.hpp"
 
@@ -28,6 +29,8 @@ EquilibriumSolver::EquilibriumSolver(const FemScene& scene)
     m_offsets.push_back(m_offsets.back() + m_models.back()->num_nodes());
   }
   m_body_summaries.resize(m_models.size());
+  m_twin_of = translated_twins(scene.bodies);
+  m_copy_of.assign(m_models.size(), -1);
   if (scene.finger_contact.enabled && m_models.size() > 1) {
     std::vector<const FemModel*> models;
     for (const auto& model : m_models) models.push_back(model.get());
@@ -89,6 +92,8 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
   }
   m_in_contact = false;
   m_group_of.assign(m_models.size(), nullptr);
+  for (auto& model : m_models) model->set_base(base_pose, m_gravity - m_acceleration);
+  const std::vector<char> copy = copies(in_kept, warm);
   std::vector<SolveSummary> kept_summaries(kept.size());
   const int alone = num_bodies();
   for_each_body(alone + static_cast<int>(kept.size()), [&](int unit, int) {
@@ -97,16 +102,28 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
       kept_summaries[g] = solve_group(kept[g], loads, Eigen::VectorXd(), warm, deadline);
       return;
     }
-    const int b = unit;
-    if (in_kept[static_cast<std::size_t>(b)]) return;
-    FemModel& model = *m_models[static_cast<std::size_t>(b)];
-    model.set_base(base_pose, m_gravity - m_acceleration);
+    const auto b = static_cast<std::size_t>(unit);
+    if (in_kept[b] || copy[b]) return;
     const Eigen::VectorXd initial =
-        warm_start ? Eigen::VectorXd(
-                         warm.segment(3 * m_offsets[static_cast<std::size_t>(b)], model.num_dofs()))
-                   : model.rest_positions();
-    m_body_summaries[static_cast<std::size_t>(b)] =
-        m_paths[static_cast<std::size_t>(b)]->solve(loads, initial, deadline);
+        warm_start ? Eigen::VectorXd(warm.segment(3 * m_offsets[b], m_models[b]->num_dofs()))
+                   : m_models[b]->rest_positions();
+    m_body_summaries[b] = m_paths[b]->solve(loads, initial, deadline);
+  });
+  // The copies start at their twin's answer moved by their rest offset, where their own Newton
+  // check (one gradient) confirms it or goes on from it.
+  std::vector<int> copied;
+  for (int b = 0; b < num_bodies(); ++b)
+    if (copy[static_cast<std::size_t>(b)]) copied.push_back(b);
+  m_copy_of.assign(m_models.size(), -1);
+  for_each_body(static_cast<int>(copied.size()), [&](int k, int) {
+    const auto b = static_cast<std::size_t>(copied[static_cast<std::size_t>(k)]);
+    const auto a = static_cast<std::size_t>(m_twin_of[b]);
+    const Eigen::VectorXd initial =
+        m_solvers[a]->positions() - m_models[a]->rest_positions() + m_models[b]->rest_positions();
+    m_body_summaries[b] = m_paths[b]->solve(loads, initial, deadline);
+    if (m_body_summaries[b].converged() && m_body_summaries[b].iterations == 0 &&
+        m_body_summaries[a].converged())
+      m_copy_of[b] = static_cast<int>(a);
   });
   for (std::size_t g = 0; g < kept.size(); ++g)
     for (int b : kept[g]) {
@@ -123,9 +140,29 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
     const Eigen::VectorXd so_far = assembled_positions();
     std::vector<SolveSummary> summaries(groups.size());
     for (const std::vector<int>& bodies : groups) m_groups[bodies];  // made before the threads
-    for_each_body(static_cast<int>(groups.size()), [&](int g, int) {
-      summaries[static_cast<std::size_t>(g)] =
-          solve_group(groups[static_cast<std::size_t>(g)], loads, so_far, warm, deadline);
+    // A group of copies of an earlier group's bodies, all moved by one offset, starts at that
+    // group's moved answer after it (the facing pairs of a gripper: one coupled solve).
+    const std::vector<int> twin = twin_groups(groups);
+    std::vector<int> first, second;
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      (twin[g] < 0 ? first : second).push_back(static_cast<int>(g));
+    for_each_body(static_cast<int>(first.size()), [&](int k, int) {
+      const auto g = static_cast<std::size_t>(first[static_cast<std::size_t>(k)]);
+      summaries[g] = solve_group(groups[g], loads, so_far, warm, deadline);
+    });
+    for_each_body(static_cast<int>(second.size()), [&](int k, int) {
+      const auto g = static_cast<std::size_t>(second[static_cast<std::size_t>(k)]);
+      const std::vector<int>& from = groups[static_cast<std::size_t>(twin[g])];
+      const ContactGroup& solved = m_groups.at(from);
+      Eigen::VectorXd moved = so_far;
+      for (std::size_t i = 0; i < from.size(); ++i) {
+        const auto b = static_cast<std::size_t>(groups[g][i]);
+        const auto a = static_cast<std::size_t>(from[i]);
+        moved.segment(3 * m_offsets[b], m_models[b]->num_dofs()) =
+            solved.loop->positions().segment(solved.first_dof(from[i]), m_models[a]->num_dofs()) -
+            m_models[a]->rest_positions() + m_models[b]->rest_positions();
+      }
+      summaries[g] = solve_group(groups[g], loads, moved, warm, deadline);
     });
     for (std::size_t g = 0; g < groups.size(); ++g)
       for (int b : groups[g]) {
@@ -139,6 +176,44 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_summary = total;
   return total;
+}
+
+std::vector<int> EquilibriumSolver::twin_groups(const std::vector<std::vector<int>>& groups) const {
+  // Body B's rest offset from its twin (base frame), its first node's.
+  const auto offset = [&](int b) -> Eigen::Vector3d {
+    const int a = m_twin_of[static_cast<std::size_t>(b)];
+    return (model(b).body().mesh.nodes.row(0) - model(a).body().mesh.nodes.row(0)).transpose();
+  };
+  std::vector<int> twin(groups.size(), -1);
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (std::size_t h = 0; h < g && twin[g] < 0; ++h) {
+      const std::vector<int>&copy = groups[g], &of = groups[h];
+      if (twin[h] >= 0 || copy.size() != of.size()) continue;
+      bool same = true;
+      for (std::size_t i = 0; i < copy.size() && same; ++i)
+        same = m_twin_of[static_cast<std::size_t>(copy[i])] == of[i] &&
+               (offset(copy[i]) - offset(copy[0])).norm() <= 1e-12;
+      if (same) twin[g] = static_cast<int>(h);
+    }
+  return twin;
+}
+
+std::vector<char> EquilibriumSolver::copies(const std::vector<char>& in_kept,
+                                            const Eigen::VectorXd& warm) const {
+  std::vector<char> copy(m_models.size(), 0);
+  for (std::size_t b = 0; b < m_models.size(); ++b) {
+    const int a = m_twin_of[b];
+    if (a < 0 || in_kept[b] || in_kept[static_cast<std::size_t>(a)]) continue;
+    if (warm.size() > 0) {
+      const auto span = [&](std::size_t k) -> Eigen::VectorXd {
+        return warm.segment(3 * m_offsets[k], m_models[k]->num_dofs()) -
+               m_models[k]->rest_positions();
+      };
+      if ((span(b) - span(static_cast<std::size_t>(a))).cwiseAbs().maxCoeff() > 1e-9) continue;
+    }
+    copy[b] = 1;
+  }
+  return copy;
 }
 
 std::vector<std::vector<int>> EquilibriumSolver::touching_groups() const {
@@ -201,8 +276,15 @@ SolveSummary EquilibriumSolver::solve_group(const std::vector<int>& bodies, cons
   }
   SolveSummary s = group.path->solve(loads, initial, deadline);
   // The candidates were gathered near each start: gathered again at the answer, a new pair
-  // means the answer may have missed a contact; solve once more from it.
-  for (int round = 0; round < 2 && s.converged(); ++round) {
+  // means the answer may have missed a contact; solve once more from it. A solve that did not
+  // converge may have been stopped by such a missed pair (the fingers slid along each other
+  // into parts the candidates did not cover, and the line search met only inadmissible
+  // states): with new pairs it goes on from where it stopped, too.
+  for (int round = 0; round < 4; ++round) {
+    if (s.converged() ? round >= 2
+                      : s.status == SolveStatus::time_limit || s.status == SolveStatus::cancelled ||
+                            s.status == SolveStatus::inverted_input)
+      break;
     const int version = group.problem->pattern_version();
     group.problem->prepare(group.loop->positions());
     if (group.problem->pattern_version() == version) break;
@@ -335,6 +417,7 @@ Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
   for_each_body(num_bodies(), [&](int b, int) {
     const ContactGroup* g = group_of(b);
     if (!g) {
+      if (m_copy_of[static_cast<std::size_t>(b)] >= 0) return;  // its twin's, below
       j.middleRows(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
           m_solvers[static_cast<std::size_t>(b)]->actuator_jacobian();
       return;
@@ -345,6 +428,10 @@ Eigen::MatrixXd EquilibriumSolver::actuator_jacobian() {
       j.middleRows(3 * m_offsets[static_cast<std::size_t>(k)], model(k).num_dofs()) =
           jg.middleRows(g->first_dof(k), model(k).num_dofs());
   });
+  for (int b = 0; b < num_bodies(); ++b)
+    if (const int a = m_copy_of[static_cast<std::size_t>(b)]; a >= 0 && !group_of(b))
+      j.middleRows(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()) =
+          j.middleRows(3 * m_offsets[static_cast<std::size_t>(a)], model(a).num_dofs());
   return j;
 }
 
@@ -360,7 +447,8 @@ Eigen::MatrixXd EquilibriumSolver::solve_hessian(int body, const Eigen::MatrixXd
     padded.middleRows(first, rhs.rows()) = rhs;
     return g->loop->solve_at_solution(padded).middleRows(first, rhs.rows());
   }
-  return m_solvers[static_cast<std::size_t>(body)]->solve_at_solution(rhs);
+  const int twin = m_copy_of[static_cast<std::size_t>(body)];
+  return m_solvers[static_cast<std::size_t>(twin >= 0 ? twin : body)]->solve_at_solution(rhs);
 }
 
 Eigen::VectorXd EquilibriumSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy) {
@@ -371,9 +459,12 @@ Eigen::VectorXd EquilibriumSolver::adjoint_gradient(const Eigen::VectorXd& dc_dy
   for_each_body(num_bodies(), [&](int b, int) {
     const ContactGroup* g = group_of(b);
     if (!g) {
-      per_body[static_cast<std::size_t>(b)] =
-          m_solvers[static_cast<std::size_t>(b)]->adjoint_gradient(
-              dc_dy.segment(3 * m_offsets[static_cast<std::size_t>(b)], model(b).num_dofs()));
+      if (m_copy_of[static_cast<std::size_t>(b)] >= 0) return;  // with its twin's solver
+      NewtonSolver& solver = *m_solvers[static_cast<std::size_t>(b)];
+      for (int c = 0; c < num_bodies(); ++c)
+        if (c == b || (m_copy_of[static_cast<std::size_t>(c)] == b && !group_of(c)))
+          per_body[static_cast<std::size_t>(c)] = solver.adjoint_gradient(
+              dc_dy.segment(3 * m_offsets[static_cast<std::size_t>(c)], model(c).num_dofs()));
     } else if (g->bodies.front() == b) {
       const Eigen::VectorXd adjoint = g->loop->solve_at_solution(gather(g->bodies, dc_dy));
       per_body[static_cast<std::size_t>(b)] = -mixed_derivative(g->bodies).transpose() * adjoint;

@@ -4,7 +4,9 @@
 // touch, through contact: each is first solved as an independent Newton problem, in parallel;
 // the bodies whose results touch or pass through each other (FemScene::finger_contact on) are
 // solved again, each connected group as one problem with the contact between them
-// (CoupledBodiesProblem), continued from its nearest solved state. They are reported as one
+// (CoupledBodiesProblem), continued from its nearest solved state. A body that is a translated
+// copy of an earlier one (translated_twins.hpp) starts at that body's moved answer instead of
+// being solved alike (the gripper's four fingers: two solves). They are reported as one
 // assembled configuration: nodes of body 0, then body 1, ... ("assembled" indices below).
 // Vectorised Y is node-major (x0 y0 z0 x1 ...), 3 * num_nodes() long.
 #include <Eigen/Core>
@@ -107,6 +109,13 @@ class EquilibriumSolver {
   SolveSummary solve_group(const std::vector<int>& bodies, const BodyLoads& loads,
                            const Eigen::VectorXd& start, const Eigen::VectorXd& warm,
                            std::chrono::steady_clock::time_point deadline);
+  // The bodies of the last solve (of 0 .. num_bodies()-1, not in a kept group) that start at
+  // their twin's moved answer: a copy whose twin is solved alone too and, given WARM (assembled
+  // warm start; empty: none), whose warm start is the twin's moved to within 1 nm.
+  std::vector<char> copies(const std::vector<char>& in_kept, const Eigen::VectorXd& warm) const;
+  // Per group of GROUPS, an earlier group (no copy itself) whose bodies, in order, its bodies
+  // are translated copies of, all by one offset (1e-12 m), or -1.
+  std::vector<int> twin_groups(const std::vector<std::vector<int>>& groups) const;
   // The group body B was solved in by the last solve, or nullptr if alone.
   ContactGroup* group_of(int b) const;
   // The groups of the last solve, each once (in the order of their first bodies).
@@ -121,6 +130,10 @@ class EquilibriumSolver {
   std::vector<std::unique_ptr<ModelLoads>> m_loads;               // one per body
   std::vector<std::unique_ptr<EquilibriumContinuation>> m_paths;  // one per body
   std::vector<int> m_offsets;
+  std::vector<int> m_twin_of;  // per body, the earlier body it is a translated copy of, or -1
+  // Per body, for the last solve: the twin whose moved answer it was confirmed at with no Newton
+  // iteration of its own (the same Hessian and dY/dl there, so the twin's solver serves it), -1.
+  std::vector<int> m_copy_of;
   int m_num_groups;
   Eigen::Vector3d m_gravity;
   Eigen::Vector3d m_acceleration;

@@ -3,6 +3,7 @@
 // between fingers they stop at each other, and the answer is a coupled equilibrium.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "softdrone/fem/equilibrium_solver.hpp"
@@ -12,11 +13,12 @@
 namespace softdrone {
 namespace {
 
-FemScene facing_fingers() {
+// The flexors (groups 2 and 3) at FLEXORS, the extensors slack.
+FemScene facing_fingers(const std::string& flexors = "0.153") {
   const test::TempDir dir("softdrone_finger_contact");
   return load_fem_scene(test::write_design2_scene(
       dir, R"("fingers": [0, 2], "edge_length_m": 0.016, "facet_distance_m": 0.002)", 1,
-      "0.255, 0.255, 0.153, 0.153"));
+      "0.255, 0.255, " + flexors + ", " + flexors));
 }
 
 TEST(FingerContact, FacingFingertipsStopAtEachOther) {
@@ -44,6 +46,26 @@ TEST(FingerContact, FacingFingertipsStopAtEachOther) {
   const Eigen::VectorXd t = solver.tendon_tensions();
   EXPECT_GT(t.minCoeff(), -1e-12);
   EXPECT_GT(t.maxCoeff(), 1.0);
+}
+
+// At the winch minimum the frictionless tips, pressed head-on, slide past each other (one above
+// the other) into contact along their distal segments: an equilibrium the solve reaches from
+// rest only with the candidates gathered again where the sliding has taken the fingers.
+TEST(FingerContact, AtFullClosureTheTipsSlideAlongEachOtherToAnEquilibrium) {
+  FemScene scene = facing_fingers("0.150");
+  scene.solver.time_limit_s = std::numeric_limits<double>::infinity();
+  EquilibriumSolver solver(scene);
+  const SolveSummary s = solver.solve(scene.rest_lengths);
+  ASSERT_TRUE(s.converged()) << s.report();
+  ASSERT_TRUE(solver.solved_in_contact());
+  const BodyContactState c = solver.contact_state();
+  EXPECT_GT(c.active_pairs, 0);
+  EXPECT_EQ(c.penetrating_nodes, 0);
+  EXPECT_GT(c.min_distance, 0.0);
+  // Slid: the tips at different heights, both still within 1 cm of the gripper's axis.
+  const Eigen::MatrixXd tips = solver.fingertip_positions();
+  EXPECT_GT(std::abs(tips(0, 2) - tips(1, 2)), 0.002) << tips;
+  EXPECT_LT(tips.col(0).cwiseAbs().maxCoeff(), 0.01) << tips;
 }
 
 }  // namespace

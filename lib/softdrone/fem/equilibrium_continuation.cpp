@@ -291,6 +291,7 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
   if (direct.converged() || !m_options.continuation || gives_up(direct.status) ||
       direct.residual <= kStepTolerance)
     return finish(direct.status);
+  const Eigen::VectorXd direct_end = m_loop.positions();
 
   // From the nearest solved state first (the last equilibrium on a tie), then the other.
   std::vector<Anchor> anchors{rest_anchor(loads.rest_lengths)};
@@ -310,6 +311,20 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
   for (const Anchor& anchor : anchors) {
     status = continue_from(anchor, loads, deadline, total);
     if (status != SolveStatus::stalled) break;
+  }
+  if (status == SolveStatus::stalled) {
+    // Every path stalled too. Newton from a near start can contract slowly and still get there
+    // (a node sliding over another finger's facets changes its contact feature from iteration
+    // to iteration): the direct solve again, from where it stopped (or, if it could not start,
+    // from where the last path stopped), with the jump's patience.
+    const bool from_direct = direct.status == SolveStatus::stalled;
+    const Eigen::VectorXd start = from_direct ? direct_end : Eigen::VectorXd(m_loop.positions());
+    progress(std::string("the paths stalled; Newton again from the ") +
+             (from_direct ? "direct solve's" : "last path's") + " last state");
+    set_target_loads(loads);
+    status =
+        newton(start, m_options.max_iterations, m_options.tolerance, kJumpStall, deadline, total)
+            .status;
   }
   // The model carries the target loads whatever happened; the positions are the path's last.
   if (status != SolveStatus::converged) set_target_loads(loads);

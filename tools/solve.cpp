@@ -43,7 +43,11 @@ nlohmann::json joint_angles_deg(const FemScene& scene, const EquilibriumSolver& 
     const Eigen::MatrixXd& rest = body.mesh.nodes;
     Eigen::MatrixXd rest_f(rest.rows(), 3), deformed_f(rest.rows(), 3);
     for (Eigen::Index i = 0; i < rest.rows(); ++i) {
-      rest_f.row(i) = (rest_to_finger * Eigen::Vector3d(rest.row(i).transpose())).transpose();
+      // The finger-frame rest nodes as meshed where the body has them: the same for every copy
+      // of the finger, so nodes on a segment's bounding plane count alike for all four.
+      rest_f.row(i) = body.frame_nodes.rows() == rest.rows()
+                          ? Eigen::RowVector3d(body.frame_nodes.row(i))
+                          : (rest_to_finger * Eigen::Vector3d(rest.row(i).transpose())).transpose();
       const Eigen::Vector3d p = y.row(solver.body_offsets()[static_cast<std::size_t>(b)] + i);
       deformed_f.row(i) = (to_finger * p).transpose();
     }

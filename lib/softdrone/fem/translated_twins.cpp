@@ -35,7 +35,7 @@ bool translated(const Eigen::MatrixXd& copy, const Eigen::MatrixXd& twin) {
 bool translated_copy(const FemBody& copy, const FemBody& twin) {
   return same_matrix(copy.mesh.tets, twin.mesh.tets) &&
          same_matrix(copy.quadratic_tets, twin.quadratic_tets) && copy.pins == twin.pins &&
-         same_tendons(copy.tendons, twin.tendons) &&
+         copy.fingertips == twin.fingertips && same_tendons(copy.tendons, twin.tendons) &&
          same_surfaces(copy.contact_surfaces, twin.contact_surfaces) &&
          copy.frame.linear() == twin.frame.linear() && translated(copy.mesh.nodes, twin.mesh.nodes);
 }

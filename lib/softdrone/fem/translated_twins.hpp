@@ -16,9 +16,9 @@
 namespace softdrone {
 
 // Per body of BODIES, the first earlier body it is a translated copy of (a body that is no copy
-// itself), or -1: equal tets (and 10-node tets), pins, tendons and contact surfaces, equal frame
-// rotations, and rest positions that differ by one translation to within 1e-12 of the mesh's
-// extent.
+// itself), or -1: equal tets (and 10-node tets), pins, fingertips, tendons and contact surfaces,
+// equal frame rotations, and rest positions that differ by one translation to within 1e-12 of
+// the mesh's extent. (The IK's find_translated_copies, ik/translated_copies.hpp, is this too.)
 std::vector<int> translated_twins(const std::vector<FemBody>& bodies);
 
 }  // namespace softdrone

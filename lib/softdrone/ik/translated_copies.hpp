@@ -20,10 +20,9 @@ struct TranslatedCopies {
   std::vector<int> representatives() const;
 };
 
-// Body b is a copy of an earlier body r when tets, pins, fingertips and tendons (nodes, group,
-// stiffness, smoothing) are identical and every rest position differs from r's by one
-// translation, to within TOLERANCE_M (m).
-TranslatedCopies find_translated_copies(const std::vector<FemBody>& bodies,
-                                        double tolerance_m = 1e-12);
+// Body b is a copy of an earlier body r when fem's translated_twins says so (tets, pins,
+// fingertips, tendons with their anchors, contact surfaces and frame rotation identical, every
+// rest position r's moved by one translation).
+TranslatedCopies find_translated_copies(const std::vector<FemBody>& bodies);
 
 }  // namespace softdrone::ik

@@ -101,8 +101,8 @@ def test_reduced_jacobian_matches_differences(trained):
 def test_ik_on_the_rom_equals_cli(trained):
     path, scene, rom, _ = trained
     # A target the two facing fingertips reach without meeting: at 0,0,-0.15 the IK pulls the
-    # flexors to the winch minimum (150 mm), where the full FEM of the fingers pressed
-    # together stalls near 1e-6 (docs/fem.md "Contact between fingers").
+    # flexors to the winch minimum (150 mm), where the fingers press into each other and the
+    # full polish, which converges there too, takes about two minutes on this coarse mesh.
     code, out, err = run_cli("ik", path, "--objective", "grasp", "--target", "0,0,-0.2",
                              "--rom", rom.path, "--max-iterations", 20, "--polish", "--json",
                              check=False)

@@ -13,23 +13,6 @@
 namespace softdrone {
 namespace {
 
-// The smallest det of the corner tets' deformation gradient at POSITIONS (rows).
-double smallest_corner_jacobian(const FemBody& body, const Eigen::MatrixXd& positions) {
-  double smallest = 1e300;
-  for (Eigen::Index t = 0; t < body.mesh.tets.rows(); ++t) {
-    Eigen::Matrix3d rest, now;
-    for (int k = 0; k < 3; ++k) {
-      rest.col(k) = (body.mesh.nodes.row(body.mesh.tets(t, k + 1)) -
-                     body.mesh.nodes.row(body.mesh.tets(t, 0)))
-                        .transpose();
-      now.col(k) = (positions.row(body.mesh.tets(t, k + 1)) - positions.row(body.mesh.tets(t, 0)))
-                       .transpose();
-    }
-    smallest = std::min(smallest, now.determinant() / rest.determinant());
-  }
-  return smallest;
-}
-
 TEST(TendonAnchor, BothTendonsAtTheWinchMinimumConvergeWithAnAnchoredAttachment) {
   const test::TempDir dir("softdrone_tendon_anchor");
   const FemScene scene = load_fem_scene(test::write_design2_scene(
@@ -42,8 +25,11 @@ TEST(TendonAnchor, BothTendonsAtTheWinchMinimumConvergeWithAnAnchoredAttachment)
   const Eigen::VectorXd tension = solver.tendon_tensions();
   for (Eigen::Index k = 0; k < tension.size(); ++k) EXPECT_GT(tension[k], 10.0) << k;
   const FemBody& body = scene.bodies[0];
-  const Eigen::MatrixXd& y = solver.positions();
-  EXPECT_GT(smallest_corner_jacobian(body, y), 0.05);
+  const Eigen::MatrixXd y = solver.positions();
+  const Eigen::MatrixXd yt = y.transpose();  // node-major, as the model takes it
+  EXPECT_GT(
+      solver.model(0).min_volume_ratio(Eigen::Map<const Eigen::VectorXd>(yt.data(), yt.size())),
+      0.05);
   for (const Tendon& t : body.tendons) {
     const double rest = (body.mesh.nodes.row(t.nodes[1]) - body.mesh.nodes.row(t.nodes[0])).norm();
     const double now = (y.row(t.nodes[1]) - y.row(t.nodes[0])).norm();

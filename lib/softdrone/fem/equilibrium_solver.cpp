@@ -179,10 +179,9 @@ SolveSummary EquilibriumSolver::solve(const Eigen::VectorXd& rest_lengths,
 }
 
 std::vector<int> EquilibriumSolver::twin_groups(const std::vector<std::vector<int>>& groups) const {
-  // Body B's rest offset from its twin (base frame), its first node's.
-  const auto offset = [&](int b) -> Eigen::Vector3d {
-    const int a = m_twin_of[static_cast<std::size_t>(b)];
-    return (model(b).body().mesh.nodes.row(0) - model(a).body().mesh.nodes.row(0)).transpose();
+  // Body B's rest offset from its twin (base frame).
+  const auto offset = [&](int b) {
+    return rest_translation(model(b).body(), model(m_twin_of[static_cast<std::size_t>(b)]).body());
   };
   std::vector<int> twin(groups.size(), -1);
   for (std::size_t g = 0; g < groups.size(); ++g)
@@ -281,10 +280,9 @@ SolveSummary EquilibriumSolver::solve_group(const std::vector<int>& bodies, cons
   // into parts the candidates did not cover, and the line search met only inadmissible
   // states): with new pairs it goes on from where it stopped, too.
   for (int round = 0; round < 4; ++round) {
-    if (s.converged() ? round >= 2
-                      : s.status == SolveStatus::time_limit || s.status == SolveStatus::cancelled ||
-                            s.status == SolveStatus::inverted_input)
-      break;
+    const bool ended = s.status == SolveStatus::time_limit || s.status == SolveStatus::cancelled ||
+                       s.status == SolveStatus::inverted_input;
+    if (s.converged() ? round >= 2 : ended) break;
     const int version = group.problem->pattern_version();
     group.problem->prepare(group.loop->positions());
     if (group.problem->pattern_version() == version) break;

@@ -25,11 +25,12 @@ bool same_matrix(const Eigen::MatrixXi& a, const Eigen::MatrixXi& b) {
 }
 
 // Whether COPY's rest positions are TWIN's moved by one translation (to 1e-12 of the extent).
-bool translated(const Eigen::MatrixXd& copy, const Eigen::MatrixXd& twin) {
-  if (copy.rows() != twin.rows() || copy.rows() == 0) return false;
-  const Eigen::RowVector3d shift = copy.row(0) - twin.row(0);
-  const double extent = (twin.colwise().maxCoeff() - twin.colwise().minCoeff()).norm();
-  return ((copy - twin).rowwise() - shift).cwiseAbs().maxCoeff() <= 1e-12 * extent;
+bool translated(const FemBody& copy, const FemBody& twin) {
+  const Eigen::MatrixXd &x = copy.mesh.nodes, &x_twin = twin.mesh.nodes;
+  if (x.rows() != x_twin.rows() || x.rows() == 0) return false;
+  const Eigen::RowVector3d shift = rest_translation(copy, twin).transpose();
+  const double extent = (x_twin.colwise().maxCoeff() - x_twin.colwise().minCoeff()).norm();
+  return ((x - x_twin).rowwise() - shift).cwiseAbs().maxCoeff() <= 1e-12 * extent;
 }
 
 bool translated_copy(const FemBody& copy, const FemBody& twin) {
@@ -37,10 +38,14 @@ bool translated_copy(const FemBody& copy, const FemBody& twin) {
          same_matrix(copy.quadratic_tets, twin.quadratic_tets) && copy.pins == twin.pins &&
          copy.fingertips == twin.fingertips && same_tendons(copy.tendons, twin.tendons) &&
          same_surfaces(copy.contact_surfaces, twin.contact_surfaces) &&
-         copy.frame.linear() == twin.frame.linear() && translated(copy.mesh.nodes, twin.mesh.nodes);
+         copy.frame.linear() == twin.frame.linear() && translated(copy, twin);
 }
 
 }  // namespace
+
+Eigen::Vector3d rest_translation(const FemBody& copy, const FemBody& twin) {
+  return (copy.mesh.nodes.row(0) - twin.mesh.nodes.row(0)).transpose();
+}
 
 std::vector<int> translated_twins(const std::vector<FemBody>& bodies) {
   std::vector<int> twins(bodies.size(), -1);

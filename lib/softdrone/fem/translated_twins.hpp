@@ -21,4 +21,7 @@ namespace softdrone {
 // the mesh's extent. (The IK's find_translated_copies, ik/translated_copies.hpp, is this too.)
 std::vector<int> translated_twins(const std::vector<FemBody>& bodies);
 
+// The translation from TWIN's rest positions to COPY's (base frame, m): their first nodes'.
+Eigen::Vector3d rest_translation(const FemBody& copy, const FemBody& twin);
+
 }  // namespace softdrone

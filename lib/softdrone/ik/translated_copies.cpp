@@ -17,8 +17,7 @@ TranslatedCopies find_translated_copies(const std::vector<FemBody>& bodies) {
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const auto r = static_cast<std::size_t>(twins[b] < 0 ? static_cast<int>(b) : twins[b]);
     copies.representative.push_back(static_cast<int>(r));
-    copies.offset.push_back(
-        (bodies[b].mesh.nodes.row(0) - bodies[r].mesh.nodes.row(0)).transpose());
+    copies.offset.push_back(rest_translation(bodies[b], bodies[r]));
   }
   return copies;
 }

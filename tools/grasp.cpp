@@ -13,6 +13,7 @@
 
 #include "flight_history.hpp"
 #include "rom_report.hpp"
+#include "softdrone/grasp/grasp_rom.hpp"
 #include "softdrone/grasp/grasp_spec.hpp"
 #include "softdrone/io/atomic_file.hpp"
 #include "softdrone/io/hdf5_file.hpp"
@@ -203,15 +204,18 @@ nlohmann::json summary_json(const GraspTrialResult& r, const std::filesystem::pa
 
 int run(const Options& o) {
   GraspTrialSpec spec = load_grasp_trial_spec(o.spec_path);
-  // The fingers' model: --full, else --rom, else the gripper scene's "rom", else the full FEM.
+  // The fingers' model: --full, else --rom, else the trial's gripper.rom, else the gripper
+  // scene's "rom", else the full FEM.
   const std::string rom = spec.rigid ? std::string() : chosen_rom(o.rom, o.full, spec.gripper);
   if (spec.rigid && !o.rom.empty())
     throw InputError(o.spec_path, "gripper.rigid",
                      "--rom is for soft fingers; this gripper is rigid");
   if (spec.rigid) log_info("grasp: the rigid hinged comparator (the trial's gripper.rigid)");
+  std::string rom_file;
   if (!rom.empty()) {
-    const LoadedRom loaded = load_rom(rom, spec.gripper, log_info);
+    const LoadedRom loaded = load_grasp_rom(rom, spec.gripper, log_info);
     spec.rom = loaded.model;
+    rom_file = loaded.file;
     log_info("grasp: the fingers on the reduced model " + loaded.file);
   }
   const double duration = spec.flight.duration;
@@ -239,7 +243,8 @@ int run(const Options& o) {
     write_series(dir, r, tets, spec.object.shape);
     write_side_view(dir / "side_view.gif", r, spec.object.shape);
   }
-  const nlohmann::json summary = summary_json(r, dir);
+  nlohmann::json summary = summary_json(r, dir);
+  if (!rom_file.empty()) summary["rom_file"] = rom_file;
   write_atomically(dir / "grasp.json", [&](const std::filesystem::path& tmp) {
     std::ofstream(tmp) << summary.dump(2) << "\n";
   });
@@ -258,7 +263,9 @@ Action setup(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("TRIAL", o->spec_path, "Grasp trial file (JSON, docs/grasping.md)")->required();
   app.add_option("--out", o->out, "Output folder")->required();
-  app.add_option("--rom", o->rom, "The fingers' reduced model (ROM file, docs/rom.md)");
+  app.add_option("--rom", o->rom,
+                 "The fingers' reduced model: a ROM file or auto (trained with contact snapshots, "
+                 "docs/grasping.md)");
   app.add_flag("--full", o->full, "The full FEM even if the gripper scene names a reduced model");
   app.add_flag("--no-pictures", o->no_pictures, "Skip the ParaView series and the GIF");
   app.add_flag("--json", o->json, "Print one JSON object on stdout");

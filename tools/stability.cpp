@@ -58,7 +58,8 @@ Action setup(CLI::App& app) {
   app.add_option("--mL", o->given.m_L, "Load first moment of mass m_L, kg m (>= 0)");
   app.add_option("--load", o->given.load, "rigid | soft:S (S >= 0) | table:FILE | fem:SCENE.json");
   app.add_option("--rom", o->given.model.rom,
-                 "fem:SCENE on a reduced model: ROM.h5 or auto (default: the scene's \"rom\")");
+                 "fem:SCENE (of --load or the --study) on a reduced model: ROM.h5 or auto "
+                 "(default: the scene's \"rom\")");
   app.add_flag("--full", o->given.model.full,
                "fem:SCENE on the full FEM, whatever the scene's \"rom\"");
   app.add_option("--theta-d", o->given.theta_d, "Desired angle theta_d, rad, |theta_d| < pi/2");
@@ -70,7 +71,7 @@ Action setup(CLI::App& app) {
   return [o]() {
     if (!o->study.empty()) {
       if (o->out.empty()) throw InputError("", "--out", "--study needs --out DIR");
-      const nlohmann::json summary = run_theorem2_study(o->study, o->out);
+      const nlohmann::json summary = run_theorem2_study(o->study, o->out, o->given.model);
       if (o->json) {
         print_json(summary);
       } else {

@@ -56,8 +56,8 @@ Action setup(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   run->add_option("--rom", a->roms,
                   "Grasp studies: reduced model of a soft trial's finger (repeatable, one per "
-                  "finger, e.g. per modulus; instead of the study's \"grasp\": {\"rom\"}; "
-                  "docs/grasping.md)");
+                  "finger, e.g. per modulus; or auto: each finger's grasp model, trained once; "
+                  "instead of the study's \"grasp\": {\"rom\"}; docs/grasping.md)");
   run->add_flag("--json", a->json, "Print one JSON object on stdout");
 
   CLI::App* merge = app.add_subcommand("merge", "Merge shard tables of one study into one table");

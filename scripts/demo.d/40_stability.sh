@@ -2,7 +2,8 @@
 # Theorem 2 numerics (issue 7) for the thesis' two gain sets: pre-prototype (k_v 5.6, k_r 8.81,
 # k_Omega 2.54, m 1 kg, J 0.08) and real (k_v 6, k_r 80, k_Omega 1, m 1.9 kg, J 0.08), each with a
 # rigid and a half-soft load, plus the sweep of studies/theorem2_gains.json (which also runs both
-# gain sets with the Design 2 gripper's FEM load torque, about 3 min of the stage). Writes
+# gain sets with the Design 2 gripper's FEM load torque, here on its reduced model of stage 15:
+# `--rom auto`; `--full` or no flag solves the curve on the full FEM, about 1.5 min). Writes
 # results/stability/.
 set -euo pipefail
 cli="$1"
@@ -17,11 +18,12 @@ for load in rigid soft:0.5; do
   "$cli" stability "${real[@]}" --mL 0.02 --load "$load" --theta-d 0.4 --theta0 -0.2 --json \
     > "$out/real_$tag.json"
 done
-"$cli" stability --study studies/theorem2_gains.json --out "$out/study" --json > "$out/study.json"
+"$cli" stability --study studies/theorem2_gains.json --rom auto --out "$out/study" --json \
+  > "$out/study.json"
 echo "   stability: $(ls "$out"/*.json | wc -l) JSON reports, table in $out/study/summary.md"
-# The real gains with the Design 2 gripper's FEM torque curve on its reduced model (stage 15);
-# the study above solves the same curve on the full FEM. The curve tilts gravity to 90 degrees,
-# beyond the default model's 5 m/s^2 box: the report says "extrapolated".
+# The real gains with the Design 2 gripper's FEM torque curve on its reduced model (stage 15),
+# with its certificate. The curve tilts gravity to 90 degrees, beyond the default model's
+# 5 m/s^2 box: the report says "extrapolated".
 "$cli" stability "${real[@]}" --load fem:geometry/design2_scene.json --rom auto --theta-d 0.4 \
   --theta0 -0.2 --json > "$out/real_fem_rom.json" || true
 python3 - "$out/real_fem_rom.json" <<'PY'

@@ -3,9 +3,12 @@
 // map and rates with one entry per trial).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "softdrone/grasp/grasp_rom.hpp"
+#include "softdrone/grasp/grasp_spec.hpp"
 #include "softdrone/io/input_error.hpp"
 #include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/reduced_model_file.hpp"
@@ -170,6 +173,87 @@ TEST(GraspStudy, EachSoftTrialUsesTheReducedModelOfItsFinger) {
   for (const std::string& bad : {std::string(R"([])"), std::string(R"(["soft.h5", "gone.h5"])")}) {
     write(dir / "study.json", study_json(R"(, "grasp": {"rom": )" + bad + "}"));
     EXPECT_THROW((void)load_study(dir / "study.json"), InputError) << bad;
+  }
+}
+
+// "auto" for a grasp: the grasp training (contact snapshots, the force scaled with E) cached as
+// <fingerprint>-grasp.h5; a study's "auto", a trial's own gripper.rom, or none (the full FEM).
+TEST(GraspStudy, AutoAndTheTrialsOwnRomChooseTheSoftFingersModel) {
+  const test::TempDir dir("softdrone_grasp_study_auto");
+  const FemScene soft = test::coarse_design2_finger(dir);
+  const RomTrainingOptions grasp = grasp_rom_training_options(soft);
+  EXPECT_EQ(grasp.samples, 24);
+  EXPECT_EQ(grasp.modes, 40);
+  EXPECT_EQ(grasp.contact_points, 12);
+  EXPECT_DOUBLE_EQ(grasp.contact_force, 2.0 * soft.material.youngs_modulus / 1e6);
+  RomTrainingOptions travel;
+  set_rest_length_box(travel, soft, std::nullopt, "rom");
+  EXPECT_EQ(grasp.rest_length_min, travel.rest_length_min);
+  EXPECT_EQ(grasp.rest_length_max, travel.rest_length_max);
+  FemScene stiff = soft;
+  stiff.material.youngs_modulus *= 10.0;
+  EXPECT_DOUBLE_EQ(grasp_rom_training_options(stiff).contact_force, 10.0 * grasp.contact_force);
+
+  // A small model stands in for the trained one, in the file and in the grasp cache slot: "auto"
+  // must read it from there, not train (a trained one would have 24 samples).
+  RomTrainingOptions small = test::narrow_training_box(0);
+  small.samples = 4;
+  const ReducedModel model = train_reduced_model(soft, small);
+  write_reduced_model(dir / "soft.h5", model);
+  const std::filesystem::path cache = dir / "cache";
+  ASSERT_EQ(::setenv("XDG_CACHE_HOME", cache.c_str(), 1), 0);
+  const std::filesystem::path slot = auto_rom_path(soft, "grasp");
+  EXPECT_EQ(slot.filename().string(), scene_body_fingerprint(soft, 0) + "-grasp.h5");
+  std::filesystem::create_directories(slot.parent_path());
+  write_reduced_model(slot, model);
+
+  StudySpec spec;
+  EXPECT_EQ(trial_reduced_model(spec, soft), nullptr);  // nothing named: the full FEM
+  FemScene named = soft;
+  named.rom = dir / "soft.h5";
+  ASSERT_NE(trial_reduced_model(spec, named), nullptr);
+  EXPECT_EQ(trial_reduced_model(spec, named)->fingerprint, scene_body_fingerprint(soft, 0));
+  spec.grasp_rom_auto = true;
+  const auto cached = trial_reduced_model(spec, soft);
+  ASSERT_NE(cached, nullptr);
+  EXPECT_EQ(cached->errors.training_samples, model.errors.training_samples);
+  EXPECT_EQ(cached->modes(), model.modes());
+  ::unsetenv("XDG_CACHE_HOME");
+
+  // The study's "auto" (file or --rom auto) enters its fingerprint.
+  write_trial(dir.path());
+  write(dir / "study.json", study_json(""));
+  const StudySpec plain = load_study(dir / "study.json");
+  write(dir / "study.json", study_json(R"(, "grasp": {"rom": "auto"})"));
+  const StudySpec automatic = load_study(dir / "study.json");
+  EXPECT_TRUE(automatic.grasp_rom_auto);
+  EXPECT_TRUE(automatic.grasp_roms.empty());
+  EXPECT_NE(automatic.fingerprint, plain.fingerprint);
+  StudySpec given = plain;
+  use_grasp_roms(given, {"auto"});
+  EXPECT_TRUE(given.grasp_rom_auto);
+  EXPECT_NE(given.fingerprint, plain.fingerprint);
+
+  // A trial's gripper.rom: "auto" or a file relative to the trial; refused on a rigid gripper.
+  const std::string object =
+      R"("object": {"shape": "sphere", "dimensions": [0.012], "mass": 0.02, "position": [0, 0, 0.0125]})";
+  write(dir / "soft.json", R"({"simulation": "flight.json",
+    "gripper": {"scene": "scene.json", "rom": "auto"}, )" +
+                               object + "}");
+  EXPECT_EQ(load_grasp_trial_spec(dir / "soft.json").gripper.rom, "auto");
+  write(dir / "soft.json", R"({"simulation": "flight.json",
+    "gripper": {"scene": "scene.json", "rom": "soft.h5"}, )" +
+                               object + "}");
+  EXPECT_EQ(load_grasp_trial_spec(dir / "soft.json").gripper.rom, dir / "soft.h5");
+  write(dir / "hinged.json", R"({"simulation": "flight.json",
+    "gripper": {"scene": "scene.json", "rom": "auto",
+                "rigid": {"times": [0, 1], "angles_deg": [[0], [10]], "max_torque": 0.2}}, )" +
+                                 object + "}");
+  try {
+    (void)load_grasp_trial_spec(dir / "hinged.json");
+    ADD_FAILURE() << "a rigid gripper took a reduced model";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rom"), std::string::npos) << e.what();
   }
 }
 

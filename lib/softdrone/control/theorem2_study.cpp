@@ -162,11 +162,11 @@ StudyInputs read_study_inputs(const std::filesystem::path& study) {
 // Step 2: validates every load spec before anything runs or is written; the table and FEM
 // gripper loads, built once here (serially), are returned to be shared by the runs.
 std::map<std::string, std::shared_ptr<const LoadTorque>> build_shared_loads(
-    const StudyInputs& in, const std::filesystem::path& base_dir) {
+    const StudyInputs& in, const std::filesystem::path& base_dir, const ModelChoice& choice) {
   std::map<std::string, std::shared_ptr<const LoadTorque>> cached;
   for (const auto& l : in.loads) {
     std::shared_ptr<const LoadTorque> model =
-        make_load_torque(l, 0.02, in.base.params.gravity, base_dir, "loads");
+        make_load_torque(l, 0.02, in.base.params.gravity, base_dir, "loads", {}, choice);
     if (l.rfind("table:", 0) == 0 || l.rfind("fem:", 0) == 0) cached[l] = std::move(model);
   }
   return cached;
@@ -341,10 +341,10 @@ void plot_run_groups(const std::vector<Run>& runs, const std::filesystem::path& 
 }  // namespace
 
 nlohmann::json run_theorem2_study(const std::filesystem::path& study,
-                                  const std::filesystem::path& out_dir) {
+                                  const std::filesystem::path& out_dir, const ModelChoice& model) {
   const StudyInputs in = read_study_inputs(study);
   const std::filesystem::path base_dir = study.parent_path();
-  const auto cached = build_shared_loads(in, base_dir);
+  const auto cached = build_shared_loads(in, base_dir, model);
   std::vector<Run> runs = expand_runs(in);
   analyze_runs(runs, cached, base_dir);
 

@@ -10,11 +10,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "softdrone/rom/rom_choice.hpp"
+
 namespace softdrone {
 
 // Returns {"status", "runs", "violation_total", "rows": [...], "summary_markdown", ...}.
-// Throws InputError for a bad study file (nothing is written then).
+// Throws InputError for a bad study file (nothing is written then). MODEL: the command's --rom
+// / --full for the fem:SCENE loads (else each scene's "rom").
 nlohmann::json run_theorem2_study(const std::filesystem::path& study,
-                                  const std::filesystem::path& out_dir);
+                                  const std::filesystem::path& out_dir,
+                                  const ModelChoice& model = {});
 
 }  // namespace softdrone

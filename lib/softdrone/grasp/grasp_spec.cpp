@@ -109,11 +109,15 @@ GraspTrialSpec load_grasp_trial_spec(const std::filesystem::path& path, FingerMe
   // "youngs_modulus" overrides the scene's material (the stiffer comparator of Figs. 4-3, 4-4).
   spec.gripper.material.youngs_modulus =
       g.number_or("youngs_modulus", spec.gripper.material.youngs_modulus, Range::positive());
+  // "rom": the soft fingers' reduced model, a file (relative to the trial) or "auto"
+  // (grasp_rom.hpp); it takes the place of the scene's own "rom".
+  if (g.has("rom")) spec.gripper.rom = g.path_or_keyword("rom", "auto");
   if (g.has("tendon_schedule") && g.has("plan_schedule"))
     g.fail("plan_schedule", "give at most one of \"tendon_schedule\" and \"plan_schedule\"");
   if (auto r = g.optional_object("rigid")) {
     if (g.has("tendon_schedule") || g.has("plan_schedule"))
       g.fail("rigid", "the rigid gripper follows its angle schedule, not a tendon schedule");
+    if (g.has("rom")) g.fail("rom", "the rigid gripper has no reduced model");
     spec.rigid = std::make_shared<RigidGripperOptions>(read_rigid_gripper(*r));
   }
   if (auto s = g.optional_object("tendon_schedule"))

@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <random>
 
+#include "softdrone/grasp/grasp_rom.hpp"
 #include "softdrone/grasp/grasp_spec.hpp"
 #include "softdrone/io/input_error.hpp"
+#include "softdrone/io/log.hpp"
 #include "softdrone/rom/finger_frame.hpp"
 #include "softdrone/rom/reduced_model_file.hpp"
 
@@ -56,6 +59,17 @@ std::shared_ptr<const ReducedModel> grasp_reduced_model_for(
       "): train one with softdrone rom train on the trial's scene");
 }
 
+std::shared_ptr<const ReducedModel> trial_reduced_model(const StudySpec& spec,
+                                                        const FemScene& gripper) {
+  if (!spec.grasp_roms.empty()) return grasp_reduced_model_for(spec.grasp_roms, gripper);
+  const std::string choice = spec.grasp_rom_auto ? std::string(kAutoRom) : gripper.rom.string();
+  if (choice.empty()) return nullptr;
+  // The samples of a run share the cache: one trains a finger's model, the others then read it.
+  static std::mutex training;
+  const std::lock_guard<std::mutex> lock(training);
+  return load_grasp_rom(choice, gripper, log_info).model;
+}
+
 GraspVariation grasp_sample_variation(const StudySpec& spec, const std::vector<double>& values,
                                       std::size_t* trial) {
   GraspVariation v;
@@ -91,8 +105,7 @@ std::vector<double> grasp_study_metrics(const StudySpec& spec, const std::vector
   const GraspVariation variation = grasp_sample_variation(spec, values, &trial);
   GraspTrialSpec t = vary_grasp_trial(
       load_grasp_trial_spec(spec.grasp_trials.at(trial), spec.grasp_meshes.get()), variation);
-  if (!spec.grasp_roms.empty() && !t.rigid)
-    t.rom = grasp_reduced_model_for(spec.grasp_roms, t.gripper);
+  if (!t.rigid) t.rom = trial_reduced_model(spec, t.gripper);
   t.cancel = [&deadline] { return deadline.expired(); };
   const GraspTrialResult r = run_grasp_trial(t);
   if (r.cancelled) throw DeadlineExceeded("the trial did not finish within the time limit");

@@ -10,9 +10,10 @@
 //   gripper.youngs_modulus      the soft fingers' (Pa)
 // Soft fingers run on the study's reduced model of their finger if it names any ("grasp":
 // {"rom": FILE or [FILE, ...]}, picked by fingerprint, so the soft and the stiffer gripper of
-// one study each find theirs), else on the full FEM; rigid trials on their hinges. A trial whose
-// gripper step fails is a failed row (no physical outcome); the deadline cancels a trial between
-// control ticks.
+// one study each find theirs; or "auto": each finger's grasp model, trained once and cached),
+// else on the trial's own gripper.rom, else on the full FEM; rigid trials on their hinges. A trial
+// whose gripper step fails is a failed row (no physical outcome); the deadline cancels a trial
+// between control ticks.
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -33,6 +34,12 @@ GraspVariation grasp_sample_variation(const StudySpec& spec, const std::vector<d
 // tendons, pins); InputError naming the finger's and every file's fingerprint if none is.
 std::shared_ptr<const ReducedModel> grasp_reduced_model_for(
     const std::vector<std::filesystem::path>& files, const FemScene& gripper);
+
+// The soft fingers' model of a trial on GRIPPER: SPEC's files (grasp_reduced_model_for), or
+// SPEC's "auto", or the trial's own gripper.rom (a file or "auto", grasp_rom.hpp); none: the
+// full FEM.
+std::shared_ptr<const ReducedModel> trial_reduced_model(const StudySpec& spec,
+                                                        const FemScene& gripper);
 
 // SPEC.metrics of the trial of sample VALUES, and in REASON (if non-null) the outcome's reason
 // in words (the row's reason: "the controller diverged before the fingers reached the

@@ -238,15 +238,17 @@ void read_model_options(JsonReader& root, StudySpec& spec) {
     }
     spec.grasp_seed = static_cast<std::uint64_t>(grasp->integer_or("seed", 0, 0, 2'000'000'000));
     if (grasp->has("rom")) {
-      // One file or a list (one per finger the study flies, e.g. per modulus).
+      // One file or a list (one per finger the study flies, e.g. per modulus), or "auto".
       const nlohmann::json& rom = grasp->raw("rom");
-      if (rom.is_string()) {
+      if (rom.is_string() && rom.get<std::string>() == "auto") {
+        spec.grasp_rom_auto = true;
+      } else if (rom.is_string()) {
         spec.grasp_roms.push_back(grasp->resolve(rom.get<std::string>()));
       } else if (rom.is_array() && !rom.empty() &&
                  std::all_of(rom.begin(), rom.end(), [](const auto& v) { return v.is_string(); })) {
         for (const auto& v : rom) spec.grasp_roms.push_back(grasp->resolve(v.get<std::string>()));
       } else {
-        grasp->fail("rom", "expected a reduced model file or a non-empty list of them");
+        grasp->fail("rom", "expected \"auto\", a reduced model file or a non-empty list of them");
       }
       for (const auto& file : spec.grasp_roms)
         if (!std::filesystem::exists(file))
@@ -401,9 +403,16 @@ std::string fingerprint(const nlohmann::json& json, const StudySpec& spec) {
 void use_grasp_roms(StudySpec& spec, const std::vector<std::filesystem::path>& files) {
   if (spec.model != StudyModel::grasp)
     throw InputError("--rom: reduced models apply only to a study of \"model\": \"grasp\"");
+  if (files.size() == 1 && files.front() == "auto") {
+    spec.grasp_rom_auto = true;
+    spec.grasp_roms.clear();
+    spec.fingerprint = hex16(fnv1a("auto", fnv1a(spec.fingerprint)));
+    return;
+  }
   for (const auto& file : files)
     if (!std::filesystem::exists(file))
       throw InputError("--rom: no such reduced model file: " + file.string());
+  spec.grasp_rom_auto = false;
   spec.grasp_roms = files;
   std::uint64_t hash = fnv1a(spec.fingerprint);
   for (const auto& rom : files) hash = fnv1a(read_text(rom), hash);

@@ -84,6 +84,9 @@ struct StudySpec {
   std::array<double, 3> grasp_jitter_m{0.0, 0.0, 0.0};
   std::uint64_t grasp_seed = 0;
   std::vector<std::filesystem::path> grasp_roms;
+  // "rom": "auto": each soft trial on its finger's grasp model (grasp_rom.hpp), trained once.
+  // Neither: a trial's own gripper.rom, else the full FEM.
+  bool grasp_rom_auto = false;
   // The trials' finger meshes, shared by the samples of one run (meshing is deterministic, so
   // every trial of a design gets the same mesh without meshing it again).
   std::shared_ptr<FingerMeshCache> grasp_meshes = std::make_shared<FingerMeshCache>();
@@ -112,8 +115,9 @@ StudySpec load_study(const std::filesystem::path& path);
 // The same from already-parsed JSON (as stored in a result table); FILE resolves relative paths.
 StudySpec load_study_json(const nlohmann::json& json, const std::filesystem::path& file);
 // A grasp study's soft trials on the reduced models FILES instead of the study's "rom" (each
-// trial takes the one trained on its finger); the fingerprint then covers the files' contents,
-// so a table is resumed only with the same models. InputError for another model or a missing file.
+// trial takes the one trained on its finger), or FILES = {"auto"}: each finger's grasp model
+// (grasp_rom.hpp); the fingerprint then covers the files' contents (or "auto"), so a table is
+// resumed only with the same models. InputError for another model or a missing file.
 void use_grasp_roms(StudySpec& spec, const std::vector<std::filesystem::path>& files);
 
 const char* to_string(StudyModel model);

@@ -72,6 +72,35 @@ TEST(Continuation, ContinuesFromTheLastEquilibriumWhenItIsNearer) {
   EXPECT_GT((near - reference.positions()).cwiseAbs().maxCoeff(), 1e-5);  // a real change
 }
 
+// A path that does not finish (here cancelled half way) leaves its furthest state: the next
+// solve of the same problem goes on from there instead of walking the path again from rest.
+TEST(Continuation, AnUnfinishedPathIsResumedByTheNextSolve) {
+  int polls = 0;
+  int cancel_at = -1;  // never
+  NewtonOptions options = pulled_box(2, true).solver;
+  options.cancel = [&] { return ++polls == cancel_at || (cancel_at >= 0 && polls > cancel_at); };
+
+  EquilibriumSolver fresh(pulled_box(2, true));
+  fresh.set_options(options);
+  const SolveSummary whole = fresh.solve(kPulled);
+  ASSERT_TRUE(whole.converged()) << whole.report();
+  ASSERT_GE(whole.continuation_steps, 4) << whole.report();
+  const int all_polls = polls;
+
+  EquilibriumSolver solver(pulled_box(2, true));
+  polls = 0;
+  cancel_at = (2 * all_polls) / 3;
+  solver.set_options(options);
+  EXPECT_EQ(solver.solve(kPulled).status, SolveStatus::cancelled);
+  cancel_at = -1;
+  const SolveSummary resumed = solver.solve(kPulled);
+  ASSERT_TRUE(resumed.converged()) << resumed.report();
+  EXPECT_TRUE(resumed.continued());
+  EXPECT_LT(resumed.continuation_steps, whole.continuation_steps) << resumed.report();
+  EXPECT_LE(test::residual_of(solver, 0), 1e-9);
+  EXPECT_LT((solver.positions() - fresh.positions()).cwiseAbs().maxCoeff(), 1e-8);
+}
+
 TEST(Continuation, GravityAndABaseRotationAreContinuedToo) {
   // The loads alone differ from the rest state: rotated base, gravity along the box.
   FemScene scene = pulled_box(1, true);

@@ -154,6 +154,11 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
   double h = length > 0.0 ? std::min(1.0, kFirstStepLength / length) : 0.25;
   double t = 0.0, t_previous = 0.0;
   Eigen::VectorXd y = transformed(loads.base_pose, from.positions), y_previous;
+  // A path that ends short of its target leaves its furthest state to the next solve.
+  const auto ended_at = [&](SolveStatus status) {
+    if (t > 0.0) m_reached = path_state(from, loads, t, y);
+    return status;
+  };
   while (t < 1.0) {
     const double t_next = t + 1.2 * h >= 1.0 ? 1.0 : t + h;
     set_loads(from, loads, t_next);
@@ -187,7 +192,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
         set_loads(from, loads, t_jump);
         s = newton(starts[static_cast<std::size_t>(attempt)], m_options.max_iterations,
                    jump_tolerance, kJumpStall, deadline, total);
-        if (gives_up(s.status)) return s.status;
+        if (gives_up(s.status)) return ended_at(s.status);
       }
       if (s.converged()) {
         progress("snapped past a fold of the path at t = " + std::to_string(t));
@@ -199,7 +204,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
         continue;
       }
     }
-    if (gives_up(s.status)) return s.status;
+    if (gives_up(s.status)) return ended_at(s.status);
     if (s.converged()) {
       y_previous = std::move(y);
       y = m_loop.positions();
@@ -209,7 +214,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
       h *= s.iterations <= 3 ? 2.0 : s.iterations <= 6 ? 1.5 : s.iterations <= 9 ? 1.0 : 0.7;
     } else {
       ++total.rejected_steps;
-      if (h < kFoldStep) return SolveStatus::stalled;  // the jump failed too
+      if (h < kFoldStep) return ended_at(SolveStatus::stalled);  // the jump failed too
       h *= 0.35;
     }
     if (seconds_since(m_last_progress) > kProgressInterval || t == 1.0) {
@@ -265,6 +270,17 @@ void EquilibriumContinuation::set_target_loads(const BodyLoads& loads) {
   m_problem.set_loads(loads.base_pose, loads.effective_gravity, loads.rest_lengths);
 }
 
+EquilibriumContinuation::Anchor EquilibriumContinuation::path_state(
+    const Anchor& from, const BodyLoads& loads, double t, const Eigen::VectorXd& y) const {
+  Anchor a;
+  a.positions = transformed(loads.base_pose.inverse(), y);
+  a.rest_lengths = from.rest_lengths + t * (loads.rest_lengths - from.rest_lengths);
+  const Eigen::Vector3d target_gravity =
+      loads.base_pose.linear().transpose() * loads.effective_gravity;
+  a.gravity = from.gravity + t * (target_gravity - from.gravity);
+  return a;
+}
+
 void EquilibriumContinuation::remember(const BodyLoads& loads) {
   m_solved.positions = transformed(loads.base_pose.inverse(), m_loop.positions());
   m_solved.rest_lengths = loads.rest_lengths;
@@ -280,7 +296,10 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
     m_loop.set_options(m_options);
     total.status = status;
     total.solve_seconds = seconds_since(m_start);
-    if (total.converged()) remember(loads);
+    if (total.converged()) {
+      remember(loads);
+      m_reached = {};
+    }
     return total;
   };
   set_target_loads(loads);
@@ -293,13 +312,16 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
     return finish(direct.status);
   const Eigen::VectorXd direct_end = m_loop.positions();
 
-  // From the nearest solved state first (the last equilibrium on a tie), then the other.
-  std::vector<Anchor> anchors{rest_anchor(loads.rest_lengths)};
-  if (m_solved.valid()) {
-    const bool nearer = distance(m_solved.rest_lengths, loads.rest_lengths) <=
-                        distance(anchors.front().rest_lengths, loads.rest_lengths);
-    anchors.insert(nearer ? anchors.begin() : anchors.end(), m_solved);
-  }
+  // From the nearest solved state first (on a tie: the last equilibrium, then the furthest
+  // state of an unfinished path, then rest), then the others in that order.
+  std::vector<Anchor> anchors;
+  if (m_solved.valid()) anchors.push_back(m_solved);
+  if (m_reached.valid()) anchors.push_back(m_reached);
+  anchors.push_back(rest_anchor(loads.rest_lengths));
+  std::stable_sort(anchors.begin(), anchors.end(), [&](const Anchor& a, const Anchor& b) {
+    return distance(a.rest_lengths, loads.rest_lengths) <
+           distance(b.rest_lengths, loads.rest_lengths);
+  });
   {
     std::ostringstream line;
     line << "direct Newton " << to_string(direct.status) << " at residual " << direct.residual

@@ -5,10 +5,12 @@
 // (homotopy) from the nearest solved state: the rest lengths and the effective gravity move
 // linearly from that state's to the target's, t = 0 .. 1, each step a Newton solve from a secant
 // prediction, the step length grown or cut by how fast Newton contracted. The solved states are
-// the body's last converged equilibrium and its rest state (every tendon slack, no gravity: an
-// exact equilibrium, so a path from it always starts). A solve ends converged, stalled (no step
-// of the shortest length converges) or time_limit (NewtonOptions::time_limit_s); the summary
-// counts the continuation steps, and progress goes to stderr when it takes long.
+// the body's last converged equilibrium, its rest state (every tendon slack, no gravity: an
+// exact equilibrium, so a path from it always starts) and, after a solve that did not finish,
+// the furthest state its paths reached (a solve of the same problem again, after the contact
+// candidates grew or with a longer time limit, goes on from there). A solve ends converged, stalled
+// (no step of the shortest length converges) or time_limit (NewtonOptions::time_limit_s); the
+// summary counts the continuation steps, and progress goes to stderr when it takes long.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <chrono>
@@ -75,8 +77,8 @@ class EquilibriumContinuation {
   // When a Newton solve is given up as stalled (with continuation on; defined in the .cpp).
   struct StallRule;
 
-  // Forgets the last converged state (the rest state stays).
-  void forget() { m_solved = {}; }
+  // Forgets the last converged state and the furthest unfinished one (the rest state stays).
+  void forget() { m_solved = m_reached = {}; }
 
  private:
   // A solved state in the base frame: positions, rest lengths and effective gravity.
@@ -106,6 +108,9 @@ class EquilibriumContinuation {
   // "NAME: WHAT, ELAPSED s" on stderr; restarts the progress interval.
   void progress(const std::string& what);
   void set_target_loads(const BodyLoads& loads);
+  // The state Y (world) of the path from FROM to LOADS at T, as an anchor.
+  Anchor path_state(const Anchor& from, const BodyLoads& loads, double t,
+                    const Eigen::VectorXd& y) const;
   void remember(const BodyLoads& loads);
 
   LoadedProblem& m_problem;
@@ -114,6 +119,9 @@ class EquilibriumContinuation {
   NewtonOptions m_options;          // the scene's, restored after each solve
   Eigen::VectorXd m_slack_lengths;  // per group: every tendon of the group slack at rest
   Anchor m_solved;
+  // The last converged step of the last path that did not reach its target (to the paths'
+  // tolerance, an equilibrium of its own loads); cleared by a converged solve.
+  Anchor m_reached;
   std::chrono::steady_clock::time_point m_start, m_last_progress;
 };
 

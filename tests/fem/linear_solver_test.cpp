@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -184,6 +185,64 @@ TEST(NewtonLoop, AHessianThatCannotBeFactorisedEndsFactorizationFailed) {
     EXPECT_STREQ(to_string(s.status), "factorization_failed");
     EXPECT_GT(s.factorizations, 2);  // the plain, projected and shifted attempts
   }
+}
+
+// E = |y - 2|^2 / 2 in 1D, but only y <= 0 is admissible until prepare() has seen a state
+// beyond 0 (a contact candidate missing there): the loop's first step meets only inadmissible
+// trials; gathered again along the step, the pattern widens and the iteration is repeated.
+class MissingCandidateProblem : public NewtonProblem {
+ public:
+  MissingCandidateProblem() {
+    m_pattern.resize(1, 1);
+    m_pattern.insert(0, 0) = 1.0;
+    m_pattern.makeCompressed();
+  }
+  int num_dofs() const override { return 1; }
+  double energy(const Eigen::VectorXd& y) const override {
+    if (!m_widened && y[0] > 0.0) return std::numeric_limits<double>::infinity();
+    return 0.5 * (y[0] - 2.0) * (y[0] - 2.0);
+  }
+  double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const override {
+    g = Eigen::VectorXd::Constant(1, y[0] - 2.0);
+    return energy(y);
+  }
+  double last_energy_magnitude() const override { return 1.0; }
+  double energy_noise() const override { return 0.0; }
+  bool admissible(const Eigen::VectorXd& y) const override { return std::isfinite(energy(y)); }
+  void hessian(const Eigen::VectorXd&, bool, bool, LowRankHessian& h) const override {
+    h.k = m_pattern;
+    h.u.resize(1, 0);
+    h.d.resize(0);
+  }
+  const Eigen::SparseMatrix<double>& hessian_pattern(bool) const override { return m_pattern; }
+  bool has_low_rank_terms() const override { return false; }
+  double load_scale(const Eigen::VectorXd&) const override { return 1.0; }
+  double reference_force() const override { return 1.0; }
+  void prepare(const Eigen::VectorXd& y) const override {
+    if (m_widened || !(y[0] > 0.0) || !m_can_widen) return;
+    m_widened = true;
+    ++m_version;
+  }
+  int pattern_version() const override { return m_version; }
+  bool m_can_widen = true;
+
+ private:
+  Eigen::SparseMatrix<double> m_pattern;
+  mutable bool m_widened = false;
+  mutable int m_version = 0;
+};
+
+TEST(NewtonLoop, CandidatesGatheredAlongAFailedStepLetTheIterationGoOn) {
+  MissingCandidateProblem problem;
+  NewtonLoop loop(problem, {});
+  const SolveSummary s = loop.solve(Eigen::VectorXd::Zero(1));
+  ASSERT_TRUE(s.converged()) << s.report();
+  EXPECT_NEAR(loop.positions()[0], 2.0, 1e-9);
+  // A problem whose pattern does not widen there still ends honestly.
+  MissingCandidateProblem fixed;
+  fixed.m_can_widen = false;
+  NewtonLoop plain(fixed, {});
+  EXPECT_EQ(plain.solve(Eigen::VectorXd::Zero(1)).status, SolveStatus::line_search_failed);
 }
 
 }  // namespace

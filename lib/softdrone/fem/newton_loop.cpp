@@ -13,6 +13,9 @@
 namespace softdrone {
 namespace {
 
+// Times per solve the contact candidates are gathered again after a failed line search.
+constexpr int kCandidateRefreshes = 3;
+
 // Forcing term of the inexact Newton step: eta = min(0.1, sqrt(residual)) (Eisenstat & Walker),
 // safeguarded against oversolving the last step, eta >= 0.5 tolerance / residual, and capped at
 // 0.1 (Kelley, Iterative Methods for Linear and Nonlinear Equations, 1995, eq. 6.20): a step
@@ -285,6 +288,7 @@ SolveSummary NewtonLoop::solve(const Eigen::VectorXd& initial) {
   Eigen::VectorXd step;
   bool last_step_lagged = false;
   double last_residual = 0.0;
+  int refreshes = 0;
   for (;;) {
     s.load_scale = load_scale(m_y);
     s.residual = m_g.norm() / s.load_scale;
@@ -306,9 +310,25 @@ SolveSummary NewtonLoop::solve(const Eigen::VectorXd& initial) {
                      step))
       return finish(SolveStatus::factorization_failed);
     if (!step.allFinite() || !(m_g.dot(step) < 0.0)) return finish(SolveStatus::line_search_failed);
-    if (!line_search(step, energy, energy_magnitude))
-      return finish(SolveStatus::line_search_failed);
+    if (!line_search(step, energy, energy_magnitude)) {
+      // Contact candidates were gathered near the solve's start: a step that slides a node past
+      // them meets only inadmissible trial states (a node inside a body it has no pair with).
+      // Gathered again along the step, new pairs make the iteration worth repeating.
+      if (refreshes >= kCandidateRefreshes || !widen_pattern_along(step))
+        return finish(SolveStatus::line_search_failed);
+      ++refreshes;
+      energy = m_problem.gradient(m_y, m_g);  // a new pair may be active here already
+      energy_magnitude = m_problem.last_energy_magnitude();
+    }
   }
+}
+
+bool NewtonLoop::widen_pattern_along(const Eigen::VectorXd& step) {
+  const int version = m_problem.pattern_version();
+  for (double alpha : {1.0, 0.5, 0.25}) m_problem.prepare(m_y + alpha * step);
+  if (m_problem.pattern_version() == version) return false;
+  analyse(wants_low_rank());
+  return true;
 }
 
 Eigen::MatrixXd NewtonLoop::solve_at_solution(const Eigen::MatrixXd& rhs) {

@@ -5,7 +5,10 @@
 // positive definite the iteration falls back to per-element PSD projection (and, if still
 // singular, a diagonal shift). Inexact Newton with a lagged factor: while a factor of an earlier
 // Hessian is at hand, the step is first sought by CG preconditioned with it. The backtracking
-// line search never accepts an inadmissible state (energy not finite).
+// line search never accepts an inadmissible state (energy not finite); when it finds none, a
+// problem with configuration-dependent couplings (contact candidates, prepare()) is prepared
+// again along the step, and if that widened its pattern the iteration is repeated (at most
+// three times a solve) before the solve ends line_search_failed.
 // Convergence: |grad E|_2 <= tolerance * load scale, the load scale being the problem's
 // (the largest load at the iterate), at least force_floor, or the reference force if neither.
 #include <Eigen/Core>
@@ -127,6 +130,9 @@ class NewtonLoop {
   enum class FactorState { none, lagged, exact_at_solution };
   // Analyses K's pattern (LOW_RANK) or H's with a new linear solver.
   void analyse(bool low_rank);
+  // The problem's prepare() at Y + alpha STEP, alpha = 1, 1/2, 1/4 (the line search's first
+  // trials); true, with the new pattern analysed, if that widened the pattern.
+  bool widen_pattern_along(const Eigen::VectorXd& step);
   bool wants_low_rank() const {
     return m_options.low_rank_tendons && m_problem.has_low_rank_terms();
   }

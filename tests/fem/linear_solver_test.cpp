@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fem_test_util.hpp"
@@ -141,29 +142,19 @@ TEST(NewtonLoop, TheDenseSolverFindsTheSparseSolversEquilibrium) {
             1e-6 * sparse.actuator_jacobian().norm());
 }
 
-// E = |y|^2 / 2 with a "Hessian" [1 1e6; 1e6 1] that neither the PSD projection (the problem
-// ignores it) nor the loop's diagonal shifts (at most 10 max|diag|) make positive definite.
-class IndefiniteHessianProblem : public NewtonProblem {
+// A small problem of the Newton loop's tests whose Hessian is a fixed matrix (lower triangle),
+// without low-rank terms, loads of 1 N.
+class FixedHessianProblem : public NewtonProblem {
  public:
-  IndefiniteHessianProblem() {
-    m_pattern.resize(2, 2);
-    m_pattern.insert(0, 0) = 1.0;
-    m_pattern.insert(1, 0) = 1e6;
-    m_pattern.insert(1, 1) = 1.0;
+  explicit FixedHessianProblem(Eigen::SparseMatrix<double> lower) : m_pattern(std::move(lower)) {
     m_pattern.makeCompressed();
   }
-  int num_dofs() const override { return 2; }
-  double energy(const Eigen::VectorXd& y) const override { return 0.5 * y.squaredNorm(); }
-  double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const override {
-    g = y;
-    return energy(y);
-  }
+  int num_dofs() const override { return static_cast<int>(m_pattern.rows()); }
   double last_energy_magnitude() const override { return 1.0; }
   double energy_noise() const override { return 0.0; }
-  bool admissible(const Eigen::VectorXd&) const override { return true; }
   void hessian(const Eigen::VectorXd&, bool, bool, LowRankHessian& h) const override {
     h.k = m_pattern;
-    h.u.resize(2, 0);
+    h.u.resize(m_pattern.rows(), 0);
     h.d.resize(0);
   }
   const Eigen::SparseMatrix<double>& hessian_pattern(bool) const override { return m_pattern; }
@@ -173,6 +164,27 @@ class IndefiniteHessianProblem : public NewtonProblem {
 
  private:
   Eigen::SparseMatrix<double> m_pattern;
+};
+
+Eigen::SparseMatrix<double> lower_matrix(int n,
+                                         const std::vector<Eigen::Triplet<double>>& entries) {
+  Eigen::SparseMatrix<double> m(n, n);
+  m.setFromTriplets(entries.begin(), entries.end());
+  return m;
+}
+
+// E = |y|^2 / 2 with a "Hessian" [1 1e6; 1e6 1] that neither the PSD projection (the problem
+// ignores it) nor the loop's diagonal shifts (at most 10 max|diag|) make positive definite.
+class IndefiniteHessianProblem : public FixedHessianProblem {
+ public:
+  IndefiniteHessianProblem()
+      : FixedHessianProblem(lower_matrix(2, {{0, 0, 1.0}, {1, 0, 1e6}, {1, 1, 1.0}})) {}
+  double energy(const Eigen::VectorXd& y) const override { return 0.5 * y.squaredNorm(); }
+  double gradient(const Eigen::VectorXd& y, Eigen::VectorXd& g) const override {
+    g = y;
+    return energy(y);
+  }
+  bool admissible(const Eigen::VectorXd&) const override { return true; }
 };
 
 TEST(NewtonLoop, AHessianThatCannotBeFactorisedEndsFactorizationFailed) {
@@ -190,14 +202,9 @@ TEST(NewtonLoop, AHessianThatCannotBeFactorisedEndsFactorizationFailed) {
 // E = |y - 2|^2 / 2 in 1D, but only y <= 0 is admissible until prepare() has seen a state
 // beyond 0 (a contact candidate missing there): the loop's first step meets only inadmissible
 // trials; gathered again along the step, the pattern widens and the iteration is repeated.
-class MissingCandidateProblem : public NewtonProblem {
+class MissingCandidateProblem : public FixedHessianProblem {
  public:
-  MissingCandidateProblem() {
-    m_pattern.resize(1, 1);
-    m_pattern.insert(0, 0) = 1.0;
-    m_pattern.makeCompressed();
-  }
-  int num_dofs() const override { return 1; }
+  MissingCandidateProblem() : FixedHessianProblem(lower_matrix(1, {{0, 0, 1.0}})) {}
   double energy(const Eigen::VectorXd& y) const override {
     if (!m_widened && y[0] > 0.0) return std::numeric_limits<double>::infinity();
     return 0.5 * (y[0] - 2.0) * (y[0] - 2.0);
@@ -206,18 +213,7 @@ class MissingCandidateProblem : public NewtonProblem {
     g = Eigen::VectorXd::Constant(1, y[0] - 2.0);
     return energy(y);
   }
-  double last_energy_magnitude() const override { return 1.0; }
-  double energy_noise() const override { return 0.0; }
   bool admissible(const Eigen::VectorXd& y) const override { return std::isfinite(energy(y)); }
-  void hessian(const Eigen::VectorXd&, bool, bool, LowRankHessian& h) const override {
-    h.k = m_pattern;
-    h.u.resize(1, 0);
-    h.d.resize(0);
-  }
-  const Eigen::SparseMatrix<double>& hessian_pattern(bool) const override { return m_pattern; }
-  bool has_low_rank_terms() const override { return false; }
-  double load_scale(const Eigen::VectorXd&) const override { return 1.0; }
-  double reference_force() const override { return 1.0; }
   void prepare(const Eigen::VectorXd& y) const override {
     if (m_widened || !(y[0] > 0.0) || !m_can_widen) return;
     m_widened = true;
@@ -227,7 +223,6 @@ class MissingCandidateProblem : public NewtonProblem {
   bool m_can_widen = true;
 
  private:
-  Eigen::SparseMatrix<double> m_pattern;
   mutable bool m_widened = false;
   mutable int m_version = 0;
 };

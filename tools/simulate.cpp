@@ -110,10 +110,7 @@ std::vector<SimulationResult> simulate_all(const SimulationSpec& spec, double& w
   const auto start = std::chrono::steady_clock::now();
   {
     ProgressBar bar(configs.size(), "simulate");
-    for (const auto& c : configs) {
-      runs.push_back(simulate(c));
-      bar.advance();
-    }
+    runs = simulate_all(configs, [&bar] { bar.advance(); });
     bar.finish();
   }
   wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
+#include <vector>
 
 #include "softdrone/mesh/structured_box_mesh.hpp"
 #include "softdrone/scene/scene_file.hpp"
@@ -79,6 +82,45 @@ TEST(SimulatorFemLoad, DroneWithTheFemGripperStillConverges) {
   EXPECT_LE(r.load_worst_residual, 1e-7);
   EXPECT_LT(r.final_position_error, 1e-2);
   EXPECT_LT(r.decay_95_time, 2.0);
+}
+
+// Setpoint runs with the FEM gripper side by side (each worker on its own copy of the load) fly
+// as they do one after another on the one load: the same trajectories to the solver's
+// tolerance, every solve converged; a load with statistics is not copied and stays on one worker.
+TEST(SimulatorFemLoad, RunsSideBySideFlyAsTheyDoOneAfterAnother) {
+  std::vector<SimulationConfig> configs;
+  const LoadModel load =
+      fem_gripper_load(box_gripper(2e5, 250.0, 1e-9), Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(load.copy);
+  ASSERT_FALSE(load.shareable);
+  for (const Eigen::Vector3d& target : {Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0),
+                                        Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(-0.5, 0, 0)}) {
+    SimulationConfig cfg;
+    cfg.reference = setpoint_reference(target);
+    cfg.duration = 0.5;
+    cfg.rotors.enforce_limits = false;
+    cfg.load = load;
+    configs.push_back(cfg);
+  }
+  int calls = 0;
+  omp_set_num_threads(1);
+  const std::vector<SimulationResult> serial = simulate_all(configs, [&] { ++calls; });
+  omp_set_num_threads(2);
+  const std::vector<SimulationResult> parallel = simulate_all(configs, [&] { ++calls; });
+  EXPECT_EQ(calls, 8);
+  ASSERT_EQ(serial.size(), 4u);
+  ASSERT_EQ(parallel.size(), 4u);
+  for (std::size_t k = 0; k < serial.size(); ++k) {
+    ASSERT_EQ(parallel[k].status, SimulationStatus::ok);
+    EXPECT_EQ(parallel[k].load_failed_solves, 0);
+    EXPECT_EQ(parallel[k].load_solves, serial[k].load_solves);
+    ASSERT_EQ(parallel[k].position.rows(), serial[k].position.rows());
+    EXPECT_LT((parallel[k].position - serial[k].position).cwiseAbs().maxCoeff(), 1e-9) << k;
+    EXPECT_GT((serial[k].position.bottomRows(1) - serial[k].position.topRows(1)).norm(), 0.01);
+  }
+  auto stats = std::make_shared<FemLoadStats>();
+  EXPECT_FALSE(
+      fem_gripper_load(box_gripper(2e5, 250.0), Eigen::Isometry3d::Identity(), {}, stats).copy);
 }
 
 // The Fig. 4-1/4-2 gripper as shipped (geometry/sofa_gripper_scene.json): four Design 1 size

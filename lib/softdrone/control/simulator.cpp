@@ -1,7 +1,11 @@
 #include "softdrone/control/simulator.hpp"
 
+#include <omp.h>
 #include <Eigen/LU>
+
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numbers>
 
@@ -25,6 +29,7 @@ const char* to_string(SimulationStatus status) {
 LoadModel point_mass_load(double mass, const Eigen::Vector3d& c) {
   LoadModel load;
   load.name = "point_mass";
+  load.shareable = true;
   load.mass = mass;
   load.inertia = mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   load.wrench = [mass, c](const LoadInput& in) {
@@ -354,6 +359,43 @@ SimulationResult ClosedLoop::run() {
 SimulationResult simulate(const SimulationConfig& cfg) {
   check_config(cfg);
   return ClosedLoop(cfg).run();
+}
+
+std::vector<SimulationResult> simulate_all(const std::vector<SimulationConfig>& configs,
+                                           const std::function<void()>& advance) {
+  const auto n = static_cast<int>(configs.size());
+  bool side_by_side = n > 1;
+  for (const SimulationConfig& c : configs)
+    side_by_side =
+        side_by_side && (!c.load.wrench || c.load.shareable || (c.load.copy && !c.load.report));
+  const int workers = side_by_side ? std::min(n, omp_get_max_threads()) : 1;
+  // Worker 0 flies on the configs' own loads, the others each on a copy (made here, serially).
+  std::vector<LoadModel> loads(static_cast<std::size_t>(workers));
+  for (int w = 1; w < workers; ++w) {
+    const LoadModel& own = configs[static_cast<std::size_t>(w)].load;
+    if (own.wrench && !own.shareable) loads[static_cast<std::size_t>(w)] = own.copy();
+  }
+  std::vector<SimulationResult> results(configs.size());
+  std::vector<std::exception_ptr> errors(configs.size());
+#pragma omp parallel for schedule(static, 1) num_threads(workers) if (workers > 1)
+  for (int w = 0; w < workers; ++w) {
+    for (int k = w; k < n; k += workers) {
+      try {
+        SimulationConfig c = configs[static_cast<std::size_t>(k)];
+        if (loads[static_cast<std::size_t>(w)].wrench) c.load = loads[static_cast<std::size_t>(w)];
+        results[static_cast<std::size_t>(k)] = simulate(c);
+      } catch (...) {
+        errors[static_cast<std::size_t>(k)] = std::current_exception();
+      }
+      if (advance) {
+#pragma omp critical(softdrone_simulate_all_advance)
+        advance();
+      }
+    }
+  }
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return results;
 }
 
 }  // namespace softdrone

@@ -58,6 +58,11 @@ struct LoadModel {
   // Optional: what the load reports at the end of a run (the FEM load on a reduced model: its
   // certificate, "rom"), merged into the run's JSON.
   std::function<nlohmann::json()> report;
+  // Whether runs side by side may share this load: its wrench keeps no state (a point mass, or no
+  // load). Otherwise (the FEM gripper: one solver, warm-started from its last answer) COPY, if
+  // set, makes an independent load of the same model for a run on another worker.
+  bool shareable = false;
+  std::function<LoadModel()> copy;
 };
 
 // A rigid point mass at OFFSET (body frame, m from the base CoM): its mass and parallel-axis
@@ -119,6 +124,14 @@ struct SimulationResult {
 
 // Throws InputError for a non-positive duration or time step, or a missing reference.
 SimulationResult simulate(const SimulationConfig& config);
+
+// Every run of CONFIGS, in their order. Side by side on the OpenMP threads when every load
+// allows it (shareable, or copied: worker w flies runs w, w + W, ... on a copy of its own made
+// before, so the results do not depend on timing; a load with a report stays on one worker, whose
+// report covers every run); else one after another. ADVANCE (optional) after each run, one call
+// at a time. The first run's exception is rethrown.
+std::vector<SimulationResult> simulate_all(const std::vector<SimulationConfig>& configs,
+                                           const std::function<void()>& advance = {});
 
 // The first time after which E stays at or below FRACTION of its initial value (of its maximum
 // if it starts at zero); NaN if it never does.

@@ -162,6 +162,12 @@ LoadModel fem_gripper_load(const FemScene& scene, const Eigen::Isometry3d& mount
     st->last = w;
     return w;
   };
+  // A copy has a solver of its own (no statistics: they are this load's).
+  if (!stats) {
+    load.copy = [scene, mount, schedule, force_scale] {
+      return fem_gripper_load(scene, mount, schedule, nullptr, force_scale);
+    };
+  }
   if (st->solver->reduced()) {
     load.report = [st] {
       if (st->certified_at != st->solves && st->last_converged) {

@@ -368,7 +368,8 @@ std::vector<SimulationResult> simulate_all(const std::vector<SimulationConfig>& 
   for (const SimulationConfig& c : configs)
     side_by_side =
         side_by_side && (!c.load.wrench || c.load.shareable || (c.load.copy && !c.load.report));
-  const int workers = side_by_side ? std::min(n, omp_get_max_threads()) : 1;
+  // Inside an enclosing parallel region (a study's samples) the runs stay on its thread.
+  const int workers = side_by_side && omp_get_level() == 0 ? std::min(n, omp_get_max_threads()) : 1;
   // Worker 0 flies on the configs' own loads, the others each on a copy (made here, serially).
   std::vector<LoadModel> loads(static_cast<std::size_t>(workers));
   for (int w = 1; w < workers; ++w) {

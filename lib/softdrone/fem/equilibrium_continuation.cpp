@@ -110,11 +110,24 @@ double EquilibriumContinuation::distance(const Eigen::VectorXd& a, const Eigen::
   return d;
 }
 
-void EquilibriumContinuation::set_loads(const Anchor& from, const BodyLoads& to, double t) {
+BodyLoads EquilibriumContinuation::loads_at(const Anchor& from, const BodyLoads& to, double t) {
   const Eigen::Matrix3d r = to.base_pose.linear();
   const Eigen::Vector3d target_gravity = r.transpose() * to.effective_gravity;
-  m_problem.set_loads(to.base_pose, r * (from.gravity + t * (target_gravity - from.gravity)),
-                      from.rest_lengths + t * (to.rest_lengths - from.rest_lengths));
+  return {from.rest_lengths + t * (to.rest_lengths - from.rest_lengths), to.base_pose,
+          r * (from.gravity + t * (target_gravity - from.gravity))};
+}
+
+EquilibriumContinuation::Anchor EquilibriumContinuation::anchor_of(const BodyLoads& loads,
+                                                                   const Eigen::VectorXd& y) {
+  Anchor a;
+  a.positions = transformed(loads.base_pose.inverse(), y);
+  a.rest_lengths = loads.rest_lengths;
+  a.gravity = loads.base_pose.linear().transpose() * loads.effective_gravity;
+  return a;
+}
+
+void EquilibriumContinuation::set_loads(const Anchor& from, const BodyLoads& to, double t) {
+  set_target_loads(loads_at(from, to, t));
 }
 
 SolveSummary EquilibriumContinuation::newton(const Eigen::VectorXd& y, int max_iterations,
@@ -156,7 +169,7 @@ SolveStatus EquilibriumContinuation::continue_from(const Anchor& from, const Bod
   Eigen::VectorXd y = transformed(loads.base_pose, from.positions), y_previous;
   // A path that ends short of its target leaves its furthest state to the next solve.
   const auto ended_at = [&](SolveStatus status) {
-    if (t > 0.0) m_reached = path_state(from, loads, t, y);
+    if (t > 0.0) m_reached = anchor_of(loads_at(from, loads, t), y);
     return status;
   };
   while (t < 1.0) {
@@ -270,23 +283,6 @@ void EquilibriumContinuation::set_target_loads(const BodyLoads& loads) {
   m_problem.set_loads(loads.base_pose, loads.effective_gravity, loads.rest_lengths);
 }
 
-EquilibriumContinuation::Anchor EquilibriumContinuation::path_state(
-    const Anchor& from, const BodyLoads& loads, double t, const Eigen::VectorXd& y) const {
-  Anchor a;
-  a.positions = transformed(loads.base_pose.inverse(), y);
-  a.rest_lengths = from.rest_lengths + t * (loads.rest_lengths - from.rest_lengths);
-  const Eigen::Vector3d target_gravity =
-      loads.base_pose.linear().transpose() * loads.effective_gravity;
-  a.gravity = from.gravity + t * (target_gravity - from.gravity);
-  return a;
-}
-
-void EquilibriumContinuation::remember(const BodyLoads& loads) {
-  m_solved.positions = transformed(loads.base_pose.inverse(), m_loop.positions());
-  m_solved.rest_lengths = loads.rest_lengths;
-  m_solved.gravity = loads.base_pose.linear().transpose() * loads.effective_gravity;
-}
-
 SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen::VectorXd& initial,
                                             Clock::time_point deadline) {
   m_start = m_last_progress = Clock::now();
@@ -297,7 +293,7 @@ SolveSummary EquilibriumContinuation::solve(const BodyLoads& loads, const Eigen:
     total.status = status;
     total.solve_seconds = seconds_since(m_start);
     if (total.converged()) {
-      remember(loads);
+      m_solved = anchor_of(loads, m_loop.positions());
       m_reached = {};
     }
     return total;

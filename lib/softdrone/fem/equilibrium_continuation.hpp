@@ -91,6 +91,11 @@ class EquilibriumContinuation {
   Anchor rest_anchor(const Eigen::VectorXd& target_lengths) const;
   // max_g |l_g - m_g| with every length above its group's slack length counted as slack.
   double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+  // The loads of the path from FROM to TO at T: rest lengths and the base-frame gravity
+  // linear in T, at TO's base pose.
+  static BodyLoads loads_at(const Anchor& from, const BodyLoads& to, double t);
+  // The state Y (world) under LOADS as an anchor (base frame).
+  static Anchor anchor_of(const BodyLoads& loads, const Eigen::VectorXd& y);
   void set_loads(const Anchor& from, const BodyLoads& to, double t);
   // Newton from Y (world frame) with at most MAX_ITERATIONS to TOLERANCE; stops on STALL or at
   // DEADLINE. Adds the iteration counts into TOTAL.
@@ -108,10 +113,6 @@ class EquilibriumContinuation {
   // "NAME: WHAT, ELAPSED s" on stderr; restarts the progress interval.
   void progress(const std::string& what);
   void set_target_loads(const BodyLoads& loads);
-  // The state Y (world) of the path from FROM to LOADS at T, as an anchor.
-  Anchor path_state(const Anchor& from, const BodyLoads& loads, double t,
-                    const Eigen::VectorXd& y) const;
-  void remember(const BodyLoads& loads);
 
   LoadedProblem& m_problem;
   NewtonLoop& m_loop;
